@@ -1,0 +1,27 @@
+"""GPU/OpenGL hyperbolic tiling animator: {p,q} group generator, renderer, window, video, CLI.
+
+Heavy or GL-touching pieces are imported lazily, so ``import tiler`` makes no GL call.
+"""
+
+from __future__ import annotations
+
+from importlib import import_module
+from typing import Any
+
+__version__ = "0.1.0"
+
+#: Public names and the submodule that defines each; loaded on first access.
+_LAZY = {
+}
+
+
+def __getattr__(name: str) -> Any:
+    try:
+        module = _LAZY[name]
+    except KeyError:
+        raise AttributeError(f"module 'tiler' has no attribute {name!r}") from None
+    return getattr(import_module(module), name)
+
+
+def __dir__() -> list[str]:
+    return sorted(list(globals()) + list(_LAZY))

@@ -1,0 +1,5 @@
+import sys
+
+from tiler.cli import main
+
+sys.exit(main())

@@ -1,0 +1,1 @@
+"""Benchmarks behind ``tiler bench <name>``: one module each, with ``register(subparsers)``."""

@@ -1,0 +1,72 @@
+"""The ``tiler`` command line: one parser, one subcommand module each.
+
+Every subcommand lives in ``tiler/commands/<name>.py`` (or ``tiler/bench/<name>.py`` for
+``tiler bench <name>``) and exposes ``register(subparsers)``, which adds its parser and sets
+``func`` to a callable taking the parsed arguments. Command modules import their heavy
+dependencies inside that callable, so ``tiler --help`` stays fast and GL-free.
+
+Errors meant for the user are raised as :class:`tiler.errors.CliError` (or ``ValueError`` /
+``OSError`` from the library) and printed as one line on stderr with exit code 2; ``--debug``
+shows the traceback instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from typing import Sequence
+
+from tiler import __version__
+from tiler.errors import CliError
+
+#: Subcommands in the order ``tiler --help`` lists them.
+COMMANDS = ("demo", "still", "render", "window", "blend", "shapes", "bench")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Build the full ``tiler`` argument parser."""
+    parser = argparse.ArgumentParser(
+        prog="tiler",
+        description=(
+            "Blend hyperbolic closed curves (Ikemakhen & Ahanchaou, SGP 2021) and animate "
+            "{p,q} tilings of the Poincaré disc whose motif is the in-between curve."
+        ),
+        epilog="Run 'tiler COMMAND --help' for a command's options and examples.",
+    )
+    parser.add_argument("--version", action="version", version=f"tiler {__version__}")
+    parser.add_argument("--debug", action="store_true", help="show full tracebacks on errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMANDS:
+        try:
+            module = importlib.import_module(f"tiler.commands.{name}")
+        except ModuleNotFoundError as exc:  # a subcommand not built yet
+            if exc.name != f"tiler.commands.{name}":
+                raise
+            continue
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``tiler`` console script; returns the process exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        result = args.func(args)
+    except KeyboardInterrupt:
+        print("tiler: interrupted", file=sys.stderr)
+        return 130
+    except (CliError, ValueError, OSError, RuntimeError) as exc:
+        if args.debug:
+            raise
+        print(f"tiler: error: {exc}", file=sys.stderr)
+        return 2
+    return int(result or 0)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""One module per ``tiler`` subcommand, each with ``register(subparsers)``."""
