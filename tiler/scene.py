@@ -1,0 +1,362 @@
+"""Scene files: every option of a still, a video or the window in one TOML file.
+
+A scene names the two motifs and how they are blended (``source``, ``target``, ``n``,
+``method``), the tiling (``p``, ``q``, ``symmetry``), the image ``size``, the still's ``t``, the
+renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyframes::
+
+    source = "bat"            # a built-in shape name or an SVG file (relative to this file)
+    target = "butterfly"
+    n = 256
+    method = "angle"          # or "curvature"
+    p = 7
+    q = 3
+    symmetry = "tile"         # or "rotation", "kaleidoscope"
+    size = "1280x720"
+    t = 0.5                   # the still's blend parameter
+
+    [timeline]
+    duration = 4.0            # seconds per loop
+    fps = 30
+    mode = "pingpong"         # 0 -> 1 -> 0; or "once"
+    easing = "smoothstep"     # or "linear"
+    hold = 0.5                # seconds held at each end
+
+    [style]                   # passed to tiler.style.Style
+
+    [[view]]                  # camera keyframes over the loop
+    at = 0.0                  # fraction of the loop
+    center = [0.0, 0.0]       # the disc point shown at the image centre
+    angle = 0.0               # rotation, radians
+
+Files are read with :mod:`tomllib` and written with ``tomli_w``. Command-line flags override
+the file (:meth:`Scene.from_args`). Every problem is a ValueError naming the file and the key.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import difflib
+import math
+import os
+import tempfile
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Mapping
+
+from tiler.options import DEFAULTS, METHODS, SYMMETRIES
+from tiler.timeline import EASINGS, MODES, Keyframe, Timeline, ViewPath
+
+__all__ = ["Scene", "load_scene", "save_scene", "add_timeline_options", "TOP_LEVEL_KEYS"]
+
+#: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
+TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t")
+_TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
+_VIEW_KEYS = ("at", "center", "angle")
+#: argparse destination -> timeline field, for the timeline flags.
+_TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Everything needed to draw a still, a video or the window.
+
+    ``size`` None means "the command's own default" (1024×1024 for stills and the window,
+    1280×720 for videos). ``style`` is a plain mapping of :class:`tiler.style.Style` fields.
+    """
+
+    source: str = DEFAULTS["source"]
+    target: str = DEFAULTS["target"]
+    n: int = DEFAULTS["n"]
+    method: str = DEFAULTS["method"]
+    p: int = DEFAULTS["p"]
+    q: int = DEFAULTS["q"]
+    symmetry: str = DEFAULTS["symmetry"]
+    size: tuple[int, int] | None = None
+    t: float = DEFAULTS["t"]
+    style: Mapping[str, Any] = field(default_factory=dict)
+    timeline: Timeline = field(default_factory=Timeline)
+    view: ViewPath = field(default_factory=ViewPath)
+
+    def __post_init__(self) -> None:
+        _validate_top(self, where="")
+
+    # -- construction -------------------------------------------------------------------------
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], *, where: str = "scene", base_dir: Path | None = None) -> "Scene":
+        """Build a scene from the parsed TOML mapping, with errors naming ``where`` and the key."""
+        if not isinstance(data, Mapping):
+            raise ValueError(f"{where}: expected a table of options, got {type(data).__name__}")
+        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view"}
+        for key in data:
+            if key not in known:
+                raise ValueError(f"{where}: unknown key {key!r}{_suggest(key, known)}")
+        kwargs: dict[str, Any] = {}
+        for key in TOP_LEVEL_KEYS:
+            if key in data:
+                kwargs[key] = data[key]
+        if "size" in kwargs:
+            kwargs["size"] = _parse_size(kwargs["size"], f"{where}: size")
+        for key in ("source", "target"):
+            if key in kwargs and isinstance(kwargs[key], str):
+                kwargs[key] = _resolve_curve(kwargs[key], base_dir)
+        if "timeline" in data:
+            kwargs["timeline"] = _timeline_from(data["timeline"], where)
+        if "style" in data:
+            kwargs["style"] = _style_from(data["style"], where)
+        if "view" in data:
+            kwargs["view"] = _view_from(data["view"], where)
+        scene = cls.__new__(cls)
+        defaults = cls()
+        values = {f.name: kwargs.get(f.name, getattr(defaults, f.name)) for f in dataclasses.fields(cls)}
+        for name, value in values.items():
+            object.__setattr__(scene, name, value)
+        _validate_top(scene, where=where)
+        return scene
+
+    @classmethod
+    def from_args(cls, args: argparse.Namespace) -> "Scene":
+        """The scene of a command line: ``--scene FILE`` (if given) with every flag given overriding it."""
+        path = getattr(args, "scene", None)
+        scene = load_scene(path) if path else cls()
+        return scene.with_overrides(**{k: v for k, v in vars(args).items() if v is not None})
+
+    def with_overrides(self, **options: Any) -> "Scene":
+        """A copy with top-level keys and timeline flags (duration, fps, easing, hold, loop) replaced.
+
+        Keys that are neither (e.g. argparse's ``func``) are ignored.
+        """
+        top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS}
+        if "size" in top:
+            top["size"] = _parse_size(top["size"], "size")
+        timeline = {_TIMELINE_FLAGS[k]: v for k, v in options.items() if k in _TIMELINE_FLAGS}
+        if timeline:
+            top["timeline"] = replace(self.timeline, **timeline)
+        return replace(self, **top) if top else self
+
+    # -- output -------------------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        """The scene as a TOML-ready mapping (complex numbers as ``[re, im]``, size as ``"WxH"``)."""
+        out: dict[str, Any] = {k: getattr(self, k) for k in TOP_LEVEL_KEYS if k != "size"}
+        if self.size is not None:
+            out["size"] = f"{self.size[0]}x{self.size[1]}"
+        out["timeline"] = dataclasses.asdict(self.timeline)
+        out["style"] = _plain(dict(self.style))
+        out["view"] = [
+            {"at": k.at, "center": [k.center.real, k.center.imag], "angle": k.angle} for k in self.view.keyframes
+        ]
+        return out
+
+    def to_toml(self) -> str:
+        import tomli_w
+
+        return "# tiler scene: tiler render --scene THIS.toml --out video.mp4\n" + tomli_w.dumps(self.to_dict())
+
+    def make_style(self) -> Any:
+        """The renderer's :class:`tiler.style.Style` for this scene (None if the scene sets no style)."""
+        if not self.style:
+            return None
+        from tiler.style import Style
+
+        try:
+            return Style(**self.style)
+        except TypeError as exc:
+            raise ValueError(f"scene: [style]: {exc}") from None
+
+
+def load_scene(path: str | os.PathLike) -> Scene:
+    """Read a scene file; ValueError naming the file and key on any problem, OSError if unreadable."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            data = tomllib.load(fh)
+    except FileNotFoundError:
+        raise FileNotFoundError(f"scene file {str(path)!r} does not exist") from None
+    except IsADirectoryError:
+        raise IsADirectoryError(f"scene file {str(path)!r} is a directory") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    return Scene.from_dict(data, where=str(path), base_dir=path.parent)
+
+
+def save_scene(scene: Scene, path: str | os.PathLike) -> Path:
+    """Write a scene file atomically (temporary file beside it, then rename)."""
+    path = Path(path)
+    text = scene.to_toml()
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent or ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
+
+
+def add_timeline_options(parser: argparse.ArgumentParser) -> None:
+    """--duration, --fps, --easing, --hold, --loop: the animation's timeline (scene [timeline])."""
+    d = Timeline()
+    g = parser.add_argument_group("timeline")
+    g.add_argument("--duration", type=float, metavar="SECONDS", help=f"length of one loop in seconds (default: {d.duration:g})")
+    g.add_argument("--fps", type=float, metavar="FPS", help=f"frames per second (default: {d.fps:g})")
+    g.add_argument("--easing", choices=tuple(EASINGS), help=f"shape of each transition of t (default: {d.easing})")
+    g.add_argument("--hold", type=float, metavar="SECONDS", help=f"seconds t stays at each end (default: {d.hold:g})")
+    g.add_argument("--loop", choices=MODES, help="pingpong: t goes 0 -> 1 -> 0 and the video loops seamlessly; once: 0 -> 1 (default: pingpong)")
+
+
+# -- validation helpers ---------------------------------------------------------------------------
+
+
+def _suggest(key: str, known: set[str] | tuple[str, ...]) -> str:
+    close = difflib.get_close_matches(key, sorted(known), n=1)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    return f"{hint} (known keys: {', '.join(sorted(known))})"
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _validate_top(scene: Scene, *, where: str) -> None:
+    prefix = f"{where}: " if where else ""
+
+    def bad(key: str, want: str) -> ValueError:
+        return ValueError(f"{prefix}{key} must be {want}, got {getattr(scene, key)!r}")
+
+    for key in ("source", "target"):
+        if not isinstance(getattr(scene, key), str) or not getattr(scene, key):
+            raise bad(key, "a shape name or an SVG file path")
+    if not _is_int(scene.n) or scene.n < 8:
+        raise bad("n", "an integer >= 8")
+    if scene.method not in METHODS:
+        raise bad("method", " or ".join(repr(m) for m in METHODS))
+    if not _is_int(scene.p) or not _is_int(scene.q):
+        raise ValueError(f"{prefix}p and q must be integers, got p={scene.p!r}, q={scene.q!r}")
+    from core.regular import validate_pq
+
+    try:
+        validate_pq(scene.p, scene.q)
+    except ValueError as exc:
+        raise ValueError(f"{prefix}{exc}") from None
+    if scene.symmetry not in SYMMETRIES:
+        raise bad("symmetry", " or ".join(repr(s) for s in SYMMETRIES))
+    if scene.size is not None:
+        ok = (
+            isinstance(scene.size, tuple)
+            and len(scene.size) == 2
+            and all(_is_int(v) and 0 < v <= 16384 for v in scene.size)
+        )
+        if not ok:
+            raise bad("size", "'WxH' with sides in 1..16384")
+    if not _is_number(scene.t):
+        raise bad("t", "a number")
+    if not isinstance(scene.timeline, Timeline):
+        raise bad("timeline", "a Timeline")
+    if not isinstance(scene.view, ViewPath):
+        raise bad("view", "a ViewPath")
+    if not isinstance(scene.style, Mapping):
+        raise bad("style", "a table")
+
+
+def _parse_size(value: Any, where: str) -> tuple[int, int]:
+    if isinstance(value, tuple) and len(value) == 2:
+        w, h = value
+    elif isinstance(value, list) and len(value) == 2:
+        w, h = value
+    elif isinstance(value, str):
+        try:
+            w, h = (int(part) for part in value.lower().split("x"))
+        except ValueError:
+            raise ValueError(f"{where} must look like \"1280x720\", got {value!r}") from None
+    else:
+        raise ValueError(f"{where} must look like \"1280x720\" or [1280, 720], got {value!r}")
+    if not (_is_int(w) and _is_int(h) and 0 < w <= 16384 and 0 < h <= 16384):
+        raise ValueError(f"{where}: width and height must be integers in 1..16384, got {value!r}")
+    return (w, h)
+
+
+def _resolve_curve(value: str, base_dir: Path | None) -> str:
+    """SVG paths in a scene file are relative to the file; shape names stay as they are."""
+    if base_dir is not None and value.lower().endswith(".svg") and not os.path.isabs(value):
+        return str((base_dir / value).resolve())
+    return value
+
+
+def _timeline_from(data: Any, where: str) -> Timeline:
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where}: [timeline] must be a table, got {data!r}")
+    for key in data:
+        if key not in _TIMELINE_KEYS:
+            raise ValueError(f"{where}: unknown key 'timeline.{key}'{_suggest(key, _TIMELINE_KEYS)}")
+    try:
+        return Timeline(**data)
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+
+
+def _style_from(data: Any, where: str) -> dict[str, Any]:
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where}: [style] must be a table, got {data!r}")
+    try:
+        from tiler.style import Style
+    except ImportError:  # the renderer's style module is not available: keep the table as given
+        return dict(data)
+    if dataclasses.is_dataclass(Style):
+        names = {f.name for f in dataclasses.fields(Style)}
+        for key in data:
+            if key not in names:
+                raise ValueError(f"{where}: unknown key 'style.{key}'{_suggest(key, names)}")
+        try:
+            Style(**data)
+        except (TypeError, ValueError) as exc:
+            raise ValueError(f"{where}: [style]: {exc}") from None
+    return dict(data)
+
+
+def _view_from(data: Any, where: str) -> ViewPath:
+    if isinstance(data, Mapping):
+        data = [data]
+    if not isinstance(data, list) or not data:
+        raise ValueError(f"{where}: view must be one or more [[view]] tables")
+    keys = []
+    for i, item in enumerate(data):
+        name = f"view[{i}]"
+        if not isinstance(item, Mapping):
+            raise ValueError(f"{where}: {name} must be a table, got {item!r}")
+        for key in item:
+            if key not in _VIEW_KEYS:
+                raise ValueError(f"{where}: unknown key '{name}.{key}'{_suggest(key, _VIEW_KEYS)}")
+        at = item.get("at", 0.0 if len(data) == 1 else i / (len(data) - 1))
+        center = item.get("center", [0.0, 0.0])
+        angle = item.get("angle", 0.0)
+        if not _is_number(at):
+            raise ValueError(f"{where}: {name}.at must be a number in [0, 1], got {at!r}")
+        if not (isinstance(center, list) and len(center) == 2 and all(_is_number(c) for c in center)):
+            raise ValueError(f"{where}: {name}.center must be [x, y] inside the unit disc, got {center!r}")
+        if not _is_number(angle):
+            raise ValueError(f"{where}: {name}.angle must be a number (radians), got {angle!r}")
+        keys.append(Keyframe(at=float(at), center=complex(center[0], center[1]), angle=float(angle)))
+    try:
+        return ViewPath(tuple(keys))
+    except ValueError as exc:
+        raise ValueError(f"{where}: {exc}") from None
+
+
+def _plain(value: Any) -> Any:
+    """Tuples to lists (tomli_w writes lists), recursively; None values dropped."""
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items() if v is not None}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
