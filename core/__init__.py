@@ -7,4 +7,17 @@ from __future__ import annotations
 
 from core import disc
 
+# curves in and out (issue 3)
+from core import shapes
+from core.boundary import to_infinity, translate_along
+from core.correspond import correspond
+from core.fit import fit_to_disc, motif_placement, motif_radius, triangle_inradius
+from core.intersect import self_intersections
+from core.resample import resample
+from core.svg import load_svg
+
 __all__ = ["disc"]
+__all__ += [
+    "shapes", "load_svg", "resample", "correspond", "fit_to_disc", "motif_radius", "motif_placement",
+    "triangle_inradius", "to_infinity", "translate_along", "self_intersections",
+]
