@@ -7,6 +7,10 @@ from __future__ import annotations
 
 from core import disc
 
+# polygons and blending (issue 2)
+from core.blend import Blend, BlendError, Blender, blend
+from core.polygon import Invariants, closure_matrix, invariants, is_closed, rebuild
+
 # curves in and out (issue 3)
 from core import shapes
 from core.boundary import to_infinity, translate_along
@@ -17,6 +21,7 @@ from core.resample import resample
 from core.svg import load_svg
 
 __all__ = ["disc"]
+__all__ += ["blend", "Blender", "Blend", "BlendError", "invariants", "Invariants", "closure_matrix", "is_closed", "rebuild"]
 __all__ += [
     "shapes", "load_svg", "resample", "correspond", "fit_to_disc", "motif_radius", "motif_placement",
     "triangle_inradius", "to_infinity", "translate_along", "self_intersections",

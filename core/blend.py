@@ -1,0 +1,204 @@
+"""Blending of two closed hyperbolic polygons: Algorithms 1 and 2 of the paper (§5).
+
+At time ``t`` the in-between polygon has the interpolated side lengths (eq. 14) and exterior
+angles (Alg. 1, eq. 16) or curvatures turned back into angles (Alg. 2, eqs. 15 and 6), corrected
+by the smallest ``ε`` that closes it (eqs. 21–22), and is rebuilt from the start vertex on the
+geodesic between the two start vertices (eq. 17) and the start direction interpolated along the
+shorter turn (eq. 18).
+
+``closure_error`` is the hyperbolic distance between the rebuilt ``z_n`` and ``z_0``. It is
+computed intrinsically as ``2 asinh |s2|`` from the same prefix product that places the vertices
+(``z_n = H P_n · 0``, ``z_0 = H · 0`` and H is an isometry), so it does not pick up the rounding
+of the final placement, which near the boundary is ~1 ulp × the conformal factor 2/(1 − |z|²)
+(MATH.md) and says nothing about whether the polygon closes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from core import closure, disc, polygon, validate
+
+__all__ = ["Blend", "BlendError", "blend", "Blender"]
+
+
+class BlendError(ValueError):
+    """The in-between polygon could not be closed (no unclosed polygon is ever returned)."""
+
+
+@dataclass(frozen=True)
+class Blend:
+    """One closed in-between polygon.
+
+    Attributes
+    ----------
+    vertices : ndarray of complex, shape (n,)
+        Closed implicitly; index 0 is the start vertex (eq. 17).
+    correction : ndarray of float, shape (n,)
+        ``ε_k`` added to the interpolated exterior angles.
+    objective : float
+        ``Σ 4 ε_k² / (d_{k−1} + d_k)²`` (eq. 21), i.e. ``‖κ̄ − κ‖²``.
+    closure_error : float
+        Hyperbolic distance between the rebuilt ``z_n`` and ``z_0``.
+    iterations : int
+        Solver iterations (Newton steps for ``sqp``, SLSQP iterations for ``slsqp``).
+    """
+
+    vertices: NDArray[np.complex128]
+    correction: NDArray[np.float64]
+    objective: float
+    closure_error: float
+    iterations: int
+
+
+_METHOD_CODE = {"angle": closure.ANGLE, "curvature": closure.CURVATURE}
+
+
+def _wrap(angle: float) -> float:
+    """Angle reduced to [−π, π): the shorter turn."""
+    return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def _closure_tolerance(n: int, cmax: float) -> float:
+    """Largest accepted closure error: 1e−10, or the rounding floor of S where that is larger.
+
+    Rounding in S grows with ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, which for curves near the
+    boundary is about the squared ratio of conformal factors across the curve (MATH.md).
+    """
+    return max(1e-10, 1e-14 * math.sqrt(n) * cmax)
+
+
+class _Pair:
+    """Invariants of a validated source/target pair, shared by :func:`blend` and :class:`Blender`."""
+
+    def __init__(self, source: ArrayLike, target: ArrayLike, method: str) -> None:
+        self.z0, self.z1 = validate.pair(source, target)
+        self.method = validate.method(method)
+        self.code = _METHOD_CODE[self.method]
+        inv0 = polygon.invariants(self.z0)
+        inv1 = polygon.invariants(self.z1)
+        self.d0 = inv0.lengths
+        self.d1 = inv1.lengths
+        if self.method == "angle":
+            self.x0, self.x1 = inv0.angles, inv1.angles
+        else:
+            self.x0, self.x1 = inv0.curvatures, inv1.curvatures
+        self.alpha0 = polygon.start_direction(self.z0)
+        self.turn = _wrap(polygon.start_direction(self.z1) - self.alpha0)
+
+    def finish(self, t: float, res: closure.ClosureResult) -> Blend:
+        if not res.converged:
+            raise BlendError(
+                f"could not close the in-between polygon at t = {t} ({self.method} blending, "
+                f"closure residual {res.residual:.3g} after {res.iterations} iterations)"
+            )
+        theta = res.angles + res.correction
+        pa, pb = polygon.prefix_products(theta, res.lengths)
+        err = float(2.0 * np.arcsinh(abs(pb[-1])))
+        cmax = float(np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2))
+        if not err <= _closure_tolerance(theta.size, cmax):
+            raise BlendError(f"the in-between polygon at t = {t} did not close (closure error {err:.3g})")
+        start = complex(disc.geodesic(self.z0[0], self.z1[0], t))
+        direction = self.alpha0 + t * self.turn
+        z = polygon.rebuild(start, direction, res.lengths, theta)
+        if not np.all(np.isfinite(z)):
+            raise BlendError(f"the in-between polygon at t = {t} could not be placed in the disc")
+        dsum = np.roll(res.lengths, 1) + res.lengths
+        objective = float(np.sum(4.0 * res.correction**2 / dsum**2))
+        return Blend(z, res.correction, objective, err, res.iterations)
+
+
+def blend(
+    source: ArrayLike,
+    target: ArrayLike,
+    t: float,
+    method: str = "angle",
+    solver: str = "sqp",
+) -> Blend:
+    """The closed in-between polygon of ``source`` and ``target`` at time ``t``.
+
+    Parameters
+    ----------
+    source, target : array_like of complex, shape (n,)
+        Closed polygons (first vertex not repeated), strictly inside the unit disc, with the
+        same number ``n >= 3`` of vertices in correspondence (index 0 with index 0).
+    t : float
+        Blend time in [0, 1]: 0 gives the source, 1 the target.
+    method : {"angle", "curvature"}
+        Algorithm 1 (interpolate exterior angles) or Algorithm 2 (interpolate curvatures).
+    solver : {"sqp", "slsqp"}
+        The fast Newton/SQP solver, or scipy's SLSQP as a slow reference.
+
+    Returns
+    -------
+    Blend
+
+    Raises
+    ------
+    ValueError
+        On bad input (the message names the problem).
+    BlendError
+        If the polygon cannot be closed.
+    """
+    t = validate.blend_time(t)
+    solver = validate.solver(solver)
+    pair = _Pair(source, target, method)
+    if solver == "sqp":
+        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t)
+    else:
+        from core import reference
+
+        res = reference.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t)
+    return pair.finish(t, res)
+
+
+class Blender:
+    """Blends of one source/target pair at many times, reusing invariants and warm-starting.
+
+    ``Blender(source, target, method).at(t)`` equals ``blend(source, target, t, method)`` (to
+    ~1e−12 wherever both converge): a previous solution only serves as the initial guess of
+    Newton's method on the same problem, and a warm start that fails or lands on a different
+    solution than the cold call would falls back to the cold solve.
+
+    Parameters
+    ----------
+    source, target, method
+        As for :func:`blend` (solver ``sqp``).
+    """
+
+    #: how many solved times are kept as starting points
+    CACHE = 64
+
+    def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle") -> None:
+        self._pair = _Pair(source, target, method)
+        self._solved: dict[float, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+
+    @property
+    def method(self) -> str:
+        return self._pair.method
+
+    def at(self, t: float) -> Blend:
+        """The closed in-between polygon at time ``t`` (see :func:`blend`)."""
+        t = validate.blend_time(t)
+        p = self._pair
+        res = None
+        if self._solved:
+            near = min(self._solved, key=lambda s: abs(s - t))
+            eps, lam = self._solved[near]
+            if near == t:
+                res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t, warm=(eps, lam, t))
+            else:
+                res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t, warm=(eps, lam, near), maxit=12)
+            if not res.converged:
+                res = None
+        if res is None:
+            res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t)
+        if res.converged:
+            if len(self._solved) >= self.CACHE:
+                self._solved.pop(next(iter(self._solved)))
+            self._solved[t] = (res.correction, res.multipliers)
+        return p.finish(t, res)

@@ -1,0 +1,470 @@
+"""The fast closing solver (``solver="sqp"``): eqs. 21–22 solved by Newton's method on the KKT system.
+
+Problem at blend time ``t``: with lengths ``d`` and exterior angles ``δ`` interpolated
+(Alg. 1: angles, Alg. 2: curvatures turned back into angles, eq. 6), find ``ε`` that minimizes
+``Σ_k w_k ε_k²``, ``w_k = 4 / (d_{k−1} + d_k)²``, subject to ``F(ε) = (Re s2, Im s2, Im s1) = 0``,
+where ``S = M_0 … M_{n−1}``, ``M_k = R(δ_k + ε_k) L(d_k)`` (MATH.md: the three non-degenerate
+closure equations).
+
+Derivatives, all O(n) from one prefix scan ``P_k = M_0 … M_{k−1}``:
+
+- ``∂S/∂ε_k = Y_k S`` with ``Y_k = P_k X P_k⁻¹``, ``X = diag(i/2, −i/2)``. Written as a pair,
+  ``Y_k = (i c_k / 2, −i a_k b_k)`` for ``P_k = (a_k, b_k)``, ``c_k = |a_k|² + |b_k|²``.
+- ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` for ``j ≤ k`` (smaller index on the left; ``Y_k² = −I/4``).
+  With ``Y_k = Σ_α u_kα E_α`` in a basis of su(1,1), the Lagrangian Hessian is
+  ``H = W + T``, ``T_jk = u_jᵀ C u_k`` (``j ≤ k``), ``u_kᵀ C u_j`` (``j > k``),
+  ``C_αβ = Σ_i λ_i F_i(E_α E_β S)``: semiseparable, so ``H x = r`` is one forward recursion
+  in a 3-vector of running sums plus a 3×3 solve.
+
+Newton's method on the KKT system with this exact Hessian converges quadratically; it is
+globalized by a homotopy in ``t``: when the direct solve from ``ε = 0`` fails, the problem is
+continued from the nearer end (``t = 0`` or ``1``, where ``ε = 0`` is the exact solution) with
+adaptive steps and a secant predictor. Everything runs inside numba-compiled code, one call per
+blend.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from core.polygon import prefix_products
+
+__all__ = ["ClosureResult", "solve", "ANGLE", "CURVATURE"]
+
+ANGLE = 0
+CURVATURE = 1
+
+# status codes returned by the compiled kernels
+_OK = 0
+_FAILED = 1
+
+_EPS = 2.220446049250313e-16
+
+
+@njit(cache=True)
+def _problem(d0, d1, x0, x1, method, tau, d, delta, w):
+    """Fill lengths ``d``, angles ``δ`` and weights ``w`` of the problem at homotopy time ``tau``."""
+    n = d0.size
+    for k in range(n):
+        d[k] = (1.0 - tau) * d0[k] + tau * d1[k]
+    for k in range(n):
+        dsum = d[k - 1] + d[k]  # d[-1] is the closing edge
+        x = (1.0 - tau) * x0[k] + tau * x1[k]
+        if method == 0:
+            delta[k] = x
+        else:
+            delta[k] = 0.5 * x * dsum
+        w[k] = 4.0 / (dsum * dsum)
+
+
+@njit(cache=True)
+def _evaluate(d, delta, eps, J, U, F):
+    """Closure residual ``F``, its Jacobian ``J`` (3, n) and the su(1,1) coordinates ``U`` (n, 3) of ``Y_k``.
+
+    Returns ``(s1, s2, cmax)``: the entries of S and ``max_k |P_k|²`` (the scale of rounding in S).
+    """
+    n = d.size
+    theta = delta + eps
+    pa, pb = prefix_products(theta, d)
+    s1 = pa[n]
+    s2 = pb[n]
+    F[0] = s2.real
+    F[1] = s2.imag
+    F[2] = s1.imag
+    cs1 = np.conj(s1)
+    cs2 = np.conj(s2)
+    cmax = 1.0
+    for k in range(n):
+        a = pa[k]
+        b = pb[k]
+        c = a.real * a.real + a.imag * a.imag + b.real * b.real + b.imag * b.imag
+        if c > cmax:
+            cmax = c
+        y1 = 0.5j * c
+        y2 = -1j * a * b
+        ds1 = y1 * s1 + y2 * cs2
+        ds2 = y1 * s2 + y2 * cs1
+        J[0, k] = ds2.real
+        J[1, k] = ds2.imag
+        J[2, k] = ds1.imag
+        U[k, 0] = 0.5 * c
+        U[k, 1] = y2.real
+        U[k, 2] = y2.imag
+    return s1, s2, cmax
+
+
+@njit(cache=True)
+def _mul(a1, b1, a2, b2):
+    return a1 * a2 + b1 * np.conj(b2), a1 * b2 + b1 * np.conj(a2)
+
+
+@njit(cache=True)
+def _curvature_matrix(s1, s2, lam):
+    """``C_αβ = Σ_i λ_i F_i(E_α E_β S)`` for the su(1,1) basis ``E = (i, 0), (0, 1), (0, i)`` (pairs)."""
+    ea = np.array([1j, 0.0 + 0j, 0.0 + 0j])
+    eb = np.array([0.0 + 0j, 1.0 + 0j, 1j])
+    C = np.empty((3, 3))
+    for al in range(3):
+        for be in range(3):
+            pa, pb = _mul(ea[al], eb[al], ea[be], eb[be])
+            qa, qb = _mul(pa, pb, s1, s2)
+            C[al, be] = lam[0] * qb.real + lam[1] * qb.imag + lam[2] * qa.imag
+    return C
+
+
+@njit(cache=True)
+def _solve_small(A, B):
+    """Solve ``A X = B`` for a 3×3 ``A`` by Gaussian elimination with partial pivoting.
+
+    Returns ``(X, ok)``; ``ok`` is False for a (numerically) singular ``A``.
+    """
+    A = A.copy()
+    X = B.copy()
+    m = X.shape[1]
+    scale = np.max(np.abs(A))
+    if not scale > 0.0 or not np.isfinite(scale):
+        return X, False
+    for col in range(3):
+        p = col
+        for r in range(col + 1, 3):
+            if abs(A[r, col]) > abs(A[p, col]):
+                p = r
+        if abs(A[p, col]) <= 1e-300 + 1e-15 * scale * 1e-2:
+            return X, False
+        if p != col:
+            for c in range(3):
+                A[col, c], A[p, c] = A[p, c], A[col, c]
+            for c in range(m):
+                X[col, c], X[p, c] = X[p, c], X[col, c]
+        for r in range(col + 1, 3):
+            f = A[r, col] / A[col, col]
+            for c in range(col, 3):
+                A[r, c] -= f * A[col, c]
+            for c in range(m):
+                X[r, c] -= f * X[col, c]
+    for col in range(2, -1, -1):
+        for c in range(m):
+            s = X[col, c]
+            for r in range(col + 1, 3):
+                s -= A[col, r] * X[r, c]
+            X[col, c] = s / A[col, col]
+    return X, True
+
+
+@njit(cache=True)
+def _hessian_solve(U, w, C, R):
+    """Solve ``(W + T) X = R`` (R of shape (n, m)) for the semiseparable Lagrangian Hessian in O(n m).
+
+    Row j reads ``w_j x_j + u_jᵀ C Σ − 2 u_jᵀ C_a A_j = r_j`` with ``A_j = Σ_{k<j} u_k x_k``,
+    ``Σ = A_n`` and ``C_a`` the antisymmetric part of C; carrying ``A_j`` as an affine function of
+    the unknown ``Σ`` turns that into a forward recursion and a final 3×3 system.
+    """
+    n, m = R.shape
+    Ca2 = C - C.T  # 2 C_a
+    a = np.zeros((3, m))
+    B = np.zeros((3, 3))
+    xi = np.empty((n, m))
+    eta = np.empty((n, 3))
+    v = np.empty(3)
+    q = np.empty(3)
+    for j in range(n):
+        u0 = U[j, 0]
+        u1 = U[j, 1]
+        u2 = U[j, 2]
+        iw = 1.0 / w[j]
+        for al in range(3):
+            v[al] = C[0, al] * u0 + C[1, al] * u1 + C[2, al] * u2  # (Cᵀ u)_α
+            q[al] = Ca2[0, al] * u0 + Ca2[1, al] * u1 + Ca2[2, al] * u2  # (2 C_aᵀ u)_α
+        for c in range(m):
+            xi[j, c] = (R[j, c] + q[0] * a[0, c] + q[1] * a[1, c] + q[2] * a[2, c]) * iw
+        for be in range(3):
+            eta[j, be] = (B[0, be] * q[0] + B[1, be] * q[1] + B[2, be] * q[2] - v[be]) * iw
+        for al in range(3):
+            ua = U[j, al]
+            for c in range(m):
+                a[al, c] += ua * xi[j, c]
+            for be in range(3):
+                B[al, be] += ua * eta[j, be]
+    IB = -B
+    for al in range(3):
+        IB[al, al] += 1.0
+    sig, ok = _solve_small(IB, a)
+    X = np.empty((n, m))
+    for j in range(n):
+        for c in range(m):
+            X[j, c] = xi[j, c] + eta[j, 0] * sig[0, c] + eta[j, 1] * sig[1, c] + eta[j, 2] * sig[2, c]
+    return X, ok
+
+
+@njit(cache=True)
+def _residuals(F, J, w, eps, lam):
+    """``(max |F|, max |g_k / w_k|)`` with ``g = W ε + Jᵀ λ`` the Lagrangian gradient (in radians)."""
+    rf = max(abs(F[0]), abs(F[1]), abs(F[2]))
+    rg = 0.0
+    for k in range(eps.size):
+        g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
+        r = abs(g / w[k])
+        if r > rg:
+            rg = r
+    return rf, rg
+
+
+@njit(cache=True)
+def _step(U, w, J, F, s1, s2, eps, lam, exact, R, eps_out, lam_out):
+    """One SQP step: ``eps_out, lam_out`` from ``(eps, lam)``. Returns ``(ok, max |Δε|)``.
+
+    With ``exact`` the Hessian is the Lagrangian's (W + T); without, the objective's own W
+    (the Gauss–Newton-like model, robust far from a solution but only linearly convergent).
+    """
+    n = eps.size
+    if exact:
+        C = _curvature_matrix(s1, s2, lam)
+    else:
+        C = np.zeros((3, 3))
+    for k in range(n):
+        R[k, 0] = w[k] * eps[k]
+        R[k, 1] = J[0, k]
+        R[k, 2] = J[1, k]
+        R[k, 3] = J[2, k]
+    Z, ok = _hessian_solve(U, w, C, R)
+    if not ok:
+        return False, np.inf
+    # H Δε + Jᵀ λ⁺ = −W ε,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) λ⁺ = F − J H⁻¹ W ε
+    K = np.empty((3, 3))
+    rhs = np.empty((3, 1))
+    for i in range(3):
+        s = F[i]
+        for k in range(n):
+            s -= J[i, k] * Z[k, 0]
+        rhs[i, 0] = s
+        for jj in range(3):
+            s = 0.0
+            for k in range(n):
+                s += J[i, k] * Z[k, 1 + jj]
+            K[i, jj] = s
+    lp, ok = _solve_small(K, rhs)
+    if not ok:
+        return False, np.inf
+    step = 0.0
+    for k in range(n):
+        de = -Z[k, 0] - Z[k, 1] * lp[0, 0] - Z[k, 2] * lp[1, 0] - Z[k, 3] * lp[2, 0]
+        eps_out[k] = eps[k] + de
+        if abs(de) > step:
+            step = abs(de)
+    lam_out[0] = lp[0, 0]
+    lam_out[1] = lp[1, 0]
+    lam_out[2] = lp[2, 0]
+    return np.isfinite(step), step
+
+
+#: switch from the Gauss–Newton model to the exact Hessian below this closure residual
+_NEAR = 1e-2
+
+
+@njit(cache=True)
+def _newton(d, delta, w, eps, lam, maxit, loose):
+    """SQP on the KKT system from ``(eps, lam)`` (updated in place).
+
+    Far from closure (``max |F| > _NEAR``) steps use the objective's Hessian W; nearer, the exact
+    Lagrangian Hessian, for quadratic convergence. An exact step that does not reduce the KKT
+    residual is replaced by a W step. Returns ``(status, iterations, closure_residual)``; a solve
+    fails on a non-finite or singular step, or when the residual stops decreasing. With
+    ``loose`` the tolerance is relaxed (intermediate homotopy points need not be exact).
+    """
+    n = d.size
+    J = np.empty((3, n))
+    U = np.empty((n, 3))
+    F = np.empty(3)
+    R = np.empty((n, 4))
+    e_new = np.empty(n)
+    l_new = np.empty(3)
+    s1, s2, cmax = _evaluate(d, delta, eps, J, U, F)
+    rf, rg = _residuals(F, J, w, eps, lam)
+    m = rf + rg
+    best = m
+    worse = 0
+    step = np.inf
+    exact_off = 0
+    it = 0
+    while True:
+        # rounding in S grows with |P_k|² along the walk; ask no more than that allows
+        tol_f = 1e-14 + 4.0 * _EPS * np.sqrt(n) * cmax
+        tol_g = 1e-12 * (1.0 + np.max(np.abs(eps)))
+        if loose:
+            tol_f = max(tol_f, 1e-9)
+            tol_g = max(tol_g, 1e-9)
+        if rf <= tol_f and rg <= tol_g and (loose or step <= 1e-9 or (rf <= 1e-15 and rg <= 1e-15)):
+            return _OK, it, rf
+        if it >= maxit:
+            return _FAILED, it, rf
+        exact = rf < _NEAR and exact_off == 0
+        if exact_off > 0:
+            exact_off -= 1
+        ok, step = _step(U, w, J, F, s1, s2, eps, lam, exact, R, e_new, l_new)
+        it += 1
+        if not ok or step > 4.0:
+            if not exact:
+                return _FAILED, it, rf
+            exact_off = 2
+            continue
+        s1n, s2n, cmaxn = _evaluate(d, delta, e_new, J, U, F)
+        rfn, rgn = _residuals(F, J, w, e_new, l_new)
+        mn = rfn + rgn
+        if exact and not mn < m:
+            # the quadratic model misled us: back to the last point, take a W step next
+            s1, s2, cmax = _evaluate(d, delta, eps, J, U, F)
+            exact_off = 2
+            continue
+        eps[:] = e_new
+        lam[:] = l_new
+        s1, s2, cmax, rf, rg, m = s1n, s2n, cmaxn, rfn, rgn, mn
+        if not np.isfinite(m):
+            return _FAILED, it, rf
+        if m < 0.5 * best:
+            best = m
+            worse = 0
+        else:
+            worse += 1
+            if worse >= 4 and m > 1e-6:
+                return _FAILED, it, rf
+
+
+@njit(cache=True)
+def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
+    """Close the polygon at time ``t``, starting from a solution ``(eps, lam)`` at ``tau0``.
+
+    First a direct Newton solve at ``t``; if that fails, continuation from ``tau0`` to ``t``
+    with adaptive steps. Returns ``(status, iterations, closure_residual)``; ``eps`` and ``lam``
+    hold the solution on success.
+    """
+    n = d0.size
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    e_start = eps.copy()
+    l_start = lam.copy()
+    _problem(d0, d1, x0, x1, method, t, d, delta, w)
+    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, False)
+    if status == _OK:
+        return status, iters, rf
+    total = iters
+    # continuation from tau0, where (e_start, l_start) solves the problem
+    tau = tau0
+    e_cur = e_start.copy()
+    l_cur = l_start.copy()
+    e_prev = e_start.copy()
+    l_prev = l_start.copy()
+    h_prev = 0.0
+    h = 0.5 * (t - tau0)
+    while True:
+        if abs(h) < 1e-6 or total > 40 * maxit:
+            return _FAILED, total, rf
+        tau_new = tau + h
+        last = (h > 0 and tau_new >= t) or (h < 0 and tau_new <= t)
+        if last:
+            tau_new = t
+            h = t - tau
+        # secant predictor from the last two accepted points
+        r = h / h_prev if h_prev != 0.0 else 0.0
+        for k in range(n):
+            eps[k] = e_cur[k] + r * (e_cur[k] - e_prev[k])
+        for i in range(3):
+            lam[i] = l_cur[i] + r * (l_cur[i] - l_prev[i])
+        _problem(d0, d1, x0, x1, method, tau_new, d, delta, w)
+        status, iters, rf = _newton(d, delta, w, eps, lam, 12, not last)
+        total += iters
+        if status == _OK:
+            if last:
+                return status, total, rf
+            e_prev[:] = e_cur
+            l_prev[:] = l_cur
+            e_cur[:] = eps
+            l_cur[:] = lam
+            h_prev = h
+            tau = tau_new
+            if iters <= 4:
+                h *= 2.0
+        else:
+            h *= 0.5
+
+
+@dataclass(frozen=True)
+class ClosureResult:
+    """Outcome of one closing solve.
+
+    Attributes
+    ----------
+    correction : ndarray of float
+        ``ε_k``, added to the interpolated exterior angles.
+    multipliers : ndarray of float, shape (3,)
+        Lagrange multipliers of ``(Re s2, Im s2, Im s1) = 0``.
+    lengths, angles : ndarray of float
+        The interpolated ``d_k`` and ``δ_k`` (before correction).
+    converged : bool
+    iterations : int
+        Newton iterations, all homotopy steps included.
+    residual : float
+        ``max |F|`` at the returned correction.
+    """
+
+    correction: NDArray[np.float64]
+    multipliers: NDArray[np.float64]
+    lengths: NDArray[np.float64]
+    angles: NDArray[np.float64]
+    converged: bool
+    iterations: int
+    residual: float
+
+
+def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Interpolated lengths, exterior angles and objective weights at ``t`` (eqs. 6, 14–16)."""
+    n = d0.size
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    _problem(d0, d1, x0, x1, method, float(t), d, delta, w)
+    return d, delta, w
+
+
+def solve(
+    d0: NDArray[np.float64],
+    d1: NDArray[np.float64],
+    x0: NDArray[np.float64],
+    x1: NDArray[np.float64],
+    method: int,
+    t: float,
+    warm: tuple[NDArray[np.float64], NDArray[np.float64], float] | None = None,
+    maxit: int = 30,
+) -> ClosureResult:
+    """Solve eqs. 21–22 at time ``t``.
+
+    Parameters
+    ----------
+    d0, d1 : ndarray of float
+        Side lengths of source and target.
+    x0, x1 : ndarray of float
+        Exterior angles (``method == ANGLE``) or curvatures (``CURVATURE``) of source and target.
+    method : int
+        :data:`ANGLE` (Alg. 1) or :data:`CURVATURE` (Alg. 2).
+    t : float
+        Blend time in [0, 1].
+    warm : (eps, lam, tau) or None
+        A solution at another time ``tau`` to start from; ``None`` starts cold from ``ε = 0``
+        and continues from the nearer end, ``t = 0`` or ``t = 1``, if a direct solve fails.
+    """
+    n = d0.size
+    if warm is None:
+        eps = np.zeros(n)
+        lam = np.zeros(3)
+        tau0 = 0.0 if t <= 0.5 else 1.0
+    else:
+        eps = np.array(warm[0], dtype=np.float64, copy=True)
+        lam = np.array(warm[1], dtype=np.float64, copy=True)
+        tau0 = float(warm[2])
+    status, iters, rf = _solve(d0, d1, x0, x1, int(method), float(t), eps, lam, tau0, int(maxit))
+    d, delta, _ = interpolate(d0, d1, x0, x1, method, t)
+    return ClosureResult(eps, lam, d, delta, status == _OK, int(iters), float(rf))

@@ -1,0 +1,220 @@
+"""Intrinsic description of a closed hyperbolic polygon (paper §4, eqs. 6, 9–11, 17–20).
+
+A closed polygon is ``n`` vertices ``z_0 … z_{n−1}`` of the Poincaré disc; the edge
+``z_{n−1} → z_0`` closes it (the first vertex is not repeated). Its invariants are
+
+- side lengths ``d_k = d(z_k, z_{k+1})`` (indices mod n),
+- exterior angles ``δ_k``: the counterclockwise turn at ``z_k`` from the incoming to the
+  outgoing geodesic, in ``(−π, π]`` (eq. 11 at ``z_0``),
+- discrete geodesic curvatures ``κ_k = 2 δ_k / (d_{k−1} + d_k)`` (eq. 6).
+
+A frame walked along the polygon obeys ``G_{k+1} = G_k L(d_k) R(δ_{k+1})``, so the polygon
+closes iff ``S = M_0 M_1 … M_{n−1} = ±I`` with ``M_k = R(δ_k) L(d_k)`` (eq. 9; −I for a simple
+counterclockwise polygon, MATH.md). The vertices are the prefix products
+``P_k = M_0 … M_{k−1}`` applied to 0 and placed by one isometry (eqs. 17–20).
+
+SU(1,1) matrices ``[[a, b], [conj b, conj a]]`` are carried here as their pair ``(a, b)``;
+products of such pairs keep that form exactly, so no rounding drift leaves the group's shape.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+from numpy.typing import ArrayLike, NDArray
+
+from core import disc
+
+__all__ = [
+    "Invariants",
+    "invariants",
+    "start_direction",
+    "closure_matrix",
+    "closure_residual",
+    "is_closed",
+    "rebuild",
+    "curvatures_to_angles",
+]
+
+Complex = NDArray[np.complex128]
+Real = NDArray[np.float64]
+
+
+class Invariants(NamedTuple):
+    """Side lengths ``d_k``, exterior angles ``δ_k`` and discrete geodesic curvatures ``κ_k``.
+
+    ``lengths[k]`` is the edge ``z_k → z_{k+1}``; ``angles[k]`` and ``curvatures[k]`` belong to ``z_k``.
+    """
+
+    lengths: Real
+    angles: Real
+    curvatures: Real
+
+
+def _as_polygon(z: ArrayLike) -> Complex:
+    z = np.asarray(z)
+    if z.ndim != 1:
+        raise ValueError(f"a polygon must be a 1-D array of complex vertices, got shape {z.shape}")
+    if z.size < 3:
+        raise ValueError(f"a closed polygon needs at least 3 vertices, got {z.size}")
+    if not np.issubdtype(z.dtype, np.number):
+        raise ValueError(f"polygon vertices must be numbers, got dtype {z.dtype}")
+    z = z.astype(np.complex128)
+    if not np.all(np.isfinite(z)):
+        raise ValueError("polygon vertices contain NaN or inf")
+    if np.any(np.abs(z) >= 1.0):
+        k = int(np.argmax(np.abs(z) >= 1.0))
+        raise ValueError(f"vertex {k} = {z[k]} lies on or outside the unit circle (|z| = {abs(z[k])!r})")
+    return z
+
+
+def _edge_directions(z: Complex) -> tuple[Complex, Complex]:
+    """Unit tangents at each ``z_k`` (pulled back to 0) of the outgoing edge and of the incoming edge."""
+    nxt = np.roll(z, -1)
+    prv = np.roll(z, 1)
+    out = disc.to_origin(nxt, z)
+    inc = -disc.to_origin(prv, z)  # the incoming geodesic arrives opposite to the way back
+    return out / np.abs(out), inc / np.abs(inc)
+
+
+def curvatures_to_angles(curvatures: ArrayLike, lengths: ArrayLike) -> Real:
+    """Exterior angles ``δ_k = κ_k (d_{k−1} + d_k) / 2`` from curvatures and side lengths (eq. 6)."""
+    d = np.asarray(lengths, dtype=np.float64)
+    return 0.5 * np.asarray(curvatures, dtype=np.float64) * (np.roll(d, 1) + d)
+
+
+def invariants(z: ArrayLike) -> Invariants:
+    """Side lengths, exterior angles and discrete geodesic curvatures of a closed polygon.
+
+    Parameters
+    ----------
+    z : array_like of complex, shape (n,)
+        Vertices inside the unit disc, closed implicitly (do not repeat the first vertex).
+
+    Returns
+    -------
+    Invariants
+        ``lengths`` ``d_k = d(z_k, z_{k+1})``; ``angles`` ``δ_k ∈ (−π, π]``, counterclockwise
+        positive; ``curvatures`` ``κ_k = 2 δ_k / (d_{k−1} + d_k)``.
+
+    Raises
+    ------
+    ValueError
+        On a malformed polygon (see :func:`core.blend`), including a zero-length edge.
+    """
+    z = _as_polygon(z)
+    d = disc.dist(z, np.roll(z, -1))
+    if np.any(d == 0.0):
+        k = int(np.argmax(d == 0.0))
+        raise ValueError(f"vertices {k} and {(k + 1) % z.size} coincide (zero-length edge)")
+    out, inc = _edge_directions(z)
+    delta = np.angle(out * np.conj(inc))
+    kappa = 2.0 * delta / (np.roll(d, 1) + d)
+    return Invariants(d, delta, kappa)
+
+
+def start_direction(z: ArrayLike) -> float:
+    """Angle with the x-axis of the first edge's tangent at ``z_0`` (of ``log_{z_0} z_1``, eq. 18)."""
+    z = np.asarray(z, dtype=np.complex128)
+    return float(np.angle(disc.to_origin(z[1], z[0])))
+
+
+@njit(cache=True)
+def prefix_products(theta: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Prefix products ``P_k = M_0 … M_{k−1}``, ``M_k = R(θ_k) L(d_k)``, as pairs ``(a_k, b_k)``.
+
+    Returns two complex arrays of length n + 1; ``P_0 = I`` and ``P_n = S``.
+    """
+    n = theta.size
+    pa = np.empty(n + 1, dtype=np.complex128)
+    pb = np.empty(n + 1, dtype=np.complex128)
+    a = 1.0 + 0.0j
+    b = 0.0 + 0.0j
+    pa[0] = a
+    pb[0] = b
+    for k in range(n):
+        r = np.exp(0.5j * theta[k])
+        ma = r * np.cosh(0.5 * lengths[k])
+        mb = r * np.sinh(0.5 * lengths[k])
+        a, b = a * ma + b * np.conj(mb), a * mb + b * np.conj(ma)
+        pa[k + 1] = a
+        pb[k + 1] = b
+    return pa, pb
+
+
+def closure_matrix(lengths: ArrayLike, angles: ArrayLike) -> Complex:
+    """The closure matrix ``S = R(δ_0) L(d_0) R(δ_1) L(d_1) … R(δ_{n−1}) L(d_{n−1})`` (eq. 9).
+
+    Returns a complex (2, 2) SU(1,1) matrix; the polygon closes iff it is ``±I``
+    (Proposition 4.1), ``−I`` for a simple counterclockwise polygon.
+    """
+    d = np.ascontiguousarray(lengths, dtype=np.float64)
+    th = np.ascontiguousarray(angles, dtype=np.float64)
+    if d.shape != th.shape or d.ndim != 1:
+        raise ValueError(f"lengths and angles must be 1-D of one length, got {d.shape} and {th.shape}")
+    pa, pb = prefix_products(th, d)
+    s1, s2 = pa[-1], pb[-1]
+    return np.array([[s1, s2], [np.conj(s2), np.conj(s1)]])
+
+
+def closure_residual(s: ArrayLike) -> Real:
+    """The three closure equations ``(Re s2, Im s2, Im s1)`` of ``S = [[s1, s2], [conj s2, conj s1]]``.
+
+    With ``|s1|² − |s2|² = 1`` they vanish exactly when ``S = ±I``; unlike the paper's
+    ``|tr S| = 2, s2 conj(s2) = 0`` (eq. 13) their gradients stay independent at a solution.
+    """
+    s = np.asarray(s, dtype=np.complex128)
+    return np.array([s[0, 1].real, s[0, 1].imag, s[0, 0].imag])
+
+
+def is_closed(lengths: ArrayLike, angles: ArrayLike, tol: float = 1e-10) -> bool:
+    """Proposition 4.1: the polygon with these invariants closes iff ``S = ±I`` (to ``tol``)."""
+    s = closure_matrix(lengths, angles)
+    return bool(np.max(np.abs(np.abs(s) - np.eye(2))) <= tol and abs(s[0, 0].imag) <= tol)
+
+
+@njit(cache=True)
+def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> np.ndarray:
+    """Vertices ``H P_k · 0`` with ``H = T(start) R(phi)``; kept strictly inside the disc."""
+    n = pa.size - 1
+    out = np.empty(n, dtype=np.complex128)
+    r0 = abs(start)
+    s = 1.0 / np.sqrt((1.0 - r0) * (1.0 + r0))
+    ha = s * np.exp(0.5j * phi)
+    hb = s * start * np.exp(-0.5j * phi)
+    inside = np.nextafter(1.0, 0.0)
+    for k in range(n):
+        ga = ha * pa[k] + hb * np.conj(pb[k])
+        gb = ha * pb[k] + hb * np.conj(pa[k])
+        z = gb / np.conj(ga)
+        m = abs(z)
+        if m >= inside:  # rounding past |z| = 1: only possible within an ulp of the circle
+            z = z * (inside / m)
+        out[k] = z
+    return out
+
+
+def rebuild(start: complex, direction: float, lengths: ArrayLike, angles: ArrayLike) -> Complex:
+    """Vertices from the start point, start direction, side lengths and exterior angles (eqs. 17–20).
+
+    Parameters
+    ----------
+    start : complex
+        ``z_0``, inside the unit disc.
+    direction : float
+        Angle with the x-axis of the first edge's tangent at ``z_0``.
+    lengths, angles : array_like of float, shape (n,)
+        ``d_k`` and ``δ_k``; ``angles[0]`` is the exterior angle at ``z_0``, needed because
+        the walk is written with ``M_0 = R(δ_0) L(d_0)``.
+
+    Returns
+    -------
+    ndarray of complex, shape (n,)
+        ``z_0 … z_{n−1}`` (the walk's ``z_n`` is dropped; it equals ``z_0`` when ``S = ±I``).
+    """
+    d = np.ascontiguousarray(lengths, dtype=np.float64)
+    th = np.ascontiguousarray(angles, dtype=np.float64)
+    pa, pb = prefix_products(th, d)
+    return _place(pa, pb, complex(start), float(direction) - float(th[0]))
