@@ -12,6 +12,15 @@ __version__ = "0.1.0"
 
 #: Public names and the submodule that defines each; loaded on first access.
 _LAZY = {
+    # animation: scenes, timeline, video, window (issue 6)
+    "Scene": "tiler.scene",
+    "load_scene": "tiler.scene",
+    "save_scene": "tiler.scene",
+    "Timeline": "tiler.timeline",
+    "render_video": "tiler.api",
+    "render_still": "tiler.api",
+    "Animation": "tiler.api",
+    "run_window": "tiler.window",
 }
 
 

@@ -1,0 +1,55 @@
+"""``tiler render``: one loop of the animation as an MP4, a GIF or numbered PNGs."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from tiler.options import add_motif_options, add_scene_option, add_size_option, add_tiling_options
+
+EXAMPLES = """\
+examples:
+  tiler render --out bat-butterfly.mp4
+  tiler render --source heart --target star --p 5 --q 4 --duration 6 --out heart-star.mp4
+  tiler render --method curvature --size 640x640 --fps 25 --out loop.gif
+  tiler render --scene my-scene.toml --out frames/        (numbered PNGs)
+
+The video loops seamlessly: t goes 0 -> 1 -> 0 (--loop once for 0 -> 1). The file appears
+only when complete; an interrupted render leaves nothing under the asked name.
+"""
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from tiler.scene import add_timeline_options
+
+    parser = sub.add_parser(
+        "render",
+        help="render the animation offscreen to an MP4, a GIF or numbered PNGs",
+        description="Render one loop of the blend animation offscreen (EGL) and stream it to a video encoder.",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    add_motif_options(parser)
+    add_tiling_options(parser)
+    add_timeline_options(parser)
+    add_size_option(parser, default="1280x720")
+    add_scene_option(parser)
+    parser.add_argument("--strict", action="store_true", help="stop with an error at a frame whose in-between curve cannot be closed (default: hold the last closed motif and warn)")
+    parser.add_argument("--out", required=True, metavar="FILE.mp4|FILE.gif|DIR/", help="output: .mp4 (H.264), .gif, or a folder ending in / for frame-00000.png ...")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from tiler.api import render_video
+    from tiler.scene import Scene
+
+    scene = Scene.from_args(args)
+    report = render_video(scene, args.out, strict=args.strict)
+    if report.summary:
+        print(f"tiler: warning: {report.summary}", file=sys.stderr)
+    w, h = report.size
+    print(
+        f"wrote {report.path} ({report.frames} frames, {w}x{h}, {report.fps:g} fps) "
+        f"in {report.seconds:.1f} s ({report.encoded_fps:.1f} frames/s)"
+    )
+    return 0

@@ -1,0 +1,415 @@
+"""The realtime window: the tiling animating, panned with the mouse, driven from the keyboard.
+
+A glfw window with an OpenGL 3.3 core context (vsync on, resizable; the renderer draws at the
+framebuffer's size, which is larger than the window's on HiDPI screens). Dragging pans the
+plane by the hyperbolic translation that keeps the point under the pointer under the pointer
+(as HyperRogue does): for a drag from a to b that is the translation along the geodesic
+through a and b taking a to b, ``T_a ∘ T_w ∘ T_a⁻¹`` with ``w = T_a⁻¹(b)``.
+
+With ``frames=N`` the window advances the clock by the timeline's fixed step (1/fps) per frame
+instead of by wall-clock time, draws N frames, saves a screenshot and closes: the last frame
+is then frame N − 1 of ``tiler render`` of the same scene (same t, same view), which is what the
+tests compare. Vsync is off in that mode so that frame times measure the work.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import sys
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from core import disc
+from tiler.scene import Scene, save_scene
+from tiler.timeline import Keyframe, ViewPath, view_parameters
+
+__all__ = ["CONTROLS", "WindowStats", "run_window", "pan_transform", "screen_to_disc"]
+
+#: The window's controls, printed on start and by ``h``.
+CONTROLS = """\
+tiler window controls:
+  drag            pan the plane (the point under the pointer follows it)
+  scroll          scrub t (pauses)
+  space           pause / resume
+  left / right    step one frame back / forward (pauses)
+  1 / 2           blend by angles (Algorithm 1) / by curvature (Algorithm 2)
+  [ / ]           p - 1 / p + 1
+  - / =           q - 1 / q + 1
+  s               save a screenshot (PNG)
+  r               start / stop recording an MP4 (one frame per 1/fps of the timeline)
+  w               write the current scene to a .toml file
+  h               show these controls
+  esc             quit"""
+
+
+def screen_to_disc(x: float, y: float, center: tuple[float, float], radius: float) -> complex:
+    """A point of the window (pixels, y down) as a point of the disc (y up)."""
+    return complex((x - center[0]) / radius, -(y - center[1]) / radius)
+
+
+def pan_transform(a: complex, b: complex) -> np.ndarray:
+    """The hyperbolic translation along the geodesic through a and b that takes a to b."""
+    ta = disc.translation(a)
+    w = complex(disc.mobius(disc.inverse(ta), b))
+    return disc.compose(ta, disc.compose(disc.translation(w), disc.inverse(ta)))
+
+
+@dataclass
+class WindowStats:
+    """What a window run drew: frame count, frame times (seconds) and where files went."""
+
+    frames: int = 0
+    frame_times: list[float] = field(default_factory=list)
+    size: tuple[int, int] = (0, 0)
+    framebuffer_size: tuple[int, int] = (0, 0)
+    screenshot: Path | None = None
+    failures: int = 0
+
+    @property
+    def median_ms(self) -> float:
+        times = self.frame_times[2:] or self.frame_times  # the first frames compile shaders
+        return 1000.0 * statistics.median(times) if times else float("nan")
+
+
+def _stamp() -> str:
+    return time.strftime("%Y%m%d-%H%M%S")
+
+
+class _App:
+    def __init__(self, scene: Scene, *, strict: bool, fixed_step: bool, out: Callable[[str], None]) -> None:
+        import glfw
+
+        self.glfw = glfw
+        self.scene = scene
+        self.strict = strict
+        self.fixed_step = fixed_step
+        self.say = out
+        self.paused = False
+        self.clock = 0.0  # seconds on the timeline
+        self.frame_index = 0
+        self.pan = np.eye(2, dtype=np.complex128)
+        self.drag_from: complex | None = None
+        self.recorder = None
+        self.record_path: Path | None = None
+        self.anim = None
+        self.failures = 0
+        self._title_at = 0.0
+        self._last_ms = 0.0
+
+    # -- set-up ---------------------------------------------------------------------------------
+
+    def open(self, size: tuple[int, int], vsync: bool) -> None:
+        glfw = self.glfw
+        if not glfw.init():
+            raise RuntimeError(_no_display_message())
+        glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
+        glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
+        glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
+        glfw.window_hint(glfw.OPENGL_FORWARD_COMPAT, True)
+        glfw.window_hint(glfw.RESIZABLE, True)
+        glfw.window_hint(glfw.SCALE_TO_MONITOR, True)
+        glfw.window_hint(glfw.DOUBLEBUFFER, True)
+        self.window = glfw.create_window(size[0], size[1], "tiler", None, None)
+        if not self.window:
+            glfw.terminate()
+            raise RuntimeError("cannot open an OpenGL 3.3 core window (glfw.create_window failed); " + _no_display_message())
+        glfw.make_context_current(self.window)
+        glfw.swap_interval(1 if vsync else 0)
+        import moderngl
+
+        self.ctx = moderngl.create_context(require=330)
+        from tiler import Renderer
+
+        self.fb_size = tuple(glfw.get_framebuffer_size(self.window))
+        self.renderer = Renderer(self.fb_size, ctx=self.ctx, framebuffer=self.ctx.screen)
+        glfw.set_framebuffer_size_callback(self.window, self._on_resize)
+        glfw.set_key_callback(self.window, self._on_key)
+        glfw.set_mouse_button_callback(self.window, self._on_button)
+        glfw.set_cursor_pos_callback(self.window, self._on_cursor)
+        glfw.set_scroll_callback(self.window, self._on_scroll)
+        self._rebuild()
+
+    def close(self) -> None:
+        if self.recorder is not None:
+            self._stop_recording()
+        try:
+            self.renderer.release()
+        except Exception:
+            pass
+        self.glfw.destroy_window(self.window)
+        self.glfw.terminate()
+
+    def _rebuild(self) -> None:
+        """New motif pair, blend track and tiles after a change of p, q or method."""
+        from tiler.api import Animation
+
+        def warn(msg: str) -> None:
+            self.failures += 1
+            if self.failures <= 5:
+                self.say(f"tiler: warning: {msg}")
+
+        self.anim = Animation(self.scene, self.fb_size, strict=self.strict, warn=warn)
+        self.renderer.style = self.anim.style or self.renderer.style
+
+    # -- state ----------------------------------------------------------------------------------
+
+    @property
+    def t(self) -> float:
+        return float(self.scene.timeline.t_at(self.clock))
+
+    def view(self) -> np.ndarray:
+        return disc.renormalize(disc.compose(self.pan, self.anim.view(self.clock)))
+
+    def _geometry(self) -> tuple[float, tuple[float, float]]:
+        """Disc radius and centre in window coordinates (the cursor's), not framebuffer pixels."""
+        radius, center = self.renderer.geometry(self.anim.style)
+        win = self.glfw.get_window_size(self.window)
+        sx = win[0] / self.fb_size[0] if self.fb_size[0] else 1.0
+        sy = win[1] / self.fb_size[1] if self.fb_size[1] else 1.0
+        return radius * sx, (center[0] * sx, center[1] * sy)
+
+    # -- one frame ------------------------------------------------------------------------------
+
+    def draw(self) -> None:
+        view = self.view()
+        tiles = self.anim.tiles(view)
+        self.renderer.draw(self.anim.motif(self.t), tiles, view=view, style=self.anim.style, framebuffer=self.ctx.screen)
+        if self.recorder is not None:
+            w, h = self.recorder.size
+            self.recorder.write(self.read_screen()[:h, :w])
+
+    def read_screen(self) -> np.ndarray:
+        """The back buffer (what was just drawn), top row first, RGBA."""
+        w, h = self.fb_size
+        data = self.ctx.screen.read(viewport=(0, 0, w, h), components=4, alignment=1)
+        return np.frombuffer(data, np.uint8).reshape(h, w, 4)[::-1].copy()
+
+    def advance(self, dt: float) -> None:
+        if self.paused:
+            return
+        if self.fixed_step or self.recorder is not None:
+            self.frame_index += 1
+            self.clock = float(self.scene.timeline.frame_seconds(self.frame_index))
+        else:
+            self.clock += dt
+
+    def update_title(self, frame_ms: float, force: bool = False) -> None:
+        now = time.perf_counter()
+        self._last_ms = frame_ms
+        if not force and now - self._title_at < 0.25:
+            return
+        self._title_at = now
+        s = self.scene
+        flags = (" paused" if self.paused else "") + (" REC" if self.recorder is not None else "")
+        self.glfw.set_window_title(
+            self.window,
+            f"tiler {{{s.p},{s.q}}} {s.method} t={self.t:.3f}{flags} — {frame_ms:.1f} ms/frame (h: help)",
+        )
+
+    # -- input ----------------------------------------------------------------------------------
+
+    def _on_resize(self, window: Any, width: int, height: int) -> None:
+        if width > 0 and height > 0:
+            self.fb_size = (width, height)
+            self.renderer.resize(self.fb_size)
+            if self.anim is not None:
+                self.anim.size = self.fb_size
+
+    def _on_button(self, window: Any, button: int, action: int, mods: int) -> None:
+        glfw = self.glfw
+        if button != glfw.MOUSE_BUTTON_LEFT:
+            return
+        if action == glfw.PRESS:
+            self.drag_from = self._pointer()
+        elif action == glfw.RELEASE:
+            self.drag_from = None
+
+    def _pointer(self) -> complex | None:
+        x, y = self.glfw.get_cursor_pos(self.window)
+        radius, center = self._geometry()
+        z = screen_to_disc(x, y, center, radius)
+        return z if abs(z) < 0.995 else None
+
+    def _on_cursor(self, window: Any, x: float, y: float) -> None:
+        if self.drag_from is None:
+            return
+        z = self._pointer()
+        if z is None:
+            return
+        self.pan_by(self.drag_from, z)
+        self.drag_from = z
+
+    def pan_by(self, a: complex, b: complex) -> None:
+        """Pan so that the disc point shown at a is shown at b."""
+        self.pan = disc.renormalize(disc.compose(pan_transform(a, b), self.pan))
+
+    def _on_scroll(self, window: Any, dx: float, dy: float) -> None:
+        self.paused = True
+        self.clock += dy * 2.0 / self.scene.timeline.fps
+        self.update_title(self._last_ms, force=True)
+
+    def _on_key(self, window: Any, key: int, scancode: int, action: int, mods: int) -> None:
+        glfw = self.glfw
+        if action not in (glfw.PRESS, glfw.REPEAT):
+            return
+        step = 1.0 / self.scene.timeline.fps
+        if key == glfw.KEY_ESCAPE:
+            glfw.set_window_should_close(window, True)
+        elif key == glfw.KEY_H:
+            self.say(CONTROLS)
+        elif key == glfw.KEY_SPACE and action == glfw.PRESS:
+            self.paused = not self.paused
+        elif key == glfw.KEY_RIGHT:
+            self.paused = True
+            self.clock += step
+        elif key == glfw.KEY_LEFT:
+            self.paused = True
+            self.clock -= step
+        elif key in (glfw.KEY_1, glfw.KEY_2) and action == glfw.PRESS:
+            self.change(method="angle" if key == glfw.KEY_1 else "curvature")
+        elif key == glfw.KEY_LEFT_BRACKET:
+            self.change(p=self.scene.p - 1)
+        elif key == glfw.KEY_RIGHT_BRACKET:
+            self.change(p=self.scene.p + 1)
+        elif key == glfw.KEY_MINUS:
+            self.change(q=self.scene.q - 1)
+        elif key == glfw.KEY_EQUAL:
+            self.change(q=self.scene.q + 1)
+        elif key == glfw.KEY_S and action == glfw.PRESS:
+            self.say(f"tiler: wrote {self.screenshot(Path(f'tiler-screenshot-{_stamp()}.png'))}")
+        elif key == glfw.KEY_R and action == glfw.PRESS:
+            if self.recorder is None:
+                self._start_recording()
+            else:
+                self._stop_recording()
+        elif key == glfw.KEY_W and action == glfw.PRESS:
+            self.say(f"tiler: wrote {self.write_scene(Path(f'tiler-scene-{_stamp()}.toml'))}")
+        self.update_title(self._last_ms, force=True)
+
+    def change(self, **options: Any) -> None:
+        """Switch p, q or the method; a change that would not make a hyperbolic tiling is refused."""
+        try:
+            scene = replace(self.scene, **options)
+        except ValueError as exc:
+            self.say(f"tiler: {exc}")
+            return
+        old = self.scene
+        self.scene = scene
+        try:
+            self._rebuild()
+        except (ValueError, RuntimeError) as exc:
+            self.say(f"tiler: cannot switch: {exc}")
+            self.scene = old
+            self._rebuild()
+
+    # -- files ----------------------------------------------------------------------------------
+
+    def screenshot(self, path: Path) -> Path:
+        from tiler.api import save_png
+
+        return save_png(self.read_screen(), path)
+
+    def current_scene(self) -> Scene:
+        """The scene as shown now: the current view becomes the only keyframe, t the still's t."""
+        center, angle = view_parameters(self.view())
+        view = ViewPath((Keyframe(0.0, center, angle),))
+        return replace(self.scene, t=round(self.t, 6), view=view)
+
+    def write_scene(self, path: Path) -> Path:
+        return save_scene(self.current_scene(), path)
+
+    def _start_recording(self) -> None:
+        from tiler.video import VideoWriter
+
+        w, h = self.fb_size
+        size = (w - w % 2, h - h % 2)
+        self.record_path = Path(f"tiler-recording-{_stamp()}.mp4")
+        self.recorder = VideoWriter(self.record_path, size, self.scene.timeline.fps)
+        self.frame_index = int(round(self.clock * self.scene.timeline.fps))
+        self.say(f"tiler: recording to {self.record_path} (r stops)")
+
+    def _stop_recording(self) -> None:
+        recorder, self.recorder = self.recorder, None
+        try:
+            path = recorder.close()
+            self.say(f"tiler: wrote {path} ({recorder.frames_written} frames)")
+        except (OSError, ValueError, RuntimeError) as exc:
+            self.say(f"tiler: recording failed: {exc}")
+
+
+def _no_display_message() -> str:
+    import os
+
+    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY") and sys.platform.startswith("linux"):
+        return "no display (DISPLAY is unset): run it under 'xvfb-run -s \"-screen 0 1280x1024x24\" tiler window ...', or use 'tiler render'"
+    return "no usable display or OpenGL 3.3 driver (glfw could not initialise)"
+
+
+def run_window(
+    scene: Scene,
+    *,
+    frames: int | None = None,
+    screenshot: str | Path | None = None,
+    strict: bool = False,
+    out: Callable[[str], None] | None = None,
+) -> WindowStats:
+    """Open the window and run the animation until esc (or for ``frames`` frames).
+
+    Parameters
+    ----------
+    scene : Scene
+        What to show; ``scene.size`` is the window size (default 1024×1024).
+    frames : int, optional
+        Draw exactly this many frames, advancing t by the timeline's fixed step, then close.
+    screenshot : path, optional
+        With ``frames``: save the last frame here (PNG).
+    strict : bool
+        Stop with an error naming t at a frame that cannot be closed.
+    out : callable, optional
+        Where messages go (default: print to stdout).
+    """
+    if screenshot is not None and frames is None:
+        raise ValueError("--screenshot needs --frames N (the screenshot is of the last of N frames)")
+    if frames is not None and frames < 1:
+        raise ValueError(f"--frames must be at least 1, got {frames}")
+    if screenshot is not None:
+        shot = Path(screenshot)
+        if shot.suffix.lower() != ".png":
+            raise ValueError(f"--screenshot must be a .png file, got {str(shot)!r}")
+        from tiler.api import _check_png
+
+        _check_png(shot)
+    say = out or (lambda msg: print(msg, flush=True))
+    size = scene.size or (1024, 1024)
+    app = _App(scene, strict=strict, fixed_step=frames is not None, out=say)
+    stats = WindowStats(size=size)
+    if frames is None:
+        say(CONTROLS)
+    app.open(size, vsync=frames is None)
+    glfw = app.glfw
+    try:
+        stats.framebuffer_size = app.fb_size
+        last = time.perf_counter()
+        while not glfw.window_should_close(app.window):
+            app.draw()
+            if frames is not None and stats.frames == frames - 1 and screenshot is not None:
+                stats.screenshot = app.screenshot(Path(screenshot))
+            glfw.swap_buffers(app.window)
+            glfw.poll_events()
+            now = time.perf_counter()
+            dt, last = now - last, now
+            stats.frame_times.append(dt)
+            stats.frames += 1
+            app.update_title(1000.0 * dt)
+            if frames is not None and stats.frames >= frames:
+                break
+            app.advance(dt)
+        stats.failures = app.failures
+    finally:
+        app.close()
+    return stats
