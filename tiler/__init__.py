@@ -12,6 +12,13 @@ __version__ = "0.1.0"
 
 #: Public names and the submodule that defines each; loaded on first access.
 _LAZY = {
+    # {p,q} group generator (issue 4)
+    "tiles": "tiler.groups",
+    "Tiles": "tiler.groups",
+    "View": "tiler.view",
+    "recenter": "tiler.view",
+    "edges": "tiler.edges",
+    "Edges": "tiler.edges",
     # animation: scenes, timeline, video, window (issue 6)
     "Scene": "tiler.scene",
     "load_scene": "tiler.scene",
