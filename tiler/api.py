@@ -87,15 +87,30 @@ class Animation:
         """The closed in-between motif at t (or the last closed one, see :class:`BlendTrack`)."""
         return self.track.at(t)
 
-    def view(self, seconds: float) -> np.ndarray:
-        """The camera matrix at a time of the loop."""
-        return self.scene.view.at(float(self.timeline.phase(seconds)))
+    def view(self, seconds: float, pan: np.ndarray | None = None) -> Any:
+        """The camera at a time of the loop (after ``pan``, if given), as a recentred :class:`tiler.view.View`.
 
-    def tiles(self, view: np.ndarray | None = None) -> Any:
-        """Tiles to draw under ``view`` (generated once per distinct view and size)."""
+        Draw with ``view.matrix``; pass the View itself to :meth:`tiles` so that tile colours stay
+        attached to the tiles however far the camera travels.
+        """
+        from core import disc
+        from tiler.view import View
+
+        m = self.scene.view.at(float(self.timeline.phase(seconds)))
+        if pan is not None:
+            m = disc.compose(pan, m)
+        return View(self.scene.p, self.scene.q, m)
+
+    def tiles(self, view: Any = None) -> Any:
+        """Tiles to draw under ``view`` (a View or a matrix; generated once per distinct view and size)."""
         from tiler import tiles as make_tiles
 
-        key = (self.size, None if view is None else np.round(np.asarray(view), 12).tobytes())
+        matrix = getattr(view, "matrix", view)
+        key = (
+            self.size,
+            None if view is None else np.round(np.asarray(matrix), 12).tobytes(),
+            getattr(view, "offset", None),
+        )
         tiles = self._tiles_cache.get(key)
         if tiles is None:
             if len(self._tiles_cache) > 64:
@@ -196,7 +211,7 @@ def render_video(
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)
-                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view, style=anim.style)
+                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view.matrix, style=anim.style)
                 video.write(frame)
                 bar.update(1)
         elapsed = time.perf_counter() - start
@@ -235,7 +250,7 @@ def render_still(
         renderer = Renderer(size, style=anim.style)
     try:
         view = anim.view(0.0)
-        image = renderer.frame(anim.motif(scene.t if t is None else t), anim.tiles(view), view=view, style=anim.style)
+        image = renderer.frame(anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style)
     finally:
         if own:
             renderer.release()

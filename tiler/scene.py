@@ -19,7 +19,7 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     fps = 30
     mode = "pingpong"         # 0 -> 1 -> 0; or "once"
     easing = "smoothstep"     # or "linear"
-    hold = 0.5                # seconds held at each end
+    hold = 0.5                # seconds held at each end (default: 0.5, at most duration/8)
 
     [style]                   # passed to tiler.style.Style
 
@@ -143,7 +143,7 @@ class Scene:
         out: dict[str, Any] = {k: getattr(self, k) for k in TOP_LEVEL_KEYS if k != "size"}
         if self.size is not None:
             out["size"] = f"{self.size[0]}x{self.size[1]}"
-        out["timeline"] = dataclasses.asdict(self.timeline)
+        out["timeline"] = {k: v for k, v in dataclasses.asdict(self.timeline).items() if v is not None}
         out["style"] = _plain(dict(self.style))
         out["view"] = [
             {"at": k.at, "center": [k.center.real, k.center.imag], "angle": k.angle} for k in self.view.keyframes
@@ -207,7 +207,7 @@ def add_timeline_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--duration", type=float, metavar="SECONDS", help=f"length of one loop in seconds (default: {d.duration:g})")
     g.add_argument("--fps", type=float, metavar="FPS", help=f"frames per second (default: {d.fps:g})")
     g.add_argument("--easing", choices=tuple(EASINGS), help=f"shape of each transition of t (default: {d.easing})")
-    g.add_argument("--hold", type=float, metavar="SECONDS", help=f"seconds t stays at each end (default: {d.hold:g})")
+    g.add_argument("--hold", type=float, metavar="SECONDS", help="seconds t stays at each end (default: 0.5, at most duration/8)")
     g.add_argument("--loop", choices=MODES, help="pingpong: t goes 0 -> 1 -> 0 and the video loops seamlessly; once: 0 -> 1 (default: pingpong)")
 
 

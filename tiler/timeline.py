@@ -69,8 +69,9 @@ class Timeline:
         exactly at ``end``.
     easing : {"linear", "smoothstep"}
         Shape of each transition (smoothstep starts and stops with zero speed).
-    hold : float
-        Seconds t stays at each end of the loop.
+    hold : float, optional
+        Seconds t stays at each end of the loop (default: 0.5 s, at most an eighth of the
+        duration).
     start, end : float
         The values of t at the two ends (0 and 1: source and target curves).
     """
@@ -79,13 +80,15 @@ class Timeline:
     fps: float = 30.0
     mode: str = "pingpong"
     easing: str = "smoothstep"
-    hold: float = 0.5
+    hold: float | None = None
     start: float = 0.0
     end: float = 1.0
 
     def __post_init__(self) -> None:
         for name in ("duration", "fps", "hold", "start", "end"):
             value = getattr(self, name)
+            if name == "hold" and value is None:
+                continue
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"timeline.{name} must be a finite number, got {value!r}")
         if self.duration <= 0:
@@ -96,11 +99,16 @@ class Timeline:
             raise ValueError(f"timeline.mode must be one of {', '.join(MODES)}, got {self.mode!r}")
         if self.easing not in EASINGS:
             raise ValueError(f"timeline.easing must be one of {', '.join(EASINGS)}, got {self.easing!r}")
-        if self.hold < 0 or 2 * self.hold >= self.duration:
+        if self.hold is not None and (self.hold < 0 or 2 * self.hold >= self.duration):
             raise ValueError(
                 f"timeline.hold must be >= 0 and less than half the duration "
                 f"({self.duration:g} s), got {self.hold!r}"
             )
+
+    @property
+    def hold_seconds(self) -> float:
+        """The hold actually used: ``hold``, or by default 0.5 s but at most duration / 8."""
+        return min(0.5, self.duration / 8) if self.hold is None else float(self.hold)
 
     @property
     def n_frames(self) -> int:
@@ -129,7 +137,7 @@ class Timeline:
     def progress(self, seconds: float | np.ndarray) -> np.ndarray:
         """The un-eased position between ``start`` (0) and ``end`` (1) at the given time."""
         s = np.asarray(seconds, dtype=np.float64)
-        h = self.hold
+        h = self.hold_seconds
         if self.mode == "once":
             u = np.clip(s, 0.0, self.duration)
             ramp = self.duration - 2 * h

@@ -92,7 +92,8 @@ class _App:
         self.paused = False
         self.clock = 0.0  # seconds on the timeline
         self.frame_index = 0
-        self.pan = np.eye(2, dtype=np.complex128)
+        self.pan = np.eye(2, dtype=np.complex128)  # drags, when the scene's camera path moves
+        self.camera = None  # the View, when the scene's camera is still
         self.drag_from: complex | None = None
         self.recorder = None
         self.record_path: Path | None = None
@@ -105,8 +106,9 @@ class _App:
 
     def open(self, size: tuple[int, int], vsync: bool) -> None:
         glfw = self.glfw
+        glfw.ERROR_REPORTING = "ignore"  # failures are reported below as one line each
         if not glfw.init():
-            raise RuntimeError(_no_display_message())
+            raise RuntimeError(_no_display_message(_glfw_error(glfw)))
         glfw.window_hint(glfw.CONTEXT_VERSION_MAJOR, 3)
         glfw.window_hint(glfw.CONTEXT_VERSION_MINOR, 3)
         glfw.window_hint(glfw.OPENGL_PROFILE, glfw.OPENGL_CORE_PROFILE)
@@ -116,8 +118,9 @@ class _App:
         glfw.window_hint(glfw.DOUBLEBUFFER, True)
         self.window = glfw.create_window(size[0], size[1], "tiler", None, None)
         if not self.window:
+            reason = _glfw_error(glfw)
             glfw.terminate()
-            raise RuntimeError("cannot open an OpenGL 3.3 core window (glfw.create_window failed); " + _no_display_message())
+            raise RuntimeError(f"cannot open an OpenGL 3.3 core window ({reason or 'glfw.create_window failed'})")
         glfw.make_context_current(self.window)
         glfw.swap_interval(1 if vsync else 0)
         import moderngl
@@ -155,6 +158,12 @@ class _App:
 
         self.anim = Animation(self.scene, self.fb_size, strict=self.strict, warn=warn)
         self.renderer.style = self.anim.style or self.renderer.style
+        if self.scene.view.is_static:
+            # A still camera: one View that drags compose onto, recentred so it never drifts.
+            from tiler.view import View
+
+            start = self.scene.view.at(0.0) if self.camera is None else self.camera.matrix
+            self.camera = View(self.scene.p, self.scene.q, start)
 
     # -- state ----------------------------------------------------------------------------------
 
@@ -162,8 +171,11 @@ class _App:
     def t(self) -> float:
         return float(self.scene.timeline.t_at(self.clock))
 
-    def view(self) -> np.ndarray:
-        return disc.renormalize(disc.compose(self.pan, self.anim.view(self.clock)))
+    def view(self) -> Any:
+        """The camera now, a recentred :class:`tiler.view.View` (draw with its ``matrix``)."""
+        if self.camera is not None:
+            return self.camera
+        return self.anim.view(self.clock, pan=self.pan)
 
     def _geometry(self) -> tuple[float, tuple[float, float]]:
         """Disc radius and centre in window coordinates (the cursor's), not framebuffer pixels."""
@@ -178,7 +190,7 @@ class _App:
     def draw(self) -> None:
         view = self.view()
         tiles = self.anim.tiles(view)
-        self.renderer.draw(self.anim.motif(self.t), tiles, view=view, style=self.anim.style, framebuffer=self.ctx.screen)
+        self.renderer.draw(self.anim.motif(self.t), tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen)
         if self.recorder is not None:
             w, h = self.recorder.size
             self.recorder.write(self.read_screen()[:h, :w])
@@ -246,7 +258,10 @@ class _App:
 
     def pan_by(self, a: complex, b: complex) -> None:
         """Pan so that the disc point shown at a is shown at b."""
-        self.pan = disc.renormalize(disc.compose(pan_transform(a, b), self.pan))
+        if self.camera is not None:
+            self.camera.compose(pan_transform(a, b))
+        else:
+            self.pan = disc.renormalize(disc.compose(pan_transform(a, b), self.pan))
 
     def _on_scroll(self, window: Any, dx: float, dy: float) -> None:
         self.paused = True
@@ -316,7 +331,7 @@ class _App:
 
     def current_scene(self) -> Scene:
         """The scene as shown now: the current view becomes the only keyframe, t the still's t."""
-        center, angle = view_parameters(self.view())
+        center, angle = view_parameters(self.view().matrix)
         view = ViewPath((Keyframe(0.0, center, angle),))
         return replace(self.scene, t=round(self.t, 6), view=view)
 
@@ -342,12 +357,19 @@ class _App:
             self.say(f"tiler: recording failed: {exc}")
 
 
-def _no_display_message() -> str:
+def _glfw_error(glfw: Any) -> str:
+    code, text = glfw.get_error()
+    if not code:
+        return ""
+    return text.decode(errors="replace") if isinstance(text, bytes) else str(text)
+
+
+def _no_display_message(reason: str = "") -> str:
     import os
 
     if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY") and sys.platform.startswith("linux"):
         return "no display (DISPLAY is unset): run it under 'xvfb-run -s \"-screen 0 1280x1024x24\" tiler window ...', or use 'tiler render'"
-    return "no usable display or OpenGL 3.3 driver (glfw could not initialise)"
+    return f"cannot open a window: {reason or 'glfw could not initialise'}"
 
 
 def run_window(

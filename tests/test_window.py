@@ -1,0 +1,248 @@
+"""The realtime window, under Xvfb (GLX through Mesa): its frames are the offscreen renderer's frames.
+
+Tolerance for window-vs-offscreen comparisons: both go through Mesa's llvmpipe (GLX in the window,
+EGL offscreen), so they should agree to rounding: mean absolute difference below 0.5 levels per
+channel and fewer than 0.1 % of pixels off by more than 8 levels.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from core import disc
+from tiler.window import pan_transform, screen_to_disc
+
+XVFB = shutil.which("xvfb-run")
+needs_xvfb = pytest.mark.skipif(XVFB is None, reason="xvfb-run is not installed (.ci/run installs it)")
+SIZE = 256
+
+
+def xvfb(args: list[str], cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess:
+    cmd = [XVFB, "-a", "-s", "-screen 0 1280x1024x24"] + args
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def assert_same_image(a: np.ndarray, b: np.ndarray) -> None:
+    assert a.shape == b.shape
+    d = np.abs(a.astype(int) - b.astype(int)).max(axis=2)
+    assert d.mean() < 0.5, d.mean()
+    assert (d > 8).mean() < 1e-3, (d > 8).mean()
+
+
+def offscreen(scene, t: float, view) -> np.ndarray:
+    from tiler import Renderer
+    from tiler.api import Animation
+
+    anim = Animation(scene, scene.size)
+    with Renderer(scene.size, style=anim.style) as renderer:
+        return renderer.frame(anim.motif(t), anim.tiles(view), view=view.matrix, style=anim.style)
+
+
+# -- pure geometry of the controls ----------------------------------------------------------------
+
+
+def test_pan_is_the_translation_along_the_geodesic_through_both_points():
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        a, b = (complex(*rng.uniform(-0.6, 0.6, 2)) for _ in range(2))
+        m = pan_transform(a, b)
+        assert abs(disc.mobius(m, a) - b) < 1e-12
+        d = disc.dist(a, b)
+        mid = disc.geodesic(a, b, 0.5)
+        moved = disc.mobius(m, mid)
+        # The midpoint moves on along the same geodesic, by the same distance d.
+        np.testing.assert_allclose(disc.dist(a, moved), 1.5 * d, rtol=1e-9)
+        np.testing.assert_allclose(disc.dist(b, moved), 0.5 * d, rtol=1e-9)
+        # A translation, not a rotation: |trace| > 2, and it is in SU(1,1).
+        assert abs(np.trace(m).real) >= 2 - 1e-12
+        np.testing.assert_allclose(abs(m[0, 0]) ** 2 - abs(m[0, 1]) ** 2, 1.0, rtol=1e-12)
+
+
+def test_screen_to_disc_orientation():
+    center, radius = (128.0, 128.0), 100.0
+    assert screen_to_disc(128, 128, center, radius) == 0
+    assert screen_to_disc(228, 128, center, radius) == 1  # right is +x
+    assert screen_to_disc(128, 28, center, radius) == 1j  # up (smaller y) is +y
+
+
+# -- the window under Xvfb ------------------------------------------------------------------------
+
+
+@needs_xvfb
+def test_window_screenshot_matches_offscreen_render(tmp_path):
+    """`tiler window --frames 60 --screenshot` shows frame 59 of the same scene: same t, same camera."""
+    import imageio.v3 as iio
+
+    from tiler.scene import Scene, load_scene
+
+    scene_file = tmp_path / "s.toml"
+    # A moving camera, so that the view path is checked as well as t.
+    scene_file.write_text(
+        textwrap.dedent(
+            """
+            [timeline]
+            duration = 3.0
+            fps = 30
+            [[view]]
+            at = 0.0
+            center = [0.0, 0.0]
+            [[view]]
+            at = 1.0
+            center = [0.3, -0.2]
+            angle = 0.6
+            """
+        )
+    )
+    shot = tmp_path / "x.png"
+    proc = xvfb(
+        ["tiler", "window", "--scene", str(scene_file), "--size", f"{SIZE}x{SIZE}", "--frames", "60", "--screenshot", str(shot)],
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "drew 60 frames" in proc.stdout
+    window = iio.imread(shot)
+    scene = load_scene(scene_file).with_overrides(size=(SIZE, SIZE))
+    from tiler.api import Animation
+
+    tl = scene.timeline
+    seconds = float(tl.frame_seconds(59))
+    view = Animation(scene, scene.size).view(seconds)
+    expected = offscreen(scene, float(tl.t_at(seconds)), view)
+    assert_same_image(window, expected)
+    # And it is not a frame that would match anything: frame 0 looks different.
+    first = offscreen(scene, 0.0, Animation(scene, scene.size).view(0.0))
+    assert np.abs(first.astype(int) - window.astype(int)).mean() > 5
+
+
+DRIVER = r"""
+import json, sys
+from pathlib import Path
+import glfw
+import numpy as np
+from tiler.scene import Scene
+from tiler.window import _App
+
+messages = []
+app = _App(Scene(size=(SIZE, SIZE)), strict=False, fixed_step=True, out=messages.append)
+app.open((SIZE, SIZE), vsync=False)
+w = app.window
+key = lambda k: app._on_key(w, k, 0, glfw.PRESS, 0)
+out = {}
+
+# p and q: ] and = go up, [ and - go down; a change that is not hyperbolic is refused.
+key(glfw.KEY_RIGHT_BRACKET); out["p_up"] = app.scene.p
+key(glfw.KEY_LEFT_BRACKET); key(glfw.KEY_LEFT_BRACKET); out["p_refused"] = app.scene.p
+key(glfw.KEY_EQUAL); out["q_up"] = app.scene.q
+key(glfw.KEY_MINUS); out["q_down"] = app.scene.q
+key(glfw.KEY_2); out["method2"] = app.scene.method
+key(glfw.KEY_1); out["method1"] = app.scene.method
+
+# Stepping and pausing.
+key(glfw.KEY_RIGHT); key(glfw.KEY_RIGHT); out["paused"] = app.paused; out["clock"] = app.clock
+key(glfw.KEY_SPACE); out["resumed"] = not app.paused
+
+# Drag: press at one point, move the real pointer, release.
+radius, center = app._geometry()
+from tiler.window import screen_to_disc
+glfw.set_cursor_pos(w, center[0], center[1])
+glfw.poll_events()
+z0 = screen_to_disc(*glfw.get_cursor_pos(w), center, radius)
+app._on_button(w, glfw.MOUSE_BUTTON_LEFT, glfw.PRESS, 0)
+glfw.set_cursor_pos(w, center[0] + 0.3 * radius, center[1] - 0.1 * radius)
+glfw.poll_events()
+app._on_cursor(w, *glfw.get_cursor_pos(w))
+app._on_button(w, glfw.MOUSE_BUTTON_LEFT, glfw.RELEASE, 0)
+z1 = screen_to_disc(*glfw.get_cursor_pos(w), center, radius)  # the X server rounds to whole pixels
+out["drag"] = [[z0.real, z0.imag], [z1.real, z1.imag]]
+out["view_after_drag"] = [[v.real, v.imag] for v in app.view().matrix.ravel()]
+out["view_offset"] = list(app.view().offset)
+
+# Draw the current state; keep the screen for the comparison; write scene, screenshot, recording.
+app.draw()
+np.save("drawn.npy", app.read_screen())
+out["t"] = app.t
+key(glfw.KEY_W); key(glfw.KEY_S)
+key(glfw.KEY_R)
+for _ in range(5):
+    app.draw(); glfw.swap_buffers(w); app.advance(0.0)
+key(glfw.KEY_R)
+app.close()
+out["messages"] = messages
+print(json.dumps(out))
+"""
+
+
+@needs_xvfb
+def test_window_controls(tmp_path):
+    import imageio.v3 as iio
+
+    from tiler.scene import Scene, load_scene
+
+    proc = xvfb([sys.executable, "-c", DRIVER.replace("SIZE", str(SIZE))], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert out["p_up"] == 8
+    assert out["p_refused"] == 7  # {7,3} -> {6,3} would be Euclidean: refused, with a message
+    assert any("{6,3} is not a hyperbolic tiling" in m for m in out["messages"])
+    assert (out["q_up"], out["q_down"]) == (4, 3)
+    assert (out["method2"], out["method1"]) == ("curvature", "angle")
+    assert out["paused"] and out["resumed"]
+    assert out["clock"] == pytest.approx(2 / 30)
+
+    # The drag: the disc point under the pointer at the press is under it at the release.
+    view = np.array([complex(*v) for v in out["view_after_drag"]]).reshape(2, 2)
+    a, b = (complex(*z) for z in out["drag"])
+    # Moved 0.3 R right and 0.1 R up (window y grows downwards), to the nearest pixel.
+    assert abs(a) < 0.01 and abs(b - complex(0.3, 0.1)) < 0.01
+    expected = pan_transform(a, b)
+    # Equal up to a symmetry of the tiling absorbed by recentring: same picture, so compare the images.
+    from tiler.view import View
+
+    scene = Scene(size=(SIZE, SIZE))
+    drawn = np.load(tmp_path / "drawn.npy")
+    assert_same_image(drawn, offscreen(scene, out["t"], View(7, 3, expected)))
+
+    # w wrote the scene as shown: loading it and rendering offscreen gives the same picture.
+    (scene_file,) = tmp_path.glob("tiler-scene-*.toml")
+    written = load_scene(scene_file)
+    assert (written.p, written.q, written.method) == (7, 3, "angle")
+    assert written.t == pytest.approx(out["t"], abs=1e-6)
+    center, _ = written.view.pose(0.0)
+    np.testing.assert_allclose(abs(disc.mobius(view, center)), 0.0, atol=1e-9)
+    # s saved a screenshot, r recorded 5 frames.
+    (shot,) = tmp_path.glob("tiler-screenshot-*.png")
+    assert iio.imread(shot).shape == (SIZE, SIZE, 4)
+    (video,) = tmp_path.glob("tiler-recording-*.mp4")
+    assert iio.imread(video, plugin="pyav").shape == (5, SIZE, SIZE, 3)
+    assert any("recording to" in m for m in out["messages"])
+
+
+def test_no_display_is_one_line_and_exit_2(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = subprocess.run(
+        ["tiler", "window", "--frames", "1"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=60
+    )
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tiler: error: no display"), proc.stderr
+
+
+def test_screenshot_needs_frames_and_png(tmp_path):
+    for args, match in (
+        (["--screenshot", "x.png"], "--screenshot needs --frames"),
+        (["--frames", "2", "--screenshot", "x.jpg"], "must be a .png"),
+        (["--frames", "2", "--screenshot", "missing/x.png"], "does not exist"),
+    ):
+        proc = subprocess.run(["tiler", "window", *args], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+        assert proc.returncode == 2, proc.stderr
+        assert match in proc.stderr and proc.stderr.count("\n") == 1, proc.stderr

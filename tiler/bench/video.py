@@ -1,0 +1,160 @@
+"""``tiler bench video``: the default video render against its parts, and the window's frame time.
+
+Rows (medians over ``--repeat`` runs, all in this process except the window):
+
+- ``encode only``: the same number of synthetic 1280×720 frames through the MP4 writer — the
+  encoder's own cost, the baseline the full render cannot beat;
+- ``solve + draw``: the motif per frame (core's Blender) and the offscreen render with read-back,
+  no encoding;
+- ``tiler render``: the whole default render (4 s, 30 fps, 1280×720, bat → butterfly on {7,3}),
+  target <= 10 s, i.e. >= 12 encoded frames per second;
+- ``window``: the median frame time of ``tiler window --frames`` at 1024×1024 (vsync off), under
+  Xvfb when DISPLAY is unset and ``xvfb-run`` exists; otherwise "not measured".
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+TARGET_SECONDS = 10.0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from tiler.options import add_json_option
+
+    parser = sub.add_parser(
+        "video",
+        help="the default 4 s / 30 fps / 1280x720 render and the window's frame time",
+        description=__doc__.split("\n\n")[0],
+        epilog="example:\n  tiler bench video\n  tiler bench video --json --repeat 1",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--repeat", type=int, default=3, metavar="N", help="runs per row; the median is reported (default: 3)")
+    parser.add_argument("--window-frames", type=int, default=60, metavar="N", help="frames drawn for the window row (default: 60)")
+    add_json_option(parser)
+    parser.set_defaults(func=run)
+
+
+def _median_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def measure(repeat: int = 3, window_frames: int = 60) -> dict:
+    import numpy as np
+
+    from tiler import Renderer
+    from tiler.api import Animation, VIDEO_SIZE, render_video
+    from tiler.scene import Scene
+    from tiler.video import VideoWriter
+
+    scene = Scene(size=VIDEO_SIZE)
+    tl = scene.timeline
+    n = tl.n_frames
+    w, h = VIDEO_SIZE
+    results: dict = {"frames": n, "size": f"{w}x{h}", "fps": tl.fps, "duration_s": tl.duration, "repeat": repeat}
+    tmp = Path(tempfile.mkdtemp(prefix="tiler-bench-video-"))
+    try:
+        frames = [np.full((h, w, 4), 255, np.uint8) for _ in range(4)]
+        for k, f in enumerate(frames):
+            f[:, :, k % 3] = np.linspace(0, 255, w, dtype=np.uint8)[None, :]
+
+        def encode_only() -> None:
+            with VideoWriter(tmp / "encode.mp4", (w, h), tl.fps) as video:
+                for k in range(n):
+                    video.write(frames[k % 4])
+
+        def solve_draw() -> None:
+            anim = Animation(scene, VIDEO_SIZE)
+            with Renderer(VIDEO_SIZE, style=anim.style) as renderer:
+                view = anim.view(0.0)
+                tiles = anim.tiles(view)
+                for t in tl.frame_t():
+                    renderer.frame(anim.motif(t), tiles, view=view.matrix)
+
+        def full() -> None:
+            render_video(scene, tmp / "render.mp4", progress=False)
+
+        full()  # warm-up: JIT compilation, shader compilation, caches
+        rows = [
+            ("encode only", _median_time(encode_only, repeat)),
+            ("solve + draw", _median_time(solve_draw, repeat)),
+            ("tiler render", _median_time(full, repeat)),
+        ]
+        results["rows"] = [
+            {"name": name, "seconds": s, "frames_per_s": n / s} for name, s in rows
+        ]
+        results["render_seconds"] = rows[-1][1]
+        results["target_seconds"] = TARGET_SECONDS
+        results["meets_target"] = rows[-1][1] <= TARGET_SECONDS
+        results["window"] = _window_frame_time(window_frames, tmp)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return results
+
+
+def _window_frame_time(frames: int, tmp: Path) -> dict:
+    cmd = [sys.executable, "-m", "tiler", "window", "--frames", str(frames), "--size", "1024x1024", "--stats-json", str(tmp / "window.json")]
+    if not os.environ.get("DISPLAY"):
+        xvfb = shutil.which("xvfb-run")
+        if xvfb is None:
+            return {"measured": False, "reason": "DISPLAY is unset and xvfb-run is not installed"}
+        cmd = [xvfb, "-a", "-s", "-screen 0 1280x1024x24"] + cmd
+        where = "Xvfb"
+    else:
+        where = f"DISPLAY={os.environ['DISPLAY']}"
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    except subprocess.TimeoutExpired:
+        return {"measured": False, "reason": "the window did not finish within 600 s"}
+    if proc.returncode != 0:
+        last = (proc.stderr.strip().splitlines() or ["no output"])[-1]
+        return {"measured": False, "reason": f"tiler window failed: {last}"}
+    data = json.loads((tmp / "window.json").read_text())
+    times = data["frame_times_s"][2:] or data["frame_times_s"]
+    return {
+        "measured": True,
+        "where": where,
+        "frames": data["frames"],
+        "framebuffer_size": data["framebuffer_size"],
+        "median_ms": 1000 * statistics.median(times),
+        "p90_ms": 1000 * sorted(times)[int(0.9 * (len(times) - 1))],
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.repeat < 1:
+        raise ValueError(f"--repeat must be at least 1, got {args.repeat}")
+    results = measure(args.repeat, args.window_frames)
+    if args.json:
+        print(json.dumps(results, indent=2))
+        return 0
+    print(
+        f"tiler bench video: {results['frames']} frames, {results['size']}, {results['fps']:g} fps "
+        f"(median of {results['repeat']})"
+    )
+    print(f"{'step':<16}{'seconds':>10}{'frames/s':>12}")
+    for row in results["rows"]:
+        print(f"{row['name']:<16}{row['seconds']:>10.2f}{row['frames_per_s']:>12.1f}")
+    verdict = "meets" if results["meets_target"] else "MISSES"
+    print(f"target: tiler render <= {TARGET_SECONDS:g} s (>= {results['frames'] / TARGET_SECONDS:g} frames/s): {verdict}")
+    win = results["window"]
+    if win["measured"]:
+        fw, fh = win["framebuffer_size"]
+        print(f"window {fw}x{fh} ({win['where']}): median {win['median_ms']:.1f} ms/frame, p90 {win['p90_ms']:.1f} ms ({win['frames']} frames)")
+    else:
+        print(f"window 1024x1024: not measured ({win['reason']})")
+    return 0
