@@ -19,6 +19,10 @@ _LAZY = {
     "recenter": "tiler.view",
     "edges": "tiler.edges",
     "Edges": "tiler.edges",
+    # GPU renderer (issue 5)
+    "Renderer": "tiler.render",
+    "Style": "tiler.style",
+    "create_context": "tiler.context",
     # animation: scenes, timeline, video, window (issue 6)
     "Scene": "tiler.scene",
     "load_scene": "tiler.scene",
@@ -28,6 +32,8 @@ _LAZY = {
     "render_still": "tiler.api",
     "Animation": "tiler.api",
     "run_window": "tiler.window",
+    # curves in and out (issue 3)
+    "motif_pair": "tiler.motifs",
 }
 
 

@@ -1,0 +1,47 @@
+#version 330
+// Filled motif interiors, instanced over tiles: the motif's triangles (central-tile
+// coordinates) mapped by each tile's map [[a, b], [conj b, conj a]] (of conj z for a reflected
+// copy) and then the view map; each tile takes u_palette[colour index].
+
+uniform vec4 u_view;
+uniform vec2 u_center;
+uniform float u_radius;
+uniform vec2 u_viewport;
+uniform float u_flip;
+uniform vec4 u_palette[16];
+uniform int u_palette_size;
+
+#if defined VERTEX_SHADER
+
+in vec2 in_pos;      // motif vertex
+in vec4 in_ab;       // per instance: tile map a (xy), b (zw)
+in vec2 in_flags;    // per instance: x = 1 for a reflected copy, y = colour index
+
+flat out vec4 v_color;
+
+vec2 cmul(vec2 a, vec2 b) { return vec2(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
+vec2 cconj(vec2 a) { return vec2(a.x, -a.y); }
+vec2 cdiv(vec2 a, vec2 b) { return vec2(a.x * b.x + a.y * b.y, a.y * b.x - a.x * b.y) / dot(b, b); }
+vec2 mobius(vec2 a, vec2 b, vec2 z) { return cdiv(cmul(a, z) + b, cmul(cconj(b), z) + cconj(a)); }
+
+void main() {
+    vec2 a = in_ab.xy, b = in_ab.zw;
+    vec2 A = cmul(u_view.xy, a) + cmul(u_view.zw, cconj(b));
+    vec2 B = cmul(u_view.xy, b) + cmul(u_view.zw, cconj(a));
+    vec2 z = in_flags.x > 0.5 ? cconj(in_pos) : in_pos;
+    vec2 w = mobius(A, B, z);
+    vec2 p = u_center + u_radius * w * vec2(1.0, u_flip);
+    v_color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
+    gl_Position = vec4(p / u_viewport * 2.0 - 1.0, 0.0, 1.0);
+}
+
+#elif defined FRAGMENT_SHADER
+
+flat in vec4 v_color;
+out vec4 f_color;
+
+void main() {
+    f_color = v_color;
+}
+
+#endif

@@ -1,0 +1,124 @@
+"""Level of detail and culling, decided on the CPU per tile before drawing.
+
+A motif of ``n`` vertices per curve is kept at power-of-two decimations (every vertex, every
+2nd, every 4th, … down to ``min_vertices`` per curve). For each tile the renderer needs only
+one number: how large the tile's copy of the motif is on screen. The motif lies inside the
+Euclidean circle ``|z| ≤ ρ`` about the central tile's centre; an SU(1,1) map
+``z ↦ (a z + b)/(conj(b) z + conj(a))`` sends that circle to a circle of radius
+``ρ / (|a|² − |b|² ρ²)`` centred at ``a b (1 − ρ²) / (|a|² − |b|² ρ²)`` (exact, no sampling).
+From that radius in pixels come the cull decision (smaller than ``min_tile_px``), the level
+(segments about ``lod_px`` long), and whether the outline is wide enough to draw at all.
+So the segments drawn per frame grow with the pixels the tiles cover, not with tiles × n.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["decimate", "image_circles", "Plan", "plan"]
+
+
+def decimate(curves: list[NDArray[np.complex128]], min_vertices: int = 8) -> list[list[NDArray[np.complex128]]]:
+    """Power-of-two vertex subsets of each curve: level k keeps every ``2**k``-th vertex.
+
+    A curve never drops below ``min(len(curve), min_vertices)`` vertices (its stride stops
+    growing there); levels are added while at least one curve still gets coarser.
+
+    Returns
+    -------
+    list of levels, each a list of complex arrays (one per curve, closed implicitly).
+    """
+    levels = [list(curves)]
+    k = 1
+    while True:
+        stride = 1 << k
+        level = []
+        coarser = False
+        for c in curves:
+            n = len(c)
+            s = max(1, min(stride, n // max(min_vertices, 1)))
+            level.append(c[::s])
+            coarser |= len(level[-1]) < len(levels[-1][len(level) - 1])
+        if not coarser:
+            return levels
+        levels.append(level)
+        k += 1
+
+
+def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: float) -> tuple[NDArray, NDArray]:
+    """Centres and radii of the images of the circle ``|z| = rho`` under ``[[a, b], [conj b, conj a]]``."""
+    den = np.abs(a) ** 2 - np.abs(b) ** 2 * rho * rho
+    # den > 0 whenever rho < 1 and |a|^2 - |b|^2 = 1 (the circle stays inside the disc)
+    den = np.maximum(den, 1e-300)
+    return a * b * (1.0 - rho * rho) / den, rho / den
+
+
+@dataclass
+class Plan:
+    """What to draw for each tile: ``level[i]`` (−1 = culled) and ``lines[i]`` (outline visible)."""
+
+    level: NDArray[np.int64]
+    lines: NDArray[np.bool_]
+    radius_px: NDArray[np.float64]
+
+    @property
+    def visible(self) -> NDArray[np.bool_]:
+        return self.level >= 0
+
+
+def plan(
+    matrices: NDArray[np.complex128],
+    view: NDArray[np.complex128],
+    *,
+    rho: float,
+    perimeter: float,
+    vertices: list[int],
+    disc_px: float,
+    center_px: tuple[float, float],
+    size: tuple[int, int],
+    min_px: float,
+    lod_px: float,
+    line_width: float,
+) -> Plan:
+    """Choose per tile the level of detail, or cull it.
+
+    Parameters
+    ----------
+    matrices : (N, 2, 2) complex
+        The tiles' SU(1,1) maps (central tile -> tile i).
+    view : (2, 2) complex
+        The view map applied after them.
+    rho, perimeter : float
+        Euclidean bounding radius about 0 and total Euclidean length of the motif.
+    vertices : list of int
+        Total vertex count at each level (finest first).
+    disc_px, center_px, size : float, (float, float), (int, int)
+        Disc radius and centre in pixels, and the image size (for off-screen culling).
+    min_px, lod_px, line_width : float
+        Cull below this motif radius, target segment length, outline width at the centre.
+    """
+    m = np.asarray(matrices, dtype=np.complex128)
+    a = view[0, 0] * m[:, 0, 0] + view[0, 1] * m[:, 1, 0]
+    b = view[0, 0] * m[:, 0, 1] + view[0, 1] * m[:, 1, 1]
+    centre, radius = image_circles(a, b, rho)
+    radius_px = radius * disc_px
+    cx = center_px[0] + disc_px * centre.real
+    cy = center_px[1] + disc_px * centre.imag
+    w, h = size
+    on_screen = (cx + radius_px >= 0) & (cx - radius_px <= w) & (cy + radius_px >= 0) & (cy - radius_px <= h)
+    visible = (radius_px >= min_px) & on_screen
+    # segments needed for the motif's on-screen perimeter at about lod_px per segment
+    needed = perimeter * (radius / max(rho, 1e-300)) * disc_px / lod_px
+    counts = np.asarray(vertices, dtype=np.float64)
+    # finest level whose vertex count is still >= needed: the coarsest adequate one
+    level = np.searchsorted(-counts, -np.maximum(needed, 1.0), side="right") - 1
+    level = np.clip(level, 0, len(counts) - 1)
+    level = np.where(visible, level, -1)
+    z0 = b / np.conj(a)  # where the tile's centre lands
+    r0 = np.abs(z0)
+    width0 = line_width * (1.0 - r0) * (1.0 + r0)
+    lines = visible & (width0 >= 0.2)
+    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px)

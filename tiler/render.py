@@ -1,0 +1,595 @@
+"""The GPU renderer: one motif instanced across the tiles of a {p,q} tiling, with moderngl.
+
+Per frame the renderer draws, in order: the background and disc (one full-screen triangle),
+the motif's filled interiors, the tiling's edges, the motif's outlines and the disc's boundary
+circle. Motif and edges are drawn *instanced*: the curves of the current frame sit once in a
+vertex buffer, and each instance carries one tile's SU(1,1) map (``a``, ``b`` as a vec4), a
+reflection flag and a colour index; the vertex shader applies the tile map and then the view
+map. Per frame only what changed is uploaded: the motif's buffers when the curves change, the
+instance buffers when the tiles, the view or the image size change (culling and level of
+detail are decided per tile on the CPU, see :mod:`tiler.lod`).
+
+Precision: the shaders work in float32. A tile drawn at all covers at least ``min_tile_px``
+pixels, which bounds ``|a|²`` by about ``ρ·R/min_tile_px`` (ρ the motif's radius, R the disc
+radius in pixels); the float32 error of the mapped points is then about ``6e-8·|a|²·R`` pixels,
+well below a hundredth of a pixel at 1024² (and the culled tiles, where it would grow, are
+never drawn). The CPU side of culling and the SVG output use float64.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+import shaders
+from tiler import lod
+from tiler.fill import triangulate
+from tiler.style import Style
+
+__all__ = ["Renderer", "Style", "as_curves", "tile_boundary"]
+
+_IDENTITY = np.eye(2, dtype=np.complex128)
+# two triangles per segment quad, corners (0,-1) (0,1) (1,-1) (1,1)
+_QUAD = np.array([0, 1, 2, 2, 1, 3], dtype=np.uint32)
+_CORNERS = np.array([[0.0, -1.0], [0.0, 1.0], [1.0, -1.0], [1.0, 1.0]], dtype=np.float32)
+
+
+def as_curves(motifs: Any) -> list[NDArray[np.complex128]]:
+    """Normalise a motif argument to a list of closed curves (complex arrays, closed implicitly).
+
+    Accepts one complex array, a list of them (a network), or objects with a ``vertices``
+    attribute (e.g. :class:`core.blend.Blend`).
+
+    Raises
+    ------
+    ValueError
+        For an empty motif, a curve with fewer than 3 vertices, non-finite values or points
+        outside the open unit disc.
+    """
+    if hasattr(motifs, "vertices"):
+        motifs = motifs.vertices
+    if isinstance(motifs, np.ndarray) and (
+        motifs.ndim == 1 or (motifs.ndim == 2 and motifs.shape[1] == 2 and not np.iscomplexobj(motifs))
+    ):
+        motifs = [motifs]  # one curve: complex (n,) or real (n, 2)
+    curves = []
+    for k, c in enumerate(motifs):
+        if hasattr(c, "vertices"):
+            c = c.vertices
+        arr = np.asarray(c)
+        if arr.ndim == 2 and arr.shape[1] == 2 and not np.iscomplexobj(arr):
+            arr = arr[:, 0] + 1j * arr[:, 1]
+        arr = np.asarray(arr, dtype=np.complex128).ravel()
+        if len(arr) < 3:
+            raise ValueError(f"motif curve {k} has {len(arr)} vertices; a closed curve needs at least 3")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"motif curve {k} has non-finite vertices")
+        if np.max(np.abs(arr)) >= 1.0:
+            raise ValueError(f"motif curve {k} leaves the open unit disc (max |z| = {np.max(np.abs(arr)):.6g})")
+        curves.append(arr)
+    if not curves:
+        raise ValueError("the motif has no curves")
+    return curves
+
+
+def tile_boundary(p: int, q: int, samples_per_edge: int = 32) -> NDArray[np.complex128]:
+    """The central tile's boundary as a closed polyline: p geodesic arcs between its vertices."""
+    from core import disc, regular
+
+    verts = np.array([regular.vertex(p, q, k) for k in range(p)])
+    t = np.arange(samples_per_edge) / samples_per_edge
+    arcs = [disc.geodesic(verts[k], verts[(k + 1) % p], t) for k in range(p)]
+    return np.concatenate(arcs)
+
+
+def _line_arrays(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
+    """Quad vertices (p0, p1, corner) and indices for every segment of every closed curve."""
+    segs = []
+    for c in curves:
+        nxt = np.roll(c, -1)
+        segs.append(np.column_stack([c.real, c.imag, nxt.real, nxt.imag]))
+    seg = np.concatenate(segs).astype(np.float32)
+    s = len(seg)
+    verts = np.empty((s, 4, 6), dtype=np.float32)
+    verts[:, :, :4] = seg[:, None, :]
+    verts[:, :, 4:] = _CORNERS[None]
+    idx = (4 * np.arange(s, dtype=np.uint32)[:, None] + _QUAD[None]).ravel()
+    return verts.reshape(-1, 6), idx
+
+
+def _tile_fields(tiles: Any) -> tuple[NDArray[np.complex128], NDArray[np.bool_], NDArray[np.int64]]:
+    m = np.asarray(tiles.matrices, dtype=np.complex128)
+    if m.ndim != 3 or m.shape[1:] != (2, 2):
+        raise ValueError(f"tiles.matrices must have shape (N, 2, 2), got {m.shape}")
+    n = len(m)
+    refl = getattr(tiles, "reflected", None)
+    refl = np.zeros(n, bool) if refl is None else np.asarray(refl, dtype=bool).reshape(n)
+    colors = getattr(tiles, "colors", None)
+    colors = np.zeros(n, np.int64) if colors is None else np.asarray(colors, dtype=np.int64).reshape(n)
+    return m, refl, colors
+
+
+def _write(buffer: Any, data: NDArray) -> None:
+    """Write ``data`` into ``buffer``, reallocating (same GL name, so VAOs stay valid) if needed."""
+    data = np.ascontiguousarray(data)
+    nbytes = max(data.nbytes, 16)
+    if buffer.size != nbytes:
+        buffer.orphan(nbytes)
+    if data.nbytes:
+        buffer.write(data)
+
+
+class _Layer:
+    """One instanced geometry (motif or tile boundary): its LOD levels in GPU buffers, with VAOs."""
+
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None) -> None:
+        self.ctx = ctx
+        self.key: Any = None
+        self.instance_key: Any = None
+        self.levels: list[dict] = []
+        self.line_prog = line_prog
+        self.fill_prog = fill_prog
+        self.rho = 0.0
+        self.perimeter = 0.0
+        self.vertex_counts: list[int] = []
+        self.curves_by_level: list[list[NDArray[np.complex128]]] = []
+        self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
+        self.plan: lod.Plan | None = None
+        self.order: NDArray[np.int64] | None = None
+
+    def _level(self, k: int) -> dict:
+        while len(self.levels) <= k:
+            ctx = self.ctx
+            lv: dict = {
+                "line_vbo": ctx.buffer(reserve=16),
+                "line_ibo": ctx.buffer(reserve=16),
+                "inst": ctx.buffer(reserve=16),
+            }
+            inst = (lv["inst"], "4f 2f/i", "in_ab", "in_flags")
+            lv["line_vao"] = ctx.vertex_array(
+                self.line_prog, [(lv["line_vbo"], "4f 2f", "in_seg", "in_corner"), inst], index_buffer=lv["line_ibo"]
+            )
+            if self.fill_prog is not None:
+                lv["fill_vbo"] = ctx.buffer(reserve=16)
+                lv["fill_ibo"] = ctx.buffer(reserve=16)
+                lv["fill_vao"] = ctx.vertex_array(
+                    self.fill_prog, [(lv["fill_vbo"], "2f", "in_pos"), inst], index_buffer=lv["fill_ibo"]
+                )
+            self.levels.append(lv)
+        return self.levels[k]
+
+    def set_curves(self, curves: list[NDArray[np.complex128]], key: Any) -> bool:
+        """Upload the curves' LOD levels unless ``key`` is unchanged; True if uploaded."""
+        if key == self.key:
+            return False
+        levels = lod.decimate(curves)
+        self.curves_by_level = levels
+        self.vertex_counts = [sum(len(c) for c in lv) for lv in levels]
+        allz = np.concatenate(curves)
+        self.rho = float(np.max(np.abs(allz)))
+        self.perimeter = float(sum(np.sum(np.abs(np.roll(c, -1) - c)) for c in curves))
+        for k, lv_curves in enumerate(levels):
+            lv = self._level(k)
+            verts, idx = _line_arrays(lv_curves)
+            _write(lv["line_vbo"], verts)
+            _write(lv["line_ibo"], idx)
+            lv["segments"] = len(idx) // 6
+            if self.fill_prog is not None:
+                pts, tri = triangulate(lv_curves)
+                _write(lv["fill_vbo"], pts.astype(np.float32))
+                _write(lv["fill_ibo"], tri)
+                lv["fill_indices"] = len(tri)
+        self.n_levels = len(levels)
+        self.key = key
+        self.instance_key = None  # level structure changed: re-plan instances
+        return True
+
+    def set_instances(self, matrices, reflected, colors, view, geometry: dict, key: Any) -> bool:
+        """Cull, choose levels and upload per-level instance buffers unless ``key`` is unchanged."""
+        if key == self.instance_key:
+            return False
+        pl = lod.plan(
+            matrices,
+            view,
+            rho=self.rho,
+            perimeter=self.perimeter,
+            vertices=self.vertex_counts,
+            **geometry,
+        )
+        data = np.empty((len(matrices), 6), dtype=np.float32)
+        data[:, 0] = matrices[:, 0, 0].real
+        data[:, 1] = matrices[:, 0, 0].imag
+        data[:, 2] = matrices[:, 0, 1].real
+        data[:, 3] = matrices[:, 0, 1].imag
+        data[:, 4] = reflected
+        data[:, 5] = colors
+        counts = []
+        orders = []
+        for k in range(self.n_levels):
+            # outlined instances first, so one draw with fewer instances skips the rest's outlines
+            sel = np.flatnonzero(pl.level == k)
+            sel = np.concatenate([sel[pl.lines[sel]], sel[~pl.lines[sel]]])
+            n_lines = int(np.count_nonzero(pl.lines[sel]))
+            _write(self.levels[k]["inst"], data[sel])
+            counts.append((len(sel), n_lines))
+            orders.append(sel)
+        self.counts = counts
+        self.order = np.concatenate(orders) if orders else np.zeros(0, np.int64)
+        self.plan = pl
+        self.instance_key = key
+        return True
+
+    def draw_fill(self) -> int:
+        tris = 0
+        for k, (n, _) in enumerate(self.counts):
+            if n:
+                lv = self.levels[k]
+                lv["fill_vao"].render(vertices=lv["fill_indices"], instances=n)
+                tris += n * lv["fill_indices"] // 3
+        return tris
+
+    def draw_lines(self, outlined_only: bool = True) -> int:
+        segs = 0
+        for k, (n, n_lines) in enumerate(self.counts):
+            count = n_lines if outlined_only else n
+            if count:
+                lv = self.levels[k]
+                lv["line_vao"].render(vertices=6 * lv["segments"], instances=count)
+                segs += count * lv["segments"]
+        return segs
+
+    def release(self) -> None:
+        for lv in self.levels:
+            for obj in lv.values():
+                if hasattr(obj, "release"):
+                    obj.release()
+        self.levels = []
+
+
+@dataclass
+class FrameStats:
+    """What the last frame drew and uploaded (for tests, benchmarks and the window's HUD)."""
+
+    tiles: int = 0
+    drawn: int = 0
+    segments: int = 0
+    triangles: int = 0
+    motif_uploads: int = 0
+    instance_uploads: int = 0
+    levels: list[int] = field(default_factory=list)
+
+
+class Renderer:
+    """Draw a motif instanced over the tiles of a tiling, offscreen or into a given framebuffer.
+
+    Parameters
+    ----------
+    size : (int, int)
+        Framebuffer size ``(width, height)`` in pixels.
+    style : Style, optional
+        Default appearance (each :meth:`frame` may pass another).
+    ctx : moderngl.Context, optional
+        An existing context (e.g. a glfw window's ``moderngl.create_context()``); by default the
+        renderer makes its own standalone one (:func:`tiler.context.create_context`).
+    framebuffer : moderngl.Framebuffer, optional
+        Where :meth:`draw` renders by default (e.g. ``ctx.screen``); :meth:`frame` always renders
+        offscreen and reads back.
+
+    Examples
+    --------
+    >>> r = Renderer((512, 512))                                # doctest: +SKIP
+    >>> image = r.frame([curve], tiler.tiles(7, 3, min_size=1 / 256))  # (512, 512, 4) uint8  # doctest: +SKIP
+    """
+
+    def __init__(
+        self,
+        size: tuple[int, int] = (1024, 1024),
+        *,
+        style: Style | None = None,
+        ctx: Any = None,
+        framebuffer: Any = None,
+    ) -> None:
+        w, h = (int(v) for v in size)
+        if w <= 0 or h <= 0:
+            raise ValueError(f"size must be positive (width, height), got {size!r}")
+        self.size = (w, h)
+        self.style = style if style is not None else Style()
+        if ctx is None:
+            from tiler.context import create_context
+
+            ctx = create_context()
+            self._own_ctx = True
+        else:
+            self._own_ctx = False
+        self.ctx = ctx
+        self.target = framebuffer
+        self.stats = FrameStats()
+        self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "composite")}
+        self._disc_vao = ctx.vertex_array(self._progs["disc"], [])
+        self._composite_vao = ctx.vertex_array(self._progs["composite"], [])
+        self._motif = _Layer(ctx, self._progs["line"], self._progs["fill"])
+        self._edges = _Layer(ctx, self._progs["line"], None)
+        self._ring = _Layer(ctx, self._progs["line"], None)
+        self._ring_radius = None
+        self._fbos: dict = {}
+        self._motif_uploads = 0
+        self._instance_uploads = 0
+
+    # ----------------------------------------------------------------- set-up
+    def _program(self, name: str) -> Any:
+        src = shaders.stage_sources(name)
+        return self.ctx.program(vertex_shader=src["VERTEX_SHADER"], fragment_shader=src["FRAGMENT_SHADER"])
+
+    def samples(self, style: Style | None = None) -> int:
+        """The MSAA sample count actually used: ``style.msaa`` clamped to ``ctx.max_samples`` (0 = off)."""
+        want = (style or self.style).msaa
+        if want <= 1:
+            return 0
+        return int(min(want, max(int(self.ctx.max_samples), 1))) if self.ctx.max_samples > 1 else 0
+
+    def _offscreen(self, samples: int) -> tuple[Any, Any]:
+        """(draw framebuffer, read framebuffer) for the current size, cached per sample count."""
+        key = (self.size, samples)
+        if key not in self._fbos:
+            ctx = self.ctx
+            color = ctx.renderbuffer(self.size, 4)
+            plain = ctx.framebuffer(color_attachments=[color])
+            if samples:
+                ms_color = ctx.renderbuffer(self.size, 4, samples=samples)
+                drawn = ctx.framebuffer(color_attachments=[ms_color])
+            else:
+                drawn = plain
+            self._fbos[key] = (drawn, plain)
+        return self._fbos[key]
+
+    def _coverage(self) -> tuple[Any, Any]:
+        """(framebuffer, texture) holding the line layers' coverage, for the current size."""
+        key = (self.size, "coverage")
+        if key not in self._fbos:
+            tex = self.ctx.texture(self.size, 4)
+            self._fbos[key] = (self.ctx.framebuffer(color_attachments=[tex]), tex)
+        return self._fbos[key]
+
+    def resize(self, size: tuple[int, int]) -> None:
+        """Change the framebuffer size (offscreen buffers are rebuilt lazily)."""
+        w, h = (int(v) for v in size)
+        if w <= 0 or h <= 0:
+            raise ValueError(f"size must be positive (width, height), got {size!r}")
+        if (w, h) != self.size:
+            if self._fbos:
+                # never leave a deleted framebuffer bound: moderngl re-binds the current one
+                # after creating the next, which GL refuses (GL_INVALID_OPERATION)
+                (self.ctx.screen or self.ctx.detect_framebuffer(0)).use()
+            for key, (first, second) in self._fbos.items():
+                if key[1] == "coverage":
+                    first.release()
+                    second.release()
+                    continue
+                for fb in {id(first): first, id(second): second}.values():
+                    for att in fb.color_attachments:
+                        att.release()
+                    fb.release()
+            self._fbos = {}
+            self.size = (w, h)
+
+    def geometry(self, style: Style | None = None) -> tuple[float, tuple[float, float]]:
+        """Disc radius and centre in pixels for the current size and ``style.margin_px``."""
+        style = style or self.style
+        w, h = self.size
+        return max(0.5 * min(w, h) - style.margin_px, 1.0), (0.5 * w, 0.5 * h)
+
+    # ----------------------------------------------------------------- drawing
+    def frame(self, motifs: Any, tiles: Any, view: Any = None, style: Style | None = None) -> NDArray[np.uint8]:
+        """Render offscreen and read back.
+
+        Parameters
+        ----------
+        motifs : complex array, list of complex arrays, or object with ``vertices``
+            The motif's closed curve(s) in the central tile's coordinates.
+        tiles : Tiles
+            From the group generator: ``matrices`` (N, 2, 2) SU(1,1), optionally ``reflected``
+            (copy is ``z ↦ g(conj z)``), ``colors`` (palette indices), ``p``/``q`` (for edges).
+        view : (2, 2) complex, optional
+            SU(1,1) view map applied after each tile's map (default identity).
+        style : Style, optional
+            Appearance for this frame (default: the renderer's).
+
+        Returns
+        -------
+        (h, w, 4) uint8 array, RGBA, top row first.
+        """
+        style = style or self.style
+        samples = self.samples(style)
+        drawn, plain = self._offscreen(samples)
+        self.draw(motifs, tiles, view=view, style=style, framebuffer=drawn, flip=True)
+        if samples:
+            self.ctx.copy_framebuffer(plain, drawn)
+        w, h = self.size
+        out = np.empty((h, w, 4), dtype=np.uint8)
+        plain.read_into(out, components=4, alignment=1)
+        return out
+
+    def draw(
+        self,
+        motifs: Any,
+        tiles: Any,
+        view: Any = None,
+        style: Style | None = None,
+        framebuffer: Any = None,
+        flip: bool = False,
+    ) -> FrameStats:
+        """Render into ``framebuffer`` (default: the one given at construction) without read-back.
+
+        ``flip=True`` puts the disc's top at the framebuffer's first row (what :meth:`frame`
+        reads back as the top row); windows want the default ``False``.
+        """
+        style = style or self.style
+        ctx = self.ctx
+        fb = framebuffer if framebuffer is not None else self.target
+        if fb is None:
+            fb = self._offscreen(self.samples(style))[0]
+            flip = True
+        view = _IDENTITY if view is None else np.asarray(view, dtype=np.complex128)
+        if view.shape != (2, 2):
+            raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
+        curves = as_curves(motifs)
+        matrices, reflected, colors = _tile_fields(tiles)
+        if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
+            raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        w, h = self.size
+        radius, center = self.geometry(style)
+
+        fb.use()
+        ctx.viewport = (0, 0, w, h)
+        ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)
+        ctx.enable(ctx.BLEND)
+        ctx.blend_equation = ctx.FUNC_ADD
+        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
+
+        common = {
+            "u_view": (view[0, 0].real, view[0, 0].imag, view[0, 1].real, view[0, 1].imag),
+            "u_center": center,
+            "u_radius": radius,
+            "u_viewport": (float(w), float(h)),
+            "u_flip": -1.0 if flip else 1.0,
+        }
+        palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
+        line, fill, disc_p = self._progs["line"], self._progs["fill"], self._progs["disc"]
+        self._uniforms(disc_p, u_center=center, u_radius=radius, u_background=style.background, u_disc=style.disc_color)
+        self._disc_vao.render(vertices=3)
+
+        stats = FrameStats(tiles=len(matrices))
+        # ---- motif: upload curves when they change, instances when tiles/view/size change
+        key = tuple(c.tobytes() for c in curves)
+        if self._motif.set_curves(curves, key):
+            self._motif_uploads += 1
+        geom = {
+            "disc_px": radius,
+            "center_px": center,
+            "size": self.size,
+            "min_px": style.min_tile_px,
+            "lod_px": style.lod_px,
+            "line_width": style.line_width if style.outlines else 0.0,
+        }
+        tiles_key = (matrices.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
+        if self._motif.set_instances(matrices, reflected, colors, view, geom, tiles_key):
+            self._instance_uploads += 1
+        stats.drawn = int(sum(n for n, _ in self._motif.counts))
+        stats.levels = [n for n, _ in self._motif.counts]
+
+        if style.fill:
+            self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
+            stats.triangles += self._motif.draw_fill()
+            if not (style.outlines and style.line_width > 0):
+                # no outlines: a 1 px rim in each tile's own colour anti-aliases the fills' edges.
+                # (With outlines, the outline covers them; where outlines fade out near the
+                # boundary, fill edges stay aliased unless msaa is on: rims there cost ~60 %.)
+                self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1, u_coverage=0,
+                               u_palette=palette, u_palette_size=len(style.palette))
+                stats.segments += self._motif.draw_lines(outlined_only=False)
+        layers = {
+            "edges": style.edges and style.edge_width > 0,
+            "outlines": style.outlines and style.line_width > 0,
+            "ring": style.boundary and style.boundary_width > 0,
+        }
+        if any(layers.values()):
+            # line layers: coverage only, MAX-blended (overlapping capsules must not darken the
+            # anti-aliased rims), then one composite pass in the layers' colours
+            cov_fbo, cov_tex = self._coverage()
+            cov_fbo.use()
+            ctx.viewport = (0, 0, w, h)
+            cov_fbo.clear(0.0, 0.0, 0.0, 0.0)
+            ctx.blend_equation = ctx.MAX
+            ctx.blend_func = ctx.ONE, ctx.ONE
+            opaque = (0.0, 0.0, 0.0, 1.0)
+            if layers["edges"]:
+                self._uniforms(line, u_channel=(0.0, 1.0, 0.0, 0.0))
+                stats.segments += self._draw_edges(tiles, matrices, view, style, common, geom)
+            if layers["outlines"]:
+                self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0,
+                               u_color=opaque, u_coverage=1, u_channel=(1.0, 0.0, 0.0, 0.0))
+                stats.segments += self._motif.draw_lines(outlined_only=True)
+            if layers["ring"]:
+                self._uniforms(line, u_channel=(0.0, 0.0, 1.0, 0.0))
+                stats.segments += self._draw_ring(radius, style, common)
+            ctx.blend_equation = ctx.FUNC_ADD
+            fb.use()
+            ctx.viewport = (0, 0, w, h)
+            ctx.blend_func = ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
+            cov_tex.use(0)
+            self._uniforms(self._progs["composite"], u_coverage_tex=0, u_line_color=style.line_color,
+                           u_edge_color=style.edge_color, u_ring_color=style.boundary_color)
+            self._composite_vao.render(vertices=3)
+            ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
+        stats.motif_uploads = self._motif_uploads
+        stats.instance_uploads = self._instance_uploads
+        self.stats = stats
+        return stats
+
+    def _draw_edges(self, tiles, matrices, view, style, common, geom) -> int:
+        p, q = getattr(tiles, "p", None), getattr(tiles, "q", None)
+        if p is None or q is None:
+            raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        self._edges.set_curves([tile_boundary(int(p), int(q))], (int(p), int(q)))
+        # one copy per tile: rotated/reflected copies of the motif share their tile's centre
+        centers = getattr(tiles, "centers", None)
+        centers = matrices[:, 0, 1] / matrices[:, 1, 1] if centers is None else np.asarray(centers)
+        keyc = np.round(np.column_stack([centers.real, centers.imag]) * 1e7).astype(np.int64)
+        _, first = np.unique(keyc, axis=0, return_index=True)
+        first = np.sort(first)
+        m = matrices[first]
+        egeom = dict(geom, line_width=style.edge_width)
+        ekey = (m.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
+        self._edges.set_instances(m, np.zeros(len(m), bool), np.zeros(len(m), np.int64), view, egeom, ekey)
+        self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0,
+                       u_color=(0.0, 0.0, 0.0, 1.0), u_coverage=1)
+        return self._edges.draw_lines(outlined_only=True)
+
+    def _draw_ring(self, radius: float, style: Style, common: dict) -> int:
+        n = int(min(max(64, 2 * np.pi * radius / 4.0), 4096))
+        if self._ring_radius != n:
+            ring = np.exp(2j * np.pi * np.arange(n) / n) * (1.0 - 1e-12)
+            self._ring.set_curves([ring], n)
+            self._ring_radius = n
+        if self._ring.instance_key is None:
+            # the ring is drawn by the identity, with constant width: never culled or decimated
+            self._ring.plan = None
+            data = np.array([[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]], dtype=np.float32)
+            _write(self._ring.levels[0]["inst"], data)
+            self._ring.counts = [(1, 1)] + [(0, 0)] * (self._ring.n_levels - 1)
+            self._ring.instance_key = "identity"
+        ring_common = dict(common, u_view=(1.0, 0.0, 0.0, 0.0))
+        self._uniforms(self._progs["line"], **ring_common, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0,
+                       u_color=(0.0, 0.0, 0.0, 1.0), u_coverage=1)
+        return self._ring.draw_lines()
+
+    @staticmethod
+    def _uniforms(prog: Any, **values: Any) -> None:
+        for name, value in values.items():
+            if name not in prog:
+                continue
+            if name == "u_palette":
+                prog[name].write(np.asarray(value, dtype=np.float32).tobytes())
+            else:
+                prog[name].value = value
+
+    def release(self) -> None:
+        """Free the GPU objects (and the context, if the renderer made it)."""
+        for layer in (self._motif, self._edges, self._ring):
+            layer.release()
+        self.resize((1, 1))
+        self._disc_vao.release()
+        self._composite_vao.release()
+        for prog in self._progs.values():
+            prog.release()
+        if self._own_ctx:
+            self.ctx.release()
+
+    def __enter__(self) -> "Renderer":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.release()
