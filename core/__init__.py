@@ -17,6 +17,7 @@ from core.boundary import to_infinity, translate_along
 from core.correspond import correspond
 from core.fit import fit_to_disc, motif_placement, motif_radius, triangle_inradius
 from core.intersect import self_intersections
+from core.network import blend_network
 from core.resample import resample
 from core.svg import load_svg
 
@@ -24,5 +25,5 @@ __all__ = ["disc"]
 __all__ += ["blend", "Blender", "Blend", "BlendError", "invariants", "Invariants", "closure_matrix", "is_closed", "rebuild"]
 __all__ += [
     "shapes", "load_svg", "resample", "correspond", "fit_to_disc", "motif_radius", "motif_placement",
-    "triangle_inradius", "to_infinity", "translate_along", "self_intersections",
+    "triangle_inradius", "to_infinity", "translate_along", "self_intersections", "blend_network",
 ]
