@@ -34,8 +34,6 @@ _LAZY = {
     "run_window": "tiler.window",
     # curves in and out (issue 3)
     "motif_pair": "tiler.motifs",
-    # curves in and out (issue 3)
-    "motif_pair": "tiler.motifs",
 }
 
 
