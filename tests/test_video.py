@@ -198,3 +198,103 @@ def test_sigint_during_encoding_leaves_no_file(tmp_path):
     assert proc.returncode != 0
     assert not path.exists()
     assert leftovers(tmp_path) == []
+
+
+# -- tiler render, end to end ---------------------------------------------------------------------
+
+
+def run_tiler(*args: str, cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run(["tiler", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout)
+
+
+def test_render_png_frames_are_the_timelines_frames(tmp_path):
+    """Every frame of `tiler render --out DIR/` is the offscreen render of that frame's t; reruns are identical."""
+    import imageio.v3 as iio
+
+    from tiler import Renderer
+    from tiler.api import Animation
+    from tiler.scene import Scene
+
+    args = ["render", "--size", "128x96", "--duration", "1", "--fps", "8", "--n", "96"]
+    proc = run_tiler(*args, "--out", "a/", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "wrote a (8 frames, 128x96, 8 fps)" in proc.stdout
+    names = sorted(os.listdir(tmp_path / "a"))
+    assert names == [FRAME_PATTERN.format(k) for k in range(8)]
+    scene = Scene(size=(128, 96), n=96).with_overrides(duration=1.0, fps=8.0)
+    ts = scene.timeline.frame_t()
+    assert ts[0] == 0 and ts.max() == 1.0  # the loop goes all the way to the target and back
+    anim = Animation(scene, scene.size)
+    view = anim.view(0.0)
+    with Renderer(scene.size, style=anim.style) as renderer:
+        for k in (0, 3, 5):
+            expected = renderer.frame(anim.motif(ts[k]), anim.tiles(view), view=view.matrix)
+            np.testing.assert_array_equal(iio.imread(tmp_path / "a" / names[k]), expected)
+    assert np.abs(iio.imread(tmp_path / "a" / names[0]).astype(int) - iio.imread(tmp_path / "a" / names[4])).mean() > 5
+    proc = run_tiler(*args, "--out", "b/", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    for name in names:
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+def test_render_gif_loops(tmp_path):
+    import imageio.v3 as iio
+
+    proc = run_tiler("render", "--size", "96x96", "--duration", "1.2", "--fps", "10", "--n", "64", "--out", "x.gif", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    frames = iio.imread(tmp_path / "x.gif", index=None).astype(int)
+    assert len(frames) == 12
+    # Seamless: the last frame is as close to the first as neighbouring frames are to each other.
+    step = np.mean([np.abs(frames[k + 1] - frames[k]).mean() for k in range(len(frames) - 1)])
+    assert np.abs(frames[-1] - frames[0]).mean() <= 1.5 * step + 1
+    assert leftovers(tmp_path) == []
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--source", "unicorn"], "unknown shape"),
+        (["--p", "4", "--q", "4"], "{4,4} is not a hyperbolic tiling"),
+        (["--source", "missing.svg"], "missing.svg"),
+        (["--out", "nowhere/x.mp4"], "folder 'nowhere' does not exist"),
+        (["--out", "x.avi"], "use a name ending in .mp4 or .gif"),
+        (["--size", "101x100"], "even width and height"),
+        (["--scene", "nope.toml"], "scene file 'nope.toml' does not exist"),
+        (["--hold", "3"], "timeline.hold"),
+    ],
+)
+def test_render_errors_are_one_line_exit_2(tmp_path, args, message):
+    full = ["render", "--out", "x.mp4", *args] if "--out" not in args else ["render", *args]
+    proc = run_tiler(*full, cwd=tmp_path)
+    assert proc.returncode == 2, (proc.stdout, proc.stderr)
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tiler: error: "), proc.stderr
+    assert message in lines[0]
+    assert not any(tmp_path.iterdir())  # nothing written, not even a temporary
+
+
+def test_ctrl_c_during_tiler_render_leaves_no_file(tmp_path):
+    proc = subprocess.Popen(
+        ["tiler", "render", "--size", "320x240", "--duration", "30", "--out", "long.mp4"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        import time
+
+        deadline = time.monotonic() + 60
+        while not leftovers(tmp_path) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert leftovers(tmp_path), "the render never started writing"
+        time.sleep(0.5)  # some frames into the encoder
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, err
+    assert "tiler: interrupted" in err
+    assert not (tmp_path / "long.mp4").exists()
+    assert leftovers(tmp_path) == []
