@@ -4,7 +4,7 @@ The polygon's edges are geodesic arcs. The map ``z ↦ 2z / (1 + |z|²)`` from t
 the Klein disc is a homeomorphism sending geodesics to straight chords, so two geodesic edges
 cross exactly when their Klein images — straight segments — cross. The count is the number of
 pairs of non-adjacent edges that meet (cross or touch), by orientation tests on those segments,
-in blocks to bound memory (O(n²) work, fine for a few thousand vertices).
+with candidate pairs from a sweep in x.
 """
 
 from __future__ import annotations
@@ -27,6 +27,9 @@ def self_intersections(curve: ArrayLike) -> int:
 
     Edge k joins vertex k to vertex k + 1 (the last one closes the polygon); edges sharing a
     vertex are adjacent and not compared. A simple polygon gives 0; a figure eight gives 1.
+    Candidate pairs come from a sweep in x (edges sorted by their left end; a pair is tested only
+    if their x-ranges overlap), so a curve costs about O(n log n + n c) with c the number of edges
+    a vertical line meets, instead of O(n²).
     """
     z = np.asarray(curve, dtype=np.complex128).reshape(-1)
     n = z.size
@@ -34,22 +37,34 @@ def self_intersections(curve: ArrayLike) -> int:
         return 0
     k = 2.0 * z / (1.0 + np.abs(z) ** 2)
     a, b = k, np.roll(k, -1)
-    lo = np.minimum(a.real, b.real), np.minimum(a.imag, b.imag)
-    hi = np.maximum(a.real, b.real), np.maximum(a.imag, b.imag)
+    lox, hix = np.minimum(a.real, b.real), np.maximum(a.real, b.real)
+    loy, hiy = np.minimum(a.imag, b.imag), np.maximum(a.imag, b.imag)
+    order = np.argsort(lox, kind="stable")
+    lo_sorted = lox[order]
+    # for sorted position p, the edges at sorted positions p+1 .. last[p] start within its x-range
+    last = np.searchsorted(lo_sorted, hix[order], side="right") - 1
+    counts = np.maximum(last - np.arange(n), 0)
     count = 0
-    for start in range(0, n, _BLOCK):
-        i = np.arange(start, min(start + _BLOCK, n))[:, None]
-        j = np.arange(n)[None, :]
-        pair = (j > i + 1) & ~((i == 0) & (j == n - 1))
-        # bounding boxes first: most pairs are far apart
-        pair &= (lo[0][i] <= hi[0][j]) & (lo[0][j] <= hi[0][i]) & (lo[1][i] <= hi[1][j]) & (lo[1][j] <= hi[1][i])
-        ii, jj = np.nonzero(pair)
-        if ii.size == 0:
+    starts = np.concatenate(([0], np.cumsum(counts)))
+    for p0 in range(0, n, _BLOCK):
+        p1 = min(p0 + _BLOCK, n)
+        c = counts[p0:p1]
+        total = int(c.sum())
+        if total == 0:
             continue
-        ii = ii + start
-        p1, p2, p3, p4 = a[ii], b[ii], a[jj], b[jj]
-        d1, d2 = _orient(p3, p4, p1), _orient(p3, p4, p2)
-        d3, d4 = _orient(p1, p2, p3), _orient(p1, p2, p4)
+        pos = np.repeat(np.arange(p0, p1), c)
+        offset = np.arange(total) - np.repeat(starts[p0:p1] - starts[p0], c)
+        i = order[pos]
+        j = order[pos + 1 + offset]
+        gap = np.abs(i - j)
+        keep = (gap > 1) & (gap < n - 1)  # not adjacent (edge 0 and edge n-1 share vertex 0)
+        keep &= (loy[i] <= hiy[j]) & (loy[j] <= hiy[i])
+        i, j = i[keep], j[keep]
+        if i.size == 0:
+            continue
+        p1_, p2_, p3_, p4_ = a[i], b[i], a[j], b[j]
+        d1, d2 = _orient(p3_, p4_, p1_), _orient(p3_, p4_, p2_)
+        d3, d4 = _orient(p1_, p2_, p3_), _orient(p1_, p2_, p4_)
         proper = (d1 * d2 < 0) & (d3 * d4 < 0)
         # touching or collinear: an endpoint on the other segment (boxes already overlap)
         touch = ((d1 == 0) | (d2 == 0) | (d3 == 0) | (d4 == 0)) & (d1 * d2 <= 0) & (d3 * d4 <= 0)

@@ -47,3 +47,24 @@ def test_geodesic_not_euclidean_edges():
     assert self_intersections(quad) == 1
     # moved by an isometry the crossing stays
     assert self_intersections(disc.mobius(disc.translation(-0.3j), quad)) == 1
+
+
+def _brute(z: np.ndarray) -> int:
+    """Every pair of non-adjacent edges tested directly (Klein chords), O(n²) Python loop."""
+    n = z.size
+    k = 2 * z / (1 + np.abs(z) ** 2)
+    a, b = k, np.roll(k, -1)
+    count = 0
+    for i in range(n):
+        for j in range(i + 2, n):
+            if i == 0 and j == n - 1:
+                continue
+            count += _euclidean_cross(a[i], b[i], a[j], b[j])
+    return count
+
+
+def test_sweep_matches_all_pairs_on_random_polygons():
+    rng = np.random.default_rng(7)
+    for m in (5, 17, 60):
+        z = 0.9 * (rng.random(m) - 0.5 + 1j * (rng.random(m) - 0.5))
+        assert self_intersections(z) == _brute(z)
