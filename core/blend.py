@@ -69,7 +69,7 @@ def _closure_tolerance(n: int, cmax: float) -> float:
     Rounding in S grows with ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, which for curves near the
     boundary is about the squared ratio of conformal factors across the curve (MATH.md).
     """
-    return max(1e-10, 1e-14 * math.sqrt(n) * cmax)
+    return max(1e-10, 2e-14 * n * cmax)
 
 
 class _Pair:
@@ -160,9 +160,11 @@ class Blender:
     """Blends of one source/target pair at many times, reusing invariants and warm-starting.
 
     ``Blender(source, target, method).at(t)`` equals ``blend(source, target, t, method)`` (to
-    ~1e−12 wherever both converge): a previous solution only serves as the initial guess of
-    Newton's method on the same problem, and a warm start that fails or lands on a different
-    solution than the cold call would falls back to the cold solve.
+    ~1e−12 wherever both converge). A cold blend follows the solution branch from the nearer
+    end (``t = 0`` or ``1``, where ``ε = 0``) to ``t``; the Blender continues along the same
+    branch from the nearest time it has already solved on that side of 1/2, so it reaches the
+    same solution in fewer steps, whatever came before. A warm start that fails falls back to
+    the cold solve.
 
     Parameters
     ----------
@@ -186,13 +188,12 @@ class Blender:
         t = validate.blend_time(t)
         p = self._pair
         res = None
-        if self._solved:
-            near = min(self._solved, key=lambda s: abs(s - t))
+        # continue from the nearest solved time on the same branch (the same side of 1/2)
+        side = [s for s in self._solved if (s <= 0.5) == (t <= 0.5)]
+        if side:
+            near = min(side, key=lambda s: abs(s - t))
             eps, lam = self._solved[near]
-            if near == t:
-                res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t, warm=(eps, lam, t))
-            else:
-                res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t, warm=(eps, lam, near), maxit=12)
+            res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t, warm=(eps, lam, near))
             if not res.converged:
                 res = None
         if res is None:

@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from core.polygon import prefix_products
+from core.polygon import prefix_into
 
 __all__ = ["ClosureResult", "solve", "ANGLE", "CURVATURE"]
 
@@ -62,14 +62,16 @@ def _problem(d0, d1, x0, x1, method, tau, d, delta, w):
 
 
 @njit(cache=True)
-def _evaluate(d, delta, eps, J, U, F):
+def _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F):
     """Closure residual ``F``, its Jacobian ``J`` (3, n) and the su(1,1) coordinates ``U`` (n, 3) of ``Y_k``.
 
-    Returns ``(s1, s2, cmax)``: the entries of S and ``max_k |P_k|²`` (the scale of rounding in S).
+    ``ch, sh = cosh(d/2), sinh(d/2)``; ``theta, pa, pb`` are work arrays. Returns
+    ``(s1, s2, cmax)``: the entries of S and ``max_k |P_k|²`` (the scale of rounding in S).
     """
-    n = d.size
-    theta = delta + eps
-    pa, pb = prefix_products(theta, d)
+    n = delta.size
+    for k in range(n):
+        theta[k] = delta[k] + eps[k]
+    prefix_into(theta, ch, sh, pa, pb)
     s1 = pa[n]
     s2 = pb[n]
     F[0] = s2.real
@@ -261,19 +263,14 @@ def _step(U, w, J, F, s1, s2, eps, lam, exact, R, eps_out, lam_out):
     return np.isfinite(step), step
 
 
-#: switch from the Gauss–Newton model to the exact Hessian below this closure residual
-_NEAR = 1e-2
-
-
 @njit(cache=True)
 def _newton(d, delta, w, eps, lam, maxit, loose):
-    """SQP on the KKT system from ``(eps, lam)`` (updated in place).
+    """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
-    Far from closure (``max |F| > _NEAR``) steps use the objective's Hessian W; nearer, the exact
-    Lagrangian Hessian, for quadratic convergence. An exact step that does not reduce the KKT
-    residual is replaced by a W step. Returns ``(status, iterations, closure_residual)``; a solve
-    fails on a non-finite or singular step, or when the residual stops decreasing. With
-    ``loose`` the tolerance is relaxed (intermediate homotopy points need not be exact).
+    A corrector for path following: it must contract, each step at most half the previous one
+    and no step above ``_JUMP`` radians, so that it converges to the solution the start point
+    lies near rather than wander to another one. Returns ``(status, iterations, residual)``.
+    With ``loose`` the tolerance is relaxed (intermediate homotopy points need not be exact).
     """
     n = d.size
     J = np.empty((3, n))
@@ -282,100 +279,79 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     R = np.empty((n, 4))
     e_new = np.empty(n)
     l_new = np.empty(3)
-    s1, s2, cmax = _evaluate(d, delta, eps, J, U, F)
+    ch = np.cosh(0.5 * d)
+    sh = np.sinh(0.5 * d)
+    theta = np.empty(n)
+    pa = np.empty(n + 1, dtype=np.complex128)
+    pb = np.empty(n + 1, dtype=np.complex128)
+    s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
     rf, rg = _residuals(F, J, w, eps, lam)
-    m = rf + rg
-    best = m
-    worse = 0
     step = np.inf
-    exact_off = 0
     it = 0
     while True:
         # rounding in S grows with |P_k|² along the walk; ask no more than that allows
-        tol_f = 1e-14 + 4.0 * _EPS * np.sqrt(n) * cmax
-        tol_g = 1e-12 * (1.0 + np.max(np.abs(eps)))
+        tol_f = 1e-14 + 1e-14 * n * cmax
+        tol_g = max(1e-12 * (1.0 + np.max(np.abs(eps))), tol_f)
         if loose:
             tol_f = max(tol_f, 1e-9)
             tol_g = max(tol_g, 1e-9)
-        if rf <= tol_f and rg <= tol_g and (loose or step <= 1e-9 or (rf <= 1e-15 and rg <= 1e-15)):
+        if rf <= tol_f and rg <= tol_g and (loose or step <= max(1e-9, tol_g) or (rf <= 1e-15 and rg <= 1e-15)):
             return _OK, it, rf
         if it >= maxit:
             return _FAILED, it, rf
-        exact = rf < _NEAR and exact_off == 0
-        if exact_off > 0:
-            exact_off -= 1
-        ok, step = _step(U, w, J, F, s1, s2, eps, lam, exact, R, e_new, l_new)
+        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, True, R, e_new, l_new)
         it += 1
-        if not ok or step > 4.0:
-            if not exact:
-                return _FAILED, it, rf
-            exact_off = 2
-            continue
-        s1n, s2n, cmaxn = _evaluate(d, delta, e_new, J, U, F)
-        rfn, rgn = _residuals(F, J, w, e_new, l_new)
-        mn = rfn + rgn
-        if exact and not mn < m:
-            # the quadratic model misled us: back to the last point, take a W step next
-            s1, s2, cmax = _evaluate(d, delta, eps, J, U, F)
-            exact_off = 2
-            continue
+        if not ok or new_step > _JUMP or (it > 1 and new_step > 0.5 * step and new_step > 1e-12):
+            if ok and rf <= tol_f and rg <= 10.0 * tol_g:
+                return _OK, it - 1, rf  # at the rounding floor: the steps are noise
+            return _FAILED, it, rf
+        step = new_step
         eps[:] = e_new
         lam[:] = l_new
-        s1, s2, cmax, rf, rg, m = s1n, s2n, cmaxn, rfn, rgn, mn
-        if not np.isfinite(m):
+        s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+        rf, rg = _residuals(F, J, w, eps, lam)
+        if not (np.isfinite(rf) and np.isfinite(rg)):
             return _FAILED, it, rf
-        if m < 0.5 * best:
-            best = m
-            worse = 0
-        else:
-            worse += 1
-            if worse >= 4 and m > 1e-6:
-                return _FAILED, it, rf
+
+
+#: the largest Newton correction (radians, any ε_k) a path-following corrector may take
+_JUMP = 0.5
 
 
 @njit(cache=True)
 def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
-    """Close the polygon at time ``t``, starting from a solution ``(eps, lam)`` at ``tau0``.
-
-    First a direct Newton solve at ``t``; if that fails, continuation from ``tau0`` to ``t``
-    with adaptive steps. Returns ``(status, iterations, closure_residual)``; ``eps`` and ``lam``
-    hold the solution on success.
+    """Close the polygon at time ``t`` by following the solution from ``tau0`` (where ``(eps, lam)``
+    solves the problem) to ``t``: adaptive steps in τ, a secant predictor and a contracting Newton
+    corrector. From an end (``ε = 0`` solves ``t = 0`` and ``t = 1`` exactly) this defines the
+    solution branch; starting from any point of that branch reaches the same solution.
+    Returns ``(status, iterations, closure_residual)``; ``eps`` and ``lam`` hold the solution.
     """
     n = d0.size
     d = np.empty(n)
     delta = np.empty(n)
     w = np.empty(n)
-    e_start = eps.copy()
-    l_start = lam.copy()
-    _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, False)
-    if status == _OK:
-        return status, iters, rf
-    total = iters
-    # continuation from tau0, where (e_start, l_start) solves the problem
     tau = tau0
-    e_cur = e_start.copy()
-    l_cur = l_start.copy()
-    e_prev = e_start.copy()
-    l_prev = l_start.copy()
+    e_cur = eps.copy()
+    l_cur = lam.copy()
+    e_prev = eps.copy()
+    l_prev = lam.copy()
     h_prev = 0.0
-    h = 0.5 * (t - tau0)
+    h = t - tau0
+    total = 0
+    rf = np.inf
     while True:
-        if abs(h) < 1e-6 or total > 40 * maxit:
-            return _FAILED, total, rf
         tau_new = tau + h
-        last = (h > 0 and tau_new >= t) or (h < 0 and tau_new <= t)
+        last = (h >= 0 and tau_new >= t) or (h < 0 and tau_new <= t)
         if last:
             tau_new = t
             h = t - tau
-        # secant predictor from the last two accepted points
         r = h / h_prev if h_prev != 0.0 else 0.0
         for k in range(n):
             eps[k] = e_cur[k] + r * (e_cur[k] - e_prev[k])
         for i in range(3):
             lam[i] = l_cur[i] + r * (l_cur[i] - l_prev[i])
         _problem(d0, d1, x0, x1, method, tau_new, d, delta, w)
-        status, iters, rf = _newton(d, delta, w, eps, lam, 12, not last)
+        status, iters, rf = _newton(d, delta, w, eps, lam, maxit, not last)
         total += iters
         if status == _OK:
             if last:
@@ -386,10 +362,14 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
             l_cur[:] = lam
             h_prev = h
             tau = tau_new
-            if iters <= 4:
+            if iters <= 3:
                 h *= 2.0
+            elif iters >= 6:
+                h *= 0.7
         else:
             h *= 0.5
+            if abs(h) < 1e-7 or total > 600:
+                return _FAILED, total, rf
 
 
 @dataclass(frozen=True)
@@ -438,7 +418,7 @@ def solve(
     method: int,
     t: float,
     warm: tuple[NDArray[np.float64], NDArray[np.float64], float] | None = None,
-    maxit: int = 30,
+    maxit: int = 10,
 ) -> ClosureResult:
     """Solve eqs. 21–22 at time ``t``.
 
@@ -453,8 +433,10 @@ def solve(
     t : float
         Blend time in [0, 1].
     warm : (eps, lam, tau) or None
-        A solution at another time ``tau`` to start from; ``None`` starts cold from ``ε = 0``
-        and continues from the nearer end, ``t = 0`` or ``t = 1``, if a direct solve fails.
+        A solution at another time ``tau`` of the same branch to continue from; ``None``
+        continues from the nearer end, ``t = 0`` or ``t = 1`` (``ε = 0`` there).
+    maxit : int
+        Newton iterations allowed per continuation step.
     """
     n = d0.size
     if warm is None:

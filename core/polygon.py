@@ -122,7 +122,28 @@ def start_direction(z: ArrayLike) -> float:
 
 
 @njit(cache=True)
-def prefix_products(theta: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def prefix_into(theta, ch, sh, pa, pb):
+    """Prefix products ``P_k = M_0 … M_{k−1}``, ``M_k = R(θ_k) L(d_k)``, written into ``pa, pb``.
+
+    ``ch, sh`` are ``cosh(d_k / 2), sinh(d_k / 2)``; ``pa, pb`` (length n + 1) receive the pairs
+    ``(a_k, b_k)`` of ``P_k``, with ``P_0 = I`` and ``P_n = S``.
+    """
+    n = theta.size
+    a = 1.0 + 0.0j
+    b = 0.0 + 0.0j
+    pa[0] = a
+    pb[0] = b
+    for k in range(n):
+        r = complex(np.cos(0.5 * theta[k]), np.sin(0.5 * theta[k]))
+        ma = r * ch[k]
+        mb = r * sh[k]
+        a, b = a * ma + b * np.conj(mb), a * mb + b * np.conj(ma)
+        pa[k + 1] = a
+        pb[k + 1] = b
+
+
+@njit(cache=True)
+def prefix_products(theta, lengths):
     """Prefix products ``P_k = M_0 … M_{k−1}``, ``M_k = R(θ_k) L(d_k)``, as pairs ``(a_k, b_k)``.
 
     Returns two complex arrays of length n + 1; ``P_0 = I`` and ``P_n = S``.
@@ -130,17 +151,7 @@ def prefix_products(theta: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray,
     n = theta.size
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
-    a = 1.0 + 0.0j
-    b = 0.0 + 0.0j
-    pa[0] = a
-    pb[0] = b
-    for k in range(n):
-        r = np.exp(0.5j * theta[k])
-        ma = r * np.cosh(0.5 * lengths[k])
-        mb = r * np.sinh(0.5 * lengths[k])
-        a, b = a * ma + b * np.conj(mb), a * mb + b * np.conj(ma)
-        pa[k + 1] = a
-        pb[k + 1] = b
+    prefix_into(theta, np.cosh(0.5 * lengths), np.sinh(0.5 * lengths), pa, pb)
     return pa, pb
 
 

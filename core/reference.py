@@ -57,7 +57,7 @@ def solve(d0, d1, x0, x1, method: int, t: float, maxiter: int = 500, tol: float 
         jac=True,
         method="SLSQP",
         constraints=[{"type": "eq", "fun": constraints}],
-        options={"ftol": 1e-16, "maxiter": maxiter},
+        options={"ftol": 1e-13, "maxiter": maxiter},
     )
     eps = np.asarray(res.x, dtype=np.float64)
     resid = float(np.max(np.abs(constraints(eps))))
