@@ -158,3 +158,19 @@ def test_shapes_command(capsys):
     assert set(rows) == set(shapes.names())
     assert rows["star"].split()[1] == "10"
     assert shapes.describe("bat") in rows["bat"]
+
+
+@pytest.mark.parametrize("symmetry", ["tile", "kaleidoscope"])
+def test_motif_pair_places_motifs_in_their_region(symmetry):
+    from core.correspond import signed_area
+
+    src, tgt = motif_pair("wolf", "heart", n=80, p=5, q=4, symmetry=symmetry)
+    centre, radius = motif_placement(5, 4, symmetry)
+    for z in (*src, *tgt):
+        assert z.shape == (80,) and signed_area(z) > 0
+        r = disc.dist(centre, z)
+        assert r.max() <= FILL * radius + 1e-9
+        assert r.max() >= FILL * radius - 0.02  # the farthest point sits on the circle (to the resampling)
+    # without a tiling: the shapes' default size about 0
+    (free,), _ = motif_pair("wolf", "heart", n=80)
+    assert disc.dist(0, free).max() == pytest.approx(shapes.DEFAULT_RADIUS, abs=0.05)
