@@ -55,6 +55,10 @@ def test_mp4_frames_read_back(tmp_path):
         assert background.mean() < 3, k
         square = frames[k, 18:30, 4 * k + 2 : 4 * k + 14].astype(int)
         assert square.min() > 200, k
+    # The finished file has the usual permissions, not the temporary file's private 0600.
+    mask = os.umask(0)
+    os.umask(mask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~mask
     meta = iio.immeta(path, plugin="pyav")
     assert meta["codec"] == "h264"
     assert abs(meta["fps"] - 24) < 1e-6

@@ -270,11 +270,14 @@ def save_png(image: np.ndarray, path: str | os.PathLike) -> Path:
     """Write an RGBA/RGB uint8 image as PNG atomically (temporary file beside it, then rename)."""
     import imageio.v3 as iio
 
+    from tiler.video import usual_permissions
+
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent if str(path.parent) else ".")
     os.close(fd)
     try:
         iio.imwrite(tmp, np.ascontiguousarray(image), extension=".png")
+        usual_permissions(tmp)
         os.replace(tmp, path)
     except BaseException:
         try:

@@ -190,6 +190,9 @@ def save_scene(scene: Scene, path: str | os.PathLike) -> Path:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
             fh.write(text)
+        from tiler.video import usual_permissions
+
+        usual_permissions(tmp)
         os.replace(tmp, path)
     except BaseException:
         try:

@@ -27,7 +27,7 @@ from typing import Iterable, Literal
 
 import numpy as np
 
-__all__ = ["VideoWriter", "check_output", "output_kind", "write_video", "FRAME_PATTERN"]
+__all__ = ["VideoWriter", "check_output", "output_kind", "write_video", "usual_permissions", "FRAME_PATTERN"]
 
 Kind = Literal["mp4", "gif", "png"]
 
@@ -94,6 +94,16 @@ def check_output(path: str | os.PathLike, size: tuple[int, int] | None = None) -
     os.close(fd)
     os.unlink(probe)
     return target, kind
+
+
+def usual_permissions(path: str | os.PathLike) -> None:
+    """Give a temporary file or folder the permissions a newly created one would have (umask applied).
+
+    ``tempfile`` makes them private (0600 / 0700); the finished output should not be.
+    """
+    mask = os.umask(0)
+    os.umask(mask)
+    os.chmod(path, (0o777 if os.path.isdir(path) else 0o666) & ~mask)
 
 
 def _is_frame_name(name: str) -> bool:
@@ -269,6 +279,7 @@ class VideoWriter:
                 codec="gif",
                 quality=None,
                 macro_block_size=1,
+                ffmpeg_log_level="error",  # palettegen reports every duplicate colour as a warning
                 output_params=[
                     "-filter_complex",
                     "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=bayer:bayer_scale=4",
@@ -297,6 +308,7 @@ class VideoWriter:
     # -- files --------------------------------------------------------------------------------
 
     def _commit(self) -> None:
+        usual_permissions(self._tmp)
         if self.kind != "png":
             os.replace(self._tmp, self.target)
             return

@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Regenerate the README's gallery: PNG stills and one looping GIF in docs/, all rendered by the tool.
+
+    python3 scripts/gallery.py            # writes docs/gallery-*.png and docs/gallery-loop.gif
+    python3 scripts/gallery.py --out-dir /tmp/gallery
+
+Each picture is a scene (the same keys as a ``--scene`` file), rendered through the public API
+(:func:`tiler.render_still`, :func:`tiler.render_video`), so the gallery shows exactly what the
+commands produce.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+#: file name -> (scene, caption). Stills at 640x640, t given per scene.
+STILLS = {
+    "gallery-bat-butterfly.png": (
+        {"source": "bat", "target": "butterfly", "p": 7, "q": 3, "t": 0.5},
+        "bat → butterfly, t = 0.5, {7,3}, Algorithm 1 (angles)",
+    ),
+    "gallery-heart-star.png": (
+        {"source": "heart", "target": "star", "p": 5, "q": 4, "symmetry": "rotation", "t": 0.5},
+        "heart → star, t = 0.5, {5,4}, rotation symmetry",
+    ),
+    "gallery-fish-bird.png": (
+        {"source": "fish", "target": "bird", "p": 4, "q": 5, "symmetry": "kaleidoscope", "t": 0.4, "method": "curvature"},
+        "fish → bird, t = 0.4, {4,5}, kaleidoscope, Algorithm 2 (curvature)",
+    ),
+    "gallery-wolf-flower.png": (
+        {"source": "wolf", "target": "flower", "p": 8, "q": 3, "t": 0.6, "style": {"edges": True}},
+        "wolf → flower, t = 0.6, {8,3}, with the tiling's edges",
+    ),
+}
+
+#: The GIF: one ping-pong loop, small enough for a README.
+GIF = (
+    "gallery-loop.gif",
+    {"source": "bat", "target": "butterfly", "p": 7, "q": 3, "size": "320x320",
+     "timeline": {"duration": 3.0, "fps": 15, "hold": 0.3}},
+    "bat → butterfly → bat, one seamless loop (3 s, 15 fps)",
+)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out-dir", default=str(ROOT / "docs"), help="where to write (default: docs/)")
+    parser.add_argument("--size", default="640x640", help="size of the stills (default: 640x640)")
+    args = parser.parse_args(argv)
+
+    import tiler
+
+    out = Path(args.out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    for name, (data, caption) in STILLS.items():
+        start = time.perf_counter()
+        scene = tiler.Scene.from_dict({**data, "size": args.size})
+        tiler.render_still(scene, out / name)
+        print(f"wrote {out / name}  ({caption}; {time.perf_counter() - start:.1f} s)")
+    name, data, caption = GIF
+    report = tiler.render_video(tiler.Scene.from_dict(data), out / name, progress=False)
+    print(f"wrote {out / name}  ({caption}; {report.frames} frames, {report.seconds:.1f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
