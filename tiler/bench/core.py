@@ -1,0 +1,123 @@
+"""``tiler bench core``: the closing solver's speed and convergence (issue 2).
+
+Median time of one cold ``core.blend`` (validation, invariants, solve, rebuild) at n = 353,
+529, 2000 and 10,000 for both methods on core's benchmark pairs (core.examples: a smooth
+ellipse → blob and a sharp star → heart), SLSQP in the same run at n = 101 (and 353 with
+``--full``) with the speed ratio, and the share of t = 0, 0.05, …, 1 at which each method
+converged, cold and in a Blender sweep. JIT compilation is excluded by a warm-up call.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from tiler.options import add_json_option
+
+SIZES = (353, 529, 2000, 10000)
+METHODS = ("angle", "curvature")
+TIMED_T = (0.25, 0.5, 0.75)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser("core", help="closing solver: time per blend, SLSQP ratio, convergence")
+    add_json_option(parser)
+    parser.add_argument("--full", action="store_true", help="also time SLSQP at n = 353 (minutes)")
+    parser.add_argument("--repeat", type=int, default=7, metavar="R", help="timed repetitions per point (default: 7)")
+    parser.set_defaults(func=run)
+
+
+def _median_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    times.sort()
+    return times[len(times) // 2]
+
+
+def run(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    import core
+    from core import examples
+
+    repeat = max(1, args.repeat)
+    ts = [round(0.05 * i, 2) for i in range(21)]
+    z0, z1 = examples.pair("star-heart", 64)
+    for m in METHODS:  # warm-up: JIT compile (cached on disk after the first run)
+        core.blend(z0, z1, 0.5, method=m)
+        core.Blender(z0, z1, method=m).at(0.5)
+
+    timing = []
+    for n in SIZES:
+        for name in examples.PAIRS:
+            z0, z1 = examples.pair(name, n)
+            for m in METHODS:
+                per_t = [_median_time(lambda: core.blend(z0, z1, t, method=m), repeat) for t in TIMED_T]
+                its = [core.blend(z0, z1, t, method=m).iterations for t in TIMED_T]
+                timing.append({"n": n, "pair": name, "method": m, "median_ms": 1e3 * float(np.median(per_t)),
+                               "max_ms": 1e3 * max(per_t), "iterations": its})
+
+    convergence = []
+    for n in (353, 529, 2000):
+        for name in examples.PAIRS:
+            z0, z1 = examples.pair(name, n)
+            for m in METHODS:
+                cold_ok = 0
+                cold = {}
+                for t in ts:
+                    try:
+                        cold[t] = core.blend(z0, z1, t, method=m)
+                        cold_ok += 1
+                    except core.BlendError:
+                        pass
+                blender = core.Blender(z0, z1, method=m)
+                sweep_ok = 0
+                dev = 0.0
+                t0 = time.perf_counter()
+                for t in ts:
+                    try:
+                        b = blender.at(t)
+                        sweep_ok += 1
+                        if t in cold:
+                            dev = max(dev, float(np.max(np.abs(b.vertices - cold[t].vertices))))
+                    except core.BlendError:
+                        pass
+                sweep_ms = 1e3 * (time.perf_counter() - t0) / len(ts)
+                convergence.append({"n": n, "pair": name, "method": m, "cold": cold_ok / len(ts),
+                                    "sweep": sweep_ok / len(ts), "sweep_ms_per_frame": sweep_ms,
+                                    "max_sweep_vs_cold": dev})
+
+    reference = []
+    for n in (101, 353) if args.full else (101,):
+        z0, z1 = examples.pair("star-heart", n)
+        t0 = time.perf_counter()
+        ref = core.blend(z0, z1, 0.5, method="curvature", solver="slsqp")
+        slow = time.perf_counter() - t0
+        fast = _median_time(lambda: core.blend(z0, z1, 0.5, method="curvature"), max(repeat, 21))
+        mine = core.blend(z0, z1, 0.5, method="curvature")
+        reference.append({"n": n, "pair": "star-heart", "method": "curvature", "t": 0.5, "slsqp_s": slow,
+                          "slsqp_iterations": ref.iterations, "sqp_ms": 1e3 * fast, "ratio": slow / fast,
+                          "objective_rel_diff": abs(mine.objective / ref.objective - 1)})
+
+    result = {"timing": timing, "reference": reference, "convergence": convergence}
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    print("cold blend (validate + invariants + solve + rebuild), median over t = 0.25, 0.5, 0.75")
+    print(f"{'n':>6} {'pair':<13} {'method':<10} {'median ms':>10} {'max ms':>8}  iterations")
+    for r in timing:
+        print(f"{r['n']:>6} {r['pair']:<13} {r['method']:<10} {r['median_ms']:>10.3f} {r['max_ms']:>8.3f}  {r['iterations']}")
+    print("\nSLSQP reference (scipy, finite-difference constraint Jacobian), same run")
+    for r in reference:
+        print(f"  n = {r['n']} ({r['pair']}, {r['method']}, t = 0.5): SLSQP {r['slsqp_s']:.2f} s, sqp {r['sqp_ms']:.3f} ms, ratio {r['ratio']:,.0f}x, "
+              f"objective rel. diff {r['objective_rel_diff']:.1e}")
+    print("\nconvergence at t = 0, 0.05, ..., 1 (share of 21)")
+    print(f"{'n':>6} {'pair':<13} {'method':<10} {'cold':>6} {'sweep':>6} {'sweep ms/frame':>15} {'max |sweep-cold|':>17}")
+    for r in convergence:
+        print(f"{r['n']:>6} {r['pair']:<13} {r['method']:<10} {100 * r['cold']:>5.0f}% {100 * r['sweep']:>5.0f}% "
+              f"{r['sweep_ms_per_frame']:>15.3f} {r['max_sweep_vs_cold']:>17.1e}")
+    return 0
