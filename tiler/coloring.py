@@ -39,13 +39,26 @@ class Quotient:
     n_colors: int
     color_of: np.ndarray
 
-    def colors(self, m00: np.ndarray, m10: np.ndarray) -> np.ndarray:
-        """Colours of tiles whose images ``φ(g)`` have first column ``(m00, m10)`` (point ``φ(g)·∞``)."""
+    def points(self, m00: np.ndarray, m10: np.ndarray) -> np.ndarray:
+        """Points ``φ(g)·∞`` of P¹(F_ℓ) (index ℓ = ∞) for images with first column ``(m00, m10)``."""
         ell = self.prime
         inv = _inverses(ell)
         m10 = np.asarray(m10, dtype=np.int64)
-        point = np.where(m10 == 0, ell, (np.asarray(m00, dtype=np.int64) * inv[m10]) % ell)
-        return self.color_of[point]
+        return np.where(m10 == 0, ell, (np.asarray(m00, dtype=np.int64) * inv[m10]) % ell)
+
+    def colors(self, m00: np.ndarray, m10: np.ndarray) -> np.ndarray:
+        """Colours of tiles whose images ``φ(g)`` have first column ``(m00, m10)``."""
+        return self.color_of[self.points(m00, m10)]
+
+
+    def permutation(self, m) -> np.ndarray:
+        """The permutation of P¹(F_ℓ) (indices 0..ℓ, ℓ = ∞) induced by the matrix m (4 ints)."""
+        ell = self.prime
+        m0, m1, m2, m3 = (int(v) % ell for v in m)
+        pt = np.arange(ell + 1, dtype=np.int64)
+        num = np.where(pt == ell, m0, (m0 * pt + m1) % ell)
+        den = np.where(pt == ell, m2, (m2 * pt + m3) % ell)
+        return np.where(den == 0, ell, num * _inverses(ell)[den] % ell)
 
 
 def _mat_mul(a, b, ell):

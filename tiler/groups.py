@@ -1,32 +1,23 @@
 """The {p,q} group generator: one SU(1,1) matrix per tile, ring by ring, vectorized, culled to the pixel.
 
-Construction (no deduplication).  Ring 0 is the central tile (the regular p-gon centred at 0 with
-vertex 0 on the positive real axis); ring n + 1 is every tile sharing a vertex with rings 0..n (the
-"vertex layers" hypertiling also uses).  The boundary of rings 0..n is kept as a counterclockwise
-cycle of vertices, each with the number ``c`` of tiles already placed around it and one of those
-tiles (the one holding the incoming boundary edge).  The ``q − c`` missing tiles around a vertex
-are that tile times powers of the rotation about the vertex; runs of vertices with ``q − c = 1``
-share one tile.  Every tile of the next ring is produced exactly once, so the only per-tile work is
-one 2×2 complex product (and one mod-ℓ integer product for the colouring, see
-:mod:`tiler.coloring`).
-
-Which rotation a tile's matrix carries: ``matrices[i]`` maps the central tile's vertex 0 to tile
-i's *attaching vertex* — the last (most counterclockwise, seen from the ring's centre) vertex it
-shares with the previous ring — and vertex 1 to the vertex before it along the previous ring's
-boundary, so a motif's "vertex 0" side always faces the ring's centre.  The central tile (or, with
-a view, the tile under the view centre) carries the identity (resp. its own recentring matrix).
+:func:`tiles` selects tiles around the view centre from the ring program of :mod:`tiler.rings`
+(no deduplication: every tile is produced once) and returns their matrices, centres, rings and
+colours (:mod:`tiler.coloring`).  Which of a tile's p rotations its matrix carries: vertex 0 of the
+central tile goes to the tile's attaching vertex, the last one it shares with the previous ring
+(see :mod:`tiler.rings`), so a motif's vertex-0 side faces the ring's centre.  With a view, ring 0
+is the tile under the view centre and carries the matrix :func:`locate` finds for it.
 """
 
 from __future__ import annotations
 
-import cmath
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-from core.regular import circumradius, half_edge, inradius, validate_pq
 from tiler.coloring import quotient
+from tiler.rings import generators, imul, program, sector_matrices
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
 
@@ -34,8 +25,6 @@ SYMMETRIES = ("tile", "rotation", "kaleidoscope")
 
 #: Refuse requests whose tiles would lie where float64 can no longer tell centres apart.
 MAX_RADIUS = 30.0
-#: Refuse requests that would generate more tiles than this (pass max_tiles to bound the work).
-MAX_GENERATED = 30_000_000
 
 
 @dataclass(frozen=True)
@@ -44,25 +33,30 @@ class Tiles:
 
     Attributes
     ----------
+    a, b : complex ndarray (N,)
+        First row of each copy's SU(1,1) matrix ``g = [[a, b], [conj b, conj a]]``,
+        ``|a|² − |b|² = 1``; the copy is ``z ↦ g(z)``, or ``z ↦ g(conj z)`` where ``reflected``.
+        The view is *not* included; apply it when drawing.
     matrices : complex ndarray (N, 2, 2)
-        ``[[a, b], [conj b, conj a]]`` with ``|a|² − |b|² = 1``: the copy is ``z ↦ g(z)``, or
-        ``z ↦ g(conj z)`` where ``reflected``.  The view is *not* included; apply it when drawing.
+        The same matrices in full (built on first access).
     centers : complex ndarray (N,)
-        Centre of the tile the copy lies in (``g(0)``), without the view.
-    depth : int ndarray (N,)
-        Ring index of that tile, counted from the tile containing the view centre (ring 0).
+        Centre of the tile the copy lies in (``T(0)``), without the view.
+    depth : int32 ndarray (N,)
+        Ring index of that tile, counted from the tile containing the view centre (ring 0); ring
+        n + 1 is every tile sharing a vertex with rings 0..n.
     reflected : bool ndarray (N,)
         True for the orientation-reversing copies of the kaleidoscope mode.
-    colors : int ndarray (N,)
+    colors : int32 ndarray (N,)
         Colour of the tile the copy lies in, ``0 .. n_colors − 1``; tiles sharing an edge always
         differ, and the colour belongs to the tile itself (it does not change with the view or when
-        the tiling is regenerated around another tile).  Two colours (a checkerboard) when q is
-        even; see :mod:`tiler.coloring` for odd q.
-    copy : int ndarray (N,)
-        Which of the p rotations of the tile the copy is: ``g = T R(2π·copy/p)`` with ``T`` the
-        tile's matrix (always 0 in ``tile`` mode).
-    tile : int ndarray (N,)
-        Index of the tile the copy lies in (copies of one tile are consecutive).
+        the tiling is regenerated around another tile).  A checkerboard (2 colours) when q is even;
+        see :mod:`tiler.coloring` for odd q.  The central tile has colour 0.
+    copy : int32 ndarray (N,)
+        Which rotation of the tile the copy is: ``g = T R(2π·copy/p)``, ``T`` the tile's matrix
+        (always 0 in ``tile`` mode).
+    tile : int32 ndarray (N,)
+        Index of the tile the copy lies in (copies of one tile are consecutive: the p rotations,
+        then in kaleidoscope mode the same p reflected).
     p, q : int
     symmetry : str
     n_colors : int
@@ -70,7 +64,8 @@ class Tiles:
         The view the selection was made for (identity if none was given).
     """
 
-    matrices: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
     centers: np.ndarray
     depth: np.ndarray
     reflected: np.ndarray
@@ -84,115 +79,17 @@ class Tiles:
     view: np.ndarray = field(repr=False)
 
     def __len__(self) -> int:
-        return len(self.centers)
+        return len(self.a)
 
-    @property
-    def a(self) -> np.ndarray:
-        """``a`` entries of the matrices (N,)."""
-        return self.matrices[:, 0, 0]
-
-    @property
-    def b(self) -> np.ndarray:
-        """``b`` entries of the matrices (N,)."""
-        return self.matrices[:, 0, 1]
-
-
-# --------------------------------------------------------------------------------------------
-# generators
-
-
-@dataclass(frozen=True)
-class Generators:
-    """Fixed matrices of the {p,q} group (as ``(a, b)`` pairs) and their images in the colouring quotient.
-
-    ``rot[k]`` = R(2πk/p) (about 0).  ``pivot`` = rotation about vertex 0 by 2π/q, in the
-    direction that takes vertex 1 to vertex p − 1; then R(2π/p)·pivot is a half-turn.
-    ``step_a[s, j], step_b[s, j]`` = R(2πs/p)·pivot^j for j = 0 .. q − 1.
-    ``step_phi[s, j]`` = its image (4 ints mod ℓ).
-    """
-
-    p: int
-    q: int
-    rot: np.ndarray
-    pivot: tuple[complex, complex]
-    step_a: np.ndarray
-    step_b: np.ndarray
-    step_phi: np.ndarray
-    vertices: np.ndarray
-    R: float
-    rho: float
-    half: float
-
-
-def _mul(a1, b1, a2, b2):
-    """(a1, b1)·(a2, b2) for SU(1,1) matrices stored as their first rows."""
-    return a1 * a2 + b1 * np.conj(b2), a1 * b2 + b1 * np.conj(a2)
-
-
-_GEN_CACHE: dict[tuple[int, int], Generators] = {}
-
-
-def generators(p: int, q: int) -> Generators:
-    """The {p,q} generator tables (validated, cached)."""
-    p, q = validate_pq(p, q)
-    g = _GEN_CACHE.get((p, q))
-    if g is not None:
-        return g
-    R, rho, half = circumradius(p, q), inradius(p, q), half_edge(p, q)
-    r = math.tanh(0.5 * R)
-    vertices = r * np.exp(2j * np.pi * np.arange(p) / p)
-    rot = np.exp(1j * np.pi * np.arange(p) / p)  # a of R(2πk/p); b = 0
-    # rotation about vertex 0 (real, = r): T_r R(θ) T_r⁻¹, T_r = (1/√(1−r²)) [[1, r], [r, 1]]
-    s = 1.0 / math.sqrt((1 - r) * (1 + r))
-    best = None
-    for sign in (1, -1):
-        e = cmath.exp(0.5j * sign * 2 * math.pi / q)
-        # T R T⁻¹ first row: a = s²(e − r² conj e), b = s² r (conj e − e)
-        a = s * s * (e - r * r * e.conjugate())
-        b = s * s * r * (e.conjugate() - e)
-        img = (a * vertices[1] + b) / (b.conjugate() * vertices[1] + a.conjugate())
-        err = abs(img - vertices[-1])
-        if best is None or err < best[0]:
-            best = (err, sign, a, b)
-    _, sign, pa, pb = best
-    # powers pivot^j, j = 0..q-1, in closed form: rotation by 2πj/q about vertex 0
-    e = np.exp(0.5j * sign * 2 * np.pi * np.arange(q) / q)
-    pja = s * s * (e - r * r * np.conj(e))
-    pjb = s * s * r * (np.conj(e) - e)
-    step_a = rot[:, None] * pja[None, :]
-    step_b = rot[:, None] * pjb[None, :]
-    Q = quotient(p, q)
-    ell = Q.prime
-    X, Y = Q.X, Q.Y
-    powX = [(1, 0, 0, 1)]
-    for _ in range(p - 1):
-        powX.append(_imul(powX[-1], X, ell))
-    powY = [(1, 0, 0, 1)]
-    for _ in range(q - 1):
-        powY.append(_imul(powY[-1], Y, ell))
-    step_phi = np.array([[_imul(powX[si], powY[ji], ell) for ji in range(q)] for si in range(p)], dtype=np.int64)
-    g = Generators(p, q, rot, (pa, pb), step_a, step_b, step_phi, vertices, R, rho, half)
-    _GEN_CACHE[(p, q)] = g
-    return g
-
-
-def _imul(m, n, ell):
-    return (
-        (m[0] * n[0] + m[1] * n[2]) % ell,
-        (m[0] * n[1] + m[1] * n[3]) % ell,
-        (m[2] * n[0] + m[3] * n[2]) % ell,
-        (m[2] * n[1] + m[3] * n[3]) % ell,
-    )
-
-
-def _phi_mul(f, step, ell):
-    """Products of mod-ℓ matrices stored as (n, 4) int arrays."""
-    out = np.empty_like(f)
-    out[:, 0] = (f[:, 0] * step[:, 0] + f[:, 1] * step[:, 2]) % ell
-    out[:, 1] = (f[:, 0] * step[:, 1] + f[:, 1] * step[:, 3]) % ell
-    out[:, 2] = (f[:, 2] * step[:, 0] + f[:, 3] * step[:, 2]) % ell
-    out[:, 3] = (f[:, 2] * step[:, 1] + f[:, 3] * step[:, 3]) % ell
-    return out
+    @cached_property
+    def matrices(self) -> np.ndarray:
+        """The SU(1,1) matrices, complex (N, 2, 2)."""
+        m = np.empty((len(self.a), 2, 2), dtype=complex)
+        m[:, 0, 0] = self.a
+        m[:, 0, 1] = self.b
+        m[:, 1, 0] = np.conj(self.b)
+        m[:, 1, 1] = np.conj(self.a)
+        return m
 
 
 # --------------------------------------------------------------------------------------------
@@ -224,7 +121,7 @@ def locate(p: int, q: int, z: complex, max_steps: int = 100_000) -> tuple[comple
         n = abs(a) ** 2 - abs(b) ** 2
         if n > 0:
             a, b = a / math.sqrt(n), b / math.sqrt(n)
-        phi = _imul(phi, tuple(int(v) for v in g.step_phi[k, 1]), ell)
+        phi = imul(phi, tuple(int(v) for v in g.step_phi[k, 1]), ell)
         # w ← step⁻¹(w)
         w = (sa.conjugate() * w - sb) / (-sb.conjugate() * w + sa)
     raise ValueError(f"could not locate the tile under {z!r} within {max_steps} steps")
@@ -258,92 +155,69 @@ def _min_size_radius(min_size: float, R: float) -> float:
     return math.log((1 + x) ** 2 / one_minus_x2)
 
 
-def _rings(g: Generators, c: complex, radius: float | None, max_tiles: int | None):
-    """Generate rings around the central tile until the stopping rule; return per-tile arrays.
+def _nearest_k(d: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the k smallest values of d, ties by index, in (d, index) order."""
+    if k >= len(d):
+        return np.lexsort((np.arange(len(d)), d))
+    thr = np.partition(d, k - 1)[k - 1]
+    cand = np.flatnonzero(d <= thr)
+    return cand[np.lexsort((cand, d[cand]))[:k]]
 
-    c is the view centre in the central tile's frame (inside the central tile).  Returns
-    (a, b, phi, depth, dist) with the tiles in ring order.
+
+def _nearest_in_ring(g, sector: tuple[np.ndarray, np.ndarray], c: complex, k: int) -> np.ndarray:
+    """(p, m) mask of the k tiles of a ring nearest the view centre c (ties: by sector, then order).
+
+    With c = 0 the p sectors are congruent, so the order of sector 0 decides: the nearest k//p
+    tiles of sector 0 in every sector, and the next one in the first k % p sectors.
     """
-    p, q = g.p, g.q
-    ell = quotient(p, q).prime
-    a_parts = [np.array([1 + 0j])]
-    b_parts = [np.array([0j])]
-    phi_parts = [np.array([[1, 0, 0, 1]], dtype=np.int64)]
-    total = 1
-    # boundary of ring 0: the central tile's vertices, incoming edge (s−1 → s), one tile each
-    Ba = np.full(p, 1 + 0j)
-    Bb = np.zeros(p, dtype=complex)
-    Bphi = np.tile(np.array([1, 0, 0, 1], dtype=np.int64), (p, 1))
-    Bs = np.arange(p, dtype=np.int64)
-    Bc = np.ones(p, dtype=np.int64)
-    reach = g.half - g.rho  # a tile outside the boundary has its centre ≥ min vertex dist − this away
-    depth = 0
-    vr = math.tanh(0.5 * g.R)
-    while True:
-        if max_tiles is not None and total >= max_tiles:
-            break
-        if radius is not None:
-            vz = _vertex_points(Ba, Bb, Bs, g, vr)
-            if np.min(_dist_to(c, vz)) - reach > radius:
-                break
-        n_out = q - Bc
-        key = np.flatnonzero(n_out >= 2)
-        if len(key) == 0:  # pragma: no cover - impossible for hyperbolic {p,q}
-            raise RuntimeError("degenerate ring boundary")
-        run = np.diff(key, prepend=key[-1] - len(Bc))
-        per = n_out[key] - 1
-        total_new = int(per.sum())
-        if total + total_new > MAX_GENERATED:
-            raise ValueError(
-                f"this request would generate more than {MAX_GENERATED} tiles; pass max_tiles (or a smaller radius / larger min_size)"
-            )
-        src = np.repeat(key, per)
-        start = np.cumsum(per) - per
-        jj = np.arange(total_new) - np.repeat(start, per) + 1  # 1 .. n_out-1
-        kk = np.where(jj == 1, np.repeat(run, per), 0)  # edges shared with the previous ring
-        s = Bs[src]
-        sa = g.step_a[s, jj]
-        sb = g.step_b[s, jj]
-        Ia, Ib = Ba[src], Bb[src]
-        Ta = Ia * sa + Ib * np.conj(sb)
-        Tb = Ia * sb + Ib * np.conj(sa)
-        Tphi = _phi_mul(Bphi[src], g.step_phi[s, jj], ell)
-        m = p - kk - 1  # chain length (new vertices) of each tile
-        if np.any(m < 1):  # pragma: no cover - would mean a tile closing a notch
-            raise RuntimeError("unexpected ring structure")
-        depth += 1
-        a_parts.append(Ta)
-        b_parts.append(Tb)
-        phi_parts.append(Tphi)
-        total += total_new
-        # next boundary: tile t emits its chain vertices k+2 .. p−1 (m − 1 of them)
-        emit = m - 1
-        nB = int(emit.sum())
-        tsrc = np.repeat(np.arange(total_new), emit)
-        estart = np.cumsum(emit) - emit
-        idx = np.arange(nB) - np.repeat(estart, emit) + np.repeat(kk, emit) + 2
-        cnt = np.ones(nB, dtype=np.int64)
-        # the last vertex (p − 1) of each emitting tile is shared with the following tiles whose
-        # chain is that single vertex, and with the next emitting tile
-        emitters = np.flatnonzero(emit > 0)
-        gap = np.diff(emitters, append=emitters[0] + total_new) - 1
-        last_pos = estart[emitters] + emit[emitters] - 1
-        cnt[last_pos] = 2 + gap
-        Ba, Bb, Bphi = Ta[tsrc], Tb[tsrc], Tphi[tsrc]
-        Bs, Bc = idx, cnt
-        if np.any(Bc > q):  # pragma: no cover
-            raise RuntimeError("ring boundary count exceeds q")
-    a = np.concatenate(a_parts)
-    b = np.concatenate(b_parts)
-    phi = np.concatenate(phi_parts)
-    sizes = [len(x) for x in a_parts]
-    dep = np.repeat(np.arange(len(sizes), dtype=np.int32), sizes)
-    return a, b, phi, dep
+    p = g.p
+    sa, sb = sector
+    m = len(sa)
+    mask = np.zeros((p, m), bool)
+    if c == 0:
+        order = _nearest_k(np.abs(sb / np.conj(sa)), min(m, k // p + 1))
+        full = order[: k // p]
+        mask[:, full] = True
+        if k % p:
+            mask[: k % p, order[k // p]] = True
+        return mask
+    cen = g.rot2[:, None] * (sb / np.conj(sa))[None, :]
+    mask.ravel()[_nearest_k(_dist_to(c, cen.ravel()), k)] = True
+    return mask
 
 
-def _vertex_points(Ba, Bb, Bs, g: Generators, vr: float) -> np.ndarray:
-    v = g.vertices[Bs % g.p]
-    return (Ba * v + Bb) / (np.conj(Bb) * v + np.conj(Ba))
+def _assemble(g, prog, sec, table, cut):
+    """All sectors of rings 0..len(sec)−1 (the last one masked by cut): a, b, colours, depth."""
+    p = g.p
+    n_rings = len(sec)
+    sizes = [1] + [p * len(sec[k][0]) for k in range(1, n_rings)]
+    if cut is not None:
+        sizes[-1] = int(np.count_nonzero(cut))
+    total = sum(sizes)
+    a = np.empty(total, complex)
+    b = np.empty(total, complex)
+    colors = np.empty(total, np.int32)
+    dep = np.empty(total, np.int32)
+    a[0], b[0], colors[0], dep[0] = 1, 0, table[0, prog.rings[0].points[0]], 0
+    e = g.rot[:, None]
+    off = 1
+    for k in range(1, n_rings):
+        ring = prog.rings[k]
+        sa, sb = sec[k]
+        n = sizes[k]
+        if cut is not None and k == n_rings - 1:
+            cols = np.flatnonzero(cut.any(axis=0))
+            sub = cut[:, cols]
+            a[off:] = (e * sa[cols][None, :])[sub]
+            b[off:] = (e * sb[cols][None, :])[sub]
+            colors[off:] = table[:, ring.points[cols]][sub]
+        else:
+            np.multiply(e, sa[None, :], out=a[off:off + n].reshape(p, -1))
+            np.multiply(e, sb[None, :], out=b[off:off + n].reshape(p, -1))
+            colors[off:off + n].reshape(p, -1)[:] = table[:, ring.points]
+        dep[off:off + n] = k
+        off += n
+    return a, b, colors, dep
 
 
 # --------------------------------------------------------------------------------------------
@@ -432,67 +306,85 @@ def tiles(
     Q = quotient(p, q)
     ell = Q.prime
 
-    # recentre: the tile G containing the view centre, and the centre in G's frame
+    prog = program(p, q)
+    # recentre: the tile G containing the view centre, and the view centre in G's frame
     centre = complex(-V[0, 1] / V[0, 0])
-    Ga, Gb, Gphi = locate(p, q, centre)
-    c = (np.conj(Ga) * centre - Gb) / (-np.conj(Gb) * centre + Ga)
+    if abs(centre) < prog.inner:
+        Ga, Gb, Gphi, c = 1 + 0j, 0j, (1, 0, 0, 1), centre
+    else:
+        Ga, Gb, Gphi = locate(p, q, centre)
+        c = complex((np.conj(Ga) * centre - Gb) / (-np.conj(Gb) * centre + Ga))
+    lead = imul(tuple(int(v) for v in offset), Gphi, ell) if offset is not None else Gphi
+    table = prog.color_table(lead)  # (p, ℓ + 1): colour of sector k's tile with point pt
 
     if (limit is not None and limit < 0) or max_tiles == 0:
+        n_rings = 0
         a = b = np.zeros(0, complex)
-        phi = np.zeros((0, 4), np.int64)
+        colors = np.zeros(0, np.int32)
         dep = np.zeros(0, np.int32)
     else:
-        a, b, phi, dep = _rings(g, complex(c), limit, max_tiles)
-        centers_local = b / np.conj(a)
-        keep = None
+        # sector-0 matrices ring by ring until the stopping rule
+        sec = [(np.ones(1, complex), np.zeros(1, complex))]
+        r = 0
+        reach = g.half - g.rho  # a tile outside the boundary has its centre ≥ (min vertex dist − reach) away
+        while True:
+            if max_tiles is not None and prog.totals[r] >= max_tiles:
+                break
+            if limit is not None:
+                ring = prog.rings[r]
+                pa, pb = sec[r]
+                ta, tb = pa[ring.btile], pb[ring.btile]
+                v = g.vertices[ring.bvert]
+                vz = (ta * v + tb) / (np.conj(tb) * v + np.conj(ta))
+                vz = (g.rot2[:, None] * vz[None, :]).ravel()  # all p sectors
+                if np.min(_dist_to(c, vz)) - reach > limit:
+                    break
+            r += 1
+            sec.append(sector_matrices(prog.ring(r), *sec[r - 1]))
+        n_rings = r + 1
+        cut = None  # (p, m) mask of the last ring's tiles kept, when only max_tiles cuts it
+        if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
+            cut = _nearest_in_ring(g, sec[r], c, max_tiles - prog.totals[r - 1])
+        a, b, colors, dep = _assemble(g, prog, sec, table, cut)
         if limit is not None:
-            d = _dist_to(complex(c), centers_local)
+            # the radius (and then max_tiles: whole rings first, the last one cut to the nearest)
+            d = _dist_to(c, b / np.conj(a))
             keep = d <= limit
-        if max_tiles is not None and (keep is None and len(a) > max_tiles or keep is not None and keep.sum() > max_tiles):
-            if keep is None:
-                keep = np.ones(len(a), bool)
-            # cut the last ring(s) to the nearest tiles
-            d = _dist_to(complex(c), centers_local)
-            idx = np.flatnonzero(keep)
-            order = np.lexsort((idx, d[idx], dep[idx]))
-            chosen = np.sort(idx[order[:max_tiles]])
-            keep = np.zeros(len(a), bool)
-            keep[chosen] = True
-        if keep is not None:
-            a, b, phi, dep = a[keep], b[keep], phi[keep], dep[keep]
-        # to the tiling frame: G · M
-        a, b = Ga * a + Gb * np.conj(b), Ga * b + Gb * np.conj(a)
-        gphi = np.array(Gphi, dtype=np.int64)
-        if offset is not None:
-            gphi = np.array(_imul(tuple(int(v) for v in offset), tuple(int(v) for v in gphi), ell), dtype=np.int64)
-        phi = _phi_mul(np.broadcast_to(gphi, phi.shape).copy(), phi, ell) if len(phi) else phi
-    colors = Q.colors(phi[:, 0], phi[:, 2]) if len(phi) else np.zeros(0, np.int32)
+            if max_tiles is not None and np.count_nonzero(keep) > max_tiles:
+                idx = np.flatnonzero(keep)
+                cum = np.cumsum(np.bincount(dep[idx], minlength=n_rings))
+                last = int(np.searchsorted(cum, max_tiles, side="left"))
+                inner = idx[dep[idx] < last]
+                cand = idx[dep[idx] == last]
+                chosen = cand[np.lexsort((cand, d[cand]))[: max_tiles - len(inner)]]
+                keep = np.zeros(len(a), bool)
+                keep[inner] = True
+                keep[chosen] = True
+            a, b, colors, dep = a[keep], b[keep], colors[keep], dep[keep]
+        if not (Ga == 1 and Gb == 0):
+            a, b = Ga * a + Gb * np.conj(b), Ga * b + Gb * np.conj(a)
+    centers = b / np.conj(a)
     n = len(a)
     copies = {"tile": 1, "rotation": p, "kaleidoscope": 2 * p}[symmetry]
-    tile_idx = np.repeat(np.arange(n), copies)
     if copies == 1:
+        tile_idx = np.arange(n, dtype=np.int32)
         copy = np.zeros(n, np.int32)
         reflected = np.zeros(n, bool)
-        ca, cb = a, b
     else:
-        k = np.tile(np.arange(p), copies // p)
-        copy = np.tile(k, n).astype(np.int32)
+        tile_idx = np.repeat(np.arange(n, dtype=np.int32), copies)
+        copy = np.tile(np.arange(copies, dtype=np.int32) % p, n)
         reflected = np.tile(np.arange(copies) >= p, n)
-        e = g.rot[copy]
-        ca = a[tile_idx] * e
-        cb = b[tile_idx] * np.conj(e)
-    mats = np.empty((len(ca), 2, 2), dtype=complex)
-    mats[:, 0, 0] = ca
-    mats[:, 0, 1] = cb
-    mats[:, 1, 0] = np.conj(cb)
-    mats[:, 1, 1] = np.conj(ca)
-    centers = b / np.conj(a)
+        rot = g.rot[copy]
+        a = a[tile_idx] * rot
+        b = b[tile_idx] * np.conj(rot)
+        centers, dep, colors = centers[tile_idx], dep[tile_idx], colors[tile_idx]
     return Tiles(
-        matrices=mats,
-        centers=centers[tile_idx] if copies > 1 else centers,
-        depth=dep[tile_idx] if copies > 1 else dep,
+        a=a,
+        b=b,
+        centers=centers,
+        depth=dep,
         reflected=reflected,
-        colors=colors[tile_idx] if copies > 1 else colors,
+        colors=colors,
         copy=copy,
         tile=tile_idx,
         p=p,

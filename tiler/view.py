@@ -18,7 +18,8 @@ import numpy as np
 
 from core.regular import inradius
 from tiler.coloring import quotient
-from tiler.groups import _imul, generators, locate
+from tiler.groups import locate
+from tiler.rings import generators, imul
 
 __all__ = ["View", "recenter"]
 
@@ -120,7 +121,7 @@ class View:
             return
         a, b = self._a, self._b
         self._a, self._b = _normalize(a * ga + b * gb.conjugate(), a * gb + b * ga.conjugate())
-        self.offset = _imul(self.offset, gphi, self._ell)
+        self.offset = imul(self.offset, gphi, self._ell)
         self.recentrings += 1
 
     def __repr__(self) -> str:

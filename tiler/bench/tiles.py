@@ -1,0 +1,172 @@
+"""``tiler bench tiles``: {p,q} tile generation against hypertiling, the same tile counts in the same run.
+
+For {7,3}, {6,4}, {5,4} and {3,7}, the ring counts nearest (in log) to 10^3, 10^4, 10^5 and 10^6
+tiles: ``tiler.tiles(p, q, max_tiles=N)`` (whole rings, so exactly hypertiling's layers) against
+hypertiling's fastest kernels GRC and GR (numba, compiled before timing), each the median of
+``--repeat`` runs (fewer at 10^6).  hypertiling's GR/GRC store one of the p symmetric sectors and
+produce the rest on demand; ``tiler.tiles`` returns every tile's matrix, centre, ring and colour.
+A last row per tiling asks for exactly 10^5 tiles (the last ring cut to the nearest).
+Targets: faster than hypertiling at every size, 10^5 tiles in under 100 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import math
+import statistics
+import time
+
+TILINGS = ((7, 3), (6, 4), (5, 4), (3, 7))
+SIZES = (10**3, 10**4, 10**5, 10**6)
+HT_KERNELS = ("GRC", "GR")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from tiler.options import add_json_option
+
+    parser = sub.add_parser(
+        "tiles",
+        help="{p,q} tile generation speed, side by side with hypertiling",
+        description=__doc__.split("\n\n")[0],
+        epilog="example:\n  tiler bench tiles\n  tiler bench tiles --json --repeat 3",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--repeat", type=int, default=7, metavar="N", help="runs per row below 10^6 tiles; the median is reported (default: 7; 3 at 10^6)")
+    add_json_option(parser)
+    parser.set_defaults(func=run)
+
+
+def _median_time(fn, repeat: int) -> tuple[float, object]:
+    times = []
+    out = None
+    for _ in range(repeat):
+        out = None
+        start = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times), out
+
+
+def _ring_totals(p: int, q: int) -> list[int]:
+    import numpy as np
+
+    from tiler.groups import tiles
+
+    t = tiles(p, q, max_tiles=3 * 10**6)
+    return np.cumsum(np.bincount(t.depth)).tolist()
+
+
+def _hypertiling():
+    try:
+        from hypertiling import HyperbolicTiling
+    except ImportError:
+        return None
+    return HyperbolicTiling
+
+
+def _ht_count(HT, p: int, q: int, n: int) -> int:
+    with contextlib.redirect_stdout(io.StringIO()):
+        return len(HT(p, q, n, kernel="GRC"))
+
+
+def _sizes(HT, p: int, q: int) -> list[tuple[int | None, int]]:
+    """(hypertiling layers, tile count) nearest in log to each of SIZES."""
+    if HT is None:
+        totals = _ring_totals(p, q)
+        return [(None, min(totals, key=lambda n: abs(math.log(n / size)))) for size in SIZES]
+    counts = {}
+    n = 2
+    while True:
+        counts[n] = _ht_count(HT, p, q, n)
+        if counts[n] > 3 * SIZES[-1]:
+            break
+        n += 1
+    return [min(counts.items(), key=lambda kv: abs(math.log(kv[1] / size))) for size in SIZES]
+
+
+def measure(repeat: int = 7) -> dict:
+    from tiler.groups import tiles
+    from tiler.rings import _PROGRAMS
+
+    HT = _hypertiling()
+    rows = []
+    note = None
+    if HT is None:
+        note = "hypertiling is not installed (pip install 'hyperblend-tiler[bench]'); only tiler's own times are shown"
+    for p, q in TILINGS:
+        if HT is not None:
+            for k in HT_KERNELS:  # compile the numba kernels before timing
+                with contextlib.redirect_stdout(io.StringIO()):
+                    HT(p, q, 3, kernel=k)
+        sizes = _sizes(HT, p, q)
+        for size, (layers, n) in zip(SIZES, sizes):
+            reps = max(1, min(repeat, 3)) if n > 3 * 10**5 else repeat
+            _PROGRAMS.clear()  # cold: the ring program is built from scratch in this call
+            start = time.perf_counter()
+            res = tiles(p, q, max_tiles=n)
+            t_first = time.perf_counter() - start
+            nbytes = sum(getattr(res, f).nbytes for f in ("a", "b", "centers", "depth", "reflected", "colors", "copy", "tile"))
+            del res
+            t_ours, _ = _median_time(lambda: tiles(p, q, max_tiles=n), reps)
+            row = {"p": p, "q": q, "size": size, "layers": layers, "tiles": n, "ours_s": t_ours,
+                   "ours_first_s": t_first, "ours_tiles_per_s": n / t_ours, "ours_MB": nbytes / 2**20}
+            if HT is not None:
+                best = None
+                for k in HT_KERNELS:
+                    with contextlib.redirect_stdout(io.StringIO()):
+                        t_ht, tl = _median_time(lambda: HT(p, q, layers, kernel=k), reps)
+                        count = len(tl)
+                    del tl
+                    if count != n:
+                        row.setdefault("count_mismatch", {})[k] = count
+                        continue
+                    if best is None or t_ht < best[1]:
+                        best = (k, t_ht)
+                if best is not None:
+                    row.update(ht_kernel=best[0], ht_s=best[1], ht_tiles_per_s=n / best[1], speedup=best[1] / t_ours)
+            rows.append(row)
+        t_exact, _ = _median_time(lambda: tiles(p, q, max_tiles=10**5), repeat)
+        rows.append({"p": p, "q": q, "size": 10**5, "layers": None, "tiles": 10**5, "ours_s": t_exact, "ours_tiles_per_s": 10**5 / t_exact, "exact": True})
+    return {"rows": rows, "repeat": repeat, "note": note, "targets": {"faster_than_hypertiling": True, "1e5_tiles_s": 0.1}}
+
+
+def _fmt_s(t: float) -> str:
+    return f"{t * 1e3:9.2f} ms"
+
+
+def run(args: argparse.Namespace) -> int:
+    repeat = args.repeat
+    if repeat < 1:
+        raise ValueError(f"--repeat must be >= 1, got {repeat}")
+    res = measure(repeat)
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return 0
+    print("tile generation: tiler.tiles(p, q, max_tiles=N) vs hypertiling (median of runs; numba warm-up excluded)")
+    if res["note"]:
+        print("note:", res["note"])
+    print(f"{'{p,q}':>6} {'layers':>6} {'tiles':>9} {'tiler':>12} {'tiles/s':>10} {'cold':>12} {'MB':>6} {'hypertiling':>12} {'kernel':>6} {'tiles/s':>10} {'speedup':>8}")
+    worst = math.inf
+    for r in res["rows"]:
+        pq = f"{{{r['p']},{r['q']}}}"
+        lay = "exact" if r.get("exact") else str(r["layers"] or "")
+        cold = _fmt_s(r["ours_first_s"]) if "ours_first_s" in r else ""
+        mb = f"{r['ours_MB']:.1f}" if "ours_MB" in r else ""
+        line = f"{pq:>6} {lay:>6} {r['tiles']:>9} {_fmt_s(r['ours_s']):>12} {r['ours_tiles_per_s']:>10.3g} {cold:>12} {mb:>6}"
+        if "ht_s" in r:
+            line += f" {_fmt_s(r['ht_s']):>12} {r['ht_kernel']:>6} {r['ht_tiles_per_s']:>10.3g} {r['speedup']:>7.2f}x"
+            worst = min(worst, r["speedup"])
+        elif "count_mismatch" in r:
+            line += f"  hypertiling counts differ: {r['count_mismatch']}"
+        print(line)
+    hundred_k = [r for r in res["rows"] if r.get("exact")]
+    print(f"targets: 10^5 tiles under 100 ms: {'met' if all(r['ours_s'] < 0.1 for r in hundred_k) else 'NOT met'} "
+          f"(slowest {max(r['ours_s'] for r in hundred_k) * 1e3:.1f} ms)", end="")
+    if math.isfinite(worst):
+        print(f"; faster than hypertiling at every size: {'met' if worst > 1 else 'NOT met'} (smallest speedup {worst:.2f}x)")
+    else:
+        print()
+    return 0

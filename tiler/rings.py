@@ -1,0 +1,269 @@
+"""The ring program of a {p,q} tiling: which tile of ring r − 1 and which generator step give each
+tile of ring r, computed once per {p,q} and extended on demand.
+
+Ring 0 is the central tile (the regular p-gon centred at 0 with vertex 0 on the positive real axis);
+ring n + 1 is every tile sharing a vertex with rings 0..n (the "vertex layers" hypertiling also
+uses).  The boundary of rings 0..n is a counterclockwise cycle of vertices, each with the number
+``c`` of tiles already placed around it and the tile holding the incoming boundary edge.  The
+``q − c`` missing tiles around a vertex are that tile times powers of the rotation about the
+vertex; runs of vertices with ``q − c = 1`` share one tile.  Every tile of the next ring comes out
+exactly once, so no deduplication is needed.  The boundaries are p-fold symmetric, so only one
+sector (1/p of each ring) is built; sector k is R(2πk/p) times sector 0.
+
+The program is integers only (parent index, step index, colour point): like the automaton of an
+automatic group it does not depend on the view, so it is cached; :func:`sector_matrices` turns it
+into SU(1,1) matrices (one complex 2×2 product per tile) on every call.
+
+Rotation convention: a tile's matrix maps the central tile's vertex 0 to the tile's *attaching
+vertex* — the last (most counterclockwise) vertex it shares with the previous ring — and vertex 1
+to the boundary vertex before it, so a motif's vertex-0 side always faces the ring's centre.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.regular import circumradius, half_edge, inradius, validate_pq
+from tiler.coloring import quotient
+
+__all__ = ["Generators", "generators", "Ring", "Program", "program", "sector_matrices", "imul"]
+
+#: Refuse requests that would generate more tiles than this (pass max_tiles to bound the work).
+MAX_GENERATED = 30_000_000
+
+
+@dataclass(frozen=True)
+class Generators:
+    """Fixed matrices of the {p,q} group (as ``(a, b)`` pairs) and their images in the colouring quotient.
+
+    ``rot[k]`` = a of R(2πk/p) (about 0), ``rot2[k] = rot[k]²`` its action on points.  ``pivot`` = rotation about vertex 0 by 2π/q, in the
+    direction that takes vertex 1 to vertex p − 1; then R(2π/p)·pivot is a half-turn.
+    ``step_a[s, j], step_b[s, j]`` = R(2πs/p)·pivot^j for j = 0 .. q − 1.
+    ``step_phi[s, j]`` = its image (4 ints mod ℓ).
+    """
+
+    p: int
+    q: int
+    rot: np.ndarray
+    rot2: np.ndarray
+    pivot: tuple[complex, complex]
+    step_a: np.ndarray
+    step_b: np.ndarray
+    step_phi: np.ndarray
+    vertices: np.ndarray
+    R: float
+    rho: float
+    half: float
+
+
+def _mul(a1, b1, a2, b2):
+    """(a1, b1)·(a2, b2) for SU(1,1) matrices stored as their first rows."""
+    return a1 * a2 + b1 * np.conj(b2), a1 * b2 + b1 * np.conj(a2)
+
+
+_GEN_CACHE: dict[tuple[int, int], Generators] = {}
+
+
+def generators(p: int, q: int) -> Generators:
+    """The {p,q} generator tables (validated, cached)."""
+    p, q = validate_pq(p, q)
+    g = _GEN_CACHE.get((p, q))
+    if g is not None:
+        return g
+    R, rho, half = circumradius(p, q), inradius(p, q), half_edge(p, q)
+    r = math.tanh(0.5 * R)
+    vertices = r * np.exp(2j * np.pi * np.arange(p) / p)
+    rot = np.exp(1j * np.pi * np.arange(p) / p)  # a of R(2πk/p); b = 0
+    # rotation about vertex 0 (real, = r): T_r R(θ) T_r⁻¹, T_r = (1/√(1−r²)) [[1, r], [r, 1]]
+    s = 1.0 / math.sqrt((1 - r) * (1 + r))
+    best = None
+    for sign in (1, -1):
+        e = cmath.exp(0.5j * sign * 2 * math.pi / q)
+        # T R T⁻¹ first row: a = s²(e − r² conj e), b = s² r (conj e − e)
+        a = s * s * (e - r * r * e.conjugate())
+        b = s * s * r * (e.conjugate() - e)
+        img = (a * vertices[1] + b) / (b.conjugate() * vertices[1] + a.conjugate())
+        err = abs(img - vertices[-1])
+        if best is None or err < best[0]:
+            best = (err, sign, a, b)
+    _, sign, pa, pb = best
+    # powers pivot^j, j = 0..q-1, in closed form: rotation by 2πj/q about vertex 0
+    e = np.exp(0.5j * sign * 2 * np.pi * np.arange(q) / q)
+    pja = s * s * (e - r * r * np.conj(e))
+    pjb = s * s * r * (np.conj(e) - e)
+    step_a = rot[:, None] * pja[None, :]
+    step_b = rot[:, None] * pjb[None, :]
+    Q = quotient(p, q)
+    ell = Q.prime
+    X, Y = Q.X, Q.Y
+    powX = [(1, 0, 0, 1)]
+    for _ in range(p - 1):
+        powX.append(imul(powX[-1], X, ell))
+    powY = [(1, 0, 0, 1)]
+    for _ in range(q - 1):
+        powY.append(imul(powY[-1], Y, ell))
+    step_phi = np.array([[imul(powX[si], powY[ji], ell) for ji in range(q)] for si in range(p)], dtype=np.int64)
+    g = Generators(p, q, rot, rot * rot, (pa, pb), step_a, step_b, step_phi, vertices, R, rho, half)
+    _GEN_CACHE[(p, q)] = g
+    return g
+
+
+def imul(m, n, ell):
+    return (
+        (m[0] * n[0] + m[1] * n[2]) % ell,
+        (m[0] * n[1] + m[1] * n[3]) % ell,
+        (m[2] * n[0] + m[3] * n[2]) % ell,
+        (m[2] * n[1] + m[3] * n[3]) % ell,
+    )
+
+
+def _phi_mul(f, step, ell):
+    """Products of mod-ℓ matrices stored as (n, 4) int arrays."""
+    out = np.empty_like(f)
+    out[:, 0] = (f[:, 0] * step[:, 0] + f[:, 1] * step[:, 2]) % ell
+    out[:, 1] = (f[:, 0] * step[:, 1] + f[:, 1] * step[:, 3]) % ell
+    out[:, 2] = (f[:, 2] * step[:, 0] + f[:, 3] * step[:, 2]) % ell
+    out[:, 3] = (f[:, 2] * step[:, 1] + f[:, 3] * step[:, 3]) % ell
+    return out
+
+
+
+
+# --------------------------------------------------------------------------------------------
+# the ring program
+
+
+@dataclass(frozen=True)
+class Ring:
+    """Sector 0 of ring r ≥ 1 (``m`` tiles) and the boundary of rings 0..r after it.
+
+    ``parent``: index of each tile's parent in sector 0 of ring r − 1; ``step``: flat index
+    ``s·q + j`` into the generator tables (tile = parent · R(2πs/p) · pivot^j); ``points``: the
+    colour point ``φ(tile)·∞``.  ``btile``, ``bvert``: boundary vertex i of the new boundary is
+    vertex ``bvert[i]`` of tile ``btile[i]`` (indices into this ring's sector).
+    """
+
+    parent: np.ndarray
+    step: np.ndarray
+    sa: np.ndarray
+    sb: np.ndarray
+    points: np.ndarray
+    btile: np.ndarray
+    bvert: np.ndarray
+
+    @property
+    def m(self) -> int:
+        return len(self.parent)
+
+
+class Program:
+    """The cached ring program of one {p,q}; ``rings[0]`` is the central tile (a pseudo-ring)."""
+
+    def __init__(self, g: Generators) -> None:
+        self.g = g
+        z = np.zeros(1, dtype=np.intp)
+        self.rings: list[Ring] = [
+            Ring(parent=z, step=z, sa=np.ones(1, complex), sb=np.zeros(1, complex),
+                 points=np.array([quotient(g.p, g.q).prime]), btile=z, bvert=z)
+        ]
+        # builder state: the boundary of the last ring (counts and colour-quotient images)
+        self._Bc = np.ones(1, dtype=np.int64)
+        self._Bphi = np.array([[1, 0, 0, 1]], dtype=np.int64)
+        self._ring_phi = np.array([[1, 0, 0, 1]], dtype=np.int64)
+        self.totals = [1]  # tiles in rings 0..r (all sectors)
+        self.inner = math.tanh(0.5 * g.rho)  # |z| below this: inside the central tile
+        Q = quotient(g.p, g.q)
+        perm = [np.arange(Q.prime + 1)]
+        for _ in range(g.p - 1):
+            perm.append(Q.permutation(Q.X)[perm[-1]])
+        self._perm_X = np.array(perm)  # (p, ℓ + 1): point ↦ X^k·point
+        self._tables: dict = {}
+
+    def color_table(self, lead: tuple[int, int, int, int]) -> np.ndarray:
+        """(p, ℓ + 1) table: colour of the tile lead · R(2πk/p) · g for a sector-0 tile with point φ(g)·∞."""
+        t = self._tables.get(lead)
+        if t is None:
+            Q = quotient(self.g.p, self.g.q)
+            t = Q.color_of[Q.permutation(lead)[self._perm_X]]
+            if len(self._tables) > 256:
+                self._tables.clear()
+            self._tables[lead] = t
+        return t
+
+    def extend(self) -> Ring:
+        """Build the next ring's sector from the last boundary."""
+        g = self.g
+        p, q = g.p, g.q
+        Q = quotient(p, q)
+        ell = Q.prime
+        last = self.rings[-1]
+        Bt, Bs, Bc = last.btile, last.bvert, self._Bc
+        n_out = q - Bc
+        key = np.flatnonzero(n_out >= 2)
+        if len(key) == 0:  # pragma: no cover - impossible for hyperbolic {p,q}
+            raise RuntimeError("degenerate ring boundary")
+        run = np.diff(key, prepend=key[-1] - len(Bc))
+        per = n_out[key] - 1
+        m = int(per.sum())
+        if self.totals[-1] + p * m > MAX_GENERATED:
+            raise ValueError(
+                f"this request would generate more than {MAX_GENERATED} tiles; "
+                "pass max_tiles (or a smaller radius / larger min_size)"
+            )
+        src = np.repeat(key, per)
+        start = np.cumsum(per) - per
+        jj = np.arange(m) - np.repeat(start - 1, per)  # 1 .. n_out − 1
+        kk = np.zeros(m, dtype=np.int64)
+        kk[start] = run  # edges shared with the previous ring (vertex tiles share none)
+        step = Bs[src] * q + jj
+        phi = _phi_mul(self._Bphi[src], g.step_phi.reshape(-1, 4)[step], ell)
+        # next boundary: tile t emits its new vertices k+2 .. p−1 (p − k − 2 of them)
+        emit = p - kk - 2
+        if np.any(emit < 0):  # pragma: no cover - would mean a tile closing a notch
+            raise RuntimeError("unexpected ring structure")
+        nB = int(emit.sum())
+        tsrc = np.repeat(np.arange(m), emit)
+        estart = np.cumsum(emit) - emit
+        bvert = np.arange(nB) - np.repeat(estart - kk - 2, emit)
+        Bc = np.ones(nB, dtype=np.int64)
+        # the last new vertex (p − 1) of an emitting tile is shared with the following tiles whose
+        # only new vertex it is, and with the next emitting tile
+        emitters = np.flatnonzero(emit > 0)
+        gap = np.diff(emitters, append=emitters[0] + m) - 1
+        Bc[estart[emitters] + emit[emitters] - 1] = 2 + gap
+        ring = Ring(
+            parent=Bt[src], step=step, sa=g.step_a.ravel()[step], sb=g.step_b.ravel()[step],
+            points=Q.points(phi[:, 0], phi[:, 2]), btile=tsrc, bvert=bvert,
+        )
+        self._Bc, self._Bphi = Bc, phi[tsrc]
+        self.rings.append(ring)
+        self.totals.append(self.totals[-1] + p * m)
+        return ring
+
+    def ring(self, r: int) -> Ring:
+        while len(self.rings) <= r:
+            self.extend()
+        return self.rings[r]
+
+
+_PROGRAMS: dict[tuple[int, int], Program] = {}
+
+
+def program(p: int, q: int) -> Program:
+    """The cached ring program of {p,q}."""
+    g = generators(p, q)
+    prog = _PROGRAMS.get((g.p, g.q))
+    if prog is None:
+        prog = _PROGRAMS[(g.p, g.q)] = Program(g)
+    return prog
+
+
+def sector_matrices(ring: Ring, pa: np.ndarray, pb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Matrices (first rows) of a ring's sector-0 tiles from those of the previous ring's sector 0."""
+    Ia = pa[ring.parent]
+    Ib = pb[ring.parent]
+    return Ia * ring.sa + Ib * np.conj(ring.sb), Ia * ring.sb + Ib * np.conj(ring.sa)
