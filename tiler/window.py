@@ -204,11 +204,14 @@ class _App:
     def advance(self, dt: float) -> None:
         if self.paused:
             return
+        tl = self.scene.timeline
         if self.fixed_step or self.recorder is not None:
             self.frame_index += 1
-            self.clock = float(self.scene.timeline.frame_seconds(self.frame_index))
+            self.clock = float(tl.frame_seconds(self.frame_index))
         else:
             self.clock += dt
+            if tl.mode == "once" and self.clock > tl.duration + 1.0:
+                self.clock = 0.0  # live, a 0 -> 1 timeline starts over after a second at the end
 
     def update_title(self, frame_ms: float, force: bool = False) -> None:
         now = time.perf_counter()
