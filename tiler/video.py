@@ -91,8 +91,10 @@ def check_output(path: str | os.PathLike, size: tuple[int, int] | None = None) -
         fd, probe = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".probe", dir=parent)
     except OSError as exc:
         raise PermissionError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
-    os.close(fd)
-    os.unlink(probe)
+    try:
+        os.close(fd)
+    finally:
+        os.unlink(probe)
     return target, kind
 
 
