@@ -228,3 +228,31 @@ def test_real_blend_track_is_deterministic_and_closed():
     # t = 0 is the source motif itself.
     for curve, source in zip(a.at(0.0), src):
         np.testing.assert_allclose(np.asarray(curve), np.asarray(source), atol=1e-9)
+
+
+def test_cli_holds_warns_and_counts_or_stops_with_strict(flaky, tmp_path, capsys):
+    """`tiler render` over frames that cannot close: warnings and a count, or --strict's one-line error."""
+    import imageio.v3 as iio
+
+    from tiler.cli import main
+
+    args = ["render", "--size", "64x64", "--n", "32", "--duration", "2", "--fps", "10", "--hold", "0", "--easing", "linear"]
+    assert main([*args, "--out", f"{tmp_path}/a/"]) == 0
+    err = capsys.readouterr().err
+    # Linear ping-pong at 10 fps over 2 s: t = 0, 0.1, ..., 1, 0.9, ..., 0.1 — t = 0.3 and 0.4 come up
+    # on the way there and back: four frames, a warning each, and the count at the end.
+    assert err.count("tiler: warning: t = 0.3000") == 2 and err.count("tiler: warning: t = 0.4000") == 2
+    assert "4 of 20 frames could not be closed (t = 0.300, 0.400)" in err
+    frames = [iio.imread(tmp_path / "a" / f"frame-{k:05d}.png") for k in range(20)]
+    np.testing.assert_array_equal(frames[3], frames[2])  # t = 0.3 shows t = 0.2's motif
+    np.testing.assert_array_equal(frames[4], frames[2])
+    np.testing.assert_array_equal(frames[16], frames[15])  # on the way back, t = 0.5's
+    np.testing.assert_array_equal(frames[17], frames[15])
+    assert np.abs(frames[5].astype(int) - frames[2]).max() > 0
+    assert np.abs(frames[15].astype(int) - frames[2]).max() > 0
+
+    assert main([*args, "--strict", "--out", str(tmp_path / "b.gif")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [err[0]] and err[0].startswith("tiler: error: the in-between motif at t = 0.3 cannot be closed")
+    assert not (tmp_path / "b.gif").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]

@@ -319,7 +319,8 @@ class BlendTrack:
         """One line counting the frames that could not be closed, or None if every frame closed."""
         if not self.failures:
             return None
-        shown = ", ".join(f"{t:.3f}" for t in self.failures[:5]) + (", …" if len(self.failures) > 5 else "")
+        distinct = sorted({round(t, 9) for t in self.failures})
+        shown = ", ".join(f"{t:.3f}" for t in distinct[:5]) + (", …" if len(distinct) > 5 else "")
         of = f" of {total}" if total is not None else ""
         return (
             f"{len(self.failures)}{of} frames could not be closed (t = {shown}); "
