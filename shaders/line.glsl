@@ -4,9 +4,9 @@
 // expanded here in screen space to a capsule: half width + 1 px beyond both ends and sides.
 // The fragment shader measures the distance to the segment, so consecutive segments overlap
 // in round joins (no gaps) and the edge is anti-aliased by coverage, without glLineWidth.
-// Overlaps must not darken the anti-aliased rims, so in coverage mode the shader writes only
-// coverage, into the channel u_channel selects, and the renderer blends with MAX: the union of
-// a layer's capsules, which composite.glsl then lays over the picture in the layer's colour.
+// Overlaps must not darken the anti-aliased rims, so the renderer first reduces a layer to its
+// coverage, the MAX (or MIN of 1 - coverage) over its capsules, and lays that over the picture
+// in the layer's colour afterwards (see u_coverage).
 // Per instance: the tile map [[a, b], [conj b, conj a]] (a = in_ab.xy, b = in_ab.zw), applied
 // to z (or to conj z for a reflected copy), then the view map u_view.
 
@@ -21,7 +21,9 @@ uniform int u_color_mode;    // 0: u_color; 1: u_palette[colour index]
 uniform vec4 u_color;
 uniform vec4 u_palette[16];
 uniform int u_palette_size;
-uniform int u_coverage;      // 1: write coverage * alpha into u_channel (MAX-blended); 0: colour
+uniform int u_coverage;      // output: 0 colour with coverage as alpha; 1 coverage into u_channel
+                             // (MAX-blended texture); 2 alpha = 1 - coverage (MIN-blended alpha
+                             // scratch); 3 flat colour, alpha 1 (applied through dst alpha)
 uniform vec4 u_channel;
 
 #if defined VERTEX_SHADER
@@ -94,7 +96,10 @@ void main() {
     float s = v_len > 0.0 ? clamp(v_local.x / v_len, 0.0, 1.0) : 0.0;
     float coverage = clamp(mix(v_half.x, v_half.y, s) + 0.5 - dist, 0.0, 1.0);
     float a = v_color.a * mix(v_alpha.x, v_alpha.y, s) * coverage;
-    f_color = u_coverage == 1 ? u_channel * a : vec4(v_color.rgb, a);
+    if (u_coverage == 0) f_color = vec4(v_color.rgb, a);
+    else if (u_coverage == 1) f_color = u_channel * a;
+    else if (u_coverage == 2) f_color = vec4(0.0, 0.0, 0.0, 1.0 - a);
+    else f_color = vec4(v_color.rgb, 1.0);
 }
 
 #endif

@@ -18,7 +18,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["decimate", "image_circles", "Plan", "plan"]
+__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry"]
+
+
+def disc_geometry(size: tuple[int, int], margin_px: float) -> tuple[float, tuple[float, float]]:
+    """Disc radius and centre in pixels for an image of ``size`` = (w, h): centred, ``margin_px``
+    short of the shorter side."""
+    w, h = size
+    return max(0.5 * min(w, h) - margin_px, 1.0), (0.5 * w, 0.5 * h)
 
 
 def decimate(curves: list[NDArray[np.complex128]], min_vertices: int = 8) -> list[list[NDArray[np.complex128]]]:
@@ -48,6 +55,26 @@ def decimate(curves: list[NDArray[np.complex128]], min_vertices: int = 8) -> lis
         k += 1
 
 
+@dataclass
+class Motif:
+    """A motif's LOD levels and the two numbers the per-tile plan needs."""
+
+    levels: list[list[NDArray[np.complex128]]]
+    vertex_counts: list[int]
+    rho: float  # Euclidean bounding radius about 0
+    perimeter: float  # total Euclidean length of the curves
+
+    @classmethod
+    def from_curves(cls, curves: list[NDArray[np.complex128]]) -> "Motif":
+        levels = decimate(curves)
+        return cls(
+            levels=levels,
+            vertex_counts=[sum(len(c) for c in lv) for lv in levels],
+            rho=float(max(np.max(np.abs(c)) for c in curves)),
+            perimeter=float(sum(np.sum(np.abs(np.roll(c, -1) - c)) for c in curves)),
+        )
+
+
 def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: float) -> tuple[NDArray, NDArray]:
     """Centres and radii of the images of the circle ``|z| = rho`` under ``[[a, b], [conj b, conj a]]``."""
     den = np.abs(a) ** 2 - np.abs(b) ** 2 * rho * rho
@@ -70,7 +97,8 @@ class Plan:
 
 
 def plan(
-    matrices: NDArray[np.complex128],
+    a: NDArray[np.complex128],
+    b: NDArray[np.complex128],
     view: NDArray[np.complex128],
     *,
     rho: float,
@@ -87,8 +115,8 @@ def plan(
 
     Parameters
     ----------
-    matrices : (N, 2, 2) complex
-        The tiles' SU(1,1) maps (central tile -> tile i).
+    a, b : (N,) complex
+        First rows of the tiles' SU(1,1) maps ``[[a, b], [conj b, conj a]]`` (central tile -> tile i).
     view : (2, 2) complex
         The view map applied after them.
     rho, perimeter : float
@@ -100,9 +128,11 @@ def plan(
     min_px, lod_px, line_width : float
         Cull below this motif radius, target segment length, outline width at the centre.
     """
-    m = np.asarray(matrices, dtype=np.complex128)
-    a = view[0, 0] * m[:, 0, 0] + view[0, 1] * m[:, 1, 0]
-    b = view[0, 0] * m[:, 0, 1] + view[0, 1] * m[:, 1, 1]
+    ta = np.asarray(a, dtype=np.complex128)
+    tb = np.asarray(b, dtype=np.complex128)
+    # first row of view @ tile
+    a = view[0, 0] * ta + view[0, 1] * np.conj(tb)
+    b = view[0, 0] * tb + view[0, 1] * np.conj(ta)
     centre, radius = image_circles(a, b, rho)
     radius_px = radius * disc_px
     cx = center_px[0] + disc_px * centre.real

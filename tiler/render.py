@@ -100,16 +100,46 @@ def _line_arrays(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float
     return verts.reshape(-1, 6), idx
 
 
-def _tile_fields(tiles: Any) -> tuple[NDArray[np.complex128], NDArray[np.bool_], NDArray[np.int64]]:
-    m = np.asarray(tiles.matrices, dtype=np.complex128)
-    if m.ndim != 3 or m.shape[1:] != (2, 2):
-        raise ValueError(f"tiles.matrices must have shape (N, 2, 2), got {m.shape}")
-    n = len(m)
+def _tile_fields(tiles: Any) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.bool_], NDArray[np.int64]]:
+    """First rows ``a``, ``b`` of the tiles' matrices, reflection flags and colour indices."""
+    if hasattr(tiles, "a") and hasattr(tiles, "b"):
+        ta = np.asarray(tiles.a, dtype=np.complex128).ravel()
+        tb = np.asarray(tiles.b, dtype=np.complex128).ravel()
+        if ta.shape != tb.shape:
+            raise ValueError(f"tiles.a and tiles.b differ in shape: {ta.shape} vs {tb.shape}")
+    else:
+        m = np.asarray(tiles.matrices, dtype=np.complex128)
+        if m.ndim != 3 or m.shape[1:] != (2, 2):
+            raise ValueError(f"tiles.matrices must have shape (N, 2, 2), got {m.shape}")
+        ta, tb = m[:, 0, 0], m[:, 0, 1]
+    n = len(ta)
     refl = getattr(tiles, "reflected", None)
     refl = np.zeros(n, bool) if refl is None else np.asarray(refl, dtype=bool).reshape(n)
     colors = getattr(tiles, "colors", None)
     colors = np.zeros(n, np.int64) if colors is None else np.asarray(colors, dtype=np.int64).reshape(n)
-    return m, refl, colors
+    return ta, tb, refl, colors
+
+
+def plan_options(size: tuple[int, int], style: Style) -> dict:
+    """The keyword arguments of :func:`tiler.lod.plan` for an image of ``size`` in ``style``."""
+    radius, center = lod.disc_geometry(size, style.margin_px)
+    return {
+        "disc_px": radius,
+        "center_px": center,
+        "size": tuple(size),
+        "min_px": style.min_tile_px,
+        "lod_px": style.lod_px,
+        "line_width": style.line_width if style.outlines else 0.0,
+    }
+
+
+def _as_view(view: Any, tiles: Any) -> NDArray[np.complex128]:
+    """The view matrix: ``view`` (a matrix or an object with ``.matrix``), else ``tiles.view``, else I."""
+    if view is None:
+        view = getattr(tiles, "view", None)
+    if view is None:
+        return _IDENTITY
+    return np.asarray(getattr(view, "matrix", view), dtype=np.complex128)
 
 
 def _write(buffer: Any, data: NDArray) -> None:
@@ -165,12 +195,12 @@ class _Layer:
         """Upload the curves' LOD levels unless ``key`` is unchanged; True if uploaded."""
         if key == self.key:
             return False
-        levels = lod.decimate(curves)
+        motif = lod.Motif.from_curves(curves)
+        levels = motif.levels
         self.curves_by_level = levels
-        self.vertex_counts = [sum(len(c) for c in lv) for lv in levels]
-        allz = np.concatenate(curves)
-        self.rho = float(np.max(np.abs(allz)))
-        self.perimeter = float(sum(np.sum(np.abs(np.roll(c, -1) - c)) for c in curves))
+        self.vertex_counts = motif.vertex_counts
+        self.rho = motif.rho
+        self.perimeter = motif.perimeter
         for k, lv_curves in enumerate(levels):
             lv = self._level(k)
             verts, idx = _line_arrays(lv_curves)
@@ -187,23 +217,24 @@ class _Layer:
         self.instance_key = None  # level structure changed: re-plan instances
         return True
 
-    def set_instances(self, matrices, reflected, colors, view, geometry: dict, key: Any) -> bool:
+    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any) -> bool:
         """Cull, choose levels and upload per-level instance buffers unless ``key`` is unchanged."""
         if key == self.instance_key:
             return False
         pl = lod.plan(
-            matrices,
+            a,
+            b,
             view,
             rho=self.rho,
             perimeter=self.perimeter,
             vertices=self.vertex_counts,
             **geometry,
         )
-        data = np.empty((len(matrices), 6), dtype=np.float32)
-        data[:, 0] = matrices[:, 0, 0].real
-        data[:, 1] = matrices[:, 0, 0].imag
-        data[:, 2] = matrices[:, 0, 1].real
-        data[:, 3] = matrices[:, 0, 1].imag
+        data = np.empty((len(a), 6), dtype=np.float32)
+        data[:, 0] = a.real
+        data[:, 1] = a.imag
+        data[:, 2] = b.real
+        data[:, 3] = b.imag
         data[:, 4] = reflected
         data[:, 5] = colors
         counts = []
@@ -377,9 +408,7 @@ class Renderer:
 
     def geometry(self, style: Style | None = None) -> tuple[float, tuple[float, float]]:
         """Disc radius and centre in pixels for the current size and ``style.margin_px``."""
-        style = style or self.style
-        w, h = self.size
-        return max(0.5 * min(w, h) - style.margin_px, 1.0), (0.5 * w, 0.5 * h)
+        return lod.disc_geometry(self.size, (style or self.style).margin_px)
 
     # ----------------------------------------------------------------- drawing
     def frame(self, motifs: Any, tiles: Any, view: Any = None, style: Style | None = None) -> NDArray[np.uint8]:
@@ -390,10 +419,12 @@ class Renderer:
         motifs : complex array, list of complex arrays, or object with ``vertices``
             The motif's closed curve(s) in the central tile's coordinates.
         tiles : Tiles
-            From the group generator: ``matrices`` (N, 2, 2) SU(1,1), optionally ``reflected``
-            (copy is ``z ↦ g(conj z)``), ``colors`` (palette indices), ``p``/``q`` (for edges).
-        view : (2, 2) complex, optional
-            SU(1,1) view map applied after each tile's map (default identity).
+            From the group generator (:func:`tiler.tiles`): the first rows ``a``, ``b`` of the
+            SU(1,1) maps (or ``matrices``, (N, 2, 2)), optionally ``reflected`` (the copy is
+            ``z ↦ g(conj z)``), ``colors`` (palette indices), ``p``/``q`` (for edges), ``tile``.
+        view : (2, 2) complex or View, optional
+            SU(1,1) view map applied after each tile's map (default: ``tiles.view``, the view
+            the tiles were selected for, if they carry one; else the identity).
         style : Style, optional
             Appearance for this frame (default: the renderer's).
 
@@ -404,7 +435,7 @@ class Renderer:
         style = style or self.style
         samples = self.samples(style)
         drawn, plain = self._offscreen(samples)
-        self.draw(motifs, tiles, view=view, style=style, framebuffer=drawn, flip=True)
+        self._draw(motifs, tiles, view, style, drawn, flip=True, own_target=True)
         if samples:
             self.ctx.copy_framebuffer(plain, drawn)
         w, h = self.size
@@ -426,17 +457,20 @@ class Renderer:
         ``flip=True`` puts the disc's top at the framebuffer's first row (what :meth:`frame`
         reads back as the top row); windows want the default ``False``.
         """
-        style = style or self.style
-        ctx = self.ctx
         fb = framebuffer if framebuffer is not None else self.target
-        if fb is None:
-            fb = self._offscreen(self.samples(style))[0]
+        own = fb is None
+        if own:
+            fb = self._offscreen(self.samples(style or self.style))[0]
             flip = True
-        view = _IDENTITY if view is None else np.asarray(view, dtype=np.complex128)
+        return self._draw(motifs, tiles, view, style or self.style, fb, flip=flip, own_target=own)
+
+    def _draw(self, motifs, tiles, view, style: Style, fb, *, flip: bool, own_target: bool) -> FrameStats:
+        ctx = self.ctx
+        view = _as_view(view, tiles)
         if view.shape != (2, 2):
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
         curves = as_curves(motifs)
-        matrices, reflected, colors = _tile_fields(tiles)
+        ta, tb, reflected, colors = _tile_fields(tiles)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
         w, h = self.size
@@ -459,30 +493,29 @@ class Renderer:
         palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
         line, fill, disc_p = self._progs["line"], self._progs["fill"], self._progs["disc"]
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_background=style.background, u_disc=style.disc_color)
+        ctx.disable(ctx.BLEND)  # the first layer replaces everything: no read of the old pixels
         self._disc_vao.render(vertices=3)
+        ctx.enable(ctx.BLEND)
 
-        stats = FrameStats(tiles=len(matrices))
+        stats = FrameStats(tiles=len(ta))
         # ---- motif: upload curves when they change, instances when tiles/view/size change
         key = tuple(c.tobytes() for c in curves)
         if self._motif.set_curves(curves, key):
             self._motif_uploads += 1
-        geom = {
-            "disc_px": radius,
-            "center_px": center,
-            "size": self.size,
-            "min_px": style.min_tile_px,
-            "lod_px": style.lod_px,
-            "line_width": style.line_width if style.outlines else 0.0,
-        }
-        tiles_key = (matrices.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
-        if self._motif.set_instances(matrices, reflected, colors, view, geom, tiles_key):
+        geom = plan_options(self.size, style)
+        tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
+        if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
             self._instance_uploads += 1
         stats.drawn = int(sum(n for n, _ in self._motif.counts))
         stats.levels = [n for n, _ in self._motif.counts]
 
         if style.fill:
             self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
+            opaque_fill = all(c[3] >= 1.0 for c in style.palette)
+            if opaque_fill:
+                ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
             stats.triangles += self._motif.draw_fill()
+            ctx.enable(ctx.BLEND)
             if not (style.outlines and style.line_width > 0):
                 # no outlines: a 1 px rim in each tile's own colour anti-aliases the fills' edges.
                 # (With outlines, the outline covers them; where outlines fade out near the
@@ -490,62 +523,98 @@ class Renderer:
                 self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1, u_coverage=0,
                                u_palette=palette, u_palette_size=len(style.palette))
                 stats.segments += self._motif.draw_lines(outlined_only=False)
-        layers = {
-            "edges": style.edges and style.edge_width > 0,
-            "outlines": style.outlines and style.line_width > 0,
-            "ring": style.boundary and style.boundary_width > 0,
-        }
-        if any(layers.values()):
-            # line layers: coverage only, MAX-blended (overlapping capsules must not darken the
-            # anti-aliased rims), then one composite pass in the layers' colours
-            cov_fbo, cov_tex = self._coverage()
-            cov_fbo.use()
-            ctx.viewport = (0, 0, w, h)
-            cov_fbo.clear(0.0, 0.0, 0.0, 0.0)
-            ctx.blend_equation = ctx.MAX
-            ctx.blend_func = ctx.ONE, ctx.ONE
-            opaque = (0.0, 0.0, 0.0, 1.0)
-            if layers["edges"]:
-                self._uniforms(line, u_channel=(0.0, 1.0, 0.0, 0.0))
-                stats.segments += self._draw_edges(tiles, matrices, view, style, common, geom)
-            if layers["outlines"]:
-                self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0,
-                               u_color=opaque, u_coverage=1, u_channel=(1.0, 0.0, 0.0, 0.0))
-                stats.segments += self._motif.draw_lines(outlined_only=True)
-            if layers["ring"]:
-                self._uniforms(line, u_channel=(0.0, 0.0, 1.0, 0.0))
-                stats.segments += self._draw_ring(radius, style, common)
-            ctx.blend_equation = ctx.FUNC_ADD
-            fb.use()
-            ctx.viewport = (0, 0, w, h)
-            ctx.blend_func = ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
-            cov_tex.use(0)
-            self._uniforms(self._progs["composite"], u_coverage_tex=0, u_line_color=style.line_color,
-                           u_edge_color=style.edge_color, u_ring_color=style.boundary_color)
-            self._composite_vao.render(vertices=3)
-            ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
+        layers = []
+        if style.edges and style.edge_width > 0:
+            layers.append((style.edge_color, (0.0, 1.0, 0.0, 0.0), lambda: self._draw_edges(tiles, ta, tb, view, style, common, geom)))
+        if style.outlines and style.line_width > 0:
+            layers.append((style.line_color, (1.0, 0.0, 0.0, 0.0), lambda: self._draw_outlines(style, common)))
+        if style.boundary and style.boundary_width > 0:
+            layers.append((style.boundary_color, (0.0, 0.0, 1.0, 0.0), lambda: self._draw_ring(radius, style, common)))
+        if layers:
+            # Overlapping capsules (joins, neighbouring tiles) must not darken the anti-aliased
+            # rims, so each line layer is first reduced to its coverage, the MAX over capsules.
+            opaque = style.background[3] >= 1.0 and style.disc_color[3] >= 1.0 and (
+                not style.fill or all(c[3] >= 1.0 for c in style.palette)
+            )
+            if own_target and opaque:
+                stats.segments += self._lines_via_alpha(layers)
+            else:
+                stats.segments += self._lines_via_texture(fb, layers, style)
         stats.motif_uploads = self._motif_uploads
         stats.instance_uploads = self._instance_uploads
         self.stats = stats
         return stats
 
-    def _draw_edges(self, tiles, matrices, view, style, common, geom) -> int:
-        p, q = getattr(tiles, "p", None), getattr(tiles, "q", None)
-        if p is None or q is None:
-            raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
-        self._edges.set_curves([tile_boundary(int(p), int(q))], (int(p), int(q)))
-        # one copy per tile: rotated/reflected copies of the motif share their tile's centre
-        centers = getattr(tiles, "centers", None)
-        centers = matrices[:, 0, 1] / matrices[:, 1, 1] if centers is None else np.asarray(centers)
-        keyc = np.round(np.column_stack([centers.real, centers.imag]) * 1e7).astype(np.int64)
-        _, first = np.unique(keyc, axis=0, return_index=True)
+    def _lines_via_alpha(self, layers) -> int:
+        """Line layers into an opaque target, with its alpha channel as scratch (no extra pass).
+
+        Per layer: (1) alpha ← MIN(alpha, 1 − coverage) with colour writes masked, which leaves
+        1 − (the union's coverage) where the layer draws; (2) the same capsules again in the
+        layer's colour, blended by (1 − dst alpha, dst alpha) — mix(dst, colour, coverage) —
+        while resetting alpha to 1, so later overlapping capsules leave the pixel alone.
+        """
+        ctx, line = self.ctx, self._progs["line"]
+        segs = 0
+        for color, _, draw in layers:
+            ctx.blend_equation = ctx.FUNC_ADD, ctx.MIN
+            ctx.blend_func = ctx.ZERO, ctx.ONE, ctx.ONE, ctx.ONE
+            self._uniforms(line, u_coverage=2, u_color=color)
+            segs += draw()
+            ctx.blend_equation = ctx.FUNC_ADD
+            ctx.blend_func = ctx.ONE_MINUS_DST_ALPHA, ctx.DST_ALPHA, ctx.ONE, ctx.ZERO
+            self._uniforms(line, u_coverage=3)
+            draw()
+        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
+        return segs
+
+    def _lines_via_texture(self, fb, layers, style: Style) -> int:
+        """Line layers for any target (a window's, translucent styles): MAX-blended coverage in a
+        texture (one channel per layer), then one full-screen composite pass in their colours."""
+        ctx, line = self.ctx, self._progs["line"]
+        w, h = self.size
+        cov_fbo, cov_tex = self._coverage()
+        cov_fbo.use()
+        ctx.viewport = (0, 0, w, h)
+        cov_fbo.clear(0.0, 0.0, 0.0, 0.0)
+        ctx.blend_equation = ctx.MAX
+        ctx.blend_func = ctx.ONE, ctx.ONE
+        segs = 0
+        for _, channel, draw in layers:
+            self._uniforms(line, u_coverage=1, u_channel=channel, u_color=(0.0, 0.0, 0.0, 1.0))
+            segs += draw()
+        ctx.blend_equation = ctx.FUNC_ADD
+        fb.use()
+        ctx.viewport = (0, 0, w, h)
+        ctx.blend_func = ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
+        cov_tex.use(0)
+        self._uniforms(self._progs["composite"], u_coverage_tex=0, u_line_color=style.line_color,
+                       u_edge_color=style.edge_color, u_ring_color=style.boundary_color)
+        self._composite_vao.render(vertices=3)
+        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
+        return segs
+
+    def _draw_outlines(self, style: Style, common: dict) -> int:
+        self._uniforms(self._progs["line"], **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0)
+        return self._motif.draw_lines(outlined_only=True)
+
+    def _draw_edges(self, tiles, ta, tb, view, style, common, geom) -> int:
+        p, q = int(tiles.p), int(tiles.q)
+        self._edges.set_curves([tile_boundary(p, q)], (p, q))
+        # one copy per tile: rotated/reflected copies of the motif lie in the same tile
+        tile_index = getattr(tiles, "tile", None)
+        if tile_index is not None:
+            _, first = np.unique(np.asarray(tile_index), return_index=True)
+        else:
+            centers = getattr(tiles, "centers", None)
+            centers = tb / np.conj(ta) if centers is None else np.asarray(centers)
+            keyc = np.round(np.column_stack([centers.real, centers.imag]) * 1e7).astype(np.int64)
+            _, first = np.unique(keyc, axis=0, return_index=True)
         first = np.sort(first)
-        m = matrices[first]
+        ea, eb = ta[first], tb[first]
         egeom = dict(geom, line_width=style.edge_width)
-        ekey = (m.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
-        self._edges.set_instances(m, np.zeros(len(m), bool), np.zeros(len(m), np.int64), view, egeom, ekey)
-        self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0,
-                       u_color=(0.0, 0.0, 0.0, 1.0), u_coverage=1)
+        ekey = (ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
+        self._edges.set_instances(ea, eb, np.zeros(len(ea), bool), np.zeros(len(ea), np.int64), view, egeom, ekey)
+        self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
         return self._edges.draw_lines(outlined_only=True)
 
     def _draw_ring(self, radius: float, style: Style, common: dict) -> int:
@@ -562,8 +631,7 @@ class Renderer:
             self._ring.counts = [(1, 1)] + [(0, 0)] * (self._ring.n_levels - 1)
             self._ring.instance_key = "identity"
         ring_common = dict(common, u_view=(1.0, 0.0, 0.0, 0.0))
-        self._uniforms(self._progs["line"], **ring_common, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0,
-                       u_color=(0.0, 0.0, 0.0, 1.0), u_coverage=1)
+        self._uniforms(self._progs["line"], **ring_common, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0)
         return self._ring.draw_lines()
 
     @staticmethod

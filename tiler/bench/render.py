@@ -1,0 +1,179 @@
+"""``tiler bench render``: frames per second of the GPU renderer, with hypertiling's matplotlib plots as the baseline.
+
+For {7,3} and {6,4} at 1024×1024: the bat→butterfly motif at t = 1/2 (512 vertices per curve), one
+copy per tile, tiles culled to the pixel (``tiler.tiles(min_size=1 px)``), shader anti-aliasing,
+each figure the median over ``--frames`` frames including the read-back into a numpy array:
+the default filled style, outlines only, tiling edges only, the default style with 4× MSAA
+(clamped to the context's max_samples), and the default style with a new motif uploaded every
+frame (as in an animation, where t changes). In the same run the same tiling is drawn by
+hypertiling's matplotlib plotting to a 1024² PNG: ``plot_geodesic`` (true geodesic edges, the
+like-for-like picture of the edges-only style) and ``plot_tiling`` (straight edges), each once,
+for the hypertiling layer count whose polygon count is nearest ours.
+Targets (2-core llvmpipe, MSAA off): outlines >= 30 fps, default >= 20 fps, >= 100× faster than
+plot_geodesic and faster than plot_tiling.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import math
+import os
+import statistics
+import time
+
+TILINGS = ((7, 3), (6, 4))
+SIZE = (1024, 1024)
+N_VERTICES = 512
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from tiler.options import add_json_option
+
+    parser = sub.add_parser(
+        "render",
+        help="renderer frames per second at 1024², side by side with hypertiling's matplotlib plots",
+        description=__doc__.split("\n\n")[0],
+        epilog="example:\n  tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --no-baseline",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--frames", type=int, default=30, metavar="N", help="frames timed per row; the median is reported (default: 30)")
+    parser.add_argument("--no-baseline", action="store_true", help="skip hypertiling's matplotlib plots (they take ~10-30 s)")
+    add_json_option(parser)
+    parser.set_defaults(func=run)
+
+
+def _median_fps(fn, frames: int) -> float:
+    fn()  # warm-up: shader compilation, first uploads
+    times = []
+    for _ in range(frames):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return 1.0 / statistics.median(times)
+
+
+def _motif(p: int, q: int) -> list:
+    import core
+    from tiler.motifs import motif_pair
+
+    src, tgt = motif_pair("bat", "butterfly", n=N_VERTICES, p=p, q=q, symmetry="tile")
+    return [core.blend(s, t, 0.5).vertices for s, t in zip(src, tgt)]
+
+
+def _hypertiling_times(p: int, q: int, n_tiles: int) -> dict:
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    try:
+        from hypertiling import HyperbolicTiling
+        from hypertiling.graphics.plot import plot_geodesic, plot_tiling
+    except ImportError:
+        return {"note": "hypertiling (and matplotlib) not installed: pip install 'hyperblend-tiler[bench]'"}
+    import matplotlib.pyplot as plt
+
+    counts = {}
+    with contextlib.redirect_stdout(io.StringIO()):
+        for layers in range(2, 12):
+            counts[layers] = len(HyperbolicTiling(p, q, layers))
+            if counts[layers] > 4 * n_tiles:
+                break
+        layers = min(counts, key=lambda k: abs(math.log(counts[k] / n_tiles)))
+        tiling = HyperbolicTiling(p, q, layers)
+    out = {"ht_layers": layers, "ht_polygons": counts[layers]}
+    for name, plot in (("plot_geodesic", lambda: plot_geodesic(tiling, color="k", unitcircle=True)),
+                       ("plot_tiling", lambda: plot_tiling(tiling, colors="tab:orange", unitcircle=True))):
+        start = time.perf_counter()
+        ax = plot()
+        fig = ax.figure
+        fig.set_size_inches(4, 4)
+        fig.savefig(io.BytesIO(), format="png", dpi=SIZE[0] / 4)
+        out[f"{name}_s"] = time.perf_counter() - start
+        plt.close(fig)
+    return out
+
+
+def measure(frames: int = 30, baseline: bool = True) -> dict:
+    import numpy as np
+
+    from tiler.groups import tiles as make_tiles
+    from tiler.render import Renderer
+    from tiler.style import Style
+
+    rows = []
+    with Renderer(SIZE) as renderer:
+        ctx = renderer.ctx
+        info = {"renderer": ctx.info.get("GL_RENDERER", "?"), "max_samples": int(ctx.max_samples)}
+        for p, q in TILINGS:
+            motif = _motif(p, q)
+            radius, _ = renderer.geometry()
+            tiles = make_tiles(p, q, min_size=1.0 / radius)
+            styles = {
+                "default": Style(),
+                "outlines": Style(fill=False),
+                "edges": Style(fill=False, outlines=False, edges=True),
+                "msaa4": Style(msaa=4),
+            }
+            row = {"p": p, "q": q, "tiles": len(tiles), "vertices": sum(len(c) for c in motif)}
+            for name, style in styles.items():
+                row[f"{name}_fps"] = _median_fps(lambda: renderer.frame(motif, tiles, style=style), frames)
+                if name == "default":
+                    row["drawn"] = renderer.stats.drawn
+                    row["segments"] = renderer.stats.segments
+                    row["triangles"] = renderer.stats.triangles
+            # an animation changes the motif every frame: upload + triangulate each time
+            wobble = [np.asarray(c) * (1 - 1e-9 * k) for k in range(2) for c in motif]
+            variants = [wobble[: len(motif)], wobble[len(motif):]]
+            counter = iter(range(10**9))
+            row["new_motif_fps"] = _median_fps(lambda: renderer.frame(variants[next(counter) % 2], tiles), frames)
+            row["samples"] = renderer.samples(styles["msaa4"])
+            if baseline:
+                row.update(_hypertiling_times(p, q, len(tiles)))
+                if "plot_geodesic_s" in row:
+                    row["vs_geodesic"] = row["plot_geodesic_s"] * row["default_fps"]
+                    row["vs_geodesic_edges"] = row["plot_geodesic_s"] * row["edges_fps"]
+                    row["vs_tiling"] = row["plot_tiling_s"] * row["default_fps"]
+            rows.append(row)
+    return {
+        "size": list(SIZE),
+        "frames": frames,
+        "info": info,
+        "rows": rows,
+        "targets": {"outlines_fps": 30, "default_fps": 20, "vs_geodesic": 100, "vs_tiling": 1},
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.frames < 1:
+        raise ValueError(f"--frames must be >= 1, got {args.frames}")
+    res = measure(args.frames, baseline=not args.no_baseline)
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return 0
+    info = res["info"]
+    print(f"renderer: {res['size'][0]}x{res['size'][1]}, median of {res['frames']} frames incl. read-back, on {info['renderer']} (max_samples {info['max_samples']})")
+    print(f"{'{p,q}':>6} {'tiles':>6} {'drawn':>6} {'segments':>9} {'default':>8} {'outlines':>9} {'edges':>7} {'MSAA':>8} {'new motif':>10}   fps")
+    for r in res["rows"]:
+        msaa = f"{r['msaa4_fps']:.1f}@{r['samples']}x"
+        print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['tiles']:>6} {r['drawn']:>6} {r['segments']:>9} {r['default_fps']:>8.1f} {r['outlines_fps']:>9.1f} {r['edges_fps']:>7.1f} {msaa:>8} {r['new_motif_fps']:>10.1f}")
+    base = [r for r in res["rows"] if "plot_geodesic_s" in r]
+    notes = {r["note"] for r in res["rows"] if "note" in r}
+    for note in notes:
+        print("note:", note)
+    if base:
+        print("hypertiling, same tiling to a 1024² PNG (matplotlib), once each:")
+        print(f"{'{p,q}':>6} {'layers':>6} {'polygons':>8} {'plot_geodesic':>14} {'plot_tiling':>12} {'x geodesic':>11} {'x geod/edges':>13} {'x tiling':>9}")
+        for r in base:
+            print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['ht_layers']:>6} {r['ht_polygons']:>8} {r['plot_geodesic_s']:>12.2f} s {r['plot_tiling_s']:>10.3f} s "
+                  f"{r['vs_geodesic']:>10.0f}x {r['vs_geodesic_edges']:>12.0f}x {r['vs_tiling']:>8.1f}x")
+        print("  (x = how many of our default-style frames fit in one hypertiling plot; geod/edges: our edges-only style)")
+    t = res["targets"]
+    rows = res["rows"]
+    ok = lambda cond: "met" if cond else "NOT met"  # noqa: E731
+    line = (f"targets: outlines >= {t['outlines_fps']} fps: {ok(all(r['outlines_fps'] >= t['outlines_fps'] for r in rows))}; "
+            f"default >= {t['default_fps']} fps: {ok(all(r['default_fps'] >= t['default_fps'] for r in rows))}")
+    if base:
+        line += (f"; >= {t['vs_geodesic']}x plot_geodesic: {ok(all(r['vs_geodesic'] >= t['vs_geodesic'] for r in base))}"
+                 f"; faster than plot_tiling: {ok(all(r['vs_tiling'] > 1 for r in base))}")
+    print(line)
+    return 0

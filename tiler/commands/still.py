@@ -1,0 +1,91 @@
+"""``tiler still``: one frame of the animation — the in-between motif at t over the tiling — as PNG or SVG."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from tiler.errors import CliError
+from tiler.options import DEFAULTS, add_motif_options, add_scene_option, add_size_option, add_tiling_options
+
+EXAMPLES = """\
+examples:
+  tiler still --out bat-butterfly.png
+  tiler still --source heart --target star --t 0.3 --p 5 --q 4 --out heart-star.png
+  tiler still --symmetry kaleidoscope --method curvature --size 2048x2048 --out print.svg
+  tiler still --scene my-scene.toml --t 0.8 --out frame.png
+
+.png is the GPU renderer's image (offscreen, EGL); .svg writes the same frame as vector
+paths (same tiles, level of detail and colours), for print. The file appears only when
+complete.
+"""
+
+
+def _unit_interval(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"t must be a number in [0, 1], got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"t must lie in [0, 1] (0 = source, 1 = target), got {text!r}")
+    return value
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "still",
+        help="draw one frame (the motif at t over the tiling) as PNG or SVG",
+        description="Blend the source and target curves at t, tile the disc with the in-between motif, and write one image.",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    add_motif_options(parser)
+    parser.add_argument("--t", type=_unit_interval, metavar="T", help=f"blend time in [0, 1]: 0 = source, 1 = target (default: {DEFAULTS['t']})")
+    add_tiling_options(parser)
+    add_size_option(parser)
+    add_scene_option(parser)
+    parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg", help="output image: .png (raster) or .svg (vector paths)")
+    parser.set_defaults(func=run)
+
+
+def _check_out(text: str) -> tuple[Path, str]:
+    path = Path(text)
+    kind = path.suffix.lower().lstrip(".")
+    if kind not in ("png", "svg"):
+        raise CliError(f"--out must end in .png or .svg, got {text!r}")
+    parent = path.parent if str(path.parent) else Path(".")
+    if not parent.is_dir():
+        raise CliError(f"cannot write {text!r}: folder {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise CliError(f"cannot write {text!r}: folder {str(parent)!r} is not writable")
+    if path.is_dir():
+        raise CliError(f"cannot write {text!r}: it is a folder")
+    return path, kind
+
+
+def run(args: argparse.Namespace) -> int:
+    from tiler.api import STILL_SIZE, Animation, save_png
+    from tiler.scene import Scene
+    from tiler.style import Style
+
+    path, kind = _check_out(args.out)
+    scene = Scene.from_args(args)
+    size = tuple(scene.size or STILL_SIZE)
+    anim = Animation(scene, size, strict=True)
+    style = anim.style or Style()
+    view = anim.view(0.0)
+    tiles = anim.tiles(view)
+    motif = anim.motif(scene.t)
+    if kind == "svg":
+        from tiler.svgout import write_svg
+
+        write_svg(path, motif, tiles, size=size, view=view.matrix, style=style)
+    else:
+        from tiler.render import Renderer
+
+        with Renderer(size, style=style) as renderer:
+            image = renderer.frame(motif, tiles, view=view.matrix, style=style)
+        save_png(image, path)
+    print(f"wrote {path} ({size[0]}x{size[1]}, {{{scene.p},{scene.q}}} {scene.symmetry}, {scene.source} -> {scene.target} at t = {scene.t:g}, {len(tiles)} tiles)")
+    return 0

@@ -1,0 +1,165 @@
+"""The renderer's frame as a vector SVG (for print): the same tiles, levels of detail and layers.
+
+Every tile the GPU renderer would draw becomes a ``<path>`` (its motif copy mapped in float64 on
+the CPU, at the same power-of-two level of detail, culled by the same rule), filled with the same
+palette colour (even–odd rule, so networks with holes match); then the tiling edges, the
+outlines and the boundary circle. SVG strokes have one width per path, so each tile's outline
+takes the width of its centre (``line_width · (1 − |c|²)``), and sub-pixel outlines fade out
+as on screen. Coordinates are image pixels, y down (the PNG's orientation).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tiler import lod
+from tiler.render import _as_view, _tile_fields, as_curves, plan_options, tile_boundary
+from tiler.style import Style
+
+__all__ = ["svg_frame", "write_svg"]
+
+
+def _hex(color: tuple[float, float, float, float]) -> tuple[str, float]:
+    r, g, b, a = (round(255 * c) for c in color)
+    return f"#{r:02x}{g:02x}{b:02x}", color[3]
+
+
+def _paint(attr: str, color) -> str:
+    hexc, alpha = _hex(color)
+    out = f'{attr}="{hexc}"'
+    if alpha < 1.0:
+        out += f' {attr}-opacity="{alpha:.3g}"'
+    return out
+
+
+def _mapped(a, b, reflected, z: NDArray[np.complex128], view) -> NDArray[np.complex128]:
+    """Points ``z`` of the central tile mapped by each tile (rows) and then the view."""
+    va, vb = view[0, 0], view[0, 1]
+    A = (va * a + vb * np.conj(b))[:, None]
+    B = (va * b + vb * np.conj(a))[:, None]
+    zz = np.where(reflected[:, None], np.conj(z)[None, :], z[None, :])
+    return (A * zz + B) / (np.conj(B) * zz + np.conj(A))
+
+
+def _path_data(points: NDArray[np.complex128], radius: float, center: tuple[float, float], splits: list[int]) -> str:
+    x = center[0] + radius * points.real
+    y = center[1] - radius * points.imag
+    parts = []
+    for lo, hi in zip(splits[:-1], splits[1:]):
+        coords = " ".join(f"{xx:.2f} {yy:.2f}" for xx, yy in zip(x[lo:hi], y[lo:hi]))
+        parts.append(f"M{coords}Z")
+    return "".join(parts)
+
+
+def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center):
+    """(tile index, path data, centre |c|) for every drawn tile of a layer, in drawing order."""
+    pl = lod.plan(ta, tb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.vertex_counts, **options)
+    out = []
+    for k, curves in enumerate(motif.levels):
+        sel = np.flatnonzero(pl.level == k)
+        if not len(sel):
+            continue
+        z = np.concatenate(curves)
+        splits = list(np.cumsum([0] + [len(c) for c in curves]))
+        w = _mapped(ta[sel], tb[sel], refl[sel], z, view)
+        a = view[0, 0] * ta[sel] + view[0, 1] * np.conj(tb[sel])
+        b = view[0, 0] * tb[sel] + view[0, 1] * np.conj(ta[sel])
+        c0 = np.abs(b / np.conj(a))
+        for j, i in enumerate(sel):
+            out.append((int(i), _path_data(w[j], radius, center, splits), float(c0[j]), bool(pl.lines[i])))
+    return out
+
+
+def _stroke_width(width: float, r0: float) -> tuple[float, float]:
+    """Drawn width and opacity of a hyperbolic-width stroke at distance r0 from the centre (as the shader)."""
+    w = width * (1 - r0) * (1 + r0)
+    fade = min(w, 1.0) * float(np.clip((w - 0.25) / 0.25, 0, 1) ** 2 * (3 - 2 * np.clip((w - 0.25) / 0.25, 0, 1)))
+    return max(w, 1.0), fade
+
+
+def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> str:
+    """The frame :meth:`tiler.Renderer.frame` would draw, as SVG text.
+
+    Parameters are those of :meth:`tiler.Renderer.frame`, plus the image ``size`` (w, h).
+    """
+    style = style or Style()
+    curves = as_curves(motifs)
+    ta, tb, refl, colors = _tile_fields(tiles)
+    view = _as_view(view, tiles)
+    if view.shape != (2, 2):
+        raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
+    w, h = (int(v) for v in size)
+    radius, center = lod.disc_geometry((w, h), style.margin_px)
+    options = plan_options((w, h), style)
+    motif = lod.Motif.from_curves(curves)
+    paths = _layer_paths(motif, ta, tb, refl, view, options, radius, center)
+
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">',
+        f'<rect width="{w}" height="{h}" {_paint("fill", style.background)}/>',
+        f'<circle cx="{center[0]:.2f}" cy="{center[1]:.2f}" r="{radius:.2f}" {_paint("fill", style.disc_color)}/>',
+    ]
+    if style.fill:
+        out.append('<g id="fills" fill-rule="evenodd" stroke="none">')
+        for i, d, _, _ in paths:
+            color = style.palette[int(colors[i]) % len(style.palette)]
+            out.append(f'<path d="{d}" {_paint("fill", color)}/>')
+        out.append("</g>")
+    if style.edges and style.edge_width > 0:
+        if getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None:
+            raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        tile_index = getattr(tiles, "tile", None)
+        if tile_index is not None:
+            _, first = np.unique(np.asarray(tile_index), return_index=True)
+        else:
+            c = tb / np.conj(ta)
+            _, first = np.unique(np.round(np.column_stack([c.real, c.imag]) * 1e7).astype(np.int64), axis=0, return_index=True)
+        first = np.sort(first)
+        edge_motif = lod.Motif.from_curves([tile_boundary(int(tiles.p), int(tiles.q))])
+        eopts = dict(options, line_width=style.edge_width)
+        epaths = _layer_paths(edge_motif, ta[first], tb[first], np.zeros(len(first), bool), view, eopts, radius, center)
+        out.append(f'<g id="edges" fill="none" {_paint("stroke", style.edge_color)} stroke-linejoin="round">')
+        for _, d, r0, visible in epaths:
+            sw, fade = _stroke_width(style.edge_width, r0)
+            if visible and fade > 0:
+                out.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
+        out.append("</g>")
+    if style.outlines and style.line_width > 0:
+        out.append(f'<g id="outlines" fill="none" {_paint("stroke", style.line_color)} stroke-linejoin="round">')
+        for _, d, r0, visible in paths:
+            sw, fade = _stroke_width(style.line_width, r0)
+            if visible and fade > 0:
+                out.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
+        out.append("</g>")
+    if style.boundary and style.boundary_width > 0:
+        out.append(
+            f'<circle cx="{center[0]:.2f}" cy="{center[1]:.2f}" r="{radius:.2f}" fill="none" '
+            f'{_paint("stroke", style.boundary_color)} stroke-width="{style.boundary_width:.3g}"/>'
+        )
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> Path:
+    """Write :func:`svg_frame` to ``path`` atomically (a temporary file beside it, then a rename)."""
+    text = svg_frame(motifs, tiles, size=size, view=view, style=style)
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=str(path.parent) if str(path.parent) else ".")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    return path
