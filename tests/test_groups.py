@@ -114,12 +114,45 @@ def test_radius_counts_with_a_panned_view(p, q):
 
 
 def test_ring_counts_match_hypertiling_layers():
-    # hypertiling's documented {7,3} layer sizes 1, 7, 21, 56, 147, 385 follow the recurrence
-    # L(n+1) = 3 L(n) − L(n−1) for n ≥ 2 (vertex layers of {7,3}); check it directly on ours
-    t = tiles(7, 3, max_tiles=20000)
+    # the {7,3} vertex layers are 7·F(2n) (every other Fibonacci number): 1, 7, 21, 56, 147, ...
+    t = tiles(7, 3, max_tiles=30000)
     layers = np.bincount(t.depth)[:-1]
-    assert list(layers[:4]) == [1, 7, 21, 56]
-    assert all(layers[n + 1] == 3 * layers[n] - layers[n - 1] for n in range(2, len(layers) - 1))
+    fib = [0, 1]
+    while len(fib) < 2 * len(layers) + 2:
+        fib.append(fib[-1] + fib[-2])
+    assert list(layers) == [1] + [7 * fib[2 * n] for n in range(1, len(layers))]
+
+
+@pytest.mark.parametrize("p,q", [(5, 4), (6, 4), (3, 7), (4, 5), (8, 3)])
+def test_ring_totals_equal_hypertiling_layers(p, q):
+    ht = pytest.importorskip("hypertiling")
+    import contextlib
+    import io
+
+    totals = np.cumsum(np.bincount(tiles(p, q, max_tiles=1500).depth))[:-1]
+    with contextlib.redirect_stdout(io.StringIO()):
+        ref = [len(ht.HyperbolicTiling(p, q, n, kernel="SRS")) for n in range(1, len(totals) + 1)]
+    assert list(totals) == ref
+
+
+def test_max_tiles_with_a_panned_view_keeps_the_nearest():
+    p, q = 5, 4
+    c = 0.45 + 0.3j
+    V = disc.inverse(disc.translation(c))
+    t = tiles(p, q, max_tiles=333, view=V)
+    assert len(t) == 333 and len(rounded(t.centers)) == 333
+    last = t.depth.max()
+    full = tiles(p, q, max_tiles=20000, view=V)
+    assert full.depth.max() > last + 1
+    # rings before the last are whole; the last keeps its nearest tiles to the view centre
+    assert rounded(t.centers[t.depth < last]) == rounded(full.centers[full.depth < last])
+    ring = full.centers[full.depth == last]
+    kept = rounded(t.centers[t.depth == last])
+    assert kept < rounded(ring)
+    out = np.array([z for z in ring if not rounded(np.array([z])) <= kept])
+    assert disc.dist(out, c).min() >= disc.dist(t.centers[t.depth == last], c).max() - 1e-12
+    # ring 0 is the tile under the view centre
+    assert disc.dist(t.centers[0], c) <= circumradius(p, q)
 
 
 @pytest.mark.parametrize("p,q", PQS)
@@ -329,3 +362,15 @@ def test_colours_belong_to_tiles_not_to_the_view():
     assert all(lookup[key(z)] == col for z, col in zip(t.centers, t.colors))
     # the tile under the view centre is ring 0 of the panned request but not colour 0 in general
     assert t.depth[0] == 0 and abs(t.centers[0] - c) < abs(t.centers[1:] - c).min() + 1e-12
+
+
+def test_bench_tiles_without_hypertiling_prints_a_note(monkeypatch, capsys):
+    import argparse
+
+    from tiler.bench import tiles as bench
+
+    monkeypatch.setattr(bench, "_hypertiling", lambda: None)
+    bench.run(argparse.Namespace(repeat=1, json=False), tilings=((7, 3),), sizes=(100, 1000))
+    out = capsys.readouterr().out
+    assert "hypertiling is not installed" in out
+    assert "{7,3}" in out and "10^5 tiles under 100 ms" in out

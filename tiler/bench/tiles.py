@@ -1,11 +1,15 @@
 """``tiler bench tiles``: {p,q} tile generation against hypertiling, the same tile counts in the same run.
 
-For {7,3}, {6,4}, {5,4} and {3,7}, the ring counts nearest (in log) to 10^3, 10^4, 10^5 and 10^6
-tiles: ``tiler.tiles(p, q, max_tiles=N)`` (whole rings, so exactly hypertiling's layers) against
-hypertiling's fastest kernels GRC and GR (numba, compiled before timing), each the median of
-``--repeat`` runs (fewer at 10^6).  hypertiling's GR/GRC store one of the p symmetric sectors and
-produce the rest on demand; ``tiler.tiles`` returns every tile's matrix, centre, ring and colour.
-A last row per tiling asks for exactly 10^5 tiles (the last ring cut to the nearest).
+For {7,3}, {6,4}, {5,4} and {3,7}: hypertiling's fastest kernels, GRC and GR (numba, compiled
+before timing), at the layer counts whose tile totals are nearest (in log) to 10^3, 10^4, 10^5
+and 10^6, against ``tiler.tiles(p, q, max_tiles=N)`` for the same N (GR/GRC layers are
+reflection layers; where N falls inside one of tiler's vertex rings, that ring is cut to its
+tiles nearest the centre, sorting included).  Each time is the median of ``--repeat`` runs (3 at
+10^6).  The ``tiler`` column is a warm call: the ring program (integers per tile, independent
+of the view) is cached per {p,q}, as hypertiling's compiled kernels are; ``cold`` is the first
+call in a fresh process state, building the program too.  hypertiling's GR/GRC keep one of the p
+sectors and derive the rest on demand; ``tiler.tiles`` returns every tile's matrix, centre, ring
+and colour (``MB``: their size).  A last row per tiling asks for exactly 10^5 tiles.
 Targets: faster than hypertiling at every size, 10^5 tiles in under 100 ms.
 """
 
@@ -72,22 +76,22 @@ def _ht_count(HT, p: int, q: int, n: int) -> int:
         return len(HT(p, q, n, kernel="GRC"))
 
 
-def _sizes(HT, p: int, q: int) -> list[tuple[int | None, int]]:
+def _sizes(HT, p: int, q: int, sizes=SIZES) -> list[tuple[int | None, int]]:
     """(hypertiling layers, tile count) nearest in log to each of SIZES."""
     if HT is None:
         totals = _ring_totals(p, q)
-        return [(None, min(totals, key=lambda n: abs(math.log(n / size)))) for size in SIZES]
+        return [(None, min(totals, key=lambda n: abs(math.log(n / size)))) for size in sizes]
     counts = {}
     n = 2
     while True:
         counts[n] = _ht_count(HT, p, q, n)
-        if counts[n] > 3 * SIZES[-1]:
+        if counts[n] > 3 * sizes[-1]:
             break
         n += 1
-    return [min(counts.items(), key=lambda kv: abs(math.log(kv[1] / size))) for size in SIZES]
+    return [min(counts.items(), key=lambda kv: abs(math.log(kv[1] / size))) for size in sizes]
 
 
-def measure(repeat: int = 7) -> dict:
+def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
     from tiler.groups import tiles
     from tiler.rings import _PROGRAMS
 
@@ -96,13 +100,12 @@ def measure(repeat: int = 7) -> dict:
     note = None
     if HT is None:
         note = "hypertiling is not installed (pip install 'hyperblend-tiler[bench]'); only tiler's own times are shown"
-    for p, q in TILINGS:
+    for p, q in tilings:
         if HT is not None:
             for k in HT_KERNELS:  # compile the numba kernels before timing
                 with contextlib.redirect_stdout(io.StringIO()):
                     HT(p, q, 3, kernel=k)
-        sizes = _sizes(HT, p, q)
-        for size, (layers, n) in zip(SIZES, sizes):
+        for size, (layers, n) in zip(sizes, _sizes(HT, p, q, sizes)):
             reps = max(1, min(repeat, 3)) if n > 3 * 10**5 else repeat
             _PROGRAMS.clear()  # cold: the ring program is built from scratch in this call
             start = time.perf_counter()
@@ -137,15 +140,16 @@ def _fmt_s(t: float) -> str:
     return f"{t * 1e3:9.2f} ms"
 
 
-def run(args: argparse.Namespace) -> int:
+def run(args: argparse.Namespace, **kwargs) -> int:
     repeat = args.repeat
     if repeat < 1:
         raise ValueError(f"--repeat must be >= 1, got {repeat}")
-    res = measure(repeat)
+    res = measure(repeat, **kwargs)
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
-    print("tile generation: tiler.tiles(p, q, max_tiles=N) vs hypertiling (median of runs; numba warm-up excluded)")
+    print("tile generation: tiler.tiles(p, q, max_tiles=N) vs hypertiling GRC/GR at the same N (medians; numba compile and")
+    print("tiler's ring program excluded from the main columns, 'cold' = first call incl. building the ring program)")
     if res["note"]:
         print("note:", res["note"])
     print(f"{'{p,q}':>6} {'layers':>6} {'tiles':>9} {'tiler':>12} {'tiles/s':>10} {'cold':>12} {'MB':>6} {'hypertiling':>12} {'kernel':>6} {'tiles/s':>10} {'speedup':>8}")
