@@ -79,8 +79,8 @@ class _Pair:
         self.z0, self.z1 = validate.pair(source, target)
         self.method = validate.method(method)
         self.code = _METHOD_CODE[self.method]
-        inv0 = polygon.invariants(self.z0)
-        inv1 = polygon.invariants(self.z1)
+        inv0 = polygon._invariants(self.z0)
+        inv1 = polygon._invariants(self.z1)
         self.d0 = inv0.lengths
         self.d1 = inv1.lengths
         if self.method == "angle":
@@ -97,14 +97,11 @@ class _Pair:
                 f"closure residual {res.residual:.3g} after {res.iterations} iterations)"
             )
         theta = res.angles + res.correction
-        pa, pb = polygon.prefix_products(theta, res.lengths)
-        err = float(2.0 * np.arcsinh(abs(pb[-1])))
-        cmax = float(np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2))
-        if not err <= _closure_tolerance(theta.size, cmax):
-            raise BlendError(f"the in-between polygon at t = {t} did not close (closure error {err:.3g})")
         start = complex(disc.geodesic(self.z0[0], self.z1[0], t))
         direction = self.alpha0 + t * self.turn
-        z = polygon.rebuild(start, direction, res.lengths, theta)
+        z, err, cmax = polygon.walk(theta, res.lengths, start, direction)
+        if not err <= _closure_tolerance(theta.size, cmax):
+            raise BlendError(f"the in-between polygon at t = {t} did not close (closure error {err:.3g})")
         if not np.all(np.isfinite(z)):
             raise BlendError(f"the in-between polygon at t = {t} could not be placed in the disc")
         dsum = np.roll(res.lengths, 1) + res.lengths

@@ -31,7 +31,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from core.polygon import prefix_into
+from core.polygon import prefix_into, prefix_products
 
 __all__ = ["ClosureResult", "solve", "ANGLE", "CURVATURE"]
 
@@ -159,17 +159,18 @@ def _solve_small(A, B):
 
 @njit(cache=True)
 def _hessian_solve(U, w, C, R):
-    """Solve ``(W + T) X = R`` (R of shape (n, m)) for the semiseparable Lagrangian Hessian in O(n m).
+    """Solve ``(W + T) X = R`` (R of shape (n, 4)) for the semiseparable Lagrangian Hessian in O(n).
 
     Row j reads ``w_j x_j + u_jᵀ C Σ − 2 u_jᵀ C_a A_j = r_j`` with ``A_j = Σ_{k<j} u_k x_k``,
     ``Σ = A_n`` and ``C_a`` the antisymmetric part of C; carrying ``A_j`` as an affine function of
-    the unknown ``Σ`` turns that into a forward recursion and a final 3×3 system.
+    the unknown ``Σ`` (``A_j = a_j + B_j Σ``) turns that into one forward recursion and a final
+    3×3 system ``(I − B_n) Σ = a_n``. Returns ``(X, ok)``.
     """
-    n, m = R.shape
+    n = R.shape[0]
     Ca2 = C - C.T  # 2 C_a
-    a = np.zeros((3, m))
+    a = np.zeros((3, 4))
     B = np.zeros((3, 3))
-    xi = np.empty((n, m))
+    xi = np.empty((n, 4))
     eta = np.empty((n, 3))
     v = np.empty(3)
     q = np.empty(3)
@@ -181,24 +182,31 @@ def _hessian_solve(U, w, C, R):
         for al in range(3):
             v[al] = C[0, al] * u0 + C[1, al] * u1 + C[2, al] * u2  # (Cᵀ u)_α
             q[al] = Ca2[0, al] * u0 + Ca2[1, al] * u1 + Ca2[2, al] * u2  # (2 C_aᵀ u)_α
-        for c in range(m):
+        for c in range(4):
             xi[j, c] = (R[j, c] + q[0] * a[0, c] + q[1] * a[1, c] + q[2] * a[2, c]) * iw
         for be in range(3):
             eta[j, be] = (B[0, be] * q[0] + B[1, be] * q[1] + B[2, be] * q[2] - v[be]) * iw
-        for al in range(3):
-            ua = U[j, al]
-            for c in range(m):
-                a[al, c] += ua * xi[j, c]
-            for be in range(3):
-                B[al, be] += ua * eta[j, be]
+        for c in range(4):
+            x = xi[j, c]
+            a[0, c] += u0 * x
+            a[1, c] += u1 * x
+            a[2, c] += u2 * x
+        for be in range(3):
+            e = eta[j, be]
+            B[0, be] += u0 * e
+            B[1, be] += u1 * e
+            B[2, be] += u2 * e
     IB = -B
     for al in range(3):
         IB[al, al] += 1.0
     sig, ok = _solve_small(IB, a)
-    X = np.empty((n, m))
+    X = np.empty((n, 4))
     for j in range(n):
-        for c in range(m):
-            X[j, c] = xi[j, c] + eta[j, 0] * sig[0, c] + eta[j, 1] * sig[1, c] + eta[j, 2] * sig[2, c]
+        e0 = eta[j, 0]
+        e1 = eta[j, 1]
+        e2 = eta[j, 2]
+        for c in range(4):
+            X[j, c] = xi[j, c] + e0 * sig[0, c] + e1 * sig[1, c] + e2 * sig[2, c]
     return X, ok
 
 
@@ -293,15 +301,15 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
         tol_f = 1e-14 + 1e-14 * n * cmax
         tol_g = max(1e-12 * (1.0 + np.max(np.abs(eps))), tol_f)
         if loose:
-            tol_f = max(tol_f, 1e-9)
-            tol_g = max(tol_g, 1e-9)
+            tol_f = max(tol_f, _LOOSE)
+            tol_g = max(tol_g, _LOOSE)
         if rf <= tol_f and rg <= tol_g and (loose or step <= max(1e-9, tol_g) or (rf <= 1e-15 and rg <= 1e-15)):
             return _OK, it, rf
         if it >= maxit:
             return _FAILED, it, rf
         ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, True, R, e_new, l_new)
         it += 1
-        if not ok or new_step > _JUMP or (it > 1 and new_step > 0.5 * step and new_step > 1e-12):
+        if not ok or new_step > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-12):
             if ok and rf <= tol_f and rg <= 10.0 * tol_g:
                 return _OK, it - 1, rf  # at the rounding floor: the steps are noise
             return _FAILED, it, rf
@@ -314,8 +322,17 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
             return _FAILED, it, rf
 
 
+#: closure residual from which the first continuation step is expected to converge
+_REACH = 1.0
+
 #: the largest Newton correction (radians, any ε_k) a path-following corrector may take
 _JUMP = 0.5
+
+#: each Newton correction of the corrector must be at most this fraction of the previous one
+_CONTRACT = 0.8
+
+#: residual to which intermediate continuation points are solved
+_LOOSE = 1e-5
 
 
 @njit(cache=True)
@@ -336,9 +353,14 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
     e_prev = eps.copy()
     l_prev = lam.copy()
     h_prev = 0.0
-    h = t - tau0
+    # first step: Newton reaches about a closure residual of _REACH, and the residual of the
+    # start point grows about linearly with the distance in τ
+    _problem(d0, d1, x0, x1, method, t, d, delta, w)
+    theta = delta + eps
+    pa, pb = prefix_products(theta, d)
+    rf = max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
+    h = (t - tau0) * min(1.0, _REACH / max(rf, 1e-300))
     total = 0
-    rf = np.inf
     while True:
         tau_new = tau + h
         last = (h >= 0 and tau_new >= t) or (h < 0 and tau_new <= t)
@@ -363,7 +385,7 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
             h_prev = h
             tau = tau_new
             if iters <= 3:
-                h *= 2.0
+                h *= 1.5
             elif iters >= 6:
                 h *= 0.7
         else:

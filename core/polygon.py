@@ -70,19 +70,49 @@ def _as_polygon(z: ArrayLike) -> Complex:
     return z
 
 
-def _edge_directions(z: Complex) -> tuple[Complex, Complex]:
-    """Unit tangents at each ``z_k`` (pulled back to 0) of the outgoing edge and of the incoming edge."""
-    nxt = np.roll(z, -1)
-    prv = np.roll(z, 1)
-    out = disc.to_origin(nxt, z)
-    inc = -disc.to_origin(prv, z)  # the incoming geodesic arrives opposite to the way back
-    return out / np.abs(out), inc / np.abs(inc)
-
-
 def curvatures_to_angles(curvatures: ArrayLike, lengths: ArrayLike) -> Real:
     """Exterior angles ``δ_k = κ_k (d_{k−1} + d_k) / 2`` from curvatures and side lengths (eq. 6)."""
     d = np.asarray(lengths, dtype=np.float64)
     return 0.5 * np.asarray(curvatures, dtype=np.float64) * (np.roll(d, 1) + d)
+
+
+@njit(cache=True)
+def _lengths_and_angles(z):
+    """``d_k`` and ``δ_k`` in one pass, with the boundary-safe forms of :mod:`core.disc`.
+
+    ``1 − |z|²`` as ``(1 − |z|)(1 + |z|)``; directions at ``z_k`` pulled back to 0 by
+    ``w ↦ (w − p)/((1 − |p|²) + conj(p)(p − w))``, whose derivative at p is real and positive.
+    """
+    n = z.size
+    d = np.empty(n)
+    delta = np.empty(n)
+    h = np.empty(n)
+    for k in range(n):
+        r = abs(z[k])
+        h[k] = (1.0 - r) * (1.0 + r)
+    for k in range(n):
+        j = (k + 1) % n
+        d[k] = 2.0 * np.arcsinh(abs(z[k] - z[j]) / np.sqrt(h[k] * h[j]))
+    for k in range(n):
+        p = z[k]
+        nxt = z[(k + 1) % n]
+        prv = z[k - 1]
+        # only directions matter: multiply by the conjugate denominators instead of dividing
+        out = (nxt - p) * np.conj(h[k] + np.conj(p) * (p - nxt))
+        inc = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
+        v = out * np.conj(inc)
+        delta[k] = np.arctan2(v.imag, v.real)
+    return d, delta
+
+
+def _invariants(z: Complex) -> Invariants:
+    """:func:`invariants` of an already validated polygon."""
+    d, delta = _lengths_and_angles(z)
+    if np.any(d == 0.0):
+        k = int(np.argmax(d == 0.0))
+        raise ValueError(f"vertices {k} and {(k + 1) % z.size} coincide (zero-length edge)")
+    kappa = 2.0 * delta / (np.roll(d, 1) + d)
+    return Invariants(d, delta, kappa)
 
 
 def invariants(z: ArrayLike) -> Invariants:
@@ -104,15 +134,7 @@ def invariants(z: ArrayLike) -> Invariants:
     ValueError
         On a malformed polygon (see :func:`core.blend`), including a zero-length edge.
     """
-    z = _as_polygon(z)
-    d = disc.dist(z, np.roll(z, -1))
-    if np.any(d == 0.0):
-        k = int(np.argmax(d == 0.0))
-        raise ValueError(f"vertices {k} and {(k + 1) % z.size} coincide (zero-length edge)")
-    out, inc = _edge_directions(z)
-    delta = np.angle(out * np.conj(inc))
-    kappa = 2.0 * delta / (np.roll(d, 1) + d)
-    return Invariants(d, delta, kappa)
+    return _invariants(_as_polygon(z))
 
 
 def start_direction(z: ArrayLike) -> float:
@@ -207,6 +229,27 @@ def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> np.nda
     return out
 
 
+@njit(cache=True)
+def walk(theta, lengths, start, direction):
+    """Rebuild and measure in one pass: ``(vertices, closure_error, c)``.
+
+    ``closure_error = d(z_n, z_0) = 2 asinh |s2|`` (H is an isometry, so it is read off
+    ``S = P_n`` without the rounding of the final placement); ``c = max_k |P_k|²`` is the scale
+    by which the walk amplifies rounding (~e^{d(z_0, z_k)}).
+    """
+    n = theta.size
+    pa = np.empty(n + 1, dtype=np.complex128)
+    pb = np.empty(n + 1, dtype=np.complex128)
+    prefix_into(theta, np.cosh(0.5 * lengths), np.sinh(0.5 * lengths), pa, pb)
+    c = 0.0
+    for k in range(n + 1):
+        ck = abs(pa[k]) ** 2 + abs(pb[k]) ** 2
+        if ck > c:
+            c = ck
+    err = 2.0 * np.arcsinh(abs(pb[n]))
+    return _place(pa, pb, start, direction - theta[0]), err, c
+
+
 def rebuild(start: complex, direction: float, lengths: ArrayLike, angles: ArrayLike) -> Complex:
     """Vertices from the start point, start direction, side lengths and exterior angles (eqs. 17–20).
 
@@ -227,5 +270,4 @@ def rebuild(start: complex, direction: float, lengths: ArrayLike, angles: ArrayL
     """
     d = np.ascontiguousarray(lengths, dtype=np.float64)
     th = np.ascontiguousarray(angles, dtype=np.float64)
-    pa, pb = prefix_products(th, d)
-    return _place(pa, pb, complex(start), float(direction) - float(th[0]))
+    return walk(th, d, complex(start), float(direction))[0]

@@ -93,31 +93,43 @@ def test_large_blend_closes_with_the_sharp_pair():
         assert np.all(np.abs(b.vertices) < 1)
 
 
-def test_blend_near_the_boundary_stays_closed_inside_and_finite():
-    """Curves reaching |z| = 1 − 1e−9 ("blending to infinity")."""
-    z0 = examples.blob(150, radius=0.3)
-    z1 = examples.ellipse(150, 0.3, 0.2)
-    push = lambda z, a: (z + a) / (1 + np.conj(a) * z)
-    z0 = push(z0, 0.9)
-    z0 = z0 * (1 - 1e-9) / np.max(np.abs(z0))
-    z1 = push(z1, 0.85 + 0.2j)
-    closed = 0
-    for t in (0.0, 0.3, 0.7, 1.0):
-        for method in METHODS:
-            try:
-                b = core.blend(z0, z1, t, method=method)
-            except BlendError:  # allowed: never an unclosed polygon
-                assert 0.0 < t < 1.0
-                continue
-            closed += 1
+def _to_boundary(z, angle, reach=1 - 1e-9):
+    """Translate ``z`` hyperbolically toward ``e^{i angle}`` until its largest |z| is ``reach``."""
+    u = np.exp(1j * angle)
+    lo, hi = 0.0, 60.0
+    for _ in range(200):  # bisection on the translation distance
+        mid = 0.5 * (lo + hi)
+        a = np.tanh(0.5 * mid) * u
+        if np.max(np.abs((z + a) / (1 + np.conj(a) * z))) < reach:
+            lo = mid
+        else:
+            hi = mid
+    a = np.tanh(0.5 * lo) * u
+    return (z + a) / (1 + np.conj(a) * z)
+
+
+def test_blend_at_the_boundary_stays_closed_inside_and_finite():
+    """"Blending to infinity": both curves moved by isometries until they reach |z| = 1 − 1e−9.
+
+    Closure is intrinsic (S does not see where the polygon sits), so it holds to 1e−10; the
+    placement is only as good as float64 allows there, one ulp × the conformal factor (MATH.md).
+    """
+    z0 = _to_boundary(examples.blob(150, radius=0.3), 0.3)
+    z1 = _to_boundary(examples.ellipse(150, 0.3, 0.2), 0.6)
+    assert 1 - np.max(np.abs(z0)) < 2e-9 and 1 - np.max(np.abs(z1)) < 2e-9
+    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    for method in METHODS:
+        for t in (0.0, 0.3, 0.7, 1.0):
+            b = core.blend(z0, z1, t, method=method)
             assert np.all(np.isfinite(b.vertices)) and np.all(np.abs(b.vertices) < 1)
-            pa, pb = polygon.prefix_products(
-                polygon.invariants(b.vertices).angles, polygon.invariants(b.vertices).lengths
-            )
-            # closure judged against the walk's rounding scale c = max |P_k|² (see core.blend)
-            c = np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2)
-            assert b.closure_error <= max(1e-10, 2e-14 * 150 * c)
-    assert closed >= 4
+            assert b.closure_error <= 1e-10
+            lam = disc.conformal_factor(b.vertices)
+            out = polygon.invariants(b.vertices)
+            d = (1 - t) * i0.lengths + t * i1.lengths
+            # lengths measured on the placed output: good to a few ulps × conformal factor
+            assert np.max(np.abs(out.lengths - d) / (2.2e-16 * lam)) < 100
+        ulps = disc.dist(core.blend(z0, z1, 0.0, method=method).vertices, z0) / (2.2e-16 * disc.conformal_factor(z0))
+        assert np.max(ulps) < 100
 
 
 def test_unclosable_blend_raises_blend_error(monkeypatch):

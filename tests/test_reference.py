@@ -1,8 +1,9 @@
 """The fast solver against scipy's SLSQP on the same problem (eqs. 21–22), small n only.
 
-The closing problem can have several local minima when the correction is large: on the coarse
-(n = 40) star → heart angle blend at t = 0.8 the branch followed from t = 1 ends in a local
-minimum with twice the objective SLSQP finds from ε = 0, so that case is not compared here.
+The closing problem can have several local minima when the interpolated polygon is far from
+closed: on the coarse (n = 40) star → heart angle blend at t = 0.8 SLSQP, started from ε = 0,
+stops in a local minimum with over 100× the objective of the solution the fast solver follows
+from t = 1; that case is checked separately.
 """
 
 from __future__ import annotations
@@ -32,3 +33,12 @@ def test_sqp_and_slsqp_agree(name, n, method, ts):
         assert fast.objective == pytest.approx(ref.objective, rel=1e-8)
         np.testing.assert_allclose(fast.correction, ref.correction, atol=1e-6, rtol=0)
         assert np.max(np.abs(fast.vertices - ref.vertices)) <= 1e-5
+
+
+@pytest.mark.slow
+def test_where_slsqp_stops_in_a_worse_local_minimum_sqp_is_lower():
+    z0, z1 = examples.pair("star-heart", 40)
+    fast = core.blend(z0, z1, 0.8, method="angle")
+    ref = core.blend(z0, z1, 0.8, method="angle", solver="slsqp")
+    assert fast.closure_error <= 1e-10 and ref.closure_error <= 1e-10
+    assert fast.objective < 0.1 * ref.objective

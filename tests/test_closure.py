@@ -1,0 +1,85 @@
+"""The fast solver's derivatives against finite differences of S (independent of the scans)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core import closure, examples, polygon
+from core.blend import _Pair
+
+N = 30
+
+
+def _problem(t=0.4):
+    z0, z1 = examples.pair("star-heart", N)
+    p = _Pair(z0, z1, "curvature")
+    d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, t)
+    eps = 0.05 * np.sin(np.arange(N))
+    return d, delta, w, eps
+
+
+def _residual(d, theta):
+    return polygon.closure_residual(polygon.closure_matrix(d, theta))
+
+
+def _jacobian_fd(d, theta, h=1e-6):
+    jac = np.empty((3, d.size))
+    for k in range(d.size):
+        e = np.zeros(d.size)
+        e[k] = h
+        jac[:, k] = (_residual(d, theta + e) - _residual(d, theta - e)) / (2 * h)
+    return jac
+
+
+def _evaluate(d, delta, eps):
+    n = d.size
+    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
+    pa, pb = np.empty(n + 1, complex), np.empty(n + 1, complex)
+    s1, s2, _ = closure._evaluate(np.cosh(d / 2), np.sinh(d / 2), delta, eps, np.empty(n), pa, pb, J, U, F)
+    return J, U, F, s1, s2
+
+
+def test_closure_jacobian_matches_finite_differences():
+    d, delta, _, eps = _problem()
+    J, _, F, _, _ = _evaluate(d, delta, eps)
+    np.testing.assert_allclose(F, _residual(d, delta + eps), atol=1e-14)
+    np.testing.assert_allclose(J, _jacobian_fd(d, delta + eps), atol=1e-8)
+
+
+def test_semiseparable_hessian_solve_matches_the_dense_lagrangian_hessian():
+    d, delta, w, eps = _problem()
+    lam = np.array([0.7, -1.3, 2.1])
+    J, U, _, s1, s2 = _evaluate(d, delta, eps)
+    # dense Hessian of the Lagrangian ½ Σ w ε² + λ·F by second differences of λ·F(S) itself
+    f = lambda e: lam @ _residual(d, delta + e)
+    h = 1e-4
+    hess = np.diag(w).astype(float)
+    eye = np.eye(N) * h
+    for j in range(N):
+        for k in range(j, N):
+            v = f(eps + eye[j] + eye[k]) - f(eps + eye[j] - eye[k]) - f(eps - eye[j] + eye[k]) + f(eps - eye[j] - eye[k])
+            hess[j, k] += v / (4 * h * h)
+            if k != j:
+                hess[k, j] += v / (4 * h * h)
+    rng = np.random.default_rng(3)
+    rhs = rng.standard_normal((N, 4))
+    x, ok = closure._hessian_solve(U, w, closure._curvature_matrix(s1, s2, lam), rhs)
+    assert ok
+    expect = np.linalg.solve(hess, rhs)
+    np.testing.assert_allclose(x, expect, rtol=0, atol=2e-5 * np.max(np.abs(expect)))
+    # the antisymmetric part of C matters: with C symmetrized the solve is visibly off
+    y, _ = closure._hessian_solve(U, w, 0.5 * (closure._curvature_matrix(s1, s2, lam) + closure._curvature_matrix(s1, s2, lam).T), rhs)
+    assert np.max(np.abs(y - expect)) > 1e-3 * np.max(np.abs(expect))
+
+
+def test_solution_is_a_kkt_point():
+    z0, z1 = examples.pair("star-heart", N)
+    p = _Pair(z0, z1, "angle")
+    res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, 0.5)
+    assert res.converged
+    d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, 0.5)
+    theta = delta + res.correction
+    assert np.max(np.abs(_residual(d, theta))) < 1e-13
+    # stationarity W ε + Jᵀ λ = 0 with an independent (finite-difference) Jacobian
+    g = w * res.correction + _jacobian_fd(d, theta).T @ res.multipliers
+    assert np.max(np.abs(g / w)) < 1e-7
