@@ -326,13 +326,24 @@ def test_msaa_is_clamped_and_close_to_shader_antialiasing(renderer, ctx):
 
 def test_draw_into_a_given_framebuffer_matches_frame(ctx):
     tiles = standin_tiles(7, 3, 1.0 / 128)
-    motif = [rose(7, 0.25)]
+    th = np.linspace(0, 2 * np.pi, 256, endpoint=False)
+    motif = [0.25 * (1 + 0.3 * np.cos(3 * th)) / 1.3 * np.exp(1j * (th + 0.3 * np.sin(3 * th)))]  # chiral
     fbo = ctx.simple_framebuffer((200, 120), components=4)
     r = Renderer((200, 120), ctx=ctx, framebuffer=fbo)
     img = r.frame(motif, tiles)
     r.draw(motif, tiles)  # window orientation: first row is the bottom
     screen = np.frombuffer(fbo.read(components=4), np.uint8).reshape(120, 200, 4)[::-1]
-    assert np.abs(screen.astype(int) - img.astype(int)).max() <= 1
+    # the same picture, rows mirrored. Rasterization rules are not mirror-symmetric, so single
+    # pixels differ at sharp turns and in tiles of a few pixels (8-vertex polygons near the
+    # boundary); a wrong orientation would differ almost everywhere
+    diff = np.abs(screen.astype(int) - img.astype(int)).max(axis=-1)
+    radius_px, (ox, oy) = r.geometry()
+    ys, xs = np.mgrid[0:120, 0:200] + 0.5
+    inner = np.hypot(xs - ox, ys - oy) < 0.7 * radius_px
+    assert np.mean(diff[inner] > 24) < 0.03 and diff[inner].mean() < 2.0
+    assert diff.mean() < 2.5 and np.mean(diff > 24) < 0.04
+    upside_down = np.abs(screen[::-1].astype(int) - img.astype(int)).max(axis=-1)
+    assert np.mean(upside_down > 24) > 0.1  # vs. < 0.04 the right way up
     r.resize((100, 60))
     assert r.frame(motif, tiles).shape == (60, 100, 4)
     r.release()

@@ -32,9 +32,6 @@ from tiler.style import Style
 __all__ = ["Renderer", "Style", "as_curves", "tile_boundary"]
 
 _IDENTITY = np.eye(2, dtype=np.complex128)
-# two triangles per segment quad, corners (0,-1) (0,1) (1,-1) (1,1)
-_QUAD = np.array([0, 1, 2, 2, 1, 3], dtype=np.uint32)
-_CORNERS = np.array([[0.0, -1.0], [0.0, 1.0], [1.0, -1.0], [1.0, 1.0]], dtype=np.float32)
 
 
 def as_curves(motifs: Any) -> list[NDArray[np.complex128]]:
@@ -86,18 +83,27 @@ def tile_boundary(p: int, q: int, samples_per_edge: int = 32) -> NDArray[np.comp
 
 
 def _line_arrays(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
-    """Quad vertices (p0, p1, corner) and indices for every segment of every closed curve."""
-    segs = []
+    """Strip vertices and indices for closed curves: two vertices per point, two triangles per segment.
+
+    Vertex ``2 i + s`` of a curve is point i with its neighbours and side ``±1``
+    (``prev.xy, cur.xy, next.xy, side``); segment i → i+1 is the quad of points i and i+1.
+    """
+    verts, idx, base = [], [], 0
     for c in curves:
-        nxt = np.roll(c, -1)
-        segs.append(np.column_stack([c.real, c.imag, nxt.real, nxt.imag]))
-    seg = np.concatenate(segs).astype(np.float32)
-    s = len(seg)
-    verts = np.empty((s, 4, 6), dtype=np.float32)
-    verts[:, :, :4] = seg[:, None, :]
-    verts[:, :, 4:] = _CORNERS[None]
-    idx = (4 * np.arange(s, dtype=np.uint32)[:, None] + _QUAD[None]).ravel()
-    return verts.reshape(-1, 6), idx
+        m = len(c)
+        prev, nxt = np.roll(c, 1), np.roll(c, -1)
+        v = np.empty((m, 2, 7), dtype=np.float32)
+        v[:, :, 0], v[:, :, 1] = prev.real[:, None], prev.imag[:, None]
+        v[:, :, 2], v[:, :, 3] = c.real[:, None], c.imag[:, None]
+        v[:, :, 4], v[:, :, 5] = nxt.real[:, None], nxt.imag[:, None]
+        v[:, 0, 6], v[:, 1, 6] = -1.0, 1.0
+        verts.append(v.reshape(-1, 7))
+        i = np.arange(m, dtype=np.uint32)
+        j = (i + 1) % m
+        quad = np.stack([2 * i, 2 * i + 1, 2 * j, 2 * j, 2 * i + 1, 2 * j + 1], axis=1) + base
+        idx.append(quad.ravel().astype(np.uint32))
+        base += 2 * m
+    return np.concatenate(verts), np.concatenate(idx)
 
 
 def _tile_fields(tiles: Any) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.bool_], NDArray[np.int64]]:
@@ -180,7 +186,7 @@ class _Layer:
             }
             inst = (lv["inst"], "4f 2f/i", "in_ab", "in_flags")
             lv["line_vao"] = ctx.vertex_array(
-                self.line_prog, [(lv["line_vbo"], "4f 2f", "in_seg", "in_corner"), inst], index_buffer=lv["line_ibo"]
+                self.line_prog, [(lv["line_vbo"], "4f 2f 1f", "in_prev_cur", "in_next", "in_side"), inst], index_buffer=lv["line_ibo"]
             )
             if self.fill_prog is not None:
                 lv["fill_vbo"] = ctx.buffer(reserve=16)
@@ -338,9 +344,8 @@ class Renderer:
         self.ctx = ctx
         self.target = framebuffer
         self.stats = FrameStats()
-        self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "composite")}
+        self._progs = {name: self._program(name) for name in ("line", "fill", "disc")}
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [])
-        self._composite_vao = ctx.vertex_array(self._progs["composite"], [])
         self._motif = _Layer(ctx, self._progs["line"], self._progs["fill"])
         self._edges = _Layer(ctx, self._progs["line"], None)
         self._ring = _Layer(ctx, self._progs["line"], None)
@@ -376,14 +381,6 @@ class Renderer:
             self._fbos[key] = (drawn, plain)
         return self._fbos[key]
 
-    def _coverage(self) -> tuple[Any, Any]:
-        """(framebuffer, texture) holding the line layers' coverage, for the current size."""
-        key = (self.size, "coverage")
-        if key not in self._fbos:
-            tex = self.ctx.texture(self.size, 4)
-            self._fbos[key] = (self.ctx.framebuffer(color_attachments=[tex]), tex)
-        return self._fbos[key]
-
     def resize(self, size: tuple[int, int]) -> None:
         """Change the framebuffer size (offscreen buffers are rebuilt lazily)."""
         w, h = (int(v) for v in size)
@@ -394,11 +391,7 @@ class Renderer:
                 # never leave a deleted framebuffer bound: moderngl re-binds the current one
                 # after creating the next, which GL refuses (GL_INVALID_OPERATION)
                 (self.ctx.screen or self.ctx.detect_framebuffer(0)).use()
-            for key, (first, second) in self._fbos.items():
-                if key[1] == "coverage":
-                    first.release()
-                    second.release()
-                    continue
+            for first, second in self._fbos.values():
                 for fb in {id(first): first, id(second): second}.values():
                     for att in fb.color_attachments:
                         att.release()
@@ -435,7 +428,7 @@ class Renderer:
         style = style or self.style
         samples = self.samples(style)
         drawn, plain = self._offscreen(samples)
-        self._draw(motifs, tiles, view, style, drawn, flip=True, own_target=True)
+        self._draw(motifs, tiles, view, style, drawn, flip=True)
         if samples:
             self.ctx.copy_framebuffer(plain, drawn)
         w, h = self.size
@@ -462,9 +455,9 @@ class Renderer:
         if own:
             fb = self._offscreen(self.samples(style or self.style))[0]
             flip = True
-        return self._draw(motifs, tiles, view, style or self.style, fb, flip=flip, own_target=own)
+        return self._draw(motifs, tiles, view, style or self.style, fb, flip=flip)
 
-    def _draw(self, motifs, tiles, view, style: Style, fb, *, flip: bool, own_target: bool) -> FrameStats:
+    def _draw(self, motifs, tiles, view, style: Style, fb, *, flip: bool) -> FrameStats:
         ctx = self.ctx
         view = _as_view(view, tiles)
         if view.shape != (2, 2):
@@ -481,7 +474,7 @@ class Renderer:
         ctx.disable(ctx.DEPTH_TEST | ctx.CULL_FACE)
         ctx.enable(ctx.BLEND)
         ctx.blend_equation = ctx.FUNC_ADD
-        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
+        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA, ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
 
         common = {
             "u_view": (view[0, 0].real, view[0, 0].imag, view[0, 1].real, view[0, 1].imag),
@@ -520,82 +513,23 @@ class Renderer:
                 # no outlines: a 1 px rim in each tile's own colour anti-aliases the fills' edges.
                 # (With outlines, the outline covers them; where outlines fade out near the
                 # boundary, fill edges stay aliased unless msaa is on: rims there cost ~60 %.)
-                self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1, u_coverage=0,
+                self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
                                u_palette=palette, u_palette_size=len(style.palette))
                 stats.segments += self._motif.draw_lines(outlined_only=False)
-        layers = []
+        # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
-            layers.append((style.edge_color, (0.0, 1.0, 0.0, 0.0), lambda: self._draw_edges(tiles, ta, tb, view, style, common, geom)))
+            self._uniforms(line, u_color=style.edge_color)
+            stats.segments += self._draw_edges(tiles, ta, tb, view, style, common, geom)
         if style.outlines and style.line_width > 0:
-            layers.append((style.line_color, (1.0, 0.0, 0.0, 0.0), lambda: self._draw_outlines(style, common)))
+            self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0, u_color=style.line_color)
+            stats.segments += self._motif.draw_lines(outlined_only=True)
         if style.boundary and style.boundary_width > 0:
-            layers.append((style.boundary_color, (0.0, 0.0, 1.0, 0.0), lambda: self._draw_ring(radius, style, common)))
-        if layers:
-            # Overlapping capsules (joins, neighbouring tiles) must not darken the anti-aliased
-            # rims, so each line layer is first reduced to its coverage, the MAX over capsules.
-            opaque = style.background[3] >= 1.0 and style.disc_color[3] >= 1.0 and (
-                not style.fill or all(c[3] >= 1.0 for c in style.palette)
-            )
-            if own_target and opaque:
-                stats.segments += self._lines_via_alpha(layers)
-            else:
-                stats.segments += self._lines_via_texture(fb, layers, style)
+            self._uniforms(line, u_color=style.boundary_color)
+            stats.segments += self._draw_ring(radius, style, common)
         stats.motif_uploads = self._motif_uploads
         stats.instance_uploads = self._instance_uploads
         self.stats = stats
         return stats
-
-    def _lines_via_alpha(self, layers) -> int:
-        """Line layers into an opaque target, with its alpha channel as scratch (no extra pass).
-
-        Per layer: (1) alpha ← MIN(alpha, 1 − coverage) with colour writes masked, which leaves
-        1 − (the union's coverage) where the layer draws; (2) the same capsules again in the
-        layer's colour, blended by (1 − dst alpha, dst alpha) — mix(dst, colour, coverage) —
-        while resetting alpha to 1, so later overlapping capsules leave the pixel alone.
-        """
-        ctx, line = self.ctx, self._progs["line"]
-        segs = 0
-        for color, _, draw in layers:
-            ctx.blend_equation = ctx.FUNC_ADD, ctx.MIN
-            ctx.blend_func = ctx.ZERO, ctx.ONE, ctx.ONE, ctx.ONE
-            self._uniforms(line, u_coverage=2, u_color=color)
-            segs += draw()
-            ctx.blend_equation = ctx.FUNC_ADD
-            ctx.blend_func = ctx.ONE_MINUS_DST_ALPHA, ctx.DST_ALPHA, ctx.ONE, ctx.ZERO
-            self._uniforms(line, u_coverage=3)
-            draw()
-        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
-        return segs
-
-    def _lines_via_texture(self, fb, layers, style: Style) -> int:
-        """Line layers for any target (a window's, translucent styles): MAX-blended coverage in a
-        texture (one channel per layer), then one full-screen composite pass in their colours."""
-        ctx, line = self.ctx, self._progs["line"]
-        w, h = self.size
-        cov_fbo, cov_tex = self._coverage()
-        cov_fbo.use()
-        ctx.viewport = (0, 0, w, h)
-        cov_fbo.clear(0.0, 0.0, 0.0, 0.0)
-        ctx.blend_equation = ctx.MAX
-        ctx.blend_func = ctx.ONE, ctx.ONE
-        segs = 0
-        for _, channel, draw in layers:
-            self._uniforms(line, u_coverage=1, u_channel=channel, u_color=(0.0, 0.0, 0.0, 1.0))
-            segs += draw()
-        ctx.blend_equation = ctx.FUNC_ADD
-        fb.use()
-        ctx.viewport = (0, 0, w, h)
-        ctx.blend_func = ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
-        cov_tex.use(0)
-        self._uniforms(self._progs["composite"], u_coverage_tex=0, u_line_color=style.line_color,
-                       u_edge_color=style.edge_color, u_ring_color=style.boundary_color)
-        self._composite_vao.render(vertices=3)
-        ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA
-        return segs
-
-    def _draw_outlines(self, style: Style, common: dict) -> int:
-        self._uniforms(self._progs["line"], **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0)
-        return self._motif.draw_lines(outlined_only=True)
 
     def _draw_edges(self, tiles, ta, tb, view, style, common, geom) -> int:
         p, q = int(tiles.p), int(tiles.q)
@@ -650,7 +584,6 @@ class Renderer:
             layer.release()
         self.resize((1, 1))
         self._disc_vao.release()
-        self._composite_vao.release()
         for prog in self._progs.values():
             prog.release()
         if self._own_ctx:
