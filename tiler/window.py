@@ -97,6 +97,7 @@ class _App:
         self.drag_from: complex | None = None
         self.recorder = None
         self.record_path: Path | None = None
+        self.pending_screenshot: Path | None = None  # taken by the next draw()
         self.anim = None
         self.failures = 0
         self._title_at = 0.0
@@ -194,6 +195,10 @@ class _App:
         if self.recorder is not None:
             w, h = self.recorder.size
             self.recorder.write(self.read_screen()[:h, :w])
+        if self.pending_screenshot is not None:
+            # Read the back buffer now: after the swap its content is undefined.
+            path, self.pending_screenshot = self.pending_screenshot, None
+            self.say(f"tiler: wrote {self.screenshot(path)}")
 
     def read_screen(self) -> np.ndarray:
         """The back buffer (what was just drawn), top row first, RGBA."""
@@ -230,6 +235,9 @@ class _App:
 
     def _on_resize(self, window: Any, width: int, height: int) -> None:
         if width > 0 and height > 0:
+            if self.recorder is not None and (width, height) != self.fb_size:
+                self.say("tiler: window resized, recording stopped (a video keeps one size)")
+                self._stop_recording()
             self.fb_size = (width, height)
             self.renderer.resize(self.fb_size)
             if self.anim is not None:
@@ -299,7 +307,7 @@ class _App:
         elif key == glfw.KEY_EQUAL:
             self.change(q=self.scene.q + 1)
         elif key == glfw.KEY_S and action == glfw.PRESS:
-            self.say(f"tiler: wrote {self.screenshot(Path(f'tiler-screenshot-{_stamp()}.png'))}")
+            self.pending_screenshot = Path(f"tiler-screenshot-{_stamp()}.png")
         elif key == glfw.KEY_R and action == glfw.PRESS:
             if self.recorder is None:
                 self._start_recording()
