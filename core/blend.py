@@ -69,7 +69,7 @@ def _closure_tolerance(n: int, cmax: float) -> float:
     Rounding in S grows with ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, which for curves near the
     boundary is about the squared ratio of conformal factors across the curve (MATH.md).
     """
-    return max(1e-10, 2e-14 * n * cmax)
+    return max(1e-10, 1e-14 * math.sqrt(n) * cmax)
 
 
 class _Pair:

@@ -119,6 +119,20 @@ def _curvature_matrix(s1, s2, lam):
 
 
 @njit(cache=True)
+def _closure_gram(s1, s2):
+    """``GᵀG`` for the 3×3 map ``G`` with ``J[:, k] = G u_k`` (``G[:, α] = F(E_α S)``)."""
+    ea = np.array([1j, 0.0 + 0j, 0.0 + 0j])
+    eb = np.array([0.0 + 0j, 1.0 + 0j, 1j])
+    G = np.empty((3, 3))
+    for al in range(3):
+        qa, qb = _mul(ea[al], eb[al], s1, s2)
+        G[0, al] = qb.real
+        G[1, al] = qb.imag
+        G[2, al] = qa.imag
+    return G.T @ G
+
+
+@njit(cache=True)
 def _solve_small(A, B):
     """Solve ``A X = B`` for a 3×3 ``A`` by Gaussian elimination with partial pivoting.
 
@@ -235,15 +249,21 @@ def _step(U, w, J, F, s1, s2, eps, lam, exact, R, eps_out, lam_out):
         C = _curvature_matrix(s1, s2, lam)
     else:
         C = np.zeros((3, 3))
+    # Augmented Lagrangian: H + ρ JᵀJ in place of H, −ρ JᵀF added to the right-hand side, gives
+    # the same step (J Δε = −F) but a positive definite, well-conditioned matrix where H itself
+    # is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
+    rho = 2.0 * np.max(np.abs(C)) + 1.0
+    C = C + rho * _closure_gram(s1, s2)
     for k in range(n):
-        R[k, 0] = w[k] * eps[k]
+        jf = J[0, k] * F[0] + J[1, k] * F[1] + J[2, k] * F[2]
+        R[k, 0] = w[k] * eps[k] + rho * jf
         R[k, 1] = J[0, k]
         R[k, 2] = J[1, k]
         R[k, 3] = J[2, k]
     Z, ok = _hessian_solve(U, w, C, R)
     if not ok:
         return False, np.inf
-    # H Δε + Jᵀ λ⁺ = −W ε,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) λ⁺ = F − J H⁻¹ W ε
+    # H Δε + Jᵀ λ⁺ = −W ε − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) λ⁺ = F − J H⁻¹ (W ε + ρ JᵀF)
     K = np.empty((3, 3))
     rhs = np.empty((3, 1))
     for i in range(3):
@@ -298,12 +318,12 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     it = 0
     while True:
         # rounding in S grows with |P_k|² along the walk; ask no more than that allows
-        tol_f = 1e-14 + 1e-14 * n * cmax
+        tol_f = 1e-14 + 2e-15 * np.sqrt(n) * cmax
         tol_g = max(1e-12 * (1.0 + np.max(np.abs(eps))), tol_f)
         if loose:
             tol_f = max(tol_f, _LOOSE)
             tol_g = max(tol_g, _LOOSE)
-        if rf <= tol_f and rg <= tol_g and (loose or step <= max(1e-9, tol_g) or (rf <= 1e-15 and rg <= 1e-15)):
+        if rf <= tol_f and rg <= tol_g and (loose or step <= 1e-11 or (rf <= 1e-15 and rg <= 1e-15)):
             return _OK, it, rf
         if it >= maxit:
             return _FAILED, it, rf

@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
                                "max_ms": 1e3 * max(per_t), "iterations": its})
 
     convergence = []
-    for n in (353, 529, 2000):
+    for n in SIZES:
         for name in examples.PAIRS:
             z0, z1 = examples.pair(name, n)
             for m in METHODS:
