@@ -16,11 +16,22 @@ Derivatives, all O(n) from one prefix scan ``P_k = M_0 … M_{k−1}``:
   ``C_αβ = Σ_i λ_i F_i(E_α E_β S)``: semiseparable, so ``H x = r`` is one forward recursion
   in a 3-vector of running sums plus a 3×3 solve.
 
-Newton's method on the KKT system with this exact Hessian converges quadratically; it is
-globalized by a homotopy in ``t``: when the direct solve from ``ε = 0`` fails, the problem is
-continued from the nearer end (``t = 0`` or ``1``, where ``ε = 0`` is the exact solution) with
-adaptive steps and a secant predictor. Everything runs inside numba-compiled code, one call per
-blend.
+Newton's method on the KKT system with this exact Hessian converges quadratically. H itself
+can be indefinite (only its restriction to ``J Δε = 0`` need be positive), which makes
+``H⁻¹`` and the 3×3 multiplier system ill-conditioned; adding ``ρ JᵀJ`` (and ``−ρ JᵀF`` on the
+right) gives the same step from a positive definite matrix, and since ``J[:, k] = G u_k`` that
+only changes C.
+
+Globalization is a homotopy in ``t`` (path following): ``ε = 0`` solves ``t = 0`` and ``t = 1``
+exactly, and the solution is followed from the nearer end to ``t`` with adaptive steps, a
+secant predictor and a Newton corrector that must contract (each correction at most
+``_CONTRACT`` of the previous, none above ``_JUMP`` radians), so that it cannot wander to
+another KKT point. That fixes *the* solution of a blend (the branch from the nearer end), and a
+warm start from any solved point of the same branch reaches the same one. Measured on
+core.examples' star → heart pair: SQP straight from ε = 0 at t = 0.5 (Alg. 1, n = 353) ends in a
+KKT point with objective 1.8e4, the followed branch at 8.06 (and the branches from t = 0 and from
+t = 1 agree there to 1e−16); SLSQP from ε = 0 at n = 40, t = 0.8 stops at 49.1
+where the branch gives 0.374. Everything runs inside numba-compiled code, one call per blend.
 """
 
 from __future__ import annotations
@@ -238,17 +249,15 @@ def _residuals(F, J, w, eps, lam):
 
 
 @njit(cache=True)
-def _step(U, w, J, F, s1, s2, eps, lam, exact, R, eps_out, lam_out):
-    """One SQP step: ``eps_out, lam_out`` from ``(eps, lam)``. Returns ``(ok, max |Δε|)``.
+def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
+    """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
-    With ``exact`` the Hessian is the Lagrangian's (W + T); without, the objective's own W
-    (the Gauss–Newton-like model, robust far from a solution but only linearly convergent).
+    Writes ``eps_out, lam_out`` (the new multipliers) from ``(eps, lam)``; returns
+    ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is the
+    least-norm Gauss–Newton step of MATH.md.
     """
     n = eps.size
-    if exact:
-        C = _curvature_matrix(s1, s2, lam)
-    else:
-        C = np.zeros((3, 3))
+    C = _curvature_matrix(s1, s2, lam)
     # Augmented Lagrangian: H + ρ JᵀJ in place of H, −ρ JᵀF added to the right-hand side, gives
     # the same step (J Δε = −F) but a positive definite, well-conditioned matrix where H itself
     # is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
@@ -327,7 +336,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
             return _OK, it, rf
         if it >= maxit:
             return _FAILED, it, rf
-        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, True, R, e_new, l_new)
+        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, R, e_new, l_new)
         it += 1
         if not ok or new_step > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-12):
             if ok and rf <= tol_f and rg <= 10.0 * tol_g:

@@ -16,6 +16,8 @@ import time
 from tiler.options import add_json_option
 
 SIZES = (353, 529, 2000, 10000)
+REFERENCE_SIZES = (101,)
+FULL_REFERENCE_SIZES = (101, 353)
 METHODS = ("angle", "curvature")
 TIMED_T = (0.25, 0.5, 0.75)
 
@@ -92,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
                                     "max_sweep_vs_cold": dev})
 
     reference = []
-    for n in (101, 353) if args.full else (101,):
+    for n in FULL_REFERENCE_SIZES if args.full else REFERENCE_SIZES:
         z0, z1 = examples.pair("star-heart", n)
         t0 = time.perf_counter()
         ref = core.blend(z0, z1, 0.5, method="curvature", solver="slsqp")

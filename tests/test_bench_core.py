@@ -1,0 +1,30 @@
+"""``tiler bench core`` end to end, shrunk to small sizes (the real run is the benchmark)."""
+
+from __future__ import annotations
+
+import json
+
+from tiler import cli
+from tiler.bench import core as bench_core
+
+
+def test_bench_core_json_reports_times_ratio_and_full_convergence(monkeypatch, capsys):
+    monkeypatch.setattr(bench_core, "SIZES", (48,))
+    monkeypatch.setattr(bench_core, "REFERENCE_SIZES", (24,))
+    assert cli.main(["bench", "core", "--json", "--repeat", "1"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert {(r["pair"], r["method"]) for r in out["timing"]} == {
+        (p, m) for p in ("ellipse-blob", "star-heart") for m in ("angle", "curvature")
+    }
+    assert all(r["median_ms"] > 0 for r in out["timing"])
+    ref = out["reference"][0]
+    assert ref["n"] == 24 and ref["ratio"] > 1 and ref["objective_rel_diff"] < 1e-8
+    assert all(r["cold"] == 1.0 and r["sweep"] == 1.0 and r["max_sweep_vs_cold"] < 1e-9 for r in out["convergence"])
+
+
+def test_bench_core_table(monkeypatch, capsys):
+    monkeypatch.setattr(bench_core, "SIZES", (32,))
+    monkeypatch.setattr(bench_core, "REFERENCE_SIZES", (16,))
+    assert cli.main(["bench", "core", "--repeat", "1"]) == 0
+    text = capsys.readouterr().out
+    assert "median ms" in text and "SLSQP" in text and "ratio" in text and "100%" in text
