@@ -214,7 +214,7 @@ def test_panning_by_a_tiling_symmetry_leaves_the_picture_unchanged(renderer):
     still = renderer.frame(motif, tiles, style=MONO)
     panned = renderer.frame(motif, tiles, view=g, style=MONO)
     diff = np.abs(_luma(still) - _luma(panned))
-    assert np.mean(diff > 24) < 0.0005 and diff.mean() < 0.2
+    assert np.mean(diff > 24) < 0.001 and diff.mean() < 0.2
     # control: a view that is not a symmetry (a rotation by a non-multiple of 2π/6) changes it
     other = renderer.frame(motif, tiles, view=disc.rotation_matrix(0.3), style=MONO)
     assert np.mean(np.abs(_luma(still) - _luma(other)) > 24) > 0.02

@@ -219,6 +219,22 @@ class _Layer:
                 _write(lv["fill_ibo"], tri)
                 lv["fill_indices"] = len(tri)
         self.n_levels = len(levels)
+        if self.fill_prog is not None:
+            # fills one level coarser than the outlines drawn over them: the chord error of
+            # segments twice as long stays under the outline, at half the triangles
+            for k in range(self.n_levels):
+                j = min(k + 1, self.n_levels - 1)
+                lv = self.levels[k]
+                if lv.get("coarse_of") != j:
+                    if "coarse_vao" in lv:
+                        lv["coarse_vao"].release()
+                    src = self.levels[j]
+                    lv["coarse_vao"] = self.ctx.vertex_array(
+                        self.fill_prog,
+                        [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], "4f 2f/i", "in_ab", "in_flags")],
+                        index_buffer=src["fill_ibo"],
+                    )
+                    lv["coarse_of"] = j
         self.key = key
         self.instance_key = None  # level structure changed: re-plan instances
         return True
@@ -259,13 +275,19 @@ class _Layer:
         self.instance_key = key
         return True
 
-    def draw_fill(self) -> int:
+    def draw_fill(self, coarser: bool = False) -> int:
+        """Fill every visible tile; ``coarser``: with the next level's triangles (under outlines)."""
         tris = 0
         for k, (n, _) in enumerate(self.counts):
             if n:
                 lv = self.levels[k]
-                lv["fill_vao"].render(vertices=lv["fill_indices"], instances=n)
-                tris += n * lv["fill_indices"] // 3
+                if coarser:
+                    count = self.levels[lv["coarse_of"]]["fill_indices"]
+                    lv["coarse_vao"].render(vertices=count, instances=n)
+                else:
+                    count = lv["fill_indices"]
+                    lv["fill_vao"].render(vertices=count, instances=n)
+                tris += n * count // 3
         return tris
 
     def draw_lines(self, outlined_only: bool = True) -> int:
@@ -345,7 +367,9 @@ class Renderer:
         self.target = framebuffer
         self.stats = FrameStats()
         self._progs = {name: self._program(name) for name in ("line", "fill", "disc")}
-        self._disc_vao = ctx.vertex_array(self._progs["disc"], [])
+        self._disc_vbo = ctx.buffer(reserve=16)
+        self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
+        self._disc_key: Any = None
         self._motif = _Layer(ctx, self._progs["line"], self._progs["fill"])
         self._edges = _Layer(ctx, self._progs["line"], None)
         self._ring = _Layer(ctx, self._progs["line"], None)
@@ -398,6 +422,26 @@ class Renderer:
                     fb.release()
             self._fbos = {}
             self.size = (w, h)
+
+    def _outside_strip(self, radius: float, center: tuple[float, float]) -> int:
+        """Upload (once per size) a triangle strip covering the image outside radius − 2 px."""
+        key = (self.size, radius, center)
+        if key != self._disc_key:
+            n = 256
+            ang = 2 * np.pi * np.arange(n + 1) / n
+            d = np.exp(1j * ang)
+            inner = (radius - 2.0) * d
+            w, h = self.size
+            # out along each direction to (beyond) the image border
+            reach = np.minimum(w / np.maximum(np.abs(d.real), 1e-9), h / np.maximum(np.abs(d.imag), 1e-9))
+            outer = (reach + 2.0) * d
+            strip = np.empty((2 * (n + 1), 2), dtype=np.float32)
+            strip[0::2] = np.column_stack([center[0] + inner.real, center[1] + inner.imag])
+            strip[1::2] = np.column_stack([center[0] + outer.real, center[1] + outer.imag])
+            _write(self._disc_vbo, strip)
+            self._disc_key = key
+            self._disc_count = len(strip)
+        return self._disc_count
 
     def geometry(self, style: Style | None = None) -> tuple[float, tuple[float, float]]:
         """Disc radius and centre in pixels for the current size and ``style.margin_px``."""
@@ -485,9 +529,11 @@ class Renderer:
         }
         palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
         line, fill, disc_p = self._progs["line"], self._progs["fill"], self._progs["disc"]
-        self._uniforms(disc_p, u_center=center, u_radius=radius, u_background=style.background, u_disc=style.disc_color)
-        ctx.disable(ctx.BLEND)  # the first layer replaces everything: no read of the old pixels
-        self._disc_vao.render(vertices=3)
+        self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
+                       u_background=style.background, u_disc=style.disc_color)
+        fb.clear(*style.disc_color)
+        ctx.disable(ctx.BLEND)  # the background replaces what is there: no read of the old pixels
+        self._disc_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
         ctx.enable(ctx.BLEND)
 
         stats = FrameStats(tiles=len(ta))
@@ -507,7 +553,7 @@ class Renderer:
             opaque_fill = all(c[3] >= 1.0 for c in style.palette)
             if opaque_fill:
                 ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
-            stats.triangles += self._motif.draw_fill()
+            stats.triangles += self._motif.draw_fill(coarser=style.outlines and style.line_width >= 1.0)
             ctx.enable(ctx.BLEND)
             if not (style.outlines and style.line_width > 0):
                 # no outlines: a 1 px rim in each tile's own colour anti-aliases the fills' edges.
@@ -584,6 +630,7 @@ class Renderer:
             layer.release()
         self.resize((1, 1))
         self._disc_vao.release()
+        self._disc_vbo.release()
         for prog in self._progs.values():
             prog.release()
         if self._own_ctx:
