@@ -17,6 +17,7 @@ deterministic search; e.g. {7,3} gets the 8-colouring by ``PSL(2,7)`` acting on 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -122,31 +123,74 @@ def _primes(limit: int):
             yield n
 
 
-def _search(p: int, q: int) -> tuple[int, tuple, tuple]:
-    """Smallest prime ℓ (then smallest orbit of ∞) with X upper triangular (so X fixes ∞),
-    H = [[a, b], [1, −a]] (an involution moving ∞), Y = X⁻¹H, and X^p, Y^q scalar (PGL(2, F_ℓ))."""
-    for ell in _primes(2000):
-        best = None
-        a, b = np.meshgrid(np.arange(ell, dtype=np.int64), np.arange(ell, dtype=np.int64), indexing="ij")
-        a, b = a.ravel(), b.ravel()
-        keep = (-(a * a) - b) % ell != 0
-        a, b = a[keep], b[keep]
-        H = (a, b, np.ones_like(a), (-a) % ell)
-        for lam in range(1, ell):
-            for t in (0, 1):
-                X = (lam, t, 0, 1)
-                if _is_scalar(X, ell) or not _is_scalar(_power(tuple(np.int64(v) for v in X), p, ell), ell):
-                    continue
-                Xadj = (1, (-t) % ell, 0, lam)
-                Y = _mat_mul(tuple(np.full_like(a, v) for v in Xadj), H, ell)
-                ok = np.flatnonzero(_is_scalar(_power(Y, q, ell), ell))
-                for i in ok:
-                    Yi = tuple(int(v[i]) for v in Y)
-                    n = len(_orbit(X, Yi, ell))
-                    if best is None or n < best[0]:
-                        best = (n, X, Yi)
-        if best is not None:
-            return ell, best[1], best[2]
+def _fast_power(m, n, ell):
+    out = None
+    base = m
+    while n:
+        if n & 1:
+            out = base if out is None else _mat_mul(out, base, ell)
+        base = _mat_mul(base, base, ell)
+        n >>= 1
+    return out
+
+
+def _allowed_s(n: int, ell: int) -> np.ndarray:
+    """Values s = tr²/det − 2 of the elements of PGL(2, F_ℓ) whose n-th power is scalar.
+
+    The class of an element with eigenvalue ratio ζ has tr²/det = ζ + 2 + 1/ζ, so the companion
+    matrix [[s, −1], [1, 0]] (eigenvalues ζ, 1/ζ) stands for every element with that s.
+    """
+    s = np.arange(ell, dtype=np.int64)
+    one = np.ones_like(s)
+    M = (s, (-one) % ell, one, 0 * one)
+    return s[_is_scalar(_fast_power(M, n, ell), ell)]
+
+
+def _search(p: int, q: int, tries: int = 64) -> tuple[int, tuple, tuple]:
+    """Smallest prime ℓ (then the smallest orbit of ∞ among the first ``tries`` candidates) with
+    X upper triangular (so X fixes ∞) and X^p scalar, H = [[a, b], [1, −a]] (an involution
+    moving ∞) and Y = X⁻¹H with Y^q scalar, in PGL(2, F_ℓ).
+
+    For X = diag(λ, 1), tr(Y)²/det(Y) = a²(1 − λ)² / (λ det H), so each allowed value s of
+    tr²/det − 2 (:func:`_allowed_s`) and each a ≠ 0 fixes b; for the parabolic X = [[1, 1], [0, 1]]
+    (ℓ | p), tr(Y)²/det(Y) = 1 / det H.
+    """
+    for ell in _primes(100_000):
+        xs = [(lam, 0, 0, 1) for lam in range(2, ell) if pow(lam, p, ell) == 1]
+        if p % ell == 0:
+            xs.append((1, 1, 0, 1))
+        if not xs:
+            continue  # no X of order dividing p fixes a point
+        S = [int(v) for v in _allowed_s(q, ell) if (v + 2) % ell != 0]
+        if not S:
+            continue
+        inv = _inverses(ell)
+        cands = []
+        for X in xs:
+            lam = X[0]
+            for sv in S:
+                for a in range(1, ell):
+                    if X[1] == 0:
+                        det_h = a * a * (1 - lam) ** 2 % ell * inv[lam * (sv + 2) % ell] % ell
+                    else:
+                        det_h = int(inv[(sv + 2) % ell])
+                    if det_h == 0:
+                        continue
+                    b = (-a * a - det_h) % ell
+                    H = (a, b, 1, (-a) % ell)
+                    Xadj = (1, (-X[1]) % ell, 0, lam)
+                    Y = tuple(int(v) for v in _mat_mul(Xadj, H, ell))
+                    if _is_scalar(_fast_power(Y, q, ell), ell) and _is_scalar(_fast_power(X, p, ell), ell):
+                        cands.append((X, Y))
+                    if len(cands) >= tries:
+                        break
+                if len(cands) >= tries:
+                    break
+            if len(cands) >= tries:
+                break
+        if cands:
+            best = min(cands, key=lambda xy: len(_orbit(xy[0], xy[1], ell)))
+            return ell, best[0], best[1]
     raise RuntimeError(f"no finite colouring quotient found for {{{p},{q}}}")  # pragma: no cover
 
 
