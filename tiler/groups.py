@@ -117,10 +117,8 @@ def locate(p: int, q: int, z: complex, max_steps: int = 100_000) -> tuple[comple
         if dn[k] >= d0 * (1 - 1e-12):
             return a, b, phi
         sa, sb = complex(na[k]), complex(nb[k])
+        # (no renormalization: for large |a| the computed |a|² − |b|² is noisier than the product)
         a, b = a * sa + b * sb.conjugate(), a * sb + b * sa.conjugate()
-        n = abs(a) ** 2 - abs(b) ** 2
-        if n > 0:
-            a, b = a / math.sqrt(n), b / math.sqrt(n)
         phi = imul(phi, tuple(int(v) for v in g.step_phi[k, 1]), ell)
         # w ← step⁻¹(w)
         w = (sa.conjugate() * w - sb) / (-sb.conjugate() * w + sa)
