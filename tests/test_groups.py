@@ -249,11 +249,20 @@ def test_matrices_in_su11_and_map_the_central_tile_onto_its_tile():
     assert m.shape == (len(t), 2, 2)
     assert np.array_equal(m[:, 1, 0], np.conj(b)) and np.array_equal(m[:, 1, 1], np.conj(a))
     assert np.allclose(disc.mobius(m[:1000], 0j), t.centers[:1000], rtol=0, atol=1e-15)
-    # documented rotation: vertex 0 goes to the attaching vertex, which lies on the previous ring's
-    # boundary, i.e. is nearer the centre than the tile's centre
-    sub = tiles(7, 3, max_tiles=2000)
-    vert = tile_vertices(sub)
-    assert np.all(np.abs(vert[1:, 0]) < np.abs(sub.centers[1:]))
+
+
+@pytest.mark.parametrize("p,q", [(7, 3), (5, 4), (3, 7), (4, 6)])
+def test_documented_rotation_vertex_0_is_the_attaching_vertex(p, q):
+    # the tile's vertices shared with earlier rings are a run; vertex 0 starts it (counterclockwise
+    # about the tile): vertex 0 is shared with an earlier ring, vertex p − 1 is not
+    t = tiles(p, q, max_tiles=3000)
+    vert = tile_vertices(t)
+    key = np.round(vert * 1e8)
+    for n in range(1, t.depth.max() + 1):
+        earlier = set(map(complex, key[t.depth < n].ravel()))
+        ring = key[t.depth == n]
+        assert all(complex(v) in earlier for v in ring[:, 0])
+        assert not any(complex(v) in earlier for v in ring[:, p - 1])
 
 
 def test_symmetry_modes_copy_counts_and_reflections():

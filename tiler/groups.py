@@ -3,8 +3,9 @@
 :func:`tiles` selects tiles around the view centre from the ring program of :mod:`tiler.rings`
 (no deduplication: every tile is produced once) and returns their matrices, centres, rings and
 colours (:mod:`tiler.coloring`).  Which of a tile's p rotations its matrix carries: vertex 0 of the
-central tile goes to the tile's attaching vertex, the last one it shares with the previous ring
-(see :mod:`tiler.rings`), so a motif's vertex-0 side faces the ring's centre.  With a view, ring 0
+central tile goes to the tile's attaching vertex, the last (counterclockwise, seen from ring 0)
+of the vertices it shares with earlier rings (see :mod:`tiler.rings`), so a motif's vertex-0
+side faces the ring's centre.  With a view, ring 0
 is the tile under the view centre and carries the matrix :func:`locate` finds for it.
 """
 

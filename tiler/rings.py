@@ -15,8 +15,11 @@ automatic group it does not depend on the view, so it is cached; :func:`sector_m
 into SU(1,1) matrices (one complex 2×2 product per tile) on every call.
 
 Rotation convention: a tile's matrix maps the central tile's vertex 0 to the tile's *attaching
-vertex* — the last (most counterclockwise) vertex it shares with the previous ring — and vertex 1
-to the boundary vertex before it, so a motif's vertex-0 side always faces the ring's centre.
+vertex*: of the tile's vertices shared with earlier rings (a run of consecutive ones), the last
+one counterclockwise as seen from ring 0, i.e. the one right after a new vertex (vertex p − 1)
+going counterclockwise about the tile.  Vertex k then goes to the tile's k-th vertex
+counterclockwise about the tile from there, so a motif's vertex-0 side always faces the ring's
+centre.
 """
 
 from __future__ import annotations
