@@ -235,6 +235,12 @@ def test_needs_a_limit_and_valid_arguments():
         tiles(7, 3, radius=-1)
     with pytest.raises(ValueError, match="min_size"):
         tiles(7, 3, min_size=0)
+    with pytest.raises(ValueError, match="at most"):
+        tiles(7, 3, max_tiles=10**9)
+    with pytest.raises(ValueError, match="more than"):
+        tiles(7, 3, radius=25.0)
+    with pytest.raises(ValueError, match="more than"):
+        tiles(7, 3, min_size=1e-12)
     with pytest.raises(ValueError, match="float64"):
         tiles(7, 3, radius=40.0, max_tiles=10)
     with pytest.raises(ValueError, match="SU\\(1,1\\)"):

@@ -73,6 +73,25 @@ def test_million_compositions_do_not_drift():
     assert abs(a + 1) < 1e-9
 
 
+def test_million_mixed_pans_and_rotations_do_not_drift():
+    # pairs "pan by z, then rotate by θ after panning back": each pair is exactly R(θ)
+    v = View(5, 4)
+    z = 0.1 + 0.05j
+    s = 1 / math.sqrt(1 - abs(z) ** 2)
+    forward, back = (s + 0j, s * z), (s + 0j, -s * z)
+    e = cmath.exp(0.5j * 1e-5)
+    back_rot = (e * back[0], e * back[1])  # R(θ)·T(−z)
+    pairs = 500_000
+    for _ in range(pairs):
+        v.compose(forward)
+        v.compose(back_rot)
+    assert v.recentrings == 0
+    a, b = v.matrix[0, 0], v.matrix[0, 1]
+    assert abs(abs(a) ** 2 - abs(b) ** 2 - 1) < 1e-12
+    want = cmath.exp(0.5j * 1e-5 * pairs)
+    assert min(abs(a - want), abs(a + want)) < 1e-9 and abs(b) < 1e-9
+
+
 def test_long_pan_keeps_the_view_bounded():
     v = View(5, 4)
     for _ in range(20000):

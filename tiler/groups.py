@@ -18,7 +18,7 @@ from functools import cached_property
 import numpy as np
 
 from tiler.coloring import quotient
-from tiler.rings import generators, imul, program, sector_matrices
+from tiler.rings import MAX_GENERATED, generators, imul, program, sector_matrices
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
 
@@ -299,8 +299,18 @@ def tiles(
         if int(max_tiles) != max_tiles or max_tiles < 0:
             raise ValueError(f"max_tiles must be an integer >= 0, got {max_tiles!r}")
         max_tiles = int(max_tiles)
+        if max_tiles > MAX_GENERATED:
+            raise ValueError(f"max_tiles must be at most {MAX_GENERATED:,}, got {max_tiles:,}")
     if limit is not None and limit > MAX_RADIUS:
         raise ValueError(f"radius {limit:.3g} is beyond float64's reach on the disc (at most {MAX_RADIUS}); pan with a view instead")
+    if limit is not None and max_tiles is None:
+        # tiles within the radius ≈ disc area / tile area (Gauss–Bonnet: (p − 2)π − 2πp/q)
+        estimate = 2 * math.pi * (math.cosh(limit) - 1) / (math.pi * ((p - 2) - 2 * p / q))
+        if estimate > 2 * MAX_GENERATED:
+            raise ValueError(
+                f"about {estimate:.2g} tiles lie within radius {limit:.3g}; more than {MAX_GENERATED:,} "
+                "tiles per call: ask for fewer (a smaller radius, a larger min_size, or max_tiles)"
+            )
     V, offset = _as_view(view)
     Q = quotient(p, q)
     ell = Q.prime

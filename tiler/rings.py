@@ -214,8 +214,8 @@ class Program:
         m = int(per.sum())
         if self.totals[-1] + p * m > MAX_GENERATED:
             raise ValueError(
-                f"this request would generate more than {MAX_GENERATED} tiles; "
-                "pass max_tiles (or a smaller radius / larger min_size)"
+                f"this request would generate more than {MAX_GENERATED:,} tiles; ask for fewer "
+                "(a smaller max_tiles or radius, or a larger min_size)"
             )
         src = np.repeat(key, per)
         start = np.cumsum(per) - per
