@@ -75,13 +75,6 @@ def _is_scalar(m, ell):
     return (m[1] % ell == 0) & (m[2] % ell == 0) & ((m[0] - m[3]) % ell == 0) & (m[0] % ell != 0)
 
 
-def _power(m, n, ell):
-    out = m
-    for _ in range(n - 1):
-        out = _mat_mul(out, m, ell)
-    return out
-
-
 @lru_cache(maxsize=None)
 def _inverses(ell: int) -> np.ndarray:
     inv = np.zeros(ell, dtype=np.int64)

@@ -43,10 +43,12 @@ MAX_GENERATED = 30_000_000
 class Generators:
     """Fixed matrices of the {p,q} group (as ``(a, b)`` pairs) and their images in the colouring quotient.
 
-    ``rot[k]`` = a of R(2πk/p) (about 0), ``rot2[k] = rot[k]²`` its action on points.  ``pivot`` = rotation about vertex 0 by 2π/q, in the
-    direction that takes vertex 1 to vertex p − 1; then R(2π/p)·pivot is a half-turn.
-    ``step_a[s, j], step_b[s, j]`` = R(2πs/p)·pivot^j for j = 0 .. q − 1.
-    ``step_phi[s, j]`` = its image (4 ints mod ℓ).
+    ``rot[k]``: ``a`` of R(2πk/p) (rotation about 0); ``rot2[k] = rot[k]²``, its action on points.
+    ``pivot``: rotation about vertex 0 by 2π/q, in the direction taking vertex 1 to vertex p − 1
+    (then R(2π/p)·pivot is the half-turn about the midpoint of edge (0, 1)).
+    ``step_a[s, j], step_b[s, j]``: R(2πs/p)·pivot^j for j = 0 .. q − 1; ``step_phi[s, j]``: its
+    image X^s Y^j in the colouring quotient (4 ints mod ℓ).  ``vertices``: the central tile's;
+    ``R``, ``rho``, ``half``: circumradius, inradius, half edge length (hyperbolic).
     """
 
     p: int
@@ -61,11 +63,6 @@ class Generators:
     R: float
     rho: float
     half: float
-
-
-def _mul(a1, b1, a2, b2):
-    """(a1, b1)·(a2, b2) for SU(1,1) matrices stored as their first rows."""
-    return a1 * a2 + b1 * np.conj(b2), a1 * b2 + b1 * np.conj(a2)
 
 
 _GEN_CACHE: dict[tuple[int, int], Generators] = {}
