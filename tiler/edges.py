@@ -79,7 +79,7 @@ def edges(tiles: Tiles, pixel_size: float, *, view=None, frame: str = "tiling") 
     mid = _apply(wa[:, None], wb[:, None], mids[None, :]).ravel()
     u = vert.ravel()
     w = np.roll(vert, -1, axis=1).ravel()
-    h = pixel_size / 8.0
+    h = max(pixel_size / 8.0, 1e-9)  # (keys below stay well inside int64)
     key = np.round(mid.real / h).astype(np.int64) * (2 * int(2 / h) + 3) + np.round(mid.imag / h).astype(np.int64)
     _, keep = np.unique(key, return_index=True)
     keep.sort()
