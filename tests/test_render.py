@@ -220,6 +220,26 @@ def test_panning_by_a_tiling_symmetry_leaves_the_picture_unchanged(renderer):
     assert np.mean(np.abs(_luma(still) - _luma(other)) > 24) > 0.02
 
 
+def test_panning_real_tiles_by_a_tiling_symmetry(renderer):
+    # the group generator's tiles, selected for each view; the view is a tile's own map (a
+    # symmetry of the tiling), so the picture of a 6-fold motif must not change
+    from tiler.groups import tiles
+
+    radius_px, _ = renderer.geometry(MONO)
+    th = np.linspace(0, 2 * np.pi, 384, endpoint=False)
+    motif = [0.25 * (1 + 0.3 * np.cos(6 * th)) / 1.3 * np.exp(1j * (th + 0.15 * np.sin(6 * th)))]
+    base = tiles(6, 4, min_size=1.0 / radius_px)
+    still = renderer.frame(motif, base, style=MONO)
+    for k in (1, 5):
+        g = base.matrices[k]
+        moved = tiles(6, 4, min_size=1.0 / radius_px, view=g)
+        panned = renderer.frame(motif, moved, view=g, style=MONO)
+        diff = np.abs(_luma(still) - _luma(panned))
+        assert np.mean(diff > 24) < 0.001 and diff.mean() < 0.2, k
+    # the tiles carry their view: without an explicit view the renderer applies tiles.view
+    assert np.array_equal(renderer.frame(motif, moved, style=MONO), panned)
+
+
 def test_reflected_copy_is_the_mirror_image(renderer):
     motif = rose(3, 0.4, phase=0.4) + 0.05
     g = disc.translation_matrix(0.4)

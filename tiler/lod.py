@@ -32,7 +32,8 @@ def decimate(curves: list[NDArray[np.complex128]], min_vertices: int = 8) -> lis
     """Power-of-two vertex subsets of each curve: level k keeps every ``2**k``-th vertex.
 
     A curve never drops below ``min(len(curve), min_vertices)`` vertices (its stride stops
-    growing there); levels are added while at least one curve still gets coarser.
+    growing at the last power of two that keeps them); levels are added while at least one
+    curve still gets coarser.
 
     Returns
     -------
@@ -46,7 +47,10 @@ def decimate(curves: list[NDArray[np.complex128]], min_vertices: int = 8) -> lis
         coarser = False
         for c in curves:
             n = len(c)
-            s = max(1, min(stride, n // max(min_vertices, 1)))
+            # the largest power of two <= stride that keeps min_vertices (power-of-two strides
+            # only: a curve with a k-fold symmetry and n divisible by k·2^j keeps it)
+            cap = max(1, n // max(min_vertices, 1))
+            s = min(stride, 1 << (cap.bit_length() - 1))
             level.append(c[::s])
             coarser |= len(level[-1]) < len(levels[-1][len(level) - 1])
         if not coarser:
@@ -85,11 +89,14 @@ def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: flo
 
 @dataclass
 class Plan:
-    """What to draw for each tile: ``level[i]`` (−1 = culled) and ``lines[i]`` (outline visible)."""
+    """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible) and
+    ``covered[i]`` (no anti-aliasing rim needed: an outline >= 1.5 px wide hides the fill's
+    aliased edge, or the tile is under 2.5 px in radius, where a rim would fatten it visibly)."""
 
     level: NDArray[np.int64]
     lines: NDArray[np.bool_]
     radius_px: NDArray[np.float64]
+    covered: NDArray[np.bool_]
 
     @property
     def visible(self) -> NDArray[np.bool_]:
@@ -151,4 +158,5 @@ def plan(
     r0 = np.abs(z0)
     width0 = line_width * (1.0 - r0) * (1.0 + r0)
     lines = visible & (width0 >= 0.2)
-    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px)
+    covered = visible & ((width0 >= 1.5) | (radius_px < 2.5))
+    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered)

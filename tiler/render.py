@@ -189,6 +189,12 @@ class _Layer:
                 self.line_prog, [(lv["line_vbo"], "4f 2f 1f", "in_prev_cur", "in_next", "in_side"), inst], index_buffer=lv["line_ibo"]
             )
             if self.fill_prog is not None:
+                lv["rim_inst"] = ctx.buffer(reserve=16)
+                lv["rim_fine_vao"] = ctx.vertex_array(
+                    self.line_prog,
+                    [(lv["line_vbo"], "4f 2f 1f", "in_prev_cur", "in_next", "in_side"), (lv["rim_inst"], "4f 2f/i", "in_ab", "in_flags")],
+                    index_buffer=lv["line_ibo"],
+                )
                 lv["fill_vbo"] = ctx.buffer(reserve=16)
                 lv["fill_ibo"] = ctx.buffer(reserve=16)
                 lv["fill_vao"] = ctx.vertex_array(
@@ -234,6 +240,15 @@ class _Layer:
                         [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], "4f 2f/i", "in_ab", "in_flags")],
                         index_buffer=src["fill_ibo"],
                     )
+                    # rims trace the edge of the coarse fill they anti-alias
+                    if "rim_vao" in lv:
+                        lv["rim_vao"].release()
+                    lv["rim_vao"] = self.ctx.vertex_array(
+                        self.line_prog,
+                        [(src["line_vbo"], "4f 2f 1f", "in_prev_cur", "in_next", "in_side"),
+                         (lv["rim_inst"], "4f 2f/i", "in_ab", "in_flags")],
+                        index_buffer=src["line_ibo"],
+                    )
                     lv["coarse_of"] = j
         self.key = key
         self.instance_key = None  # level structure changed: re-plan instances
@@ -261,15 +276,24 @@ class _Layer:
         data[:, 5] = colors
         counts = []
         orders = []
+        rims = []
         for k in range(self.n_levels):
-            # outlined instances first, so one draw with fewer instances skips the rest's outlines
+            # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
+            # need an anti-aliasing rim are copied to their own buffer (instanced draws here
+            # cannot start at an offset)
             sel = np.flatnonzero(pl.level == k)
-            sel = np.concatenate([sel[pl.lines[sel]], sel[~pl.lines[sel]]])
-            n_lines = int(np.count_nonzero(pl.lines[sel]))
+            lin = pl.lines[sel]
+            sel = np.concatenate([sel[lin], sel[~lin]])
+            n_lines = int(np.count_nonzero(lin))
             _write(self.levels[k]["inst"], data[sel])
+            rim = sel[~pl.covered[sel]]
+            if "rim_inst" in self.levels[k]:
+                _write(self.levels[k]["rim_inst"], data[rim])
+            rims.append(len(rim))
             counts.append((len(sel), n_lines))
             orders.append(sel)
         self.counts = counts
+        self.rim_counts = rims
         self.order = np.concatenate(orders) if orders else np.zeros(0, np.int64)
         self.plan = pl
         self.instance_key = key
@@ -289,6 +313,22 @@ class _Layer:
                     lv["fill_vao"].render(vertices=count, instances=n)
                 tris += n * count // 3
         return tris
+
+    def draw_rims(self, coarser: bool) -> int:
+        """1 px rims in the fill colour for the tiles whose outline does not cover the fill's edge
+        (``coarser``: along the next level's polygon, as :meth:`draw_fill` with ``coarser``)."""
+        segs = 0
+        for k, n in enumerate(self.rim_counts):
+            if n:
+                lv = self.levels[k]
+                if coarser:
+                    count = self.levels[lv["coarse_of"]]["segments"]
+                    lv["rim_vao"].render(vertices=6 * count, instances=n)
+                else:
+                    count = lv["segments"]
+                    lv["rim_fine_vao"].render(vertices=6 * count, instances=n)
+                segs += n * count
+        return segs
 
     def draw_lines(self, outlined_only: bool = True) -> int:
         segs = 0
@@ -553,15 +593,14 @@ class Renderer:
             opaque_fill = all(c[3] >= 1.0 for c in style.palette)
             if opaque_fill:
                 ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
-            stats.triangles += self._motif.draw_fill(coarser=style.outlines and style.line_width >= 1.0)
+            coarser = style.outlines and style.line_width >= 1.0
+            stats.triangles += self._motif.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
-            if not (style.outlines and style.line_width > 0):
-                # no outlines: a 1 px rim in each tile's own colour anti-aliases the fills' edges.
-                # (With outlines, the outline covers them; where outlines fade out near the
-                # boundary, fill edges stay aliased unless msaa is on: rims there cost ~60 %.)
-                self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
-                               u_palette=palette, u_palette_size=len(style.palette))
-                stats.segments += self._motif.draw_lines(outlined_only=False)
+            # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
+            # outline of at least 1.5 px covers it (thin outlines near the boundary, or none)
+            self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
+                           u_palette=palette, u_palette_size=len(style.palette))
+            stats.segments += self._motif.draw_rims(coarser=coarser)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
