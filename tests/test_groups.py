@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from core import disc
-from core.regular import circumradius, edge_midpoint, inradius, vertex
+from core.regular import circumradius, edge_midpoint, vertex
 from tiler.coloring import quotient
 from tiler.groups import generators, locate, tiles
 

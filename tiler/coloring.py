@@ -17,7 +17,6 @@ deterministic search; e.g. {7,3} gets the 8-colouring by ``PSL(2,7)`` acting on 
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import lru_cache
 
