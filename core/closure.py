@@ -252,7 +252,7 @@ def _residuals(F, J, w, eps, lam):
 def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
     """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
-    Writes ``eps_out, lam_out`` (the new multipliers) from ``(eps, lam)``; returns
+    Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns
     ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is the
     least-norm Gauss–Newton step of MATH.md.
     """
@@ -261,18 +261,21 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
     # Augmented Lagrangian: H + ρ JᵀJ in place of H, −ρ JᵀF added to the right-hand side, gives
     # the same step (J Δε = −F) but a positive definite, well-conditioned matrix where H itself
     # is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
-    rho = 2.0 * np.max(np.abs(C)) + 1.0
+    rho = 2.0 * np.max(np.abs(C)) + _RHO0
     C = C + rho * _closure_gram(s1, s2)
     for k in range(n):
         jf = J[0, k] * F[0] + J[1, k] * F[1] + J[2, k] * F[2]
-        R[k, 0] = w[k] * eps[k] + rho * jf
+        # the Lagrangian gradient, not W ε: the step is then solved for directly, without the
+        # cancellation of two O(ε) terms that limits the λ⁺ form's accuracy on large polygons
+        g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
+        R[k, 0] = g + rho * jf
         R[k, 1] = J[0, k]
         R[k, 2] = J[1, k]
         R[k, 3] = J[2, k]
     Z, ok = _hessian_solve(U, w, C, R)
     if not ok:
         return False, np.inf
-    # H Δε + Jᵀ λ⁺ = −W ε − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) λ⁺ = F − J H⁻¹ (W ε + ρ JᵀF)
+    # H Δε + Jᵀ Δλ = −g − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (g + ρ JᵀF)
     K = np.empty((3, 3))
     rhs = np.empty((3, 1))
     for i in range(3):
@@ -294,9 +297,9 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
         eps_out[k] = eps[k] + de
         if abs(de) > step:
             step = abs(de)
-    lam_out[0] = lp[0, 0]
-    lam_out[1] = lp[1, 0]
-    lam_out[2] = lp[2, 0]
+    lam_out[0] = lam[0] + lp[0, 0]
+    lam_out[1] = lam[1] + lp[1, 0]
+    lam_out[2] = lam[2] + lp[2, 0]
     return np.isfinite(step), step
 
 
@@ -304,9 +307,9 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
 def _newton(d, delta, w, eps, lam, maxit, loose):
     """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
-    A corrector for path following: it must contract, each step at most half the previous one
-    and no step above ``_JUMP`` radians, so that it converges to the solution the start point
-    lies near rather than wander to another one. Returns ``(status, iterations, residual)``.
+    A corrector for path following: it must contract (each correction above a micro-radian at
+    most ``_CONTRACT`` of the previous) and move at most ``_JUMP`` radians in all, so that it
+    converges to the solution the start point lies near rather than wander to another one. Returns ``(status, iterations, residual)``.
     With ``loose`` the tolerance is relaxed (intermediate homotopy points need not be exact).
     """
     n = d.size
@@ -324,6 +327,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
     rf, rg = _residuals(F, J, w, eps, lam)
     step = np.inf
+    moved = 0.0
     it = 0
     while True:
         # rounding in S grows with |P_k|² along the walk; ask no more than that allows
@@ -334,14 +338,18 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
             tol_g = max(tol_g, _LOOSE)
         if rf <= tol_f and rg <= tol_g and (loose or step <= 1e-11 or (rf <= 1e-15 and rg <= 1e-15)):
             return _OK, it, rf
+        # closed, and the last correction was already tiny: what is left is rounding noise
+        at_floor = rf <= tol_f and step <= 1e-9
         if it >= maxit:
-            return _FAILED, it, rf
+            return (_OK if at_floor else _FAILED), it, rf
         ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, R, e_new, l_new)
         it += 1
-        if not ok or new_step > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-12):
-            if ok and rf <= tol_f and rg <= 10.0 * tol_g:
-                return _OK, it - 1, rf  # at the rounding floor: the steps are noise
-            return _FAILED, it, rf
+        moved += new_step
+        # contraction is only asked of macroscopic corrections: steps of a micro-radian cannot
+        # reach another KKT point, and on large polygons (|P_k|² ~ 1e5) the first two are often
+        # of one size, one fixing closure, the next stationarity
+        if not ok or moved > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-6):
+            return (_OK if at_floor else _FAILED), it - 1, rf
         step = new_step
         eps[:] = e_new
         lam[:] = l_new
@@ -362,6 +370,8 @@ _CONTRACT = 0.8
 
 #: residual to which intermediate continuation points are solved
 _LOOSE = 1e-5
+
+_RHO0 = 1.0
 
 
 @njit(cache=True)
@@ -419,7 +429,7 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
                 h *= 0.7
         else:
             h *= 0.5
-            if abs(h) < 1e-7 or total > 600:
+            if abs(h) < 1e-6 or total > 300:
                 return _FAILED, total, rf
 
 
@@ -491,13 +501,21 @@ def solve(
     """
     n = d0.size
     if warm is None:
-        eps = np.zeros(n)
-        lam = np.zeros(3)
-        tau0 = 0.0 if t <= 0.5 else 1.0
+        # the branch from the nearer end; if it folds back before reaching t (large polygons),
+        # the one from the farther end
+        starts = (0.0, 1.0) if t <= 0.5 else (1.0, 0.0)
+        total = 0
+        for tau0 in starts:
+            eps = np.zeros(n)
+            lam = np.zeros(3)
+            status, iters, rf = _solve(d0, d1, x0, x1, int(method), float(t), eps, lam, tau0, int(maxit))
+            total += iters
+            if status == _OK:
+                break
+        iters = total
     else:
         eps = np.array(warm[0], dtype=np.float64, copy=True)
         lam = np.array(warm[1], dtype=np.float64, copy=True)
-        tau0 = float(warm[2])
-    status, iters, rf = _solve(d0, d1, x0, x1, int(method), float(t), eps, lam, tau0, int(maxit))
+        status, iters, rf = _solve(d0, d1, x0, x1, int(method), float(t), eps, lam, float(warm[2]), int(maxit))
     d, delta, _ = interpolate(d0, d1, x0, x1, method, t)
     return ClosureResult(eps, lam, d, delta, status == _OK, int(iters), float(rf))

@@ -9,8 +9,32 @@ import core
 from core import disc, examples, polygon
 from core.blend import Blend, BlendError, Blender
 
+
+def _to_boundary(z, angle, reach=1 - 1e-9):
+    """Translate ``z`` hyperbolically toward ``e^{i angle}`` until its largest |z| is ``reach``."""
+    u = np.exp(1j * angle)
+    lo, hi = 0.0, 60.0
+    for _ in range(200):  # bisection on the translation distance
+        mid = 0.5 * (lo + hi)
+        a = np.tanh(0.5 * mid) * u
+        if np.max(np.abs((z + a) / (1 + np.conj(a) * z))) < reach:
+            lo = mid
+        else:
+            hi = mid
+    a = np.tanh(0.5 * lo) * u
+    return (z + a) / (1 + np.conj(a) * z)
+
+
 N = 120
 PAIRS = {name: examples.pair(name, N) for name in examples.PAIRS}
+# the smooth pair moved by isometries until each reaches |z| = 0.99
+PAIRS["moved-0.99"] = (
+    _to_boundary(PAIRS["ellipse-blob"][0], 0.3, 0.99),
+    _to_boundary(PAIRS["ellipse-blob"][1], 2.0, 0.99),
+)
+for _z in PAIRS["moved-0.99"]:
+    assert 0.99 - 1e-9 < np.max(np.abs(_z)) < 0.99
+
 METHODS = ("angle", "curvature")
 TS = (0.0, 0.2, 0.5, 0.85, 1.0)
 
@@ -91,21 +115,6 @@ def test_large_blend_closes_with_the_sharp_pair():
         b = core.blend(z0, z1, 0.5, method=method)
         assert b.closure_error <= 1e-10
         assert np.all(np.abs(b.vertices) < 1)
-
-
-def _to_boundary(z, angle, reach=1 - 1e-9):
-    """Translate ``z`` hyperbolically toward ``e^{i angle}`` until its largest |z| is ``reach``."""
-    u = np.exp(1j * angle)
-    lo, hi = 0.0, 60.0
-    for _ in range(200):  # bisection on the translation distance
-        mid = 0.5 * (lo + hi)
-        a = np.tanh(0.5 * mid) * u
-        if np.max(np.abs((z + a) / (1 + np.conj(a) * z))) < reach:
-            lo = mid
-        else:
-            hi = mid
-    a = np.tanh(0.5 * lo) * u
-    return (z + a) / (1 + np.conj(a) * z)
 
 
 def test_blend_at_the_boundary_stays_closed_inside_and_finite():
