@@ -1,13 +1,16 @@
 """The GPU renderer: one motif instanced across the tiles of a {p,q} tiling, with moderngl.
 
-Per frame the renderer draws, in order: the background and disc (one full-screen triangle),
-the motif's filled interiors, the tiling's edges, the motif's outlines and the disc's boundary
-circle. Motif and edges are drawn *instanced*: the curves of the current frame sit once in a
-vertex buffer, and each instance carries one tile's SU(1,1) map (``a``, ``b`` as a vec4), a
-reflection flag and a colour index; the vertex shader applies the tile map and then the view
-map. Per frame only what changed is uploaded: the motif's buffers when the curves change, the
-instance buffers when the tiles, the view or the image size change (culling and level of
-detail are decided per tile on the CPU, see :mod:`tiler.lod`).
+Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
+motif's filled interiors (earcut triangles, :mod:`tiler.fill`) with 1 px rims in the fill
+colour where no outline hides their aliased edge, the tiling's edges, the motif's outlines and
+the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
+frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
+``b`` as a vec4), a reflection flag and a colour index; the vertex shader applies the tile map
+and then the view map. Lines are miter-joined strips anti-aliased by their distance in the
+fragment shader (``shaders/line.glsl``). Per frame only what changed is uploaded: the motif's
+buffers when the curves change, the instance buffers when the tiles, the view or the image
+size change (culling and level of detail are decided per tile on the CPU, one instanced draw
+per level, see :mod:`tiler.lod`).
 
 Precision: the shaders work in float32. A tile drawn at all covers at least ``min_tile_px``
 pixels, which bounds ``|a|²`` by about ``ρ·R/min_tile_px`` (ρ the motif's radius, R the disc
@@ -18,8 +21,9 @@ never drawn). The CPU side of culling and the SVG output use float64.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -174,7 +178,6 @@ class _Layer:
         self.curves_by_level: list[list[NDArray[np.complex128]]] = []
         self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
         self.plan: lod.Plan | None = None
-        self.order: NDArray[np.int64] | None = None
 
     def _level(self, k: int) -> dict:
         while len(self.levels) <= k:
@@ -275,7 +278,6 @@ class _Layer:
         data[:, 4] = reflected
         data[:, 5] = colors
         counts = []
-        orders = []
         rims = []
         for k in range(self.n_levels):
             # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
@@ -291,10 +293,8 @@ class _Layer:
                 _write(self.levels[k]["rim_inst"], data[rim])
             rims.append(len(rim))
             counts.append((len(sel), n_lines))
-            orders.append(sel)
         self.counts = counts
         self.rim_counts = rims
-        self.order = np.concatenate(orders) if orders else np.zeros(0, np.int64)
         self.plan = pl
         self.instance_key = key
         return True
@@ -415,6 +415,7 @@ class Renderer:
         self._ring = _Layer(ctx, self._progs["line"], None)
         self._ring_radius = None
         self._fbos: dict = {}
+        self._warned_palette = False
         self._motif_uploads = 0
         self._instance_uploads = 0
 
@@ -550,6 +551,15 @@ class Renderer:
         ta, tb, reflected, colors = _tile_fields(tiles)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        n_colors = int(getattr(tiles, "n_colors", 0) or 0)
+        # (a one-colour palette is a deliberate choice; a short one is probably not)
+        if style.fill and n_colors > len(style.palette) > 1 and not self._warned_palette:
+            warnings.warn(
+                f"the tiling uses {n_colors} colours but the palette has {len(style.palette)}: "
+                "some neighbouring tiles will share a fill colour",
+                stacklevel=3,
+            )
+            self._warned_palette = True
         w, h = self.size
         radius, center = self.geometry(style)
 
