@@ -420,3 +420,20 @@ def test_golden_6_4_network_outlines(renderer, regenerate_golden):
     network = [0.3 * np.exp(1j * t), 0.12 * np.exp(1j * t) + 0.1, 0.08 * np.exp(1j * t) - 0.12j]
     img = renderer.frame(network, tiles, style=Style(palette=("#56b4e9", "#e69f00"), line_width=1.5))
     _compare("network_6_4", img, regenerate_golden)
+
+
+def test_short_palette_warns_once(ctx):
+    tiles = standin_tiles(7, 3, 1.0 / 64)
+    tiles.n_colors = 8
+    r = Renderer((64, 64), ctx=ctx)
+    with pytest.warns(UserWarning, match="8 colours but the palette has 3"):
+        r.frame([rose(7, 0.25)], tiles, style=Style(palette=("#ff0000", "#00ff00", "#0000ff")))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r.frame([rose(7, 0.25)], tiles, style=Style(palette=("#ff0000", "#00ff00", "#0000ff")))  # once
+        r2 = Renderer((64, 64), ctx=ctx)
+        r2.frame([rose(7, 0.25)], tiles, style=MONO)  # one colour on purpose: no warning
+        r2.release()
+    r.release()
