@@ -10,7 +10,16 @@ shorter turn (eq. 18).
 computed intrinsically as ``2 asinh |s2|`` from the same prefix product that places the vertices
 (``z_n = H P_n · 0``, ``z_0 = H · 0`` and H is an isometry), so it does not pick up the rounding
 of the final placement, which near the boundary is ~1 ulp × the conformal factor 2/(1 − |z|²)
-(MATH.md) and says nothing about whether the polygon closes.
+(MATH.md) and says nothing about whether the polygon closes. Curves moved toward the boundary
+by isometries ("blending to infinity", up to |z| = 1 − 1e−9) therefore close as well as at the
+centre (~1e−15); only the placed vertices carry the ulp × conformal-factor error.
+
+What float64 cannot do is close polygons of large hyperbolic *size*: the walk amplifies the
+rounding of every angle by ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, so a blend is accepted when
+``closure_error <= max(1e−10, 1e−14 √n c)`` (so 1e−10 while ``√n c <= 1e4``: a hyperbolic
+diameter up to about 6 at n = 256; actual errors are usually far below the bound). Curves much larger than that (say a shape of hyperbolic radius ≥ 3 centred at 0,
+reaching |z| > 0.9 all round) make the closing problem so stiff that its solution path in t can
+fold back; such blends may raise :class:`BlendError`.
 """
 
 from __future__ import annotations
