@@ -149,3 +149,17 @@ def test_scene_file_with_flag_override(tmp_path, capsys):
     assert "{5,5}" in out and "heart -> star" in out and "t = 0.25" in out
     assert (tmp_path / "a.png").is_file()
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+
+
+def test_bench_render_json_runs(capsys):
+    """One frame per row, no matplotlib baseline: the JSON has a row per tiling with sane counts."""
+    import json
+
+    code, out, _ = _run(capsys, "bench", "render", "--json", "--frames", "1", "--no-baseline")
+    assert code == 0
+    res = json.loads(out)
+    assert [(r["p"], r["q"]) for r in res["rows"]] == [(7, 3), (6, 4)]
+    for r in res["rows"]:
+        assert 0 < r["drawn"] <= r["tiles"] and r["vertices"] == 512
+        assert all(r[f"{k}_fps"] > 0 for k in ("default", "outlines", "edges", "msaa4", "new_motif"))
+        assert r["samples"] == min(4, res["info"]["max_samples"])
