@@ -350,7 +350,12 @@ class _Layer:
 
 @dataclass
 class FrameStats:
-    """What the last frame drew and uploaded (for tests, benchmarks and the window's HUD)."""
+    """What the last frame drew and uploaded (for tests, benchmarks and the window's HUD).
+
+    ``tiles``: given; ``drawn``: left after culling; ``segments``: line segments drawn (outlines,
+    rims, edges, boundary); ``triangles``: fill triangles; ``levels``: tiles drawn at each level
+    of detail (finest first); the upload counters count since the renderer was made.
+    """
 
     tiles: int = 0
     drawn: int = 0

@@ -91,7 +91,9 @@ class Style:
         Multisample count (0 or 1 = off); clamped to the context's ``max_samples``. The
         shaders anti-alias lines and the disc by their own coverage either way.
     min_tile_px : float
-        Tiles whose motif would be smaller than this many pixels are not drawn.
+        Tiles whose copy of the motif has a radius (about the tile's centre) under this many
+        pixels are not drawn: as :func:`tiler.tiles` with ``min_size`` = 1 px over the disc's
+        radius, which drops tiles whose circumradius is under a pixel.
     lod_px : float
         Target length in pixels of one drawn segment: small tiles draw power-of-two
         subsets of the motif's vertices so segments stay about this long.
