@@ -53,8 +53,6 @@ CURVATURE = 1
 _OK = 0
 _FAILED = 1
 
-_EPS = 2.220446049250313e-16
-
 
 @njit(cache=True)
 def _problem(d0, d1, x0, x1, method, tau, d, delta, w):
@@ -253,8 +251,8 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
     """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
     Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns
-    ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is the
-    least-norm Gauss–Newton step of MATH.md.
+    ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
+    in exact arithmetic, the least-norm Gauss–Newton step of MATH.md.
     """
     n = eps.size
     C = _curvature_matrix(s1, s2, lam)
@@ -309,8 +307,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
 
     A corrector for path following: it must contract (each correction above a micro-radian at
     most ``_CONTRACT`` of the previous) and move at most ``_JUMP`` radians in all, so that it
-    converges to the solution the start point lies near rather than wander to another one. Returns ``(status, iterations, residual)``.
-    With ``loose`` the tolerance is relaxed (intermediate homotopy points need not be exact).
+    converges to the solution the start point lies near rather than wander to another one.
+    Returns ``(status, iterations, residual)``. With ``loose`` the tolerance is relaxed
+    (intermediate continuation points need not be exact).
     """
     n = d.size
     J = np.empty((3, n))
@@ -371,6 +370,7 @@ _CONTRACT = 0.8
 #: residual to which intermediate continuation points are solved
 _LOOSE = 1e-5
 
+#: floor of the augmentation weight ρ (the rest, 2 max |C|, covers the negative curvature of T)
 _RHO0 = 1.0
 
 
