@@ -437,3 +437,17 @@ def test_short_palette_warns_once(ctx):
         r2.frame([rose(7, 0.25)], tiles, style=MONO)  # one colour on purpose: no warning
         r2.release()
     r.release()
+
+
+def test_far_view_keeps_precision(renderer):
+    # the same picture drawn as tiles g with no view, and as tiles V⁻¹g seen through a view V
+    # that translates 14 units away (|a| ≈ 550): float32 alone would lose pixels to cancellation
+    tiles = standin_tiles(7, 3, 1.0 / 256, colors="one")
+    V = disc.rotation_matrix(0.3) @ disc.translation_matrix(14.0)
+    far = SimpleNamespace(**vars(tiles))
+    far.matrices = disc.compose(disc.inverse(V)[None], tiles.matrices)
+    motif = [rose(7, 0.25)]
+    near_img = renderer.frame(motif, tiles, style=MONO)
+    far_img = renderer.frame(motif, far, view=V, style=MONO)
+    diff = np.abs(_luma(near_img) - _luma(far_img))
+    assert np.mean(diff > 24) < 0.001 and diff.mean() < 0.2

@@ -16,7 +16,10 @@ Precision: the shaders work in float32. A tile drawn at all covers at least ``mi
 pixels, which bounds ``|a|²`` by about ``ρ·R/min_tile_px`` (ρ the motif's radius, R the disc
 radius in pixels); the float32 error of the mapped points is then about ``6e-8·|a|²·R`` pixels,
 well below a hundredth of a pixel at 1024² (and the culled tiles, where it would grow, are
-never drawn). The CPU side of culling and the SVG output use float64.
+never drawn). The view is composed with the tiles in the shader only while it is near the
+identity (|a| <= 2); a view that travels further (so that both it and the tiles selected for it
+are large, and their product is not) is composed on the CPU in float64 first. Culling and the
+SVG output use float64 throughout.
 """
 
 from __future__ import annotations
@@ -36,6 +39,8 @@ from tiler.style import Style
 __all__ = ["Renderer", "Style", "as_curves", "tile_boundary"]
 
 _IDENTITY = np.eye(2, dtype=np.complex128)
+#: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
+_FOLD_VIEW = 2.0
 
 
 def as_curves(motifs: Any) -> list[NDArray[np.complex128]]:
@@ -556,6 +561,13 @@ class Renderer:
         ta, tb, reflected, colors = _tile_fields(tiles)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        if abs(view[0, 0]) > _FOLD_VIEW:
+            # The shader composes view·tile in float32. A view far from the identity and the
+            # tiles selected for it are both large while their product (bounded for every tile
+            # drawn) is not: float32 would cancel whole pixels away. Compose in float64 here.
+            va, vb = view[0, 0], view[0, 1]
+            ta, tb = va * ta + vb * np.conj(tb), va * tb + vb * np.conj(ta)
+            view = _IDENTITY
         n_colors = int(getattr(tiles, "n_colors", 0) or 0)
         # (a one-colour palette is a deliberate choice; a short one is probably not)
         if style.fill and n_colors > len(style.palette) > 1 and not self._warned_palette:
