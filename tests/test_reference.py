@@ -17,8 +17,11 @@ from core import examples
 CASES = [
     ("ellipse-blob", 32, "angle", (0.25, 0.5, 0.8)),
     ("ellipse-blob", 32, "curvature", (0.25, 0.5, 0.8)),
+    ("star-heart", 24, "angle", (0.25, 0.5, 0.8)),
+    ("star-heart", 24, "curvature", (0.5,)),
     ("star-heart", 40, "angle", (0.25, 0.5)),
-    ("star-heart", 40, "curvature", (0.25, 0.5, 0.8)),
+    ("star-heart", 64, "angle", (0.25, 0.5, 0.8)),
+    ("star-heart", 64, "curvature", (0.25, 0.5, 0.8)),
 ]
 
 
