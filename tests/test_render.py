@@ -451,3 +451,25 @@ def test_far_view_keeps_precision(renderer):
     far_img = renderer.frame(motif, far, view=V, style=MONO)
     diff = np.abs(_luma(near_img) - _luma(far_img))
     assert np.mean(diff > 24) < 0.001 and diff.mean() < 0.2
+
+
+def test_joins_have_no_gaps_and_no_double_blending(renderer):
+    # a square of 4 vertices: 90° joins. Outline 6 px there, half opaque: a gap would show the
+    # disc, an overlap would blend twice and come out darker than the straight runs
+    style = Style(fill=False, boundary=False, disc_color="#ffffff", background="#ffffff",
+                  line_color=(0.0, 0.0, 0.0, 0.5), line_width=8.0)
+    square = 0.5 * np.exp(1j * (np.pi / 4 + np.pi / 2 * np.arange(4)))
+    img = renderer.frame([square], one_tile(), style=style)
+    radius_px, (ox, oy) = renderer.geometry(style)
+    lum = _luma(img)
+    half = 0.5 / np.sqrt(2) * radius_px  # corners at (±half, ±half) from the centre
+    # along the right edge, away from the corners: the line core is 50 % grey
+    core = lum[int(oy) - 10 : int(oy) + 10, int(ox + half)]
+    assert np.all(np.abs(core - 127.5) < 4)
+    # at each corner (2×2 pixels at the vertex, well inside the line): grey, neither the
+    # background showing through a gap (255) nor a second blend (0.75 coverage: ~64)
+    for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+        x, y = ox + sx * half, oy + sy * half
+        ix, iy = int(x), int(y)  # the pixel holding the vertex, and its neighbours inward
+        patch = lum[np.ix_([iy, iy - sy], [ix, ix - sx])]
+        assert patch.min() > 121 and patch.max() < 134, (sx, sy, patch)
