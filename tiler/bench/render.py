@@ -9,8 +9,9 @@ frame (as in an animation, where t changes). In the same run the same tiling is 
 hypertiling's matplotlib plotting to a 1024² PNG: ``plot_geodesic`` (true geodesic edges, the
 like-for-like picture of the edges-only style) and ``plot_tiling`` (straight edges), each once,
 for the hypertiling layer count whose polygon count is nearest ours.
-Targets (2-core llvmpipe, MSAA off): outlines >= 30 fps, default >= 20 fps, >= 100× faster than
-plot_geodesic and faster than plot_tiling.
+Targets (2-core llvmpipe, MSAA off, 1024²): outlines >= 30 fps, default >= 20 fps, >= 100× faster
+than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the figure asked of a
+GPU machine (target >= 300 fps there, read-back included).
 """
 
 from __future__ import annotations
@@ -30,29 +31,31 @@ N_VERTICES = 512
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from tiler.options import add_json_option
+    from tiler.options import add_json_option, add_size_option
 
     parser = sub.add_parser(
         "render",
         help="renderer frames per second at 1024², side by side with hypertiling's matplotlib plots",
         description=__doc__.split("\n\n")[0],
-        epilog="example:\n  tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --no-baseline",
+        epilog="example:\n  tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --size 1920x1080 --no-baseline   (the GPU figure)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--frames", type=int, default=30, metavar="N", help="frames timed per row; the median is reported (default: 30)")
     parser.add_argument("--no-baseline", action="store_true", help="skip hypertiling's matplotlib plots (they take ~10-30 s)")
+    add_size_option(parser)
     add_json_option(parser)
     parser.set_defaults(func=run)
 
 
-def _median_fps(fn, frames: int) -> float:
+def _median_fps(fn, frames: int) -> tuple[float, float]:
+    """(median, best) frames per second over ``frames`` timed calls after one warm-up call."""
     fn()  # warm-up: shader compilation, first uploads
     times = []
     for _ in range(frames):
         start = time.perf_counter()
         fn()
         times.append(time.perf_counter() - start)
-    return 1.0 / statistics.median(times)
+    return 1.0 / statistics.median(times), 1.0 / min(times)
 
 
 def _motif(p: int, q: int) -> list:
@@ -63,7 +66,7 @@ def _motif(p: int, q: int) -> list:
     return [core.blend(s, t, 0.5).vertices for s, t in zip(src, tgt)]
 
 
-def _hypertiling_times(p: int, q: int, n_tiles: int) -> dict:
+def _hypertiling_times(p: int, q: int, n_tiles: int, size: tuple[int, int]) -> dict:
     os.environ.setdefault("MPLBACKEND", "Agg")
     try:
         from hypertiling import HyperbolicTiling
@@ -86,14 +89,14 @@ def _hypertiling_times(p: int, q: int, n_tiles: int) -> dict:
         start = time.perf_counter()
         ax = plot()
         fig = ax.figure
-        fig.set_size_inches(4, 4)
-        fig.savefig(io.BytesIO(), format="png", dpi=SIZE[0] / 4)
+        fig.set_size_inches(size[0] / 256, size[1] / 256)
+        fig.savefig(io.BytesIO(), format="png", dpi=256)
         out[f"{name}_s"] = time.perf_counter() - start
         plt.close(fig)
     return out
 
 
-def measure(frames: int = 30, baseline: bool = True) -> dict:
+def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE) -> dict:
     import numpy as np
 
     from tiler.groups import tiles as make_tiles
@@ -101,7 +104,7 @@ def measure(frames: int = 30, baseline: bool = True) -> dict:
     from tiler.style import Style
 
     rows = []
-    with Renderer(SIZE) as renderer:
+    with Renderer(size) as renderer:
         ctx = renderer.ctx
         info = {"renderer": ctx.info.get("GL_RENDERER", "?"), "max_samples": int(ctx.max_samples)}
         for p, q in TILINGS:
@@ -116,7 +119,7 @@ def measure(frames: int = 30, baseline: bool = True) -> dict:
             }
             row = {"p": p, "q": q, "tiles": len(tiles), "vertices": sum(len(c) for c in motif)}
             for name, style in styles.items():
-                row[f"{name}_fps"] = _median_fps(lambda: renderer.frame(motif, tiles, style=style), frames)
+                row[f"{name}_fps"], row[f"{name}_best_fps"] = _median_fps(lambda: renderer.frame(motif, tiles, style=style), frames)
                 if name == "default":
                     row["drawn"] = renderer.stats.drawn
                     row["segments"] = renderer.stats.segments
@@ -125,17 +128,17 @@ def measure(frames: int = 30, baseline: bool = True) -> dict:
             wobble = [np.asarray(c) * (1 - 1e-9 * k) for k in range(2) for c in motif]
             variants = [wobble[: len(motif)], wobble[len(motif):]]
             counter = iter(range(10**9))
-            row["new_motif_fps"] = _median_fps(lambda: renderer.frame(variants[next(counter) % 2], tiles), frames)
+            row["new_motif_fps"], row["new_motif_best_fps"] = _median_fps(lambda: renderer.frame(variants[next(counter) % 2], tiles), frames)
             row["samples"] = renderer.samples(styles["msaa4"])
             if baseline:
-                row.update(_hypertiling_times(p, q, len(tiles)))
+                row.update(_hypertiling_times(p, q, len(tiles), size))
                 if "plot_geodesic_s" in row:
                     row["vs_geodesic"] = row["plot_geodesic_s"] * row["default_fps"]
                     row["vs_geodesic_edges"] = row["plot_geodesic_s"] * row["edges_fps"]
                     row["vs_tiling"] = row["plot_tiling_s"] * row["default_fps"]
             rows.append(row)
     return {
-        "size": list(SIZE),
+        "size": list(size),
         "frames": frames,
         "info": info,
         "rows": rows,
@@ -143,25 +146,31 @@ def measure(frames: int = 30, baseline: bool = True) -> dict:
     }
 
 
+def _cell(row: dict, name: str) -> str:
+    return f"{row[name + '_fps']:.1f} ({row[name + '_best_fps']:.0f})"
+
+
 def run(args: argparse.Namespace) -> int:
     if args.frames < 1:
         raise ValueError(f"--frames must be >= 1, got {args.frames}")
-    res = measure(args.frames, baseline=not args.no_baseline)
+    res = measure(args.frames, baseline=not args.no_baseline, size=tuple(args.size or SIZE))
     if args.json:
         print(json.dumps(res, indent=2))
         return 0
     info = res["info"]
-    print(f"renderer: {res['size'][0]}x{res['size'][1]}, median of {res['frames']} frames incl. read-back, on {info['renderer']} (max_samples {info['max_samples']})")
-    print(f"{'{p,q}':>6} {'tiles':>6} {'drawn':>6} {'segments':>9} {'default':>8} {'outlines':>9} {'edges':>7} {'MSAA':>8} {'new motif':>10}   fps")
+    print(f"renderer: {res['size'][0]}x{res['size'][1]}, frames per second incl. read-back, median (best) of {res['frames']} frames, "
+          f"on {info['renderer']} (max_samples {info['max_samples']}); MSAA: default style at 4x")
+    cols = ("default", "outlines", "edges", "msaa4", "new_motif")
+    print(f"{'{p,q}':>6} {'tiles':>6} {'drawn':>6} {'segments':>9}" + "".join(f"{c:>17}" for c in ("default", "outlines", "edges only", "MSAA 4x", "new motif/frame")))
     for r in res["rows"]:
-        msaa = f"{r['msaa4_fps']:.1f}@{r['samples']}x"
-        print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['tiles']:>6} {r['drawn']:>6} {r['segments']:>9} {r['default_fps']:>8.1f} {r['outlines_fps']:>9.1f} {r['edges_fps']:>7.1f} {msaa:>8} {r['new_motif_fps']:>10.1f}")
+        cells = "".join(f"{_cell(r, c):>17}" for c in cols)
+        print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['tiles']:>6} {r['drawn']:>6} {r['segments']:>9}{cells}")
     base = [r for r in res["rows"] if "plot_geodesic_s" in r]
     notes = {r["note"] for r in res["rows"] if "note" in r}
     for note in notes:
         print("note:", note)
     if base:
-        print("hypertiling, same tiling to a 1024² PNG (matplotlib), once each:")
+        print(f"hypertiling, same tiling to a {res['size'][0]}x{res['size'][1]} PNG (matplotlib), once each:")
         print(f"{'{p,q}':>6} {'layers':>6} {'polygons':>8} {'plot_geodesic':>14} {'plot_tiling':>12} {'x geodesic':>11} {'x geod/edges':>13} {'x tiling':>9}")
         for r in base:
             print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['ht_layers']:>6} {r['ht_polygons']:>8} {r['plot_geodesic_s']:>12.2f} s {r['plot_tiling_s']:>10.3f} s "
