@@ -1,0 +1,247 @@
+"""GPU buffers of one instanced geometry (the motif, the tile boundary, the disc's circle).
+
+A :class:`Layer` holds each level of detail of its closed curves as a line strip (vertex and
+index buffers) and, for the motif, as filled triangles; plus per level one instance buffer of
+the tiles drawn at that level. Uploads happen only when the curves (``set_curves``) or the
+tiles, view and size (``set_instances``) change; buffers are resized in place (same GL name),
+so the vertex arrays built on them once stay valid.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tiler import lod
+from tiler.fill import triangulate
+
+__all__ = ["Layer", "line_arrays", "write"]
+
+_LINE = ("4f 2f 1f", "in_prev_cur", "in_next", "in_side")
+_INSTANCE = ("4f 2f/i", "in_ab", "in_flags")
+
+
+def line_arrays(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
+    """Strip vertices and indices for closed curves: two vertices per point, two triangles per segment.
+
+    Vertex ``2 i + s`` of a curve is point i with its neighbours and side ``±1``
+    (``prev.xy, cur.xy, next.xy, side``); segment i → i+1 is the quad of points i and i+1.
+    """
+    verts, idx, base = [], [], 0
+    for c in curves:
+        m = len(c)
+        prev, nxt = np.roll(c, 1), np.roll(c, -1)
+        v = np.empty((m, 2, 7), dtype=np.float32)
+        v[:, :, 0], v[:, :, 1] = prev.real[:, None], prev.imag[:, None]
+        v[:, :, 2], v[:, :, 3] = c.real[:, None], c.imag[:, None]
+        v[:, :, 4], v[:, :, 5] = nxt.real[:, None], nxt.imag[:, None]
+        v[:, 0, 6], v[:, 1, 6] = -1.0, 1.0
+        verts.append(v.reshape(-1, 7))
+        i = np.arange(m, dtype=np.uint32)
+        j = (i + 1) % m
+        quad = np.stack([2 * i, 2 * i + 1, 2 * j, 2 * j, 2 * i + 1, 2 * j + 1], axis=1) + base
+        idx.append(quad.ravel().astype(np.uint32))
+        base += 2 * m
+    return np.concatenate(verts), np.concatenate(idx)
+
+
+def write(buffer: Any, data: NDArray) -> None:
+    """Write ``data`` into ``buffer``, reallocating (same GL name, so VAOs stay valid) if needed."""
+    data = np.ascontiguousarray(data)
+    nbytes = max(data.nbytes, 16)
+    if buffer.size != nbytes:
+        buffer.orphan(nbytes)
+    if data.nbytes:
+        buffer.write(data)
+
+
+class Layer:
+    """One instanced geometry (motif or tile boundary): its LOD levels in GPU buffers, with VAOs."""
+
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None) -> None:
+        self.ctx = ctx
+        self.key: Any = None
+        self.instance_key: Any = None
+        self.levels: list[dict] = []
+        self.line_prog = line_prog
+        self.fill_prog = fill_prog
+        self.rho = 0.0
+        self.perimeter = 0.0
+        self.vertex_counts: list[int] = []
+        self.curves_by_level: list[list[NDArray[np.complex128]]] = []
+        self.n_levels = 0
+        self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
+        self.rim_counts: list[int] = []  # per level: instances that get an anti-aliasing rim
+        self.plan: lod.Plan | None = None
+
+    def _level(self, k: int) -> dict:
+        while len(self.levels) <= k:
+            ctx = self.ctx
+            lv: dict = {
+                "line_vbo": ctx.buffer(reserve=16),
+                "line_ibo": ctx.buffer(reserve=16),
+                "inst": ctx.buffer(reserve=16),
+            }
+            inst = (lv["inst"], *_INSTANCE)
+            lv["line_vao"] = ctx.vertex_array(
+                self.line_prog, [(lv["line_vbo"], *_LINE), inst], index_buffer=lv["line_ibo"]
+            )
+            if self.fill_prog is not None:
+                lv["rim_inst"] = ctx.buffer(reserve=16)
+                lv["rim_fine_vao"] = ctx.vertex_array(
+                    self.line_prog,
+                    [(lv["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)],
+                    index_buffer=lv["line_ibo"],
+                )
+                lv["fill_vbo"] = ctx.buffer(reserve=16)
+                lv["fill_ibo"] = ctx.buffer(reserve=16)
+                lv["fill_vao"] = ctx.vertex_array(
+                    self.fill_prog, [(lv["fill_vbo"], "2f", "in_pos"), inst], index_buffer=lv["fill_ibo"]
+                )
+            self.levels.append(lv)
+        return self.levels[k]
+
+    def set_curves(self, curves: list[NDArray[np.complex128]], key: Any) -> bool:
+        """Upload the curves' LOD levels unless ``key`` is unchanged; True if uploaded."""
+        if key == self.key:
+            return False
+        motif = lod.Motif.from_curves(curves)
+        levels = motif.levels
+        self.curves_by_level = levels
+        self.vertex_counts = motif.vertex_counts
+        self.rho = motif.rho
+        self.perimeter = motif.perimeter
+        for k, lv_curves in enumerate(levels):
+            lv = self._level(k)
+            verts, idx = line_arrays(lv_curves)
+            write(lv["line_vbo"], verts)
+            write(lv["line_ibo"], idx)
+            lv["segments"] = len(idx) // 6
+            if self.fill_prog is not None:
+                pts, tri = triangulate(lv_curves)
+                write(lv["fill_vbo"], pts.astype(np.float32))
+                write(lv["fill_ibo"], tri)
+                lv["fill_indices"] = len(tri)
+        self.n_levels = len(levels)
+        if self.fill_prog is not None:
+            # fills one level coarser than the outlines drawn over them: the chord error of
+            # segments twice as long stays under the outline, at half the triangles
+            for k in range(self.n_levels):
+                j = min(k + 1, self.n_levels - 1)
+                lv = self.levels[k]
+                if lv.get("coarse_of") != j:
+                    if "coarse_vao" in lv:
+                        lv["coarse_vao"].release()
+                    src = self.levels[j]
+                    lv["coarse_vao"] = self.ctx.vertex_array(
+                        self.fill_prog,
+                        [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], *_INSTANCE)],
+                        index_buffer=src["fill_ibo"],
+                    )
+                    # rims trace the edge of the coarse fill they anti-alias
+                    if "rim_vao" in lv:
+                        lv["rim_vao"].release()
+                    lv["rim_vao"] = self.ctx.vertex_array(
+                        self.line_prog,
+                        [(src["line_vbo"], *_LINE),
+                         (lv["rim_inst"], *_INSTANCE)],
+                        index_buffer=src["line_ibo"],
+                    )
+                    lv["coarse_of"] = j
+        self.key = key
+        self.instance_key = None  # level structure changed: re-plan instances
+        return True
+
+    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any) -> bool:
+        """Cull, choose levels and upload per-level instance buffers unless ``key`` is unchanged."""
+        if key == self.instance_key:
+            return False
+        pl = lod.plan(
+            a,
+            b,
+            view,
+            rho=self.rho,
+            perimeter=self.perimeter,
+            vertices=self.vertex_counts,
+            **geometry,
+        )
+        data = np.empty((len(a), 6), dtype=np.float32)
+        data[:, 0] = a.real
+        data[:, 1] = a.imag
+        data[:, 2] = b.real
+        data[:, 3] = b.imag
+        data[:, 4] = reflected
+        data[:, 5] = colors
+        counts = []
+        rims = []
+        for k in range(self.n_levels):
+            # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
+            # need an anti-aliasing rim are copied to their own buffer (instanced draws here
+            # cannot start at an offset)
+            sel = np.flatnonzero(pl.level == k)
+            lin = pl.lines[sel]
+            sel = np.concatenate([sel[lin], sel[~lin]])
+            n_lines = int(np.count_nonzero(lin))
+            write(self.levels[k]["inst"], data[sel])
+            rim = sel[~pl.covered[sel]]
+            if "rim_inst" in self.levels[k]:
+                write(self.levels[k]["rim_inst"], data[rim])
+            rims.append(len(rim))
+            counts.append((len(sel), n_lines))
+        self.counts = counts
+        self.rim_counts = rims
+        self.plan = pl
+        self.instance_key = key
+        return True
+
+    def draw_fill(self, coarser: bool = False) -> int:
+        """Fill every visible tile; ``coarser``: with the next level's triangles (under outlines)."""
+        tris = 0
+        for k, (n, _) in enumerate(self.counts):
+            if n:
+                lv = self.levels[k]
+                if coarser:
+                    count = self.levels[lv["coarse_of"]]["fill_indices"]
+                    lv["coarse_vao"].render(vertices=count, instances=n)
+                else:
+                    count = lv["fill_indices"]
+                    lv["fill_vao"].render(vertices=count, instances=n)
+                tris += n * count // 3
+        return tris
+
+    def draw_rims(self, coarser: bool) -> int:
+        """1 px rims in the fill colour for the tiles whose outline does not cover the fill's edge
+        (``coarser``: along the next level's polygon, as :meth:`draw_fill` with ``coarser``)."""
+        segs = 0
+        for k, n in enumerate(self.rim_counts):
+            if n:
+                lv = self.levels[k]
+                if coarser:
+                    count = self.levels[lv["coarse_of"]]["segments"]
+                    lv["rim_vao"].render(vertices=6 * count, instances=n)
+                else:
+                    count = lv["segments"]
+                    lv["rim_fine_vao"].render(vertices=6 * count, instances=n)
+                segs += n * count
+        return segs
+
+    def draw_lines(self, outlined_only: bool = True) -> int:
+        """Outlines of the tiles whose outline is visible (or of all tiles); returns segments drawn."""
+        segs = 0
+        for k, (n, n_lines) in enumerate(self.counts):
+            count = n_lines if outlined_only else n
+            if count:
+                lv = self.levels[k]
+                lv["line_vao"].render(vertices=6 * lv["segments"], instances=count)
+                segs += count * lv["segments"]
+        return segs
+
+    def release(self) -> None:
+        """Free every buffer and vertex array of every level."""
+        for lv in self.levels:
+            for obj in lv.values():
+                if hasattr(obj, "release"):
+                    obj.release()
+        self.levels = []
