@@ -90,7 +90,7 @@ def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: flo
 @dataclass
 class Plan:
     """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible) and
-    ``covered[i]`` (no anti-aliasing rim needed: an outline >= 1.5 px wide hides the fill's
+    ``covered[i]`` (no anti-aliasing rim needed: an opaque outline >= 1.2 px wide hides the fill's
     aliased edge, or the tile is under 2.5 px in radius, where a rim would fatten it visibly)."""
 
     level: NDArray[np.int64]
@@ -158,5 +158,5 @@ def plan(
     r0 = np.abs(z0)
     width0 = line_width * (1.0 - r0) * (1.0 + r0)
     lines = visible & (width0 >= 0.2)
-    covered = visible & ((width0 >= 1.5) | (radius_px < 2.5))
+    covered = visible & ((width0 >= 1.2) | (radius_px < 2.5))
     return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered)

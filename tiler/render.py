@@ -404,7 +404,7 @@ class Renderer:
             stats.triangles += self._motif.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
-            # outline of at least 1.5 px covers it (thin outlines near the boundary, or none)
+            # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
                            u_palette=palette, u_palette_size=len(style.palette))
             stats.segments += self._motif.draw_rims(coarser=coarser)
