@@ -165,12 +165,12 @@ def blend(
 class Blender:
     """Blends of one source/target pair at many times, reusing invariants and warm-starting.
 
-    ``Blender(source, target, method).at(t)`` equals ``blend(source, target, t, method)`` (to
-    ~1e−12 wherever both converge). A cold blend follows the solution branch from the nearer
-    end (``t = 0`` or ``1``, where ``ε = 0``) to ``t``; the Blender continues along the same
-    branch from the nearest time it has already solved on that side of 1/2, so it reaches the
-    same solution in fewer steps, whatever came before. A warm start that fails falls back to
-    the cold solve.
+    ``Blender(source, target, method).at(t)`` equals ``blend(source, target, t, method)``
+    wherever both converge, whatever came before: a cold blend follows the solution branch from
+    the nearer end (``t = 0`` or ``1``, where ``ε = 0``) through fixed nodes in t (their spacing
+    depends on the pair only) and then from the last node before ``t`` to ``t``; the Blender
+    keeps the nodes it has solved, so each ``at(t)`` costs one short leg, and does the same
+    computation as the cold blend (:class:`core.closure.Path`).
 
     Parameters
     ----------
@@ -178,12 +178,10 @@ class Blender:
         As for :func:`blend` (solver ``sqp``).
     """
 
-    #: how many solved times are kept as starting points
-    CACHE = 64
-
     def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle") -> None:
         self._pair = _Pair(source, target, method)
-        self._solved: dict[float, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+        p = self._pair
+        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
 
     @property
     def method(self) -> str:
@@ -192,20 +190,4 @@ class Blender:
     def at(self, t: float) -> Blend:
         """The closed in-between polygon at time ``t`` (see :func:`blend`)."""
         t = validate.blend_time(t)
-        p = self._pair
-        res = None
-        # continue from the nearest solved time on the same branch (the same side of 1/2)
-        side = [s for s in self._solved if (s <= 0.5) == (t <= 0.5)]
-        if side:
-            near = min(side, key=lambda s: abs(s - t))
-            eps, lam = self._solved[near]
-            res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t, warm=(eps, lam, near))
-            if not res.converged:
-                res = None
-        if res is None:
-            res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t)
-        if res.converged:
-            if len(self._solved) >= self.CACHE:
-                self._solved.pop(next(iter(self._solved)))
-            self._solved[t] = (res.correction, res.multipliers)
-        return p.finish(t, res)
+        return self._pair.finish(t, self._path.solve(t))

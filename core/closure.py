@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 
 from core.polygon import prefix_into, prefix_products
 
-__all__ = ["ClosureResult", "solve", "ANGLE", "CURVATURE"]
+__all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"]
 
 ANGLE = 0
 CURVATURE = 1
@@ -191,34 +191,102 @@ def _hessian_solve(U, w, C, R):
     """
     n = R.shape[0]
     Ca2 = C - C.T  # 2 C_a
-    a = np.zeros((3, 4))
-    B = np.zeros((3, 3))
     xi = np.empty((n, 4))
     eta = np.empty((n, 3))
-    v = np.empty(3)
-    q = np.empty(3)
+    # the running sums a (3×4) and B (3×3) as scalars, so that they stay in registers
+    a00, a01, a02, a03 = 0.0, 0.0, 0.0, 0.0
+    a10, a11, a12, a13 = 0.0, 0.0, 0.0, 0.0
+    a20, a21, a22, a23 = 0.0, 0.0, 0.0, 0.0
+    b00, b01, b02 = 0.0, 0.0, 0.0
+    b10, b11, b12 = 0.0, 0.0, 0.0
+    b20, b21, b22 = 0.0, 0.0, 0.0
+    c00 = C[0, 0]
+    k00 = Ca2[0, 0]
+    c01 = C[0, 1]
+    k01 = Ca2[0, 1]
+    c02 = C[0, 2]
+    k02 = Ca2[0, 2]
+    c10 = C[1, 0]
+    k10 = Ca2[1, 0]
+    c11 = C[1, 1]
+    k11 = Ca2[1, 1]
+    c12 = C[1, 2]
+    k12 = Ca2[1, 2]
+    c20 = C[2, 0]
+    k20 = Ca2[2, 0]
+    c21 = C[2, 1]
+    k21 = Ca2[2, 1]
+    c22 = C[2, 2]
+    k22 = Ca2[2, 2]
     for j in range(n):
         u0 = U[j, 0]
         u1 = U[j, 1]
         u2 = U[j, 2]
         iw = 1.0 / w[j]
-        for al in range(3):
-            v[al] = C[0, al] * u0 + C[1, al] * u1 + C[2, al] * u2  # (Cᵀ u)_α
-            q[al] = Ca2[0, al] * u0 + Ca2[1, al] * u1 + Ca2[2, al] * u2  # (2 C_aᵀ u)_α
-        for c in range(4):
-            xi[j, c] = (R[j, c] + q[0] * a[0, c] + q[1] * a[1, c] + q[2] * a[2, c]) * iw
-        for be in range(3):
-            eta[j, be] = (B[0, be] * q[0] + B[1, be] * q[1] + B[2, be] * q[2] - v[be]) * iw
-        for c in range(4):
-            x = xi[j, c]
-            a[0, c] += u0 * x
-            a[1, c] += u1 * x
-            a[2, c] += u2 * x
-        for be in range(3):
-            e = eta[j, be]
-            B[0, be] += u0 * e
-            B[1, be] += u1 * e
-            B[2, be] += u2 * e
+        v0 = c00 * u0 + c10 * u1 + c20 * u2  # (Cᵀ u)_α
+        q0 = k00 * u0 + k10 * u1 + k20 * u2  # (2 C_aᵀ u)_α
+        v1 = c01 * u0 + c11 * u1 + c21 * u2  # (Cᵀ u)_α
+        q1 = k01 * u0 + k11 * u1 + k21 * u2  # (2 C_aᵀ u)_α
+        v2 = c02 * u0 + c12 * u1 + c22 * u2  # (Cᵀ u)_α
+        q2 = k02 * u0 + k12 * u1 + k22 * u2  # (2 C_aᵀ u)_α
+        x0 = (R[j, 0] + q0 * a00 + q1 * a10 + q2 * a20) * iw
+        xi[j, 0] = x0
+        x1 = (R[j, 1] + q0 * a01 + q1 * a11 + q2 * a21) * iw
+        xi[j, 1] = x1
+        x2 = (R[j, 2] + q0 * a02 + q1 * a12 + q2 * a22) * iw
+        xi[j, 2] = x2
+        x3 = (R[j, 3] + q0 * a03 + q1 * a13 + q2 * a23) * iw
+        xi[j, 3] = x3
+        e0 = (b00 * q0 + b10 * q1 + b20 * q2 - v0) * iw
+        eta[j, 0] = e0
+        e1 = (b01 * q0 + b11 * q1 + b21 * q2 - v1) * iw
+        eta[j, 1] = e1
+        e2 = (b02 * q0 + b12 * q1 + b22 * q2 - v2) * iw
+        eta[j, 2] = e2
+        a00 += u0 * x0
+        a01 += u0 * x1
+        a02 += u0 * x2
+        a03 += u0 * x3
+        a10 += u1 * x0
+        a11 += u1 * x1
+        a12 += u1 * x2
+        a13 += u1 * x3
+        a20 += u2 * x0
+        a21 += u2 * x1
+        a22 += u2 * x2
+        a23 += u2 * x3
+        b00 += u0 * e0
+        b01 += u0 * e1
+        b02 += u0 * e2
+        b10 += u1 * e0
+        b11 += u1 * e1
+        b12 += u1 * e2
+        b20 += u2 * e0
+        b21 += u2 * e1
+        b22 += u2 * e2
+    a = np.empty((3, 4))
+    B = np.empty((3, 3))
+    a[0, 0] = a00
+    a[0, 1] = a01
+    a[0, 2] = a02
+    a[0, 3] = a03
+    B[0, 0] = b00
+    B[0, 1] = b01
+    B[0, 2] = b02
+    a[1, 0] = a10
+    a[1, 1] = a11
+    a[1, 2] = a12
+    a[1, 3] = a13
+    B[1, 0] = b10
+    B[1, 1] = b11
+    B[1, 2] = b12
+    a[2, 0] = a20
+    a[2, 1] = a21
+    a[2, 2] = a22
+    a[2, 3] = a23
+    B[2, 0] = b20
+    B[2, 1] = b21
+    B[2, 2] = b22
     IB = -B
     for al in range(3):
         IB[al, al] += 1.0
@@ -274,18 +342,18 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
     if not ok:
         return False, np.inf
     # H Δε + Jᵀ Δλ = −g − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (g + ρ JᵀF)
-    K = np.empty((3, 3))
+    K = np.zeros((3, 3))
     rhs = np.empty((3, 1))
-    for i in range(3):
-        s = F[i]
-        for k in range(n):
-            s -= J[i, k] * Z[k, 0]
-        rhs[i, 0] = s
-        for jj in range(3):
-            s = 0.0
-            for k in range(n):
-                s += J[i, k] * Z[k, 1 + jj]
-            K[i, jj] = s
+    rhs[0, 0] = F[0]
+    rhs[1, 0] = F[1]
+    rhs[2, 0] = F[2]
+    for k in range(n):  # one pass: J Z (3×4)
+        for i in range(3):
+            jik = J[i, k]
+            rhs[i, 0] -= jik * Z[k, 0]
+            K[i, 0] += jik * Z[k, 1]
+            K[i, 1] += jik * Z[k, 2]
+            K[i, 2] += jik * Z[k, 3]
     lp, ok = _solve_small(K, rhs)
     if not ok:
         return False, np.inf
@@ -375,12 +443,13 @@ _RHO0 = 1.0
 
 
 @njit(cache=True)
-def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
+def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight):
     """Close the polygon at time ``t`` by following the solution from ``tau0`` (where ``(eps, lam)``
     solves the problem) to ``t``: adaptive steps in τ, a secant predictor and a contracting Newton
     corrector. From an end (``ε = 0`` solves ``t = 0`` and ``t = 1`` exactly) this defines the
     solution branch; starting from any point of that branch reaches the same solution.
-    Returns ``(status, iterations, closure_residual)``; ``eps`` and ``lam`` hold the solution.
+    Returns ``(status, iterations, closure_residual)``; ``eps`` and ``lam`` hold the solution,
+    to full accuracy with ``tight``, else only to the intermediate tolerance ``_LOOSE``.
     """
     n = d0.size
     d = np.empty(n)
@@ -412,7 +481,7 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit):
         for i in range(3):
             lam[i] = l_cur[i] + r * (l_cur[i] - l_prev[i])
         _problem(d0, d1, x0, x1, method, tau_new, d, delta, w)
-        status, iters, rf = _newton(d, delta, w, eps, lam, maxit, not last)
+        status, iters, rf = _newton(d, delta, w, eps, lam, maxit, not (last and tight))
         total += iters
         if status == _OK:
             if last:
@@ -450,6 +519,8 @@ class ClosureResult:
         Newton iterations, all homotopy steps included.
     residual : float
         ``max |F|`` at the returned correction.
+    branch : float
+        The end (0.0 or 1.0) whose solution branch the correction lies on; NaN if not known.
     """
 
     correction: NDArray[np.float64]
@@ -459,6 +530,7 @@ class ClosureResult:
     converged: bool
     iterations: int
     residual: float
+    branch: float = float("nan")
 
 
 def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -471,6 +543,97 @@ def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float
     return d, delta, w
 
 
+class Path:
+    """The solution branches of one source/target pair, followed through fixed nodes in t.
+
+    A branch starts at an end (``t = 0`` or ``1``, where ``ε = 0`` is the exact solution) and
+    is followed to ``t`` through the nodes ``end ± j Δ`` and then from the last node before
+    ``t`` to ``t``. The node spacing Δ depends on the pair only (on how far from closed the
+    uncorrected polygon at t = 1/2 is), so a node's solution does not depend on which ``t`` asked
+    for it: a cold solve and a :class:`Path` that has already solved other times (the
+    :class:`~core.blend.Blender`) do the very same computation for ``t`` — no path dependence,
+    even where the closing problem has several solutions. Solved nodes are kept.
+    """
+
+    #: at most this many nodes per branch
+    MAX_NODES = 64
+
+    #: one node per this much closure residual of the uncorrected polygon at t = 1/2 (measured:
+    #: 2 gives the fewest iterations on the star → heart pair; 1 and 3 cost 5–20 % more)
+    NODE_REACH = 2.0
+
+    def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10) -> None:
+        self.args = (
+            np.ascontiguousarray(d0, dtype=np.float64),
+            np.ascontiguousarray(d1, dtype=np.float64),
+            np.ascontiguousarray(x0, dtype=np.float64),
+            np.ascontiguousarray(x1, dtype=np.float64),
+            int(method),
+        )
+        self.maxit = int(maxit)
+        n = self.args[0].size
+        d, delta, _ = interpolate(*self.args, 0.5)
+        pa, pb = prefix_products(delta, d)
+        rf = max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
+        k = int(min(self.MAX_NODES, max(1.0, np.ceil(rf / self.NODE_REACH)))) if np.isfinite(rf) else self.MAX_NODES
+        self.spacing = 0.5 / k
+        zero = (np.zeros(n), np.zeros(3))
+        #: Newton iterations spent so far (nodes and legs)
+        self.work = 0
+        # nodes[end][j]: the solution at end ± j Δ, or None where the branch could not get there
+        self.nodes: dict[float, dict[int, tuple[NDArray[np.float64], NDArray[np.float64]] | None]] = {
+            0.0: {0: zero},
+            1.0: {0: zero},
+        }
+
+    def _tau(self, end: float, j: int) -> float:
+        return end + (j * self.spacing if end == 0.0 else -j * self.spacing)
+
+    def _node(self, end: float, j: int):
+        """The solution at node j of the branch from ``end`` (computed from the last known node)."""
+        known = self.nodes[end]
+        if j in known:
+            return known[j]
+        start = max(i for i in known if i < j)
+        if known[start] is None:
+            return None
+        eps, lam = known[start]
+        for i in range(start + 1, j + 1):
+            e, l = eps.copy(), lam.copy()
+            # nodes are only waypoints: solved to the intermediate tolerance
+            status, iters, _ = _solve(*self.args, self._tau(end, i), e, l, self._tau(end, i - 1), self.maxit, False)
+            self.work += int(iters)
+            known[i] = (e, l) if status == _OK else None
+            if known[i] is None:
+                return None
+            eps, lam = e, l
+        return known[j]
+
+    def along(self, end: float, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64]]:
+        """Follow the branch from ``end`` to ``t``: ``(ok, eps, lam)``."""
+        n = self.args[0].size
+        j = int(np.floor(abs(t - end) / self.spacing + 1e-12))
+        node = self._node(end, j)
+        if node is None:
+            return False, np.zeros(n), np.zeros(3)
+        eps, lam = node[0].copy(), node[1].copy()
+        status, iters, _ = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True)
+        self.work += int(iters)
+        return status == _OK, eps, lam
+
+    def solve(self, t: float) -> ClosureResult:
+        """Close the blend at ``t``: the branch from the nearer end, else from the farther one."""
+        d, delta, _ = interpolate(*self.args, t)
+        work = self.work
+        for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
+            ok, eps, lam = self.along(end, t)
+            pa, pb = prefix_products(delta + eps, d)
+            rf = max(abs(pb[-1].real), abs(pb[-1].imag), abs(pa[-1].imag))
+            if ok:
+                return ClosureResult(eps, lam, d, delta, True, self.work - work, float(rf), end)
+        return ClosureResult(eps, lam, d, delta, False, self.work - work, float(rf))
+
+
 def solve(
     d0: NDArray[np.float64],
     d1: NDArray[np.float64],
@@ -478,10 +641,9 @@ def solve(
     x1: NDArray[np.float64],
     method: int,
     t: float,
-    warm: tuple[NDArray[np.float64], NDArray[np.float64], float] | None = None,
     maxit: int = 10,
 ) -> ClosureResult:
-    """Solve eqs. 21–22 at time ``t``.
+    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`).
 
     Parameters
     ----------
@@ -493,29 +655,7 @@ def solve(
         :data:`ANGLE` (Alg. 1) or :data:`CURVATURE` (Alg. 2).
     t : float
         Blend time in [0, 1].
-    warm : (eps, lam, tau) or None
-        A solution at another time ``tau`` of the same branch to continue from; ``None``
-        continues from the nearer end, ``t = 0`` or ``t = 1`` (``ε = 0`` there).
     maxit : int
         Newton iterations allowed per continuation step.
     """
-    n = d0.size
-    if warm is None:
-        # the branch from the nearer end; if it folds back before reaching t (large polygons),
-        # the one from the farther end
-        starts = (0.0, 1.0) if t <= 0.5 else (1.0, 0.0)
-        total = 0
-        for tau0 in starts:
-            eps = np.zeros(n)
-            lam = np.zeros(3)
-            status, iters, rf = _solve(d0, d1, x0, x1, int(method), float(t), eps, lam, tau0, int(maxit))
-            total += iters
-            if status == _OK:
-                break
-        iters = total
-    else:
-        eps = np.array(warm[0], dtype=np.float64, copy=True)
-        lam = np.array(warm[1], dtype=np.float64, copy=True)
-        status, iters, rf = _solve(d0, d1, x0, x1, int(method), float(t), eps, lam, float(warm[2]), int(maxit))
-    d, delta, _ = interpolate(d0, d1, x0, x1, method, t)
-    return ClosureResult(eps, lam, d, delta, status == _OK, int(iters), float(rf))
+    return Path(d0, d1, x0, x1, method, maxit).solve(float(t))
