@@ -436,20 +436,22 @@ _JUMP = 0.5
 _CONTRACT = 0.8
 
 #: residual to which intermediate continuation points are solved
-_LOOSE = 1e-5
+_LOOSE = 1e-2
 
 #: floor of the augmentation weight ρ (the rest, 2 max |C|, covers the negative curvature of T)
 _RHO0 = 1.0
 
 
 @njit(cache=True)
-def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight):
+def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight, e_before, l_before, h_before):
     """Close the polygon at time ``t`` by following the solution from ``tau0`` (where ``(eps, lam)``
     solves the problem) to ``t``: adaptive steps in τ, a secant predictor and a contracting Newton
     corrector. From an end (``ε = 0`` solves ``t = 0`` and ``t = 1`` exactly) this defines the
     solution branch; starting from any point of that branch reaches the same solution.
-    Returns ``(status, iterations, closure_residual)``; ``eps`` and ``lam`` hold the solution,
-    to full accuracy with ``tight``, else only to the intermediate tolerance ``_LOOSE``.
+    ``(e_before, l_before)``, the solution at ``tau0 − h_before``, seeds the secant predictor
+    (``h_before = 0``: none). Returns ``(status, iterations, closure_residual)``; ``eps`` and
+    ``lam`` hold the solution, to full accuracy with ``tight``, else only to the intermediate
+    tolerance ``_LOOSE``.
     """
     n = d0.size
     d = np.empty(n)
@@ -458,13 +460,14 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight):
     tau = tau0
     e_cur = eps.copy()
     l_cur = lam.copy()
-    e_prev = eps.copy()
-    l_prev = lam.copy()
-    h_prev = 0.0
+    e_prev = e_before.copy()
+    l_prev = l_before.copy()
+    h_prev = h_before
     # first step: Newton reaches about a closure residual of _REACH, and the residual of the
-    # start point grows about linearly with the distance in τ
+    # predicted point grows about linearly with the distance in τ
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    theta = delta + eps
+    r = (t - tau0) / h_prev if h_prev != 0.0 else 0.0
+    theta = delta + e_cur + r * (e_cur - e_prev)
     pa, pb = prefix_products(theta, d)
     rf = max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
     h = (t - tau0) * min(1.0, _REACH / max(rf, 1e-300))
@@ -597,17 +600,25 @@ class Path:
         start = max(i for i in known if i < j)
         if known[start] is None:
             return None
-        eps, lam = known[start]
         for i in range(start + 1, j + 1):
-            e, l = eps.copy(), lam.copy()
+            e, l = known[i - 1][0].copy(), known[i - 1][1].copy()
+            eb, lb, hb = self._before(end, i - 1)
             # nodes are only waypoints: solved to the intermediate tolerance
-            status, iters, _ = _solve(*self.args, self._tau(end, i), e, l, self._tau(end, i - 1), self.maxit, False)
+            status, iters, _ = _solve(*self.args, self._tau(end, i), e, l, self._tau(end, i - 1), self.maxit, False, eb, lb, hb)
             self.work += int(iters)
             known[i] = (e, l) if status == _OK else None
             if known[i] is None:
                 return None
-            eps, lam = e, l
         return known[j]
+
+    def _before(self, end: float, j: int):
+        """The secant seed for a step from node j: node j − 1 and the signed spacing (or none)."""
+        known = self.nodes[end]
+        if j >= 1 and known.get(j - 1) is not None:
+            e, l = known[j - 1]
+            return e, l, (self.spacing if end == 0.0 else -self.spacing)
+        e, l = known[j]
+        return e, l, 0.0
 
     def along(self, end: float, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64]]:
         """Follow the branch from ``end`` to ``t``: ``(ok, eps, lam)``."""
@@ -617,7 +628,8 @@ class Path:
         if node is None:
             return False, np.zeros(n), np.zeros(3)
         eps, lam = node[0].copy(), node[1].copy()
-        status, iters, _ = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True)
+        eb, lb, hb = self._before(end, j)
+        status, iters, _ = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True, eb, lb, hb)
         self.work += int(iters)
         return status == _OK, eps, lam
 
