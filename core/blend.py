@@ -28,9 +28,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from core import closure, disc, polygon, validate
+from core import closure, polygon, validate
 
 __all__ = ["Blend", "BlendError", "blend", "Blender"]
 
@@ -81,6 +82,36 @@ def _closure_tolerance(n: int, cmax: float) -> float:
     return max(1e-10, 1e-14 * math.sqrt(n) * cmax)
 
 
+@njit(cache=True)
+def _start_vertex(a: complex, b: complex, t: float) -> complex:
+    """Eq. 17: the point at fraction t of the geodesic a → b (scalar :func:`core.disc.geodesic`)."""
+    if t == 0.0:
+        return a
+    if t == 1.0:
+        return b
+    ra = abs(a)
+    ha = (1.0 - ra) * (1.0 + ra)
+    rb = abs(b)
+    hb = (1.0 - rb) * (1.0 + rb)
+    w = (b - a) / (ha + np.conj(a) * (a - b))  # b moved to a frame where a is 0
+    r = abs(w)
+    if r == 0.0:
+        return a
+    d = 2.0 * np.arcsinh(abs(a - b) / np.sqrt(ha * hb))
+    v = np.tanh(0.5 * t * d) * (w / r)
+    return (v + a) / (1.0 + np.conj(a) * v)
+
+
+@njit(cache=True)
+def _objective(eps, d):
+    """Eq. 21: ``Σ_k 4 ε_k² / (d_{k−1} + d_k)²``."""
+    f = 0.0
+    for k in range(eps.size):
+        s = d[k - 1] + d[k]
+        f += 4.0 * eps[k] * eps[k] / (s * s)
+    return f
+
+
 class _Pair:
     """Invariants of a validated source/target pair, shared by :func:`blend` and :class:`Blender`."""
 
@@ -88,16 +119,16 @@ class _Pair:
         self.z0, self.z1 = validate.pair(source, target)
         self.method = validate.method(method)
         self.code = _METHOD_CODE[self.method]
-        inv0 = polygon._invariants(self.z0)
-        inv1 = polygon._invariants(self.z1)
+        inv0, alpha0 = polygon._invariants_and_direction(self.z0)
+        inv1, alpha1 = polygon._invariants_and_direction(self.z1)
         self.d0 = inv0.lengths
         self.d1 = inv1.lengths
         if self.method == "angle":
             self.x0, self.x1 = inv0.angles, inv1.angles
         else:
             self.x0, self.x1 = inv0.curvatures, inv1.curvatures
-        self.alpha0 = polygon.start_direction(self.z0)
-        self.turn = _wrap(polygon.start_direction(self.z1) - self.alpha0)
+        self.alpha0 = alpha0
+        self.turn = _wrap(alpha1 - alpha0)
 
     def finish(self, t: float, res: closure.ClosureResult) -> Blend:
         if not res.converged:
@@ -106,15 +137,14 @@ class _Pair:
                 f"closure residual {res.residual:.3g} after {res.iterations} iterations)"
             )
         theta = res.angles + res.correction
-        start = complex(disc.geodesic(self.z0[0], self.z1[0], t))
+        start = _start_vertex(complex(self.z0[0]), complex(self.z1[0]), t)
         direction = self.alpha0 + t * self.turn
         z, err, cmax = polygon.walk(theta, res.lengths, start, direction)
         if not err <= _closure_tolerance(theta.size, cmax):
             raise BlendError(f"the in-between polygon at t = {t} did not close (closure error {err:.3g})")
         if not np.all(np.isfinite(z)):
             raise BlendError(f"the in-between polygon at t = {t} could not be placed in the disc")
-        dsum = np.roll(res.lengths, 1) + res.lengths
-        objective = float(np.sum(4.0 * res.correction**2 / dsum**2))
+        objective = _objective(res.correction, res.lengths)
         return Blend(z, res.correction, objective, err, res.iterations)
 
 

@@ -114,14 +114,24 @@ def _mul(a1, b1, a2, b2):
 
 
 @njit(cache=True)
+def _basis(al):
+    """The su(1,1) basis ``E_0 = (i, 0), E_1 = (0, 1), E_2 = (0, i)`` as pairs."""
+    if al == 0:
+        return 1j, 0.0 + 0j
+    if al == 1:
+        return 0.0 + 0j, 1.0 + 0j
+    return 0.0 + 0j, 1j
+
+
+@njit(cache=True)
 def _curvature_matrix(s1, s2, lam):
-    """``C_αβ = Σ_i λ_i F_i(E_α E_β S)`` for the su(1,1) basis ``E = (i, 0), (0, 1), (0, i)`` (pairs)."""
-    ea = np.array([1j, 0.0 + 0j, 0.0 + 0j])
-    eb = np.array([0.0 + 0j, 1.0 + 0j, 1j])
+    """``C_αβ = Σ_i λ_i F_i(E_α E_β S)`` for the su(1,1) basis of :func:`_basis`."""
     C = np.empty((3, 3))
     for al in range(3):
+        a1, b1 = _basis(al)
         for be in range(3):
-            pa, pb = _mul(ea[al], eb[al], ea[be], eb[be])
+            a2, b2 = _basis(be)
+            pa, pb = _mul(a1, b1, a2, b2)
             qa, qb = _mul(pa, pb, s1, s2)
             C[al, be] = lam[0] * qb.real + lam[1] * qb.imag + lam[2] * qa.imag
     return C
@@ -130,15 +140,18 @@ def _curvature_matrix(s1, s2, lam):
 @njit(cache=True)
 def _closure_gram(s1, s2):
     """``GᵀG`` for the 3×3 map ``G`` with ``J[:, k] = G u_k`` (``G[:, α] = F(E_α S)``)."""
-    ea = np.array([1j, 0.0 + 0j, 0.0 + 0j])
-    eb = np.array([0.0 + 0j, 1.0 + 0j, 1j])
     G = np.empty((3, 3))
     for al in range(3):
-        qa, qb = _mul(ea[al], eb[al], s1, s2)
+        a1, b1 = _basis(al)
+        qa, qb = _mul(a1, b1, s1, s2)
         G[0, al] = qb.real
         G[1, al] = qb.imag
         G[2, al] = qa.imag
-    return G.T @ G
+    M = np.empty((3, 3))
+    for i in range(3):
+        for j in range(3):
+            M[i, j] = G[0, i] * G[0, j] + G[1, i] * G[1, j] + G[2, i] * G[2, j]
+    return M
 
 
 @njit(cache=True)
@@ -403,7 +416,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
         if loose:
             tol_f = max(tol_f, _LOOSE)
             tol_g = max(tol_g, _LOOSE)
-        if rf <= tol_f and rg <= tol_g and (loose or step <= 1e-11 or (rf <= 1e-15 and rg <= 1e-15)):
+        if rf <= tol_f and rg <= tol_g:
             return _OK, it, rf
         # closed, and the last correction was already tiny: what is left is rounding noise
         at_floor = rf <= tol_f and step <= 1e-9
@@ -620,30 +633,29 @@ class Path:
         e, l = known[j]
         return e, l, 0.0
 
-    def along(self, end: float, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64]]:
-        """Follow the branch from ``end`` to ``t``: ``(ok, eps, lam)``."""
+    def along(self, end: float, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:
+        """Follow the branch from ``end`` to ``t``: ``(ok, eps, lam, closure residual)``."""
         n = self.args[0].size
-        j = int(np.floor(abs(t - end) / self.spacing + 1e-12))
+        # the last node strictly before t (t = 1/2 with one node per half is a direct step)
+        j = max(0, int(np.ceil(abs(t - end) / self.spacing - 1e-12)) - 1)
         node = self._node(end, j)
         if node is None:
-            return False, np.zeros(n), np.zeros(3)
+            return False, np.zeros(n), np.zeros(3), float("nan")
         eps, lam = node[0].copy(), node[1].copy()
         eb, lb, hb = self._before(end, j)
-        status, iters, _ = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True, eb, lb, hb)
+        status, iters, rf = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True, eb, lb, hb)
         self.work += int(iters)
-        return status == _OK, eps, lam
+        return status == _OK, eps, lam, float(rf)
 
     def solve(self, t: float) -> ClosureResult:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
-            ok, eps, lam = self.along(end, t)
-            pa, pb = prefix_products(delta + eps, d)
-            rf = max(abs(pb[-1].real), abs(pb[-1].imag), abs(pa[-1].imag))
+            ok, eps, lam, rf = self.along(end, t)
             if ok:
-                return ClosureResult(eps, lam, d, delta, True, self.work - work, float(rf), end)
-        return ClosureResult(eps, lam, d, delta, False, self.work - work, float(rf))
+                return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end)
+        return ClosureResult(eps, lam, d, delta, False, self.work - work, rf)
 
 
 def solve(

@@ -77,22 +77,29 @@ def curvatures_to_angles(curvatures: ArrayLike, lengths: ArrayLike) -> Real:
 
 
 @njit(cache=True)
-def _lengths_and_angles(z):
-    """``d_k`` and ``δ_k`` in one pass, with the boundary-safe forms of :mod:`core.disc`.
+def _walk_invariants(z):
+    """``(d, δ, κ, α, k)`` in one pass, with the boundary-safe forms of :mod:`core.disc`.
 
     ``1 − |z|²`` as ``(1 − |z|)(1 + |z|)``; directions at ``z_k`` pulled back to 0 by
     ``w ↦ (w − p)/((1 − |p|²) + conj(p)(p − w))``, whose derivative at p is real and positive.
+    ``α`` is the angle of the first edge's tangent at ``z_0``; ``k`` the first zero-length edge
+    (−1 if none).
     """
     n = z.size
     d = np.empty(n)
     delta = np.empty(n)
+    kappa = np.empty(n)
     h = np.empty(n)
     for k in range(n):
         r = abs(z[k])
         h[k] = (1.0 - r) * (1.0 + r)
+    zero = -1
     for k in range(n):
         j = (k + 1) % n
         d[k] = 2.0 * np.arcsinh(abs(z[k] - z[j]) / np.sqrt(h[k] * h[j]))
+        if zero < 0 and d[k] == 0.0:
+            zero = k
+    alpha = 0.0
     for k in range(n):
         p = z[k]
         nxt = z[(k + 1) % n]
@@ -102,17 +109,23 @@ def _lengths_and_angles(z):
         inc = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
         v = out * np.conj(inc)
         delta[k] = np.arctan2(v.imag, v.real)
-    return d, delta
+        kappa[k] = 2.0 * delta[k] / (d[k - 1] + d[k])
+        if k == 0:
+            alpha = np.arctan2(out.imag, out.real)
+    return d, delta, kappa, alpha, zero
+
+
+def _invariants_and_direction(z: Complex) -> tuple[Invariants, float]:
+    """:func:`invariants` and :func:`start_direction` of an already validated polygon."""
+    d, delta, kappa, alpha, zero = _walk_invariants(z)
+    if zero >= 0:
+        raise ValueError(f"vertices {zero} and {(zero + 1) % z.size} coincide (zero-length edge)")
+    return Invariants(d, delta, kappa), float(alpha)
 
 
 def _invariants(z: Complex) -> Invariants:
     """:func:`invariants` of an already validated polygon."""
-    d, delta = _lengths_and_angles(z)
-    if np.any(d == 0.0):
-        k = int(np.argmax(d == 0.0))
-        raise ValueError(f"vertices {k} and {(k + 1) % z.size} coincide (zero-length edge)")
-    kappa = 2.0 * delta / (np.roll(d, 1) + d)
-    return Invariants(d, delta, kappa)
+    return _invariants_and_direction(z)[0]
 
 
 def invariants(z: ArrayLike) -> Invariants:

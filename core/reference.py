@@ -61,7 +61,8 @@ def solve(d0, d1, x0, x1, method: int, t: float, maxiter: int = 500, tol: float 
     )
     eps = np.asarray(res.x, dtype=np.float64)
     resid = float(np.max(np.abs(constraints(eps))))
-    # SLSQP often ends with "positive directional derivative in line search" once it sits on the
-    # optimum to rounding; the closure residual, not its exit code, decides.
-    converged = bool(np.all(np.isfinite(eps)) and resid <= tol and res.status in (0, 8))
+    # At the optimum SLSQP often stops with "positive directional derivative in line search" (8)
+    # or "rank-deficient equality constraint subproblem" (7, its finite-difference Jacobian being
+    # noise there); those count when the closure holds. The iteration limit (9) does not.
+    converged = bool(np.all(np.isfinite(eps)) and resid <= tol and res.status in (0, 7, 8))
     return ClosureResult(eps, np.full(3, np.nan), d, delta, converged, int(res.nit), resid)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["METHODS", "SOLVERS", "polygon", "pair", "blend_time", "method", "solver"]
@@ -33,33 +34,64 @@ def polygon(z: ArrayLike, name: str = "polygon") -> NDArray[np.complex128]:
         raise ValueError(f"{name} must hold complex numbers, got dtype {arr.dtype}")
     if arr.size < 3:
         raise ValueError(f"{name} has {arr.size} vertices; a closed polygon needs at least 3")
-    arr = arr.astype(np.complex128)
-    bad = ~np.isfinite(arr)
-    if np.any(bad):
-        k = int(np.argmax(bad))
+    arr = np.ascontiguousarray(arr, dtype=np.complex128)
+    code, k = _first_problem(arr)
+    if code == _NONFINITE:
         raise ValueError(f"{name} contains NaN or inf (vertex {k} = {arr[k]})")
-    r = np.abs(arr)
-    if np.any(r >= 1.0):
-        k = int(np.argmax(r >= 1.0))
+    if code == _OUTSIDE:
         raise ValueError(
-            f"{name} vertex {k} = {arr[k]} lies on or outside the unit circle (|z| = {r[k]!r}); "
+            f"{name} vertex {k} = {arr[k]} lies on or outside the unit circle (|z| = {abs(arr[k])!r}); "
             "vertices must be strictly inside the Poincaré disc"
         )
-    if np.all(arr == arr[0]):
+    if code == _ALL_EQUAL:
         raise ValueError(f"all vertices of {name} are equal ({arr[0]}); a polygon needs distinct vertices")
-    if arr[-1] == arr[0]:
+    if code == _CLOSING_DUPLICATE:
         raise ValueError(
             f"{name}'s last vertex equals its first (a zero-length closing edge): polygons are closed "
             f"implicitly, so drop the closing duplicate ({name}[:-1])"
         )
-    same = arr[:-1] == arr[1:]
-    if np.any(same):
-        k = int(np.argmax(same))
+    if code == _REPEATED:
         raise ValueError(
             f"{name} vertices {k} and {k + 1} coincide ({arr[k]}): a repeated consecutive vertex makes a "
             "zero-length edge; remove the duplicate"
         )
     return arr
+
+
+_OK, _NONFINITE, _OUTSIDE, _ALL_EQUAL, _CLOSING_DUPLICATE, _REPEATED = range(6)
+
+
+@njit(cache=True)
+def _first_problem(z):
+    """``(code, index)`` of the first problem in this order: NaN/inf, |z| >= 1, all equal,
+    last == first, a repeated consecutive vertex; ``(_OK, -1)`` if none (one pass)."""
+    n = z.size
+    nonfinite = -1
+    outside = -1
+    repeated = -1
+    distinct = False
+    for k in range(n):
+        v = z[k]
+        if nonfinite < 0 and not (np.isfinite(v.real) and np.isfinite(v.imag)):
+            nonfinite = k
+        elif outside < 0 and abs(v) >= 1.0:
+            outside = k
+        if k > 0:
+            if v != z[0]:
+                distinct = True
+            if repeated < 0 and v == z[k - 1]:
+                repeated = k - 1
+    if nonfinite >= 0:
+        return _NONFINITE, nonfinite
+    if outside >= 0:
+        return _OUTSIDE, outside
+    if not distinct:
+        return _ALL_EQUAL, 0
+    if z[n - 1] == z[0]:
+        return _CLOSING_DUPLICATE, n - 1
+    if repeated >= 0:
+        return _REPEATED, repeated
+    return _OK, -1
 
 
 def pair(source: ArrayLike, target: ArrayLike) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:

@@ -17,8 +17,10 @@ def test_bench_core_json_reports_times_ratio_and_full_convergence(monkeypatch, c
         (p, m) for p in ("ellipse-blob", "star-heart") for m in ("angle", "curvature")
     }
     assert all(r["median_ms"] > 0 for r in out["timing"])
-    ref = out["reference"][0]
-    assert ref["n"] == 24 and ref["ratio"] > 1 and ref["objective_rel_diff"] < 1e-8
+    assert len(out["reference"]) == 4
+    for ref in out["reference"]:
+        assert ref["n"] == 24 and ref["ratio"] > 1
+        assert ref["slsqp_converged"] and ref["objective_rel_diff"] < 1e-8
     assert all(r["cold"] == 1.0 and r["sweep"] == 1.0 and r["max_sweep_vs_cold"] < 1e-9 for r in out["convergence"])
 
 

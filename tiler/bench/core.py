@@ -4,7 +4,9 @@ Median time of one cold ``core.blend`` (validation, invariants, solve, rebuild) 
 529, 2000 and 10,000 for both methods on core's benchmark pairs (core.examples: a smooth
 ellipse → blob and a sharp star → heart), SLSQP in the same run at n = 101 (and 353 with
 ``--full``) with the speed ratio, and the share of t = 0, 0.05, …, 1 at which each method
-converged, cold and in a Blender sweep. JIT compilation is excluded by a warm-up call.
+converged, cold and in a Blender sweep. JIT compilation is excluded by a warm-up call. SLSQP
+runs once per pair and method; where it does not converge (iteration limit) it says so, and its
+time is then a lower bound.
 """
 
 from __future__ import annotations
@@ -95,15 +97,24 @@ def run(args: argparse.Namespace) -> int:
 
     reference = []
     for n in FULL_REFERENCE_SIZES if args.full else REFERENCE_SIZES:
-        z0, z1 = examples.pair("star-heart", n)
-        t0 = time.perf_counter()
-        ref = core.blend(z0, z1, 0.5, method="curvature", solver="slsqp")
-        slow = time.perf_counter() - t0
-        fast = _median_time(lambda: core.blend(z0, z1, 0.5, method="curvature"), max(repeat, 21))
-        mine = core.blend(z0, z1, 0.5, method="curvature")
-        reference.append({"n": n, "pair": "star-heart", "method": "curvature", "t": 0.5, "slsqp_s": slow,
-                          "slsqp_iterations": ref.iterations, "sqp_ms": 1e3 * fast, "ratio": slow / fast,
-                          "objective_rel_diff": abs(mine.objective / ref.objective - 1)})
+        for name in examples.PAIRS:
+            z0, z1 = examples.pair(name, n)
+            for m in METHODS:
+                t0 = time.perf_counter()
+                try:
+                    ref = core.blend(z0, z1, 0.5, method=m, solver="slsqp")
+                except core.BlendError:
+                    ref = None
+                slow = time.perf_counter() - t0
+                fast = _median_time(lambda: core.blend(z0, z1, 0.5, method=m), max(repeat, 21))
+                mine = core.blend(z0, z1, 0.5, method=m)
+                reference.append({
+                    "n": n, "pair": name, "method": m, "t": 0.5, "slsqp_s": slow,
+                    "slsqp_converged": ref is not None,
+                    "slsqp_iterations": ref.iterations if ref is not None else None,
+                    "sqp_ms": 1e3 * fast, "ratio": slow / fast,
+                    "objective_rel_diff": abs(mine.objective / ref.objective - 1) if ref is not None else None,
+                })
 
     result = {"timing": timing, "reference": reference, "convergence": convergence}
     if args.json:
@@ -113,10 +124,13 @@ def run(args: argparse.Namespace) -> int:
     print(f"{'n':>6} {'pair':<13} {'method':<10} {'median ms':>10} {'max ms':>8}  iterations")
     for r in timing:
         print(f"{r['n']:>6} {r['pair']:<13} {r['method']:<10} {r['median_ms']:>10.3f} {r['max_ms']:>8.3f}  {r['iterations']}")
-    print("\nSLSQP reference (scipy, finite-difference constraint Jacobian), same run")
+    print("\nSLSQP reference (scipy, finite-difference constraint Jacobian), same run, t = 0.5")
+    print(f"{'n':>6} {'pair':<13} {'method':<10} {'SLSQP s':>8} {'its':>5} {'closed':>6} {'sqp ms':>7} {'ratio':>9}  objective rel. diff")
     for r in reference:
-        print(f"  n = {r['n']} ({r['pair']}, {r['method']}, t = 0.5): SLSQP {r['slsqp_s']:.2f} s, sqp {r['sqp_ms']:.3f} ms, ratio {r['ratio']:,.0f}x, "
-              f"objective rel. diff {r['objective_rel_diff']:.1e}")
+        its = "-" if r["slsqp_iterations"] is None else str(r["slsqp_iterations"])
+        diff = "-" if r["objective_rel_diff"] is None else f"{r['objective_rel_diff']:.1e}"
+        print(f"{r['n']:>6} {r['pair']:<13} {r['method']:<10} {r['slsqp_s']:>8.2f} {its:>5} "
+              f"{'yes' if r['slsqp_converged'] else 'no':>6} {r['sqp_ms']:>7.3f} {r['ratio']:>8,.0f}x  {diff}")
     print("\nconvergence at t = 0, 0.05, ..., 1 (share of 21)")
     print(f"{'n':>6} {'pair':<13} {'method':<10} {'cold':>6} {'sweep':>6} {'sweep ms/frame':>15} {'max |sweep-cold|':>17}")
     for r in convergence:
