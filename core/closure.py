@@ -23,15 +23,17 @@ right) gives the same step from a positive definite matrix, and since ``J[:, k] 
 only changes C.
 
 Globalization is a homotopy in ``t`` (path following): ``ε = 0`` solves ``t = 0`` and ``t = 1``
-exactly, and the solution is followed from the nearer end to ``t`` with adaptive steps, a
-secant predictor and a Newton corrector that must contract (each correction at most
-``_CONTRACT`` of the previous, none above ``_JUMP`` radians), so that it cannot wander to
-another KKT point. That fixes *the* solution of a blend (the branch from the nearer end), and a
-warm start from any solved point of the same branch reaches the same one. Measured on
-core.examples' star → heart pair: SQP straight from ε = 0 at t = 0.5 (Alg. 1, n = 353) ends in a
-KKT point with objective 1.8e4, the followed branch at 8.06 (and the branches from t = 0 and from
-t = 1 agree there to 1e−16); SLSQP from ε = 0 at n = 40, t = 0.8 stops at 49.1
-where the branch gives 0.374. Everything runs inside numba-compiled code, one call per blend.
+exactly, and the solution is followed from the nearer end to ``t`` (:class:`Path`) through
+waypoints at fixed nodes ``end ± j Δ`` — Δ from the pair alone, so that the computation for a
+given ``t`` never depends on what was solved before — with adaptive sub-steps, a secant
+predictor and a Newton corrector that must contract (each correction above a micro-radian at
+most ``_CONTRACT`` of the previous, ``_JUMP`` radians in all), so that it does not wander to
+another KKT point. Where the branch from the nearer end folds back before ``t`` (very large
+polygons), the one from the farther end is tried. Measured on core.examples' star → heart pair:
+SQP straight from ε = 0 at t = 0.5 (Alg. 1, n = 353) ends in a KKT point with objective 1.8e4,
+the followed branch at 8.06 (the branches from t = 0 and t = 1 agree there to 1e−16); SLSQP
+from ε = 0 at n = 40, t = 0.8 stops at 49.1 where the branch gives 0.374. The numerical work
+runs in numba-compiled kernels, a few calls per blend.
 """
 
 from __future__ import annotations
