@@ -109,6 +109,24 @@ def test_blender_equals_cold_blend_whatever_came_before(method):
         assert np.max(np.abs(warm.correction - cold.correction)) <= 1e-9
 
 
+def test_blender_equals_cold_blend_on_a_large_stiff_pair():
+    """Curves reaching |z| = 0.9 around the centre: the closing problem has several solutions
+    close together, and the Blender still does the very computation of a cold blend."""
+    z0 = examples.star(200, outer=0.9, inner=0.55)
+    z1 = examples.blob(200, radius=0.8, wobble=0.15)
+    blender = Blender(z0, z1, method="curvature")
+    for t in (0.7, 0.3, 0.45, 0.8):
+        try:
+            warm = blender.at(t)
+        except BlendError:
+            with pytest.raises(BlendError):
+                core.blend(z0, z1, t, method="curvature")
+            continue
+        cold = core.blend(z0, z1, t, method="curvature")
+        assert np.array_equal(warm.vertices, cold.vertices)
+        assert warm.closure_error <= 1e-10
+
+
 def test_large_blend_closes_with_the_sharp_pair():
     z0, z1 = examples.pair("star-heart", 2000)
     for method in METHODS:
