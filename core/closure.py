@@ -442,7 +442,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
 
 
 #: closure residual from which the first continuation step is expected to converge
-_REACH = 1.0
+_REACH = 2.0
 
 #: the largest Newton correction (radians, any ε_k) a path-following corrector may take
 _JUMP = 0.5
@@ -561,6 +561,18 @@ def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float
     return d, delta, w
 
 
+@njit(cache=True)
+def _uncorrected_residual(d0, d1, x0, x1, method, tau):
+    """``max |F|`` of the interpolated polygon at ``tau`` before any correction."""
+    n = d0.size
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
+    pa, pb = prefix_products(delta, d)
+    return max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
+
+
 class Path:
     """The solution branches of one source/target pair, followed through fixed nodes in t.
 
@@ -590,9 +602,7 @@ class Path:
         )
         self.maxit = int(maxit)
         n = self.args[0].size
-        d, delta, _ = interpolate(*self.args, 0.5)
-        pa, pb = prefix_products(delta, d)
-        rf = max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
+        rf = _uncorrected_residual(*self.args, 0.5)
         k = int(min(self.MAX_NODES, max(1.0, np.ceil(rf / self.NODE_REACH)))) if np.isfinite(rf) else self.MAX_NODES
         self.spacing = 0.5 / k
         zero = (np.zeros(n), np.zeros(3))
