@@ -199,15 +199,25 @@ def _solve_small(A, B):
 def _hessian_solve(U, w, C, R):
     """Solve ``(W + T) X = R`` (R of shape (n, 4)) for the semiseparable Lagrangian Hessian in O(n).
 
+    Returns ``(X, ok)``; see :func:`_hessian_solve_into`.
+    """
+    X = R.copy()
+    ok = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
+    return X, ok
+
+
+@njit(cache=True)
+def _hessian_solve_into(U, w, C, R, eta):
+    """Solve ``(W + T) X = R`` in place (R of shape (n, 4) becomes X; ``eta`` (n, 3) is work).
+
     Row j reads ``w_j x_j + u_jᵀ C Σ − 2 u_jᵀ C_a A_j = r_j`` with ``A_j = Σ_{k<j} u_k x_k``,
     ``Σ = A_n`` and ``C_a`` the antisymmetric part of C; carrying ``A_j`` as an affine function of
-    the unknown ``Σ`` (``A_j = a_j + B_j Σ``) turns that into one forward recursion and a final
-    3×3 system ``(I − B_n) Σ = a_n``. Returns ``(X, ok)``.
+    the unknown ``Σ`` (``A_j = a_j + B_j Σ``, ``x_j = ξ_j + η_jᵀ Σ``) turns that into one forward
+    recursion and a final 3×3 system ``(I − B_n) Σ = a_n``. Returns ``ok`` (False: singular).
     """
     n = R.shape[0]
     Ca2 = C - C.T  # 2 C_a
-    xi = np.empty((n, 4))
-    eta = np.empty((n, 3))
+    xi = R  # ξ_j overwrites r_j, which is read just before
     # the running sums a (3×4) and B (3×3) as scalars, so that they stay in registers
     a00, a01, a02, a03 = 0.0, 0.0, 0.0, 0.0
     a10, a11, a12, a13 = 0.0, 0.0, 0.0, 0.0
@@ -306,14 +316,13 @@ def _hessian_solve(U, w, C, R):
     for al in range(3):
         IB[al, al] += 1.0
     sig, ok = _solve_small(IB, a)
-    X = np.empty((n, 4))
     for j in range(n):
         e0 = eta[j, 0]
         e1 = eta[j, 1]
         e2 = eta[j, 2]
         for c in range(4):
-            X[j, c] = xi[j, c] + e0 * sig[0, c] + e1 * sig[1, c] + e2 * sig[2, c]
-    return X, ok
+            R[j, c] = xi[j, c] + e0 * sig[0, c] + e1 * sig[1, c] + e2 * sig[2, c]
+    return ok
 
 
 @njit(cache=True)
@@ -330,7 +339,7 @@ def _residuals(F, J, w, eps, lam):
 
 
 @njit(cache=True)
-def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
+def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
     """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
     Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns
@@ -353,7 +362,8 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eps_out, lam_out):
         R[k, 1] = J[0, k]
         R[k, 2] = J[1, k]
         R[k, 3] = J[2, k]
-    Z, ok = _hessian_solve(U, w, C, R)
+    ok = _hessian_solve_into(U, w, C, R, eta)
+    Z = R
     if not ok:
         return False, np.inf
     # H Δε + Jᵀ Δλ = −g − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (g + ρ JᵀF)
@@ -399,6 +409,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     U = np.empty((n, 3))
     F = np.empty(3)
     R = np.empty((n, 4))
+    eta = np.empty((n, 3))
     e_new = np.empty(n)
     l_new = np.empty(3)
     ch = np.cosh(0.5 * d)
@@ -424,7 +435,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
         at_floor = rf <= tol_f and step <= 1e-9
         if it >= maxit:
             return (_OK if at_floor else _FAILED), it, rf
-        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, R, e_new, l_new)
+        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
         it += 1
         moved += new_step
         # contraction is only asked of macroscopic corrections: steps of a micro-radian cannot
