@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
-import sys
 import textwrap
 import venv
 from pathlib import Path
@@ -31,12 +31,15 @@ PROBE = textwrap.dedent(
 
 @pytest.mark.slow
 def test_non_editable_install_ships_shaders(tmp_path: Path) -> None:
+    # install from a copy of the sources, so the build leaves no build/ or egg-info in the checkout
+    src = tmp_path / "src"
+    shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(".git", ".ci", "build", "*.egg-info", "__pycache__", "docs", "tests"))
     env_dir = tmp_path / "venv"
     venv.EnvBuilder(with_pip=True).create(env_dir)
     python = env_dir / ("Scripts" if os.name == "nt" else "bin") / "python"
     # --no-deps: only the project's own files matter here; the build backend comes from PyPI
     subprocess.run(
-        [str(python), "-m", "pip", "install", "-q", "--no-deps", "--disable-pip-version-check", str(REPO)],
+        [str(python), "-m", "pip", "install", "-q", "--no-deps", "--disable-pip-version-check", str(src)],
         check=True,
         cwd=tmp_path,
         timeout=300,

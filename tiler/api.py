@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import os
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +21,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from tiler.atomic import atomic_path
 from tiler.scene import Scene, load_scene
 from tiler.timeline import BlendTrack
 
@@ -270,19 +270,6 @@ def save_png(image: np.ndarray, path: str | os.PathLike) -> Path:
     """Write an RGBA/RGB uint8 image as PNG atomically (temporary file beside it, then rename)."""
     import imageio.v3 as iio
 
-    from tiler.video import usual_permissions
-
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent if str(path.parent) else ".")
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         iio.imwrite(tmp, np.ascontiguousarray(image), extension=".png")
-        usual_permissions(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return Path(path)

@@ -7,12 +7,12 @@ never touches a display. Files are written atomically (temp file beside the targ
 
 from __future__ import annotations
 
-import os
-import tempfile
 from typing import Sequence
 
 import numpy as np
 from numpy.typing import NDArray
+
+from tiler.atomic import atomic_path
 
 __all__ = ["ramp", "frames_png", "diagnostics_png", "curvature_series"]
 
@@ -41,17 +41,8 @@ def _figure(width: float, height: float, dpi: int):
 
 def _save(fig, path: str, dpi: int) -> None:
     """Save a figure as PNG atomically."""
-    target = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(target))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(target) + ".", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=dpi)
-        os.replace(tmp, target)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format="png", dpi=dpi)
 
 
 def frames_png(frames: Sequence[tuple[float, Sequence[Complex]]], path: str, *, size: int = 800) -> None:

@@ -39,13 +39,13 @@ import dataclasses
 import difflib
 import math
 import os
-import tempfile
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
 from tiler.options import DEFAULTS, METHODS, SYMMETRIES
+from tiler.atomic import write_text
 from tiler.timeline import EASINGS, MODES, Keyframe, Timeline, ViewPath
 
 __all__ = ["Scene", "load_scene", "save_scene", "add_timeline_options", "TOP_LEVEL_KEYS"]
@@ -184,23 +184,7 @@ def load_scene(path: str | os.PathLike) -> Scene:
 
 def save_scene(scene: Scene, path: str | os.PathLike) -> Path:
     """Write a scene file atomically (temporary file beside it, then rename)."""
-    path = Path(path)
-    text = scene.to_toml()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent or ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        from tiler.video import usual_permissions
-
-        usual_permissions(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return write_text(path, scene.to_toml())
 
 
 def add_timeline_options(parser: argparse.ArgumentParser) -> None:

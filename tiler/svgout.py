@@ -11,7 +11,6 @@ as on screen. Coordinates are image pixels, y down (the PNG's orientation).
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tiler import lod
+from tiler.atomic import write_text
 from tiler.render import _as_view, _tile_fields, as_curves, plan_options, tile_boundary
 from tiler.style import Style
 
@@ -149,17 +149,4 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
 
 def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> Path:
     """Write :func:`svg_frame` to ``path`` atomically (a temporary file beside it, then a rename)."""
-    text = svg_frame(motifs, tiles, size=size, view=view, style=style)
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=str(path.parent) if str(path.parent) else ".")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return write_text(path, svg_frame(motifs, tiles, size=size, view=view, style=style))

@@ -27,7 +27,9 @@ from typing import Iterable, Literal
 
 import numpy as np
 
-__all__ = ["VideoWriter", "check_output", "output_kind", "write_video", "usual_permissions", "FRAME_PATTERN"]
+from tiler.atomic import usual_permissions
+
+__all__ = ["VideoWriter", "check_output", "output_kind", "write_video", "FRAME_PATTERN"]
 
 Kind = Literal["mp4", "gif", "png"]
 
@@ -96,16 +98,6 @@ def check_output(path: str | os.PathLike, size: tuple[int, int] | None = None) -
     finally:
         os.unlink(probe)
     return target, kind
-
-
-def usual_permissions(path: str | os.PathLike) -> None:
-    """Give a temporary file or folder the permissions a newly created one would have (umask applied).
-
-    ``tempfile`` makes them private (0600 / 0700); the finished output should not be.
-    """
-    mask = os.umask(0)
-    os.umask(mask)
-    os.chmod(path, (0o777 if os.path.isdir(path) else 0o666) & ~mask)
 
 
 def _is_frame_name(name: str) -> bool:

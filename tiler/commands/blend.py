@@ -5,12 +5,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import tempfile
 from typing import Sequence
 
 import numpy as np
 
 from tiler.errors import CliError
+from tiler.atomic import write_text
 from tiler.options import DEFAULTS, add_motif_options, add_tiling_options
 
 EXAMPLES = """\
@@ -44,19 +44,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", required=True, metavar="FILE.svg|.json|.png", help="output file; the format follows the extension")
     parser.add_argument("--plot", metavar="FILE.png", help="also write the diagnostics (paper figs. 6-7) for both methods")
     parser.set_defaults(func=run)
-
-
-def _atomic_text(path: str, text: str) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def _path_data(z: np.ndarray) -> str:
@@ -146,9 +133,9 @@ def run(args: argparse.Namespace) -> int:
     meta = {"source": source, "target": target, "method": method, "n": n, "curves": len(sources)}
 
     if ext == ".svg":
-        _atomic_text(out, svg_document(frames))
+        write_text(out, svg_document(frames))
     elif ext == ".json":
-        _atomic_text(out, json_document(frames, meta))
+        write_text(out, json_document(frames, meta))
     else:
         from tiler.plot import frames_png
 
