@@ -86,7 +86,7 @@ def test_window_screenshot_matches_offscreen_render(tmp_path):
     """`tiler window --frames 60 --screenshot` shows frame 59 of the same scene: same t, same camera."""
     import imageio.v3 as iio
 
-    from tiler.scene import Scene, load_scene
+    from tiler.scene import load_scene
 
     scene_file = tmp_path / "s.toml"
     # A moving camera, so that the view path is checked as well as t.

@@ -14,7 +14,6 @@ tests compare. Vsync is off in that mode so that frame times measure the work.
 
 from __future__ import annotations
 
-import math
 import statistics
 import sys
 import time
