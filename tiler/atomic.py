@@ -35,7 +35,10 @@ def atomic_path(path: str | os.PathLike, suffix: str = ".part") -> Iterator[Path
     """
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=folder)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=suffix, dir=folder)
+    except OSError as exc:  # name the user's file, not our temporary one
+        raise OSError(f"cannot write '{target}': {exc.strerror or exc}") from None
     os.close(fd)
     try:
         yield Path(tmp)
