@@ -61,11 +61,34 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("tiler: interrupted", file=sys.stderr)
         return 130
     except (CliError, ValueError, OSError, RuntimeError) as exc:
+        if _interrupted(exc):
+            print("tiler: interrupted", file=sys.stderr)
+            return 130
         if args.debug:
             raise
         print(f"tiler: error: {exc}", file=sys.stderr)
         return 2
+    except SystemError as exc:
+        if not _interrupted(exc):
+            raise
+        print("tiler: interrupted", file=sys.stderr)
+        return 130
     return int(result or 0)
+
+
+def _interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` was caused by Ctrl-C.
+
+    Compiled code can wrap a KeyboardInterrupt that lands inside it (numba re-raises one caught
+    while loading a cached function as ``SystemError``); follow the chain of causes to find it.
+    """
+    seen: set[int] = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False
 
 
 if __name__ == "__main__":  # pragma: no cover
