@@ -15,6 +15,7 @@ import argparse
 import json
 import time
 
+from tiler.bench.timing import time_calls
 from tiler.options import add_json_option
 
 SIZES = (353, 529, 2000, 10000)
@@ -33,13 +34,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _median_time(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    times.sort()
-    return times[len(times) // 2]
+    return time_calls(fn, repeat).median
 
 
 def run(args: argparse.Namespace) -> int:

@@ -22,8 +22,9 @@ import io
 import json
 import math
 import os
-import statistics
 import time
+
+from tiler.bench.timing import time_calls
 
 TILINGS = ((7, 3), (6, 4))
 SIZE = (1024, 1024)
@@ -49,13 +50,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def _median_fps(fn, frames: int) -> tuple[float, float]:
     """(median, best) frames per second over ``frames`` timed calls after one warm-up call."""
-    fn()  # warm-up: shader compilation, first uploads
-    times = []
-    for _ in range(frames):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return 1.0 / statistics.median(times), 1.0 / min(times)
+    timing = time_calls(fn, frames, warmup=1)  # warm-up: shader compilation, first uploads
+    return 1.0 / timing.median, 1.0 / timing.best
 
 
 def _motif(p: int, q: int) -> list:

@@ -20,8 +20,9 @@ import contextlib
 import io
 import json
 import math
-import statistics
 import time
+
+from tiler.bench.timing import time_calls
 
 TILINGS = ((7, 3), (6, 4), (5, 4), (3, 7))
 SIZES = (10**3, 10**4, 10**5, 10**6)
@@ -44,14 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _median_time(fn, repeat: int) -> tuple[float, object]:
-    times = []
-    out = None
-    for _ in range(repeat):
-        out = None
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times), out
+    timing = time_calls(fn, repeat)
+    return timing.median, timing.result
 
 
 def _ring_totals(p: int, q: int) -> list[int]:

@@ -22,8 +22,9 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+
+from tiler.bench.timing import time_calls
 
 TARGET_SECONDS = 10.0
 
@@ -45,19 +46,14 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _median_time(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+    return time_calls(fn, repeat).median
 
 
 def measure(repeat: int = 3, window_frames: int = 60) -> dict:
     import numpy as np
 
     from tiler import Renderer
-    from tiler.api import Animation, VIDEO_SIZE, render_video
+    from tiler.api import VIDEO_SIZE, Animation, render_video
     from tiler.scene import Scene
     from tiler.video import VideoWriter
 
