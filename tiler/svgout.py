@@ -125,19 +125,9 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         edge_motif = lod.Motif.from_curves([tile_boundary(int(tiles.p), int(tiles.q))])
         eopts = dict(options, line_width=style.edge_width)
         epaths = _layer_paths(edge_motif, ta[first], tb[first], np.zeros(len(first), bool), view, eopts, radius, center)
-        out.append(f'<g id="edges" fill="none" {_paint("stroke", style.edge_color)} stroke-linejoin="round">')
-        for _, d, r0, visible in epaths:
-            sw, fade = _stroke_width(style.edge_width, r0)
-            if visible and fade > 0:
-                out.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
-        out.append("</g>")
+        out.extend(_stroke_group("edges", style.edge_color, style.edge_width, epaths))
     if style.outlines and style.line_width > 0:
-        out.append(f'<g id="outlines" fill="none" {_paint("stroke", style.line_color)} stroke-linejoin="round">')
-        for _, d, r0, visible in paths:
-            sw, fade = _stroke_width(style.line_width, r0)
-            if visible and fade > 0:
-                out.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
-        out.append("</g>")
+        out.extend(_stroke_group("outlines", style.line_color, style.line_width, paths))
     if style.boundary and style.boundary_width > 0:
         out.append(
             f'<circle cx="{center[0]:.2f}" cy="{center[1]:.2f}" r="{radius:.2f}" fill="none" '
@@ -145,6 +135,17 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         )
     out.append("</svg>")
     return "\n".join(out) + "\n"
+
+
+def _stroke_group(group_id: str, color: Any, width: float, paths: list) -> list[str]:
+    """A ``<g>`` of stroked paths, each at its metric-scaled width and faded below half a pixel."""
+    lines = [f'<g id="{group_id}" fill="none" {_paint("stroke", color)} stroke-linejoin="round">']
+    for _, d, r0, visible in paths:
+        sw, fade = _stroke_width(width, r0)
+        if visible and fade > 0:
+            lines.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
+    lines.append("</g>")
+    return lines
 
 
 def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> Path:
