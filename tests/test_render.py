@@ -353,17 +353,11 @@ def test_draw_into_a_given_framebuffer_matches_frame(ctx):
     img = r.frame(motif, tiles)
     r.draw(motif, tiles)  # window orientation: first row is the bottom
     screen = np.frombuffer(fbo.read(components=4), np.uint8).reshape(120, 200, 4)[::-1]
-    # the same picture, rows mirrored. Rasterization rules are not mirror-symmetric, so single
-    # pixels differ at sharp turns and in tiles of a few pixels (8-vertex polygons near the
-    # boundary); a wrong orientation would differ almost everywhere
-    diff = np.abs(screen.astype(int) - img.astype(int)).max(axis=-1)
-    radius_px, (ox, oy) = r.geometry()
-    ys, xs = np.mgrid[0:120, 0:200] + 0.5
-    inner = np.hypot(xs - ox, ys - oy) < 0.7 * radius_px
-    assert np.mean(diff[inner] > 24) < 0.03 and diff[inner].mean() < 2.0
-    assert diff.mean() < 2.5 and np.mean(diff > 24) < 0.04
+    # frame() draws in the window's orientation and turns the rows over on read-back, so the two
+    # are the same bytes; the wrong orientation would differ almost everywhere
+    np.testing.assert_array_equal(screen, img)
     upside_down = np.abs(screen[::-1].astype(int) - img.astype(int)).max(axis=-1)
-    assert np.mean(upside_down > 24) > 0.1  # vs. < 0.04 the right way up
+    assert np.mean(upside_down > 24) > 0.1
     r.resize((100, 60))
     assert r.frame(motif, tiles).shape == (60, 100, 4)
     r.release()

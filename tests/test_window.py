@@ -1,11 +1,9 @@
 """The realtime window, under Xvfb (GLX through Mesa): its frames are the offscreen renderer's frames.
 
-Tolerance for window-vs-offscreen comparisons: mean absolute difference (largest channel) below
-0.75 levels and fewer than 3 % of pixels off by more than 8 levels. Both go through Mesa's llvmpipe
-(GLX in the window, EGL offscreen); the window draws in GL's bottom-up orientation and the read-back
-top-down, and the mirrored rasterization of the anti-aliased lines differs in about 1 % of edge
-pixels (mean ~0.4 levels). Neighbouring frames of the default loop (t 0.004 apart) already differ
-by ~1.7 levels and ~7 % of pixels, so the tolerance still tells frames apart.
+Window-vs-offscreen comparisons are exact: both go through Mesa's llvmpipe (GLX in the window, EGL
+offscreen) and both draw in GL's bottom-up orientation (the offscreen read-back turns the rows over
+afterwards), so the same frame rasterizes to the same bytes. Neighbouring frames of the default loop
+(t 0.004 apart) differ in ~7 % of pixels, so the comparison tells frames apart.
 """
 
 from __future__ import annotations
@@ -38,8 +36,7 @@ def xvfb(args: list[str], cwd: Path, timeout: float = 120) -> subprocess.Complet
 def assert_same_image(a: np.ndarray, b: np.ndarray) -> None:
     assert a.shape == b.shape
     d = np.abs(a.astype(int) - b.astype(int)).max(axis=2)
-    assert d.mean() < 0.75, d.mean()
-    assert (d > 8).mean() < 0.03, (d > 8).mean()
+    assert not d.any(), f"{(d > 0).mean():.3%} of pixels differ, by up to {d.max()} levels"
 
 
 def offscreen(scene, t: float, view) -> np.ndarray:
@@ -122,7 +119,7 @@ def test_window_screenshot_matches_offscreen_render(tmp_path):
     view = Animation(scene, scene.size).view(seconds)
     expected = offscreen(scene, float(tl.t_at(seconds)), view)
     assert_same_image(window, expected)
-    # The tolerance tells frames apart: the neighbouring frame 58 does not pass.
+    # The comparison tells frames apart: the neighbouring frame 58 does not pass.
     seconds = float(tl.frame_seconds(58))
     neighbour = offscreen(scene, float(tl.t_at(seconds)), Animation(scene, scene.size).view(seconds))
     with pytest.raises(AssertionError):

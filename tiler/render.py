@@ -303,13 +303,16 @@ class Renderer:
         style = style or self.style
         samples = self.samples(style)
         drawn, plain = self._offscreen(samples)
-        self._draw(motifs, tiles, view, style, drawn, flip=True)
+        # Drawn in GL's own bottom-up orientation, exactly as into a window, and the rows turned
+        # over on read-back: a mirrored projection would rasterize the anti-aliased lines
+        # differently (pixel rules are not mirror-symmetric), so windows and stills would differ.
+        self._draw(motifs, tiles, view, style, drawn, flip=False)
         if samples:
             self.ctx.copy_framebuffer(plain, drawn)
         w, h = self.size
         out = np.empty((h, w, 4), dtype=np.uint8)
         plain.read_into(out, components=4, alignment=1)
-        return out
+        return np.ascontiguousarray(out[::-1])
 
     def draw(
         self,
