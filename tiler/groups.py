@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import Callable
 
 import numpy as np
 
@@ -48,7 +49,7 @@ class Tiles:
     reflected : bool ndarray (N,)
         True for the orientation-reversing copies of the kaleidoscope mode.
     colors : int32 ndarray (N,)
-        Colour of the tile the copy lies in, ``0 .. n_colors − 1``; tiles sharing an edge always
+        (Computed on first access.)  Colour of the tile the copy lies in, ``0 .. n_colors − 1``; tiles sharing an edge always
         differ, and the colour belongs to the tile itself (it does not change with the view or when
         the tiling is regenerated around another tile).  A checkerboard (2 colours) when q is even;
         see :mod:`tiler.coloring` for odd q.  The central tile has colour 0.
@@ -61,6 +62,7 @@ class Tiles:
     p, q : int
     symmetry : str
     n_colors : int
+        (Computed on first access.)
     view : complex ndarray (2, 2)
         The view the selection was made for (identity if none was given).
     """
@@ -70,17 +72,27 @@ class Tiles:
     centers: np.ndarray
     depth: np.ndarray
     reflected: np.ndarray
-    colors: np.ndarray
     copy: np.ndarray
     tile: np.ndarray
     p: int
     q: int
     symmetry: str
-    n_colors: int
     view: np.ndarray = field(repr=False)
+    #: computes ``colors``; the colouring quotient is a search the geometry alone never needs
+    color_source: Callable[[], np.ndarray] = field(repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(self.a)
+
+    @cached_property
+    def colors(self) -> np.ndarray:
+        """Colour of each copy's tile, int32 (N,) (see the class docstring)."""
+        return self.color_source()
+
+    @cached_property
+    def n_colors(self) -> int:
+        """Number of colours of the tiling's colouring."""
+        return quotient(self.p, self.q).n_colors
 
     @cached_property
     def matrices(self) -> np.ndarray:
@@ -101,10 +113,26 @@ def locate(p: int, q: int, z: complex, max_steps: int = 100_000) -> tuple[comple
     """The tile containing the point z: ``(a, b, phi)`` with ``(a, b)`` its matrix (first row) and phi
     its image in the colouring quotient.  The matrix is a product of neighbour steps
     ``R(2πk/p)·pivot`` (so the tile's rotation is the walk's, not the ring convention)."""
-    g = generators(p, q)
-    ell = quotient(p, q).prime
-    a, b = 1 + 0j, 0j
+    a, b, steps = _walk(p, q, z, max_steps)
+    return a, b, _walk_phi(p, q, steps)
+
+
+def _walk_phi(p: int, q: int, steps) -> tuple[int, int, int, int]:
+    """Image in the colouring quotient of the product of neighbour steps R(2πk/p)·pivot, k in steps."""
     phi = (1, 0, 0, 1)
+    if steps:
+        ell = quotient(p, q).prime
+        sp = generators(p, q).step_phi
+        for k in steps:
+            phi = imul(phi, tuple(int(v) for v in sp[k, 1]), ell)
+    return phi
+
+
+def _walk(p: int, q: int, z: complex, max_steps: int = 100_000) -> tuple[complex, complex, list[int]]:
+    """:func:`locate` without the colouring: the tile's matrix and the walk's steps k."""
+    g = generators(p, q)
+    a, b = 1 + 0j, 0j
+    steps: list[int] = []
     # neighbour centres seen from the central tile: step k = R(2πk/p)·pivot maps 0 to nb[k]
     na, nb = g.step_a[:, 1], g.step_b[:, 1]
     nbr = nb / np.conj(na)
@@ -116,11 +144,11 @@ def locate(p: int, q: int, z: complex, max_steps: int = 100_000) -> tuple[comple
         dn = np.abs(w - nbr) ** 2 / np.abs(1 - np.conj(nbr) * w) ** 2
         k = int(np.argmin(dn))
         if dn[k] >= d0 * (1 - 1e-12):
-            return a, b, phi
+            return a, b, steps
         sa, sb = complex(na[k]), complex(nb[k])
         # (no renormalization: for large |a| the computed |a|² − |b|² is noisier than the product)
         a, b = a * sa + b * sb.conjugate(), a * sb + b * sa.conjugate()
-        phi = imul(phi, tuple(int(v) for v in g.step_phi[k, 1]), ell)
+        steps.append(k)
         # w ← step⁻¹(w)
         w = (sa.conjugate() * w - sb) / (-sb.conjugate() * w + sa)
     raise ValueError(f"could not locate the tile under {z!r} within {max_steps} steps")
@@ -185,23 +213,26 @@ def _nearest_in_ring(g, sector: tuple[np.ndarray, np.ndarray], c: complex, k: in
     return mask
 
 
-def _assemble(g, prog, sec, table, cut):
-    """All sectors of rings 0..len(sec)−1 (the last one masked by cut): a, b, colours, depth."""
-    p = g.p
-    n_rings = len(sec)
-    sizes = [1] + [p * len(sec[k][0]) for k in range(1, n_rings)]
+def _ring_sizes(p: int, prog, n_rings: int, cut) -> list[int]:
+    sizes = [1] + [p * prog.rings[k].m for k in range(1, n_rings)]
     if cut is not None:
         sizes[-1] = int(np.count_nonzero(cut))
+    return sizes
+
+
+def _assemble(g, prog, sec, cut):
+    """All sectors of rings 0..len(sec)−1 (the last one masked by cut): a, b, depth."""
+    p = g.p
+    n_rings = len(sec)
+    sizes = _ring_sizes(p, prog, n_rings, cut)
     total = sum(sizes)
     a = np.empty(total, complex)
     b = np.empty(total, complex)
-    colors = np.empty(total, np.int32)
     dep = np.empty(total, np.int32)
-    a[0], b[0], colors[0], dep[0] = 1, 0, table[0, prog.rings[0].points[0]], 0
+    a[0], b[0], dep[0] = 1, 0, 0
     e = g.rot[:, None]
     off = 1
     for k in range(1, n_rings):
-        ring = prog.rings[k]
         sa, sb = sec[k]
         n = sizes[k]
         if cut is not None and k == n_rings - 1:
@@ -209,14 +240,48 @@ def _assemble(g, prog, sec, table, cut):
             sub = cut[:, cols]
             a[off:] = (e * sa[cols][None, :])[sub]
             b[off:] = (e * sb[cols][None, :])[sub]
-            colors[off:] = table[:, ring.points[cols]][sub]
         else:
             np.multiply(e, sa[None, :], out=a[off:off + n].reshape(p, -1))
             np.multiply(e, sb[None, :], out=b[off:off + n].reshape(p, -1))
-            colors[off:off + n].reshape(p, -1)[:] = table[:, ring.points]
         dep[off:off + n] = k
         off += n
-    return a, b, colors, dep
+    return a, b, dep
+
+
+def _assemble_colors(p: int, prog, n_rings: int, table: np.ndarray, cut) -> np.ndarray:
+    """Colours of the tiles :func:`_assemble` lays out, in the same order."""
+    sizes = _ring_sizes(p, prog, n_rings, cut)
+    colors = np.empty(sum(sizes), np.int32)
+    colors[0] = table[0, prog.points(0)[0]]
+    off = 1
+    for k in range(1, n_rings):
+        points = prog.points(k)
+        n = sizes[k]
+        if cut is not None and k == n_rings - 1:
+            cols = np.flatnonzero(cut.any(axis=0))
+            colors[off:] = table[:, points[cols]][cut[:, cols]]
+        else:
+            colors[off:off + n].reshape(p, -1)[:] = table[:, points]
+        off += n
+    return colors
+
+
+def _color_source(p: int, q: int, prog, offset, steps, n_rings: int, cut, keep, tile_idx) -> Callable[[], np.ndarray]:
+    """The deferred colouring of one :func:`tiles` result: the same selection, applied to colours."""
+
+    def colors() -> np.ndarray:
+        if n_rings == 0:
+            out = np.zeros(0, np.int32)
+        else:
+            ell = quotient(p, q).prime
+            Gphi = _walk_phi(p, q, steps)
+            lead = imul(tuple(int(v) for v in offset), Gphi, ell) if offset is not None else Gphi
+            out = _assemble_colors(p, prog, n_rings, prog.color_table(lead), cut)
+            if keep is not None:
+                out = out[keep]
+        return out if tile_idx is None else out[tile_idx]
+
+    return colors
 
 
 # --------------------------------------------------------------------------------------------
@@ -312,24 +377,20 @@ def tiles(
                 "tiles per call: ask for fewer (a smaller radius, a larger min_size, or max_tiles)"
             )
     V, offset = _as_view(view)
-    Q = quotient(p, q)
-    ell = Q.prime
 
     prog = program(p, q)
     # recentre: the tile G containing the view centre, and the view centre in G's frame
     centre = complex(-V[0, 1] / V[0, 0])
     if abs(centre) < prog.inner:
-        Ga, Gb, Gphi, c = 1 + 0j, 0j, (1, 0, 0, 1), centre
+        Ga, Gb, steps, c = 1 + 0j, 0j, [], centre
     else:
-        Ga, Gb, Gphi = locate(p, q, centre)
+        Ga, Gb, steps = _walk(p, q, centre)
         c = complex((np.conj(Ga) * centre - Gb) / (-np.conj(Gb) * centre + Ga))
-    lead = imul(tuple(int(v) for v in offset), Gphi, ell) if offset is not None else Gphi
-    table = prog.color_table(lead)  # (p, ℓ + 1): colour of sector k's tile with point pt
 
+    cut = keep = None  # (p, m) mask of the last ring's tiles kept / mask of the radius selection
     if (limit is not None and limit < 0) or max_tiles == 0:
         n_rings = 0
         a = b = np.zeros(0, complex)
-        colors = np.zeros(0, np.int32)
         dep = np.zeros(0, np.int32)
     else:
         # sector-0 matrices ring by ring until the stopping rule
@@ -351,10 +412,10 @@ def tiles(
             r += 1
             sec.append(sector_matrices(prog.ring(r), *sec[r - 1]))
         n_rings = r + 1
-        cut = None  # (p, m) mask of the last ring's tiles kept, when only max_tiles cuts it
         if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
+            # only max_tiles cuts the last ring
             cut = _nearest_in_ring(g, sec[r], c, max_tiles - prog.totals[r - 1])
-        a, b, colors, dep = _assemble(g, prog, sec, table, cut)
+        a, b, dep = _assemble(g, prog, sec, cut)
         if limit is not None:
             # the radius (and then max_tiles: whole rings first, the last one cut to the nearest)
             d = _dist_to(c, b / np.conj(a))
@@ -369,7 +430,7 @@ def tiles(
                 keep = np.zeros(len(a), bool)
                 keep[inner] = True
                 keep[chosen] = True
-            a, b, colors, dep = a[keep], b[keep], colors[keep], dep[keep]
+            a, b, dep = a[keep], b[keep], dep[keep]
         if not (Ga == 1 and Gb == 0):
             a, b = Ga * a + Gb * np.conj(b), Ga * b + Gb * np.conj(a)
     centers = b / np.conj(a)
@@ -379,6 +440,7 @@ def tiles(
         tile_idx = np.arange(n, dtype=np.int32)
         copy = np.zeros(n, np.int32)
         reflected = np.zeros(n, bool)
+        copy_idx = None
     else:
         tile_idx = np.repeat(np.arange(n, dtype=np.int32), copies)
         copy = np.tile(np.arange(copies, dtype=np.int32) % p, n)
@@ -386,19 +448,19 @@ def tiles(
         rot = g.rot[copy]
         a = a[tile_idx] * rot
         b = b[tile_idx] * np.conj(rot)
-        centers, dep, colors = centers[tile_idx], dep[tile_idx], colors[tile_idx]
+        centers, dep = centers[tile_idx], dep[tile_idx]
+        copy_idx = tile_idx
     return Tiles(
         a=a,
         b=b,
         centers=centers,
         depth=dep,
         reflected=reflected,
-        colors=colors,
         copy=copy,
         tile=tile_idx,
         p=p,
         q=q,
         symmetry=symmetry,
-        n_colors=Q.n_colors,
         view=V,
+        color_source=_color_source(p, q, prog, offset, steps, n_rings, cut, keep, copy_idx),
     )

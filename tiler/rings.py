@@ -27,6 +27,7 @@ from __future__ import annotations
 import cmath
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -47,7 +48,8 @@ class Generators:
     ``pivot``: rotation about vertex 0 by 2π/q, in the direction taking vertex 1 to vertex p − 1
     (then R(2π/p)·pivot is the half-turn about the midpoint of edge (0, 1)).
     ``step_a[s, j], step_b[s, j]``: R(2πs/p)·pivot^j for j = 0 .. q − 1; ``step_phi[s, j]``: its
-    image X^s Y^j in the colouring quotient (4 ints mod ℓ).  ``vertices``: the central tile's;
+    image X^s Y^j in the colouring quotient (4 ints mod ℓ; built on first access, since finding the
+    quotient is a search that tiles without colours never need).  ``vertices``: the central tile's;
     ``R``, ``rho``, ``half``: circumradius, inradius, half edge length (hyperbolic).
     """
 
@@ -58,11 +60,28 @@ class Generators:
     pivot: tuple[complex, complex]
     step_a: np.ndarray
     step_b: np.ndarray
-    step_phi: np.ndarray
     vertices: np.ndarray
     R: float
     rho: float
     half: float
+
+    @cached_property
+    def step_phi(self) -> np.ndarray:
+        """(p, q, 4) int64: X^s Y^j in the colouring quotient."""
+        Q = quotient(self.p, self.q)
+        ell = Q.prime
+        powX = [(1, 0, 0, 1)]
+        for _ in range(self.p - 1):
+            powX.append(imul(powX[-1], Q.X, ell))
+        powY = [(1, 0, 0, 1)]
+        for _ in range(self.q - 1):
+            powY.append(imul(powY[-1], Q.Y, ell))
+        return np.array([[imul(x, y, ell) for y in powY] for x in powX], dtype=np.int64)
+
+    @cached_property
+    def step_flat(self) -> tuple[np.ndarray, np.ndarray]:
+        """``step_a``, ``step_b`` flattened (index ``s·q + j``)."""
+        return self.step_a.ravel(), self.step_b.ravel()
 
 
 _GEN_CACHE: dict[tuple[int, int], Generators] = {}
@@ -97,17 +116,7 @@ def generators(p: int, q: int) -> Generators:
     pjb = s * s * r * (np.conj(e) - e)
     step_a = rot[:, None] * pja[None, :]
     step_b = rot[:, None] * pjb[None, :]
-    Q = quotient(p, q)
-    ell = Q.prime
-    X, Y = Q.X, Q.Y
-    powX = [(1, 0, 0, 1)]
-    for _ in range(p - 1):
-        powX.append(imul(powX[-1], X, ell))
-    powY = [(1, 0, 0, 1)]
-    for _ in range(q - 1):
-        powY.append(imul(powY[-1], Y, ell))
-    step_phi = np.array([[imul(powX[si], powY[ji], ell) for ji in range(q)] for si in range(p)], dtype=np.int64)
-    g = Generators(p, q, rot, rot * rot, (pa, pb), step_a, step_b, step_phi, vertices, R, rho, half)
+    g = Generators(p, q, rot, rot * rot, (pa, pb), step_a, step_b, vertices, R, rho, half)
     _GEN_CACHE[(p, q)] = g
     return g
 
@@ -123,12 +132,8 @@ def imul(m, n, ell):
 
 def _phi_mul(f, step, ell):
     """Products of mod-ℓ matrices stored as (n, 4) int arrays."""
-    out = np.empty_like(f)
-    out[:, 0] = (f[:, 0] * step[:, 0] + f[:, 1] * step[:, 2]) % ell
-    out[:, 1] = (f[:, 0] * step[:, 1] + f[:, 1] * step[:, 3]) % ell
-    out[:, 2] = (f[:, 2] * step[:, 0] + f[:, 3] * step[:, 2]) % ell
-    out[:, 3] = (f[:, 2] * step[:, 1] + f[:, 3] * step[:, 3]) % ell
-    return out
+    out = np.matmul(f.reshape(-1, 2, 2), step.reshape(-1, 2, 2)).reshape(-1, 4)
+    return np.remainder(out, ell, out=out)
 
 
 
@@ -142,16 +147,16 @@ class Ring:
     """Sector 0 of ring r ≥ 1 (``m`` tiles) and the boundary of rings 0..r after it.
 
     ``parent``: index of each tile's parent in sector 0 of ring r − 1; ``step``: flat index
-    ``s·q + j`` into the generator tables (tile = parent · R(2πs/p) · pivot^j); ``points``: the
-    colour point ``φ(tile)·∞``.  ``btile``, ``bvert``: boundary vertex i of the new boundary is
-    vertex ``bvert[i]`` of tile ``btile[i]`` (indices into this ring's sector).
+    ``s·q + j`` into the generator tables (tile = parent · R(2πs/p) · pivot^j); ``sa``, ``sb``:
+    that step's matrix.  ``btile``, ``bvert``: boundary vertex i of the new boundary is vertex
+    ``bvert[i]`` of tile ``btile[i]`` (indices into this ring's sector).  The colour points are
+    kept apart (:meth:`Program.points`): the geometry never needs the colouring quotient.
     """
 
     parent: np.ndarray
     step: np.ndarray
     sa: np.ndarray
     sb: np.ndarray
-    points: np.ndarray
     btile: np.ndarray
     bvert: np.ndarray
 
@@ -161,27 +166,34 @@ class Ring:
 
 
 class Program:
-    """The cached ring program of one {p,q}; ``rings[0]`` is the central tile (a pseudo-ring)."""
+    """The cached ring program of one {p,q}; ``rings[0]`` is the central tile (a pseudo-ring).
+
+    Rings are built on demand (:meth:`ring`), their colour points separately on demand
+    (:meth:`points`), so a first call pays only for the rings, and the colouring, it uses.
+    """
 
     def __init__(self, g: Generators) -> None:
         self.g = g
         z = np.zeros(1, dtype=np.intp)
         self.rings: list[Ring] = [
-            Ring(parent=z, step=z, sa=np.ones(1, complex), sb=np.zeros(1, complex),
-                 points=np.array([quotient(g.p, g.q).prime]), btile=z, bvert=z)
+            Ring(parent=z, step=z, sa=np.ones(1, complex), sb=np.zeros(1, complex), btile=z, bvert=z)
         ]
-        # builder state: the boundary of the last ring (counts and colour-quotient images)
-        self._Bc = np.ones(1, dtype=np.int64)
-        self._Bphi = np.array([[1, 0, 0, 1]], dtype=np.int64)
-        self._ring_phi = np.array([[1, 0, 0, 1]], dtype=np.int64)
+        self._Bc = np.ones(1, dtype=np.int64)  # tiles placed around each vertex of the last boundary
         self.totals = [1]  # tiles in rings 0..r (all sectors)
         self.inner = math.tanh(0.5 * g.rho)  # |z| below this: inside the central tile
-        Q = quotient(g.p, g.q)
-        perm = [np.arange(Q.prime + 1)]
-        for _ in range(g.p - 1):
-            perm.append(Q.permutation(Q.X)[perm[-1]])
-        self._perm_X = np.array(perm)  # (p, ℓ + 1): point ↦ X^k·point
+        self._points: list[np.ndarray] = []  # colour points of rings 0 .. len − 1
+        self._phi: np.ndarray | None = None  # colour-quotient images of the last ring in _points
         self._tables: dict = {}
+
+    @cached_property
+    def _perm_X(self) -> np.ndarray:
+        """(p, ℓ + 1): point ↦ X^k·point."""
+        Q = quotient(self.g.p, self.g.q)
+        perm = [np.arange(Q.prime + 1)]
+        X = Q.permutation(Q.X)
+        for _ in range(self.g.p - 1):
+            perm.append(X[perm[-1]])
+        return np.array(perm)
 
     def color_table(self, lead: tuple[int, int, int, int]) -> np.ndarray:
         """(p, ℓ + 1) table: colour of the tile lead · R(2πk/p) · g for a sector-0 tile with point φ(g)·∞."""
@@ -194,52 +206,78 @@ class Program:
             self._tables[lead] = t
         return t
 
+    def points(self, r: int) -> np.ndarray:
+        """Colour points ``φ(tile)·∞`` of ring r's sector-0 tiles (index ℓ = ∞)."""
+        pts = self._points
+        if len(pts) <= r:
+            self.ring(r)
+            Q = quotient(self.g.p, self.g.q)
+            ell = Q.prime
+            if not pts:
+                pts.append(np.array([ell]))
+                self._phi = np.array([[1, 0, 0, 1]], dtype=np.int64)
+            sp = self.g.step_phi.reshape(-1, 4)
+            phi = self._phi
+            for k in range(len(pts), r + 1):
+                ring = self.rings[k]
+                # φ(tile) = φ(parent) · φ(step)
+                phi = _phi_mul(phi[ring.parent], sp[ring.step], ell)
+                pts.append(Q.points(phi[:, 0], phi[:, 2]))
+            self._phi = phi
+        return pts[r]
+
     def extend(self) -> Ring:
         """Build the next ring's sector from the last boundary."""
         g = self.g
         p, q = g.p, g.q
-        Q = quotient(p, q)
-        ell = Q.prime
         last = self.rings[-1]
         Bt, Bs, Bc = last.btile, last.bvert, self._Bc
         n_out = q - Bc
         key = np.flatnonzero(n_out >= 2)
         if len(key) == 0:  # pragma: no cover - impossible for hyperbolic {p,q}
             raise RuntimeError("degenerate ring boundary")
-        run = np.diff(key, prepend=key[-1] - len(Bc))
+        # run: distance from the previous key vertex, cyclically (np.diff's wrappers cost more
+        # than the subtraction at these sizes)
+        run = np.empty_like(key)
+        run[0] = key[0] - key[-1] + len(Bc)
+        np.subtract(key[1:], key[:-1], out=run[1:])
         per = n_out[key] - 1
-        m = int(per.sum())
+        ends = np.cumsum(per)
+        m = int(ends[-1])
         if self.totals[-1] + p * m > MAX_GENERATED:
             raise ValueError(
                 f"this request would generate more than {MAX_GENERATED:,} tiles; ask for fewer "
                 "(a smaller max_tiles or radius, or a larger min_size)"
             )
-        src = np.repeat(key, per)
-        start = np.cumsum(per) - per
-        jj = np.arange(m) - np.repeat(start - 1, per)  # 1 .. n_out − 1
+        start = ends - per
+        if m == len(key):  # one tile per key vertex (always for q = 3)
+            src, jj = key, np.ones(m, dtype=np.int64)
+        else:
+            src = np.repeat(key, per)
+            jj = np.arange(1, m + 1) - np.repeat(start, per)  # 1 .. n_out − 1
         kk = np.zeros(m, dtype=np.int64)
         kk[start] = run  # edges shared with the previous ring (vertex tiles share none)
         step = Bs[src] * q + jj
-        phi = _phi_mul(self._Bphi[src], g.step_phi.reshape(-1, 4)[step], ell)
         # next boundary: tile t emits its new vertices k+2 .. p−1 (p − k − 2 of them)
-        emit = p - kk - 2
-        if np.any(emit < 0):  # pragma: no cover - would mean a tile closing a notch
+        emit = (p - 2) - kk
+        if emit.min() < 0:  # pragma: no cover - would mean a tile closing a notch
             raise RuntimeError("unexpected ring structure")
-        nB = int(emit.sum())
+        eend = np.cumsum(emit)
+        nB = int(eend[-1])
         tsrc = np.repeat(np.arange(m), emit)
-        estart = np.cumsum(emit) - emit
-        bvert = np.arange(nB) - np.repeat(estart - kk - 2, emit)
+        # vertex index within the tile: position in its emission run + k + 2 = position − end + p
+        bvert = np.arange(p, nB + p) - eend[tsrc]
         Bc = np.ones(nB, dtype=np.int64)
         # the last new vertex (p − 1) of an emitting tile is shared with the following tiles whose
         # only new vertex it is, and with the next emitting tile
-        emitters = np.flatnonzero(emit > 0)
-        gap = np.diff(emitters, append=emitters[0] + m) - 1
-        Bc[estart[emitters] + emit[emitters] - 1] = 2 + gap
-        ring = Ring(
-            parent=Bt[src], step=step, sa=g.step_a.ravel()[step], sb=g.step_b.ravel()[step],
-            points=Q.points(phi[:, 0], phi[:, 2]), btile=tsrc, bvert=bvert,
-        )
-        self._Bc, self._Bphi = Bc, phi[tsrc]
+        emitters = np.flatnonzero(emit)
+        gap = np.empty_like(emitters)
+        gap[-1] = emitters[0] + m - emitters[-1] + 1
+        np.subtract(emitters[1:], emitters[:-1] - 1, out=gap[:-1])
+        Bc[eend[emitters] - 1] = gap
+        fa, fb = g.step_flat
+        ring = Ring(parent=Bt[src], step=step, sa=fa[step], sb=fb[step], btile=tsrc, bvert=bvert)
+        self._Bc = Bc
         self.rings.append(ring)
         self.totals.append(self.totals[-1] + p * m)
         return ring
