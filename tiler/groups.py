@@ -19,7 +19,7 @@ from typing import Callable
 import numpy as np
 
 from tiler.coloring import quotient
-from tiler.rings import MAX_GENERATED, generators, imul, program, sector_matrices
+from tiler.rings import MAX_GENERATED, generators, imul, program
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
 
@@ -394,7 +394,7 @@ def tiles(
         dep = np.zeros(0, np.int32)
     else:
         # sector-0 matrices ring by ring until the stopping rule
-        sec = [(np.ones(1, complex), np.zeros(1, complex))]
+        sec = [(prog.rings[0].a, prog.rings[0].b)]
         r = 0
         reach = g.half - g.rho  # a tile outside the boundary has its centre ≥ (min vertex dist − reach) away
         while True:
@@ -410,7 +410,8 @@ def tiles(
                 if np.min(_dist_to(c, vz)) - reach > limit:
                     break
             r += 1
-            sec.append(sector_matrices(prog.ring(r), *sec[r - 1]))
+            ring = prog.ring(r)
+            sec.append((ring.a, ring.b))
         n_rings = r + 1
         if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
             # only max_tiles cuts the last ring

@@ -10,9 +10,10 @@ vertex; runs of vertices with ``q − c = 1`` share one tile.  Every tile of the
 exactly once, so no deduplication is needed.  The boundaries are p-fold symmetric, so only one
 sector (1/p of each ring) is built; sector k is R(2πk/p) times sector 0.
 
-The program is integers only (parent index, step index, colour point): like the automaton of an
-automatic group it does not depend on the view, so it is cached; :func:`sector_matrices` turns it
-into SU(1,1) matrices (one complex 2×2 product per tile) on every call.
+The program (parent index, step index, colour point) is like the automaton of an automatic group:
+it does not depend on the view, so it is cached, and so are the sector-0 matrices it gives (one
+complex 2×2 product per tile, parent · step, made while the ring is built); a view only multiplies
+them on the left.
 
 Rotation convention: a tile's matrix maps the central tile's vertex 0 to the tile's *attaching
 vertex*: of the tile's vertices shared with earlier rings (a run of consecutive ones), the last
@@ -34,7 +35,7 @@ import numpy as np
 from core.regular import circumradius, half_edge, inradius, validate_pq
 from tiler.coloring import quotient
 
-__all__ = ["Generators", "generators", "Ring", "Program", "program", "sector_matrices", "imul"]
+__all__ = ["Generators", "generators", "Ring", "Program", "program", "imul"]
 
 #: Refuse requests that would generate more tiles than this (pass max_tiles to bound the work).
 MAX_GENERATED = 30_000_000
@@ -147,16 +148,16 @@ class Ring:
     """Sector 0 of ring r ≥ 1 (``m`` tiles) and the boundary of rings 0..r after it.
 
     ``parent``: index of each tile's parent in sector 0 of ring r − 1; ``step``: flat index
-    ``s·q + j`` into the generator tables (tile = parent · R(2πs/p) · pivot^j); ``sa``, ``sb``:
-    that step's matrix.  ``btile``, ``bvert``: boundary vertex i of the new boundary is vertex
+    ``s·q + j`` into the generator tables (tile = parent · R(2πs/p) · pivot^j); ``a``, ``b``:
+    the tile's matrix (first row).  ``btile``, ``bvert``: boundary vertex i of the new boundary is vertex
     ``bvert[i]`` of tile ``btile[i]`` (indices into this ring's sector).  The colour points are
     kept apart (:meth:`Program.points`): the geometry never needs the colouring quotient.
     """
 
     parent: np.ndarray
     step: np.ndarray
-    sa: np.ndarray
-    sb: np.ndarray
+    a: np.ndarray
+    b: np.ndarray
     btile: np.ndarray
     bvert: np.ndarray
 
@@ -176,7 +177,7 @@ class Program:
         self.g = g
         z = np.zeros(1, dtype=np.intp)
         self.rings: list[Ring] = [
-            Ring(parent=z, step=z, sa=np.ones(1, complex), sb=np.zeros(1, complex), btile=z, bvert=z)
+            Ring(parent=z, step=z, a=np.ones(1, complex), b=np.zeros(1, complex), btile=z, bvert=z)
         ]
         self._Bc = np.ones(1, dtype=np.int64)  # tiles placed around each vertex of the last boundary
         self.totals = [1]  # tiles in rings 0..r (all sectors)
@@ -276,7 +277,11 @@ class Program:
         np.subtract(emitters[1:], emitters[:-1] - 1, out=gap[:-1])
         Bc[eend[emitters] - 1] = gap
         fa, fb = g.step_flat
-        ring = Ring(parent=Bt[src], step=step, sa=fa[step], sb=fb[step], btile=tsrc, bvert=bvert)
+        sa, sb = fa[step], fb[step]
+        parent = Bt[src]
+        Ia, Ib = last.a[parent], last.b[parent]
+        ring = Ring(parent=parent, step=step, a=Ia * sa + Ib * np.conj(sb), b=Ia * sb + Ib * np.conj(sa),
+                    btile=tsrc, bvert=bvert)
         self._Bc = Bc
         self.rings.append(ring)
         self.totals.append(self.totals[-1] + p * m)
@@ -298,10 +303,3 @@ def program(p: int, q: int) -> Program:
     if prog is None:
         prog = _PROGRAMS[(g.p, g.q)] = Program(g)
     return prog
-
-
-def sector_matrices(ring: Ring, pa: np.ndarray, pb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Matrices (first rows) of a ring's sector-0 tiles from those of the previous ring's sector 0."""
-    Ia = pa[ring.parent]
-    Ib = pb[ring.parent]
-    return Ia * ring.sa + Ib * np.conj(ring.sb), Ia * ring.sb + Ib * np.conj(ring.sa)
