@@ -7,7 +7,10 @@ reflection layers; where N falls inside one of tiler's vertex rings, that ring i
 tiles nearest the centre, sorting included).  Each time is the median of ``--repeat`` runs (3 at
 10^6).  The ``tiler`` column is a warm call: the ring program (integers per tile, independent
 of the view) is cached per {p,q}, as hypertiling's compiled kernels are; ``cold`` is the first
-call in a fresh process state, building the program too.  hypertiling's GR/GRC keep one of the p
+call in a fresh Python process (timed after the imports; median over a few processes), so it
+pays for the generators, the ring program and numpy's own first-use costs; ``+colors`` is then the
+first access to the colours (computed on demand: they need the colouring quotient, which
+hypertiling does not compute).  hypertiling's GR/GRC keep one of the p
 sectors and derive the rest on demand; ``tiler.tiles`` returns every tile's matrix, centre, ring
 and colour (``MB``: their size).  A last row per tiling asks for exactly 10^5 tiles.
 Targets: faster than hypertiling at every size, 10^5 tiles in under 100 ms.
@@ -20,7 +23,9 @@ import contextlib
 import io
 import json
 import math
-import time
+import statistics
+import subprocess
+import sys
 
 from tiler.bench.timing import time_calls
 
@@ -47,6 +52,33 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _median_time(fn, repeat: int) -> tuple[float, object]:
     timing = time_calls(fn, repeat)
     return timing.median, timing.result
+
+
+#: run in a fresh interpreter: the first tiles() call of the process, then its first colours
+_COLD_SCRIPT = """
+import json, sys, time
+from tiler.groups import tiles
+p, q, n = map(int, sys.argv[1:4])
+start = time.perf_counter()
+t = tiles(p, q, max_tiles=n)
+first = time.perf_counter() - start
+start = time.perf_counter()
+t.colors
+print(json.dumps([first, time.perf_counter() - start]))
+"""
+
+
+def _cold(p: int, q: int, n: int, repeat: int) -> tuple[float, float]:
+    """Medians over ``repeat`` fresh processes of the first ``tiles(p, q, max_tiles=n)`` and its colours."""
+    firsts, colors = [], []
+    for _ in range(repeat):
+        proc = subprocess.run([sys.executable, "-c", _COLD_SCRIPT, str(p), str(q), str(n)], capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"cold-start run failed: {proc.stderr.strip().splitlines()[-1:]}")
+        first, color = json.loads(proc.stdout.strip().splitlines()[-1])
+        firsts.append(first)
+        colors.append(color)
+    return statistics.median(firsts), statistics.median(colors)
 
 
 def _ring_totals(p: int, q: int) -> list[int]:
@@ -88,7 +120,6 @@ def _sizes(HT, p: int, q: int, sizes=SIZES) -> list[tuple[int | None, int]]:
 
 def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
     from tiler.groups import tiles
-    from tiler.rings import _PROGRAMS
 
     HT = _hypertiling()
     rows = []
@@ -102,15 +133,13 @@ def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
                     HT(p, q, 3, kernel=k)
         for size, (layers, n) in zip(sizes, _sizes(HT, p, q, sizes)):
             reps = max(1, min(repeat, 3)) if n > 3 * 10**5 else repeat
-            _PROGRAMS.clear()  # cold: the ring program is built from scratch in this call
-            start = time.perf_counter()
+            t_first, t_colors = _cold(p, q, n, max(1, min(repeat, 3)))
             res = tiles(p, q, max_tiles=n)
-            t_first = time.perf_counter() - start
             nbytes = sum(getattr(res, f).nbytes for f in ("a", "b", "centers", "depth", "reflected", "colors", "copy", "tile"))
             del res
             t_ours, _ = _median_time(lambda: tiles(p, q, max_tiles=n), reps)
             row = {"p": p, "q": q, "size": size, "layers": layers, "tiles": n, "ours_s": t_ours,
-                   "ours_first_s": t_first, "ours_tiles_per_s": n / t_ours, "ours_MB": nbytes / 2**20}
+                   "ours_first_s": t_first, "ours_first_colors_s": t_colors, "ours_tiles_per_s": n / t_ours, "ours_MB": nbytes / 2**20}
             if HT is not None:
                 best = None
                 for k in HT_KERNELS:
@@ -124,7 +153,8 @@ def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
                     if best is None or t_ht < best[1]:
                         best = (k, t_ht)
                 if best is not None:
-                    row.update(ht_kernel=best[0], ht_s=best[1], ht_tiles_per_s=n / best[1], speedup=best[1] / t_ours)
+                    row.update(ht_kernel=best[0], ht_s=best[1], ht_tiles_per_s=n / best[1], speedup=best[1] / t_ours,
+                               cold_speedup=best[1] / t_first)
             rows.append(row)
         t_exact, _ = _median_time(lambda: tiles(p, q, max_tiles=10**5), repeat)
         rows.append({"p": p, "q": q, "size": 10**5, "layers": None, "tiles": 10**5, "ours_s": t_exact, "ours_tiles_per_s": 10**5 / t_exact, "exact": True})
@@ -144,20 +174,23 @@ def run(args: argparse.Namespace, **kwargs) -> int:
         print(json.dumps(res, indent=2))
         return 0
     print("tile generation: tiler.tiles(p, q, max_tiles=N) vs hypertiling GRC/GR at the same N (medians; numba compile and")
-    print("tiler's ring program excluded from the main columns, 'cold' = first call incl. building the ring program)")
+    print("tiler's ring program excluded from the main columns; 'cold' = first call in a fresh process, building the ring")
+    print("program; '+colors' = then the first access to its colours)")
     if res["note"]:
         print("note:", res["note"])
-    print(f"{'{p,q}':>6} {'layers':>6} {'tiles':>9} {'tiler':>12} {'tiles/s':>10} {'cold':>12} {'MB':>6} {'hypertiling':>12} {'kernel':>6} {'tiles/s':>10} {'speedup':>8}")
-    worst = math.inf
+    print(f"{'{p,q}':>6} {'layers':>6} {'tiles':>9} {'tiler':>12} {'tiles/s':>10} {'cold':>12} {'+colors':>12} {'MB':>6} {'hypertiling':>12} {'kernel':>6} {'tiles/s':>10} {'speedup':>8}")
+    worst = cold_worst = math.inf
     for r in res["rows"]:
         pq = f"{{{r['p']},{r['q']}}}"
         lay = "exact" if r.get("exact") else str(r["layers"] or "")
         cold = _fmt_s(r["ours_first_s"]) if "ours_first_s" in r else ""
+        colors = _fmt_s(r["ours_first_colors_s"]) if "ours_first_colors_s" in r else ""
         mb = f"{r['ours_MB']:.1f}" if "ours_MB" in r else ""
-        line = f"{pq:>6} {lay:>6} {r['tiles']:>9} {_fmt_s(r['ours_s']):>12} {r['ours_tiles_per_s']:>10.3g} {cold:>12} {mb:>6}"
+        line = f"{pq:>6} {lay:>6} {r['tiles']:>9} {_fmt_s(r['ours_s']):>12} {r['ours_tiles_per_s']:>10.3g} {cold:>12} {colors:>12} {mb:>6}"
         if "ht_s" in r:
             line += f" {_fmt_s(r['ht_s']):>12} {r['ht_kernel']:>6} {r['ht_tiles_per_s']:>10.3g} {r['speedup']:>7.2f}x"
             worst = min(worst, r["speedup"])
+            cold_worst = min(cold_worst, r["cold_speedup"])
         elif "count_mismatch" in r:
             line += f"  hypertiling counts differ: {r['count_mismatch']}"
         print(line)
@@ -165,7 +198,8 @@ def run(args: argparse.Namespace, **kwargs) -> int:
     print(f"targets: 10^5 tiles under 100 ms: {'met' if all(r['ours_s'] < 0.1 for r in hundred_k) else 'NOT met'} "
           f"(slowest {max(r['ours_s'] for r in hundred_k) * 1e3:.1f} ms)", end="")
     if math.isfinite(worst):
-        print(f"; faster than hypertiling at every size: {'met' if worst > 1 else 'NOT met'} (smallest speedup {worst:.2f}x)")
+        print(f"; faster than hypertiling at every size: {'met' if worst > 1 else 'NOT met'} (smallest speedup {worst:.2f}x;"
+              f" cold {'also' if cold_worst > 1 else 'NOT'} faster, smallest {cold_worst:.2f}x)")
     else:
         print()
     return 0
