@@ -233,8 +233,7 @@ class Program:
         p, q = g.p, g.q
         last = self.rings[-1]
         Bt, Bs, Bc = last.btile, last.bvert, self._Bc
-        n_out = q - Bc
-        key = np.flatnonzero(n_out >= 2)
+        key = np.flatnonzero(Bc <= q - 2)  # vertices missing two or more tiles
         if len(key) == 0:  # pragma: no cover - impossible for hyperbolic {p,q}
             raise RuntimeError("degenerate ring boundary")
         # run: distance from the previous key vertex, cyclically (np.diff's wrappers cost more
@@ -242,7 +241,7 @@ class Program:
         run = np.empty_like(key)
         run[0] = key[0] - key[-1] + len(Bc)
         np.subtract(key[1:], key[:-1], out=run[1:])
-        per = n_out[key] - 1
+        per = (q - 1) - Bc[key]  # new tiles at the key vertex: q − count − 1
         ends = np.cumsum(per)
         m = int(ends[-1])
         if self.totals[-1] + p * m > MAX_GENERATED:
@@ -260,9 +259,7 @@ class Program:
         kk[start] = run  # edges shared with the previous ring (vertex tiles share none)
         step = Bs[src] * q + jj
         # next boundary: tile t emits its new vertices k+2 .. p−1 (p − k − 2 of them)
-        emit = (p - 2) - kk
-        if emit.min() < 0:  # pragma: no cover - would mean a tile closing a notch
-            raise RuntimeError("unexpected ring structure")
+        emit = (p - 2) - kk  # never negative for hyperbolic {p,q} (np.repeat would refuse it)
         eend = np.cumsum(emit)
         nB = int(eend[-1])
         tsrc = np.repeat(np.arange(m), emit)

@@ -10,7 +10,8 @@ of the view) is cached per {p,q}, as hypertiling's compiled kernels are; ``cold`
 call in a fresh Python process (timed after the imports; median over a few processes), so it
 pays for the generators, the ring program and numpy's own first-use costs; ``+colors`` is then the
 first access to the colours (computed on demand: they need the colouring quotient, which
-hypertiling does not compute).  hypertiling's GR/GRC keep one of the p
+hypertiling does not compute); ``new {p,q}`` is the first call for the {p,q} in a process that
+has already made another tiling (tiler's caches emptied: everything about this {p,q} is built).  hypertiling's GR/GRC keep one of the p
 sectors and derive the rest on demand; ``tiler.tiles`` returns every tile's matrix, centre, ring
 and colour (``MB``: their size).  A last row per tiling asks for exactly 10^5 tiles.
 Targets: faster than hypertiling at every size, 10^5 tiles in under 100 ms.
@@ -54,9 +55,12 @@ def _median_time(fn, repeat: int) -> tuple[float, object]:
     return timing.median, timing.result
 
 
-#: run in a fresh interpreter: the first tiles() call of the process, then its first colours
+#: run in a fresh interpreter: the first tiles() call of the process and its first colours; then,
+#: with tiler's caches emptied and another tiling made, the first call for this {p,q} again (numpy
+#: and the interpreter warm, everything about this {p,q} to build)
 _COLD_SCRIPT = """
 import json, sys, time
+from tiler import coloring, rings
 from tiler.groups import tiles
 p, q, n = map(int, sys.argv[1:4])
 start = time.perf_counter()
@@ -64,21 +68,28 @@ t = tiles(p, q, max_tiles=n)
 first = time.perf_counter() - start
 start = time.perf_counter()
 t.colors
-print(json.dumps([first, time.perf_counter() - start]))
+colors = time.perf_counter() - start
+rings._GEN_CACHE.clear()
+rings._PROGRAMS.clear()
+coloring.quotient.cache_clear()
+tiles(4, 5, max_tiles=n).colors
+start = time.perf_counter()
+tiles(p, q, max_tiles=n)
+print(json.dumps([first, colors, time.perf_counter() - start]))
 """
 
 
-def _cold(p: int, q: int, n: int, repeat: int) -> tuple[float, float]:
-    """Medians over ``repeat`` fresh processes of the first ``tiles(p, q, max_tiles=n)`` and its colours."""
-    firsts, colors = [], []
+def _cold(p: int, q: int, n: int, repeat: int) -> tuple[float, float, float]:
+    """Medians over ``repeat`` fresh processes of the first ``tiles(p, q, max_tiles=n)``, its colours,
+    and the first call for {p,q} once the process has made another tiling."""
+    runs = []
     for _ in range(repeat):
         proc = subprocess.run([sys.executable, "-c", _COLD_SCRIPT, str(p), str(q), str(n)], capture_output=True, text=True)
         if proc.returncode != 0:
             raise RuntimeError(f"cold-start run failed: {proc.stderr.strip().splitlines()[-1:]}")
-        first, color = json.loads(proc.stdout.strip().splitlines()[-1])
-        firsts.append(first)
-        colors.append(color)
-    return statistics.median(firsts), statistics.median(colors)
+        runs.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    first, colors, new_pq = (statistics.median(col) for col in zip(*runs))
+    return first, colors, new_pq
 
 
 def _ring_totals(p: int, q: int) -> list[int]:
@@ -133,13 +144,13 @@ def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
                     HT(p, q, 3, kernel=k)
         for size, (layers, n) in zip(sizes, _sizes(HT, p, q, sizes)):
             reps = max(1, min(repeat, 3)) if n > 3 * 10**5 else repeat
-            t_first, t_colors = _cold(p, q, n, max(1, min(repeat, 3)))
+            t_first, t_colors, t_new_pq = _cold(p, q, n, max(1, min(repeat, 3)))
             res = tiles(p, q, max_tiles=n)
             nbytes = sum(getattr(res, f).nbytes for f in ("a", "b", "centers", "depth", "reflected", "colors", "copy", "tile"))
             del res
             t_ours, _ = _median_time(lambda: tiles(p, q, max_tiles=n), reps)
             row = {"p": p, "q": q, "size": size, "layers": layers, "tiles": n, "ours_s": t_ours,
-                   "ours_first_s": t_first, "ours_first_colors_s": t_colors, "ours_tiles_per_s": n / t_ours, "ours_MB": nbytes / 2**20}
+                   "ours_first_s": t_first, "ours_first_colors_s": t_colors, "ours_new_pq_s": t_new_pq, "ours_tiles_per_s": n / t_ours, "ours_MB": nbytes / 2**20}
             if HT is not None:
                 best = None
                 for k in HT_KERNELS:
@@ -175,18 +186,20 @@ def run(args: argparse.Namespace, **kwargs) -> int:
         return 0
     print("tile generation: tiler.tiles(p, q, max_tiles=N) vs hypertiling GRC/GR at the same N (medians; numba compile and")
     print("tiler's ring program excluded from the main columns; 'cold' = first call in a fresh process, building the ring")
-    print("program; '+colors' = then the first access to its colours)")
+    print("program; '+colors' = then the first access to its colours; 'new {p,q}' = first call for the {p,q} in a process")
+    print("that has already made another tiling)")
     if res["note"]:
         print("note:", res["note"])
-    print(f"{'{p,q}':>6} {'layers':>6} {'tiles':>9} {'tiler':>12} {'tiles/s':>10} {'cold':>12} {'+colors':>12} {'MB':>6} {'hypertiling':>12} {'kernel':>6} {'tiles/s':>10} {'speedup':>8}")
+    print(f"{'{p,q}':>6} {'layers':>6} {'tiles':>9} {'tiler':>12} {'tiles/s':>10} {'cold':>12} {'+colors':>12} {'new {p,q}':>12} {'MB':>6} {'hypertiling':>12} {'kernel':>6} {'tiles/s':>10} {'speedup':>8}")
     worst = cold_worst = math.inf
     for r in res["rows"]:
         pq = f"{{{r['p']},{r['q']}}}"
         lay = "exact" if r.get("exact") else str(r["layers"] or "")
         cold = _fmt_s(r["ours_first_s"]) if "ours_first_s" in r else ""
         colors = _fmt_s(r["ours_first_colors_s"]) if "ours_first_colors_s" in r else ""
+        new_pq = _fmt_s(r["ours_new_pq_s"]) if "ours_new_pq_s" in r else ""
         mb = f"{r['ours_MB']:.1f}" if "ours_MB" in r else ""
-        line = f"{pq:>6} {lay:>6} {r['tiles']:>9} {_fmt_s(r['ours_s']):>12} {r['ours_tiles_per_s']:>10.3g} {cold:>12} {colors:>12} {mb:>6}"
+        line = f"{pq:>6} {lay:>6} {r['tiles']:>9} {_fmt_s(r['ours_s']):>12} {r['ours_tiles_per_s']:>10.3g} {cold:>12} {colors:>12} {new_pq:>12} {mb:>6}"
         if "ht_s" in r:
             line += f" {_fmt_s(r['ht_s']):>12} {r['ht_kernel']:>6} {r['ht_tiles_per_s']:>10.3g} {r['speedup']:>7.2f}x"
             worst = min(worst, r["speedup"])
