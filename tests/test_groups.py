@@ -389,3 +389,31 @@ def test_bench_tiles_without_hypertiling_prints_a_note(monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "hypertiling is not installed" in out
     assert "{7,3}" in out and "10^5 tiles under 100 ms" in out
+
+
+@pytest.mark.parametrize("p,q", [(7, 3), (3, 7), (6, 4), (5, 5)])
+def test_colours_match_the_quotient_image_of_a_walk_to_each_tile(p, q):
+    # colours come from the ring program (parent · step images, on first access); a second method
+    # walks from the central tile to each centre through neighbour steps and colours by φ(walk)·∞
+    Q = quotient(p, q)
+    t = tiles(p, q, max_tiles=400, symmetry="rotation")
+    for z, col in zip(t.centers[:: p * 3], t.colors[:: p * 3]):
+        _, _, phi = locate(p, q, complex(z))
+        assert col == Q.colors(phi[0], phi[2])
+
+
+def test_geometry_never_needs_the_colouring_quotient(monkeypatch):
+    import tiler.groups as groups
+    import tiler.rings as rings
+
+    def no_quotient(p, q):
+        raise AssertionError("the colouring quotient was asked for")
+
+    monkeypatch.setattr(groups, "quotient", no_quotient)
+    monkeypatch.setattr(rings, "quotient", no_quotient)
+    monkeypatch.setattr(rings, "_PROGRAMS", {})
+    V = disc.inverse(disc.translation(0.9 + 0.2j))  # off the central tile: a walk to recentre
+    t = tiles(8, 3, max_tiles=300, view=V, symmetry="kaleidoscope")
+    assert len(t) == 2 * 8 * 300 and np.all(np.isfinite(t.centers))
+    with pytest.raises(AssertionError, match="colouring quotient"):
+        t.colors
