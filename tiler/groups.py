@@ -20,6 +20,7 @@ import numpy as np
 
 from tiler.coloring import quotient
 from tiler.rings import MAX_GENERATED, generators, imul, program
+from tiler.rings import nearest_k as _nearest_k
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
 
@@ -182,27 +183,19 @@ def _min_size_radius(min_size: float, R: float) -> float:
     return math.log((1 + x) ** 2 / one_minus_x2)
 
 
-def _nearest_k(d: np.ndarray, k: int) -> np.ndarray:
-    """Indices of the k smallest values of d, ties by index, in (d, index) order."""
-    if k >= len(d):
-        return np.lexsort((np.arange(len(d)), d))
-    thr = np.partition(d, k - 1)[k - 1]
-    cand = np.flatnonzero(d <= thr)
-    return cand[np.lexsort((cand, d[cand]))[:k]]
-
-
-def _nearest_in_ring(g, sector: tuple[np.ndarray, np.ndarray], c: complex, k: int) -> np.ndarray:
+def _nearest_in_ring(g, prog, r: int, c: complex, k: int) -> np.ndarray:
     """(p, m) mask of the k tiles of a ring nearest the view centre c (ties: by sector, then order).
 
     With c = 0 the p sectors are congruent, so the order of sector 0 decides: the nearest k//p
     tiles of sector 0 in every sector, and the next one in the first k % p sectors.
     """
     p = g.p
-    sa, sb = sector
-    m = len(sa)
+    ring = prog.ring(r)
+    sa, sb = ring.a, ring.b
+    m = ring.m
     mask = np.zeros((p, m), bool)
     if c == 0:
-        order = _nearest_k(np.abs(sb / np.conj(sa)), min(m, k // p + 1))
+        order = prog.nearest(r, min(m, k // p + 1))
         full = order[: k // p]
         mask[:, full] = True
         if k % p:
@@ -415,7 +408,7 @@ def tiles(
         n_rings = r + 1
         if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
             # only max_tiles cuts the last ring
-            cut = _nearest_in_ring(g, sec[r], c, max_tiles - prog.totals[r - 1])
+            cut = _nearest_in_ring(g, prog, r, c, max_tiles - prog.totals[r - 1])
         a, b, dep = _assemble(g, prog, sec, cut)
         if limit is not None:
             # the radius (and then max_tiles: whole rings first, the last one cut to the nearest)

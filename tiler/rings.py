@@ -185,6 +185,7 @@ class Program:
         self._points: list[np.ndarray] = []  # colour points of rings 0 .. len − 1
         self._phi: np.ndarray | None = None  # colour-quotient images of the last ring in _points
         self._tables: dict = {}
+        self._orders: dict[int, np.ndarray] = {}
 
     @cached_property
     def _perm_X(self) -> np.ndarray:
@@ -226,6 +227,24 @@ class Program:
                 pts.append(Q.points(phi[:, 0], phi[:, 2]))
             self._phi = phi
         return pts[r]
+
+    def nearest(self, r: int, k: int) -> np.ndarray:
+        """Indices of the k sector-0 tiles of ring r nearest the centre 0, nearest first (ties by index).
+
+        View-independent, so kept (the longest prefix asked for so far, a prefix of one total order).
+        Small rings sort in Python: numpy's sorting functions cost ~0.1 ms on their first use in a process.
+        """
+        order = self._orders.get(r)
+        if order is None or len(order) < k:
+            ring = self.ring(r)
+            d = np.abs(ring.b / np.conj(ring.a))
+            if ring.m <= 256:
+                dl = d.tolist()
+                order = np.array(sorted(range(ring.m), key=dl.__getitem__), dtype=np.intp)  # stable: ties by index
+            else:
+                order = nearest_k(d, k)
+            self._orders[r] = order
+        return order[:k]
 
     def extend(self) -> Ring:
         """Build the next ring's sector from the last boundary."""
@@ -288,6 +307,15 @@ class Program:
         while len(self.rings) <= r:
             self.extend()
         return self.rings[r]
+
+
+def nearest_k(d: np.ndarray, k: int) -> np.ndarray:
+    """Indices of the k smallest values of d, ties by index, in (d, index) order."""
+    if k >= len(d):
+        return np.lexsort((np.arange(len(d)), d))
+    thr = np.partition(d, k - 1)[k - 1]
+    cand = np.flatnonzero(d <= thr)
+    return cand[np.lexsort((cand, d[cand]))[:k]]
 
 
 _PROGRAMS: dict[tuple[int, int], Program] = {}
