@@ -467,3 +467,89 @@ def test_joins_have_no_gaps_and_no_double_blending(renderer):
         ix, iy = int(x), int(y)  # the pixel holding the vertex, and its neighbours inward
         patch = lum[np.ix_([iy, iy - sy], [ix, ix - sx])]
         assert patch.min() > 121 and patch.max() < 134, (sx, sy, patch)
+
+
+# ----------------------------------------------------------------------------- each tiling edge once
+def _distinct_edge_midpoints(p: int, q: int, matrices: np.ndarray) -> np.ndarray:
+    """Midpoints of the distinct edges of the tiles ``matrices`` (one per tile), by brute force:
+    all p midpoints of every tile, an edge shared by two tiles counted once (hyperbolic distance)."""
+    mids = np.array([regular.edge_midpoint(p, q, k) for k in range(p)])
+    a, b = matrices[:, 0, 0][:, None], matrices[:, 0, 1][:, None]
+    m = ((a * mids + b) / (np.conj(b) * mids + np.conj(a))).ravel()
+    d = disc.dist(m[:, None], m[None, :])
+    dup = np.tril(d < 1e-6, k=-1).any(axis=1)  # the same edge as an earlier one
+    return m[~dup]
+
+
+@pytest.mark.parametrize("case", ["standin-7-3", "tiles-6-4-rotation", "tiles-4-5-view"])
+def test_each_tiling_edge_is_drawn_exactly_once(ctx, case):
+    import tiler
+
+    if case == "standin-7-3":
+        tiles = standin_tiles(7, 3, 1.0 / 16)
+        mats = tiles.matrices
+    elif case == "tiles-6-4-rotation":
+        tiles = tiler.tiles(6, 4, radius=3.0, symmetry="rotation")
+        mats = tiles.matrices[tiles.copy == 0]
+    else:
+        view = disc.translation_matrix(0.7) @ disc.rotation_matrix(0.4)
+        tiles = tiler.tiles(4, 5, radius=2.5, view=view)
+        mats = tiles.matrices
+    p, n = tiles.p, len(mats)
+    distinct = _distinct_edge_midpoints(p, tiles.q, mats)
+    # every edge of the selection once: interior ones are shared by two tiles, the others are its boundary
+    boundary = 2 * len(distinct) - p * n
+    assert 0 < boundary < p * n
+    style = Style(fill=False, outlines=False, edges=True, boundary=False, edge_width=8.0, min_tile_px=0.05)
+    r = Renderer((512, 512), ctx=ctx)
+    r.frame([rose(3, 0.2)], tiles, style=style)
+    assert r.stats.edges == len(distinct) == (p * n + boundary) // 2
+    assert r.stats.segments < p * n * 32  # (what the whole tile boundaries would cost at the finest level)
+    # the same edges for another view of the same tiles (ownership is kept, instances re-planned)
+    r.frame([rose(3, 0.2)], tiles, view=disc.rotation_matrix(1.0), style=style)
+    assert r.stats.edges == len(distinct)
+    r.release()
+
+
+def test_shared_edge_is_as_light_as_an_edge_drawn_alone(ctx):
+    """An interior edge (shared by two tiles) gets the ink of the same edge drawn by a lone tile:
+    drawn twice, its anti-aliased rim would be blended twice and come out darker."""
+    style = Style(fill=False, outlines=False, edges=True, boundary=False, disc_color="#ffffff",
+                  background="#ffffff", edge_color="#000000", edge_width=1.5)
+    r = Renderer((256, 256), ctx=ctx)
+    full = _luma(r.frame([rose(3, 0.2)], standin_tiles(7, 3, 1.0 / 64), style=style))
+    alone = _luma(r.frame([rose(3, 0.2)], one_tile(), style=style))
+    radius_px, (ox, oy) = r.geometry(style)
+    r.release()
+    verts = np.array([regular.vertex(7, 3, k) for k in range(7)])
+    arcs = disc.geodesic(verts[:, None], np.roll(verts, -1)[:, None], np.linspace(0, 1, 400)[None, :]).ravel()
+    from scipy.spatial import cKDTree
+
+    h, w = full.shape
+    ys, xs = np.mgrid[0:h, 0:w] + 0.5
+    pix = np.column_stack([xs.ravel(), ys.ravel()])
+    to_px = lambda z: np.column_stack([ox + radius_px * z.real, oy - radius_px * z.imag])  # noqa: E731
+    near_edge = (cKDTree(to_px(arcs)).query(pix)[0] < 2.5).reshape(h, w)
+    # away from the vertices, where the neighbours' other edges meet the central tile's
+    off_vertex = (cKDTree(to_px(verts)).query(pix)[0] > 7.0).reshape(h, w)
+    mask = near_edge & off_vertex
+    ink_full, ink_alone = (255 - full)[mask].sum(), (255 - alone)[mask].sum()
+    assert ink_alone > 0.5 * 255 * 1.5 * mask.sum() / 5  # the lone tile's edges are there
+    assert ink_full == pytest.approx(ink_alone, rel=0.03)
+    assert np.abs(full - alone)[mask].max() < 16
+
+
+def test_svg_edges_are_one_open_path_per_edge():
+    import re
+
+    import tiler
+    from tiler.svgout import svg_frame
+
+    tiles = tiler.tiles(7, 3, radius=2.0)
+    distinct = _distinct_edge_midpoints(7, 3, tiles.matrices)
+    style = Style(fill=False, outlines=False, edges=True, boundary=False, edge_width=8.0, min_tile_px=0.05)
+    svg = svg_frame([rose(3, 0.2)], tiles, size=(512, 512), style=style)
+    group = re.search(r'<g id="edges"[^>]*>(.*?)</g>', svg, re.S).group(1)
+    paths = re.findall(r'<path d="([^"]*)"', group)
+    assert len(paths) == len(distinct) < 7 * len(tiles)
+    assert not any(d.rstrip().endswith("Z") for d in paths)  # arcs, not closed tile boundaries

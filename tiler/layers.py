@@ -1,6 +1,6 @@
-"""GPU buffers of one instanced geometry (the motif, the tile boundary, the disc's circle).
+"""GPU buffers of one instanced geometry (the motif, the tiling's edge arc, the disc's circle).
 
-A :class:`Layer` holds each level of detail of its closed curves as a line strip (vertex and
+A :class:`Layer` holds each level of detail of its closed curves (or open polylines) as a line strip (vertex and
 index buffers) and, for the motif, as filled triangles; plus per level one instance buffer of
 the tiles drawn at that level. Uploads happen only when the curves (``set_curves``) or the
 tiles, view and size (``set_instances``) change; buffers are resized in place (same GL name),
@@ -23,23 +23,29 @@ _LINE = ("4f 2f 1f", "in_prev_cur", "in_next", "in_side")
 _INSTANCE = ("4f 2f/i", "in_ab", "in_flags")
 
 
-def line_arrays(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
-    """Strip vertices and indices for closed curves: two vertices per point, two triangles per segment.
+def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
+    """Strip vertices and indices for closed curves (or open polylines): two vertices per point,
+    two triangles per segment.
 
     Vertex ``2 i + s`` of a curve is point i with its neighbours and side ``±1``
-    (``prev.xy, cur.xy, next.xy, side``); segment i → i+1 is the quad of points i and i+1.
+    (``prev.xy, cur.xy, next.xy, side``); segment i → i+1 is the quad of points i and i+1. An
+    open polyline has no segment from its last point back to its first; its end points get a
+    neighbour continuing the end segment straight on, so the strip ends square at each end point.
     """
     verts, idx, base = [], [], 0
     for c in curves:
         m = len(c)
         prev, nxt = np.roll(c, 1), np.roll(c, -1)
+        if not closed:
+            prev[0] = 2 * c[0] - c[1]
+            nxt[-1] = 2 * c[-1] - c[-2]
         v = np.empty((m, 2, 7), dtype=np.float32)
         v[:, :, 0], v[:, :, 1] = prev.real[:, None], prev.imag[:, None]
         v[:, :, 2], v[:, :, 3] = c.real[:, None], c.imag[:, None]
         v[:, :, 4], v[:, :, 5] = nxt.real[:, None], nxt.imag[:, None]
         v[:, 0, 6], v[:, 1, 6] = -1.0, 1.0
         verts.append(v.reshape(-1, 7))
-        i = np.arange(m, dtype=np.uint32)
+        i = np.arange(m if closed else m - 1, dtype=np.uint32)
         j = (i + 1) % m
         quad = np.stack([2 * i, 2 * i + 1, 2 * j, 2 * j, 2 * i + 1, 2 * j + 1], axis=1) + base
         idx.append(quad.ravel().astype(np.uint32))
@@ -58,10 +64,16 @@ def write(buffer: Any, data: NDArray) -> None:
 
 
 class Layer:
-    """One instanced geometry (motif or tile boundary): its LOD levels in GPU buffers, with VAOs."""
+    """One instanced geometry (motif, tiling edge, disc circle): its LOD levels in GPU buffers, with VAOs.
 
-    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None) -> None:
+    ``closed=False``: the curves are open polylines (drawn as lines only, no fill).
+    """
+
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None, closed: bool = True) -> None:
+        if fill_prog is not None and not closed:
+            raise ValueError("open polylines have no interior to fill")
         self.ctx = ctx
+        self.closed = closed
         self.key: Any = None
         self.instance_key: Any = None
         self.levels: list[dict] = []
@@ -107,7 +119,7 @@ class Layer:
         """Upload the curves' LOD levels unless ``key`` is unchanged; True if uploaded."""
         if key == self.key:
             return False
-        motif = lod.Motif.from_curves(curves)
+        motif = lod.Motif.from_curves(curves, closed=self.closed)
         levels = motif.levels
         self.curves_by_level = levels
         self.vertex_counts = motif.vertex_counts
@@ -115,7 +127,7 @@ class Layer:
         self.perimeter = motif.perimeter
         for k, lv_curves in enumerate(levels):
             lv = self._level(k)
-            verts, idx = line_arrays(lv_curves)
+            verts, idx = line_arrays(lv_curves, closed=self.closed)
             write(lv["line_vbo"], verts)
             write(lv["line_ibo"], idx)
             lv["segments"] = len(idx) // 6

@@ -69,13 +69,20 @@ class Motif:
     perimeter: float  # total Euclidean length of the curves
 
     @classmethod
-    def from_curves(cls, curves: list[NDArray[np.complex128]]) -> "Motif":
-        levels = decimate(curves)
+    def from_curves(cls, curves: list[NDArray[np.complex128]], closed: bool = True) -> "Motif":
+        """Levels of closed curves, or (``closed=False``) of open polylines: these keep both ends at
+        every level, go down to 2 segments each, and ``vertex_counts`` counts their segments."""
+        if closed:
+            levels = decimate(curves)
+        else:
+            levels = [[s if s[-1] == c[-1] else np.append(s, c[-1]) for c, s in zip(curves, lv)]
+                      for lv in decimate(curves, min_vertices=2)]
+        seg = [np.abs(np.diff(c)) for c in curves]
         return cls(
             levels=levels,
-            vertex_counts=[sum(len(c) for c in lv) for lv in levels],
+            vertex_counts=[sum(len(c) - (not closed) for c in lv) for lv in levels],
             rho=float(max(np.max(np.abs(c)) for c in curves)),
-            perimeter=float(sum(np.sum(np.abs(np.roll(c, -1) - c)) for c in curves)),
+            perimeter=float(sum(np.sum(s) + closed * abs(c[0] - c[-1]) for c, s in zip(curves, seg))),
         )
 
 

@@ -6,8 +6,10 @@ colour where no outline hides their aliased edge, the tiling's edges, the motif'
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
 ``b`` as a vec4), a reflection flag and a colour index; the vertex shader applies the tile map
-and then the view map. Lines are miter-joined strips anti-aliased by their distance in the
-fragment shader (``shaders/line.glsl``). Per frame only what changed is uploaded: the motif's
+and then the view map. The tiling's edges are one arc instanced once per edge, not once per
+tile: each edge shared by two tiles is drawn by one of them (:mod:`tiler.edge_instances`), so
+its anti-aliased rim is blended once. Lines are miter-joined strips anti-aliased by their
+distance in the fragment shader (``shaders/line.glsl``). Per frame only what changed is uploaded: the motif's
 buffers when the curves change, the instance buffers when the tiles, the view or the image
 size change (culling and level of detail are decided per tile on the CPU, one instanced draw
 per level, see :mod:`tiler.lod`).
@@ -32,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import shaders
-from tiler import lod
+from tiler import edge_instances, lod
 from tiler.layers import Layer, write
 from tiler.style import Style
 
@@ -138,13 +140,15 @@ class FrameStats:
     """What the last frame drew and uploaded (for tests, benchmarks and the window's HUD).
 
     ``tiles``: given; ``drawn``: left after culling; ``segments``: line segments drawn (outlines,
-    rims, edges, boundary); ``triangles``: fill triangles; ``levels``: tiles drawn at each level
-    of detail (finest first); the upload counters count since the renderer was made.
+    rims, edges, boundary); ``edges``: tiling edges drawn (each at most once); ``triangles``:
+    fill triangles; ``levels``: tiles drawn at each level of detail (finest first); the upload
+    counters count since the renderer was made.
     """
 
     tiles: int = 0
     drawn: int = 0
     segments: int = 0
+    edges: int = 0
     triangles: int = 0
     motif_uploads: int = 0
     instance_uploads: int = 0
@@ -201,7 +205,9 @@ class Renderer:
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
         self._motif = Layer(ctx, self._progs["line"], self._progs["fill"])
-        self._edges = Layer(ctx, self._progs["line"], None)
+        self._edges = Layer(ctx, self._progs["line"], None, closed=False)
+        self._owned_key: Any = None
+        self._owned: edge_instances.OwnedEdges | None = None
         self._ring = Layer(ctx, self._progs["line"], None)
         self._ring_radius = None
         self._fbos: dict = {}
@@ -342,6 +348,7 @@ class Renderer:
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
         curves = as_curves(motifs)
         ta, tb, reflected, colors = _tile_fields(tiles)
+        raw = (ta, tb)  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
         if abs(view[0, 0]) > _FOLD_VIEW:
@@ -414,7 +421,8 @@ class Renderer:
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
-            stats.segments += self._draw_edges(tiles, ta, tb, view, style, common, geom)
+            stats.segments += self._draw_edges(tiles, raw, ta, tb, view, style, common, geom)
+            stats.edges = int(sum(n for _, n in self._edges.counts))
         if style.outlines and style.line_width > 0:
             self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0, u_color=style.line_color)
             stats.segments += self._motif.draw_lines(outlined_only=True)
@@ -426,23 +434,27 @@ class Renderer:
         self.stats = stats
         return stats
 
-    def _draw_edges(self, tiles, ta, tb, view, style, common, geom) -> int:
+    def _draw_edges(self, tiles, raw, ta, tb, view, style, common, geom) -> int:
+        """Each edge once: the base arc instanced by ``T · R(2πk/p) · E`` for the edges k each tile owns."""
         p, q = int(tiles.p), int(tiles.q)
-        self._edges.set_curves([tile_boundary(p, q)], (p, q))
-        # one copy per tile: rotated/reflected copies of the motif lie in the same tile
-        tile_index = getattr(tiles, "tile", None)
-        if tile_index is not None:
-            _, first = np.unique(np.asarray(tile_index), return_index=True)
-        else:
-            centers = getattr(tiles, "centers", None)
-            centers = tb / np.conj(ta) if centers is None else np.asarray(centers)
-            keyc = np.round(np.column_stack([centers.real, centers.imag]) * 1e7).astype(np.int64)
-            _, first = np.unique(keyc, axis=0, return_index=True)
-        first = np.sort(first)
-        ea, eb = ta[first], tb[first]
+        self._edges.set_curves([edge_instances.edge_arc(p, q)], (p, q))
         egeom = dict(geom, line_width=style.edge_width)
-        ekey = (ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
-        self._edges.set_instances(ea, eb, np.zeros(len(ea), bool), np.zeros(len(ea), np.int64), view, egeom, ekey)
+        ekey = (p, q, ta.tobytes(), tb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
+        if ekey != self._edges.instance_key:
+            # which tile draws which edge depends on the tiles only: kept while they stay (the view,
+            # size or style may change every frame without a new lookup)
+            ra, rb = raw
+            tile_index = getattr(tiles, "tile", None)
+            sel_view = getattr(tiles, "view", None)
+            okey = (p, q, ra.tobytes(), rb.tobytes(),
+                    None if tile_index is None else np.asarray(tile_index).tobytes(),
+                    None if sel_view is None else np.asarray(getattr(sel_view, "matrix", sel_view)).tobytes())
+            if okey != self._owned_key:
+                self._owned = edge_instances.owned_edges(tiles, ra, rb)
+                self._owned_key = okey
+            ea, eb = edge_instances.edge_maps(ta, tb, self._owned, p, q)
+            n = len(ea)
+            self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom, ekey)
         self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
         return self._edges.draw_lines(outlined_only=True)
 

@@ -2,10 +2,12 @@
 
 Every tile the GPU renderer would draw becomes a ``<path>`` (its motif copy mapped in float64 on
 the CPU, at the same power-of-two level of detail, culled by the same rule), filled with the same
-palette colour (even–odd rule, so networks with holes match); then the tiling edges, the
+palette colour (even–odd rule, so networks with holes match); then the tiling edges (one open
+path per edge, each edge once, chosen as on screen by :mod:`tiler.edge_instances`), the
 outlines and the boundary circle. SVG strokes have one width per path, so each tile's outline
-takes the width of its centre (``line_width · (1 − |c|²)``), and sub-pixel outlines fade out
-as on screen. Coordinates are image pixels, y down (the PNG's orientation).
+takes the width of its centre (``line_width · (1 − |c|²)``), each edge that of its midpoint,
+and sub-pixel outlines fade out as on screen. Coordinates are image pixels, y down (the PNG's
+orientation).
 """
 
 from __future__ import annotations
@@ -17,9 +19,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from tiler import lod
+from tiler import edge_instances, lod
 from tiler.atomic import write_text
-from tiler.render import _as_view, _tile_fields, as_curves, plan_options, tile_boundary
+from tiler.render import _as_view, _tile_fields, as_curves, plan_options
 from tiler.style import Style
 
 __all__ = ["svg_frame", "write_svg"]
@@ -47,18 +49,20 @@ def _mapped(a, b, reflected, z: NDArray[np.complex128], view) -> NDArray[np.comp
     return (A * zz + B) / (np.conj(B) * zz + np.conj(A))
 
 
-def _path_data(points: NDArray[np.complex128], radius: float, center: tuple[float, float], splits: list[int]) -> str:
+def _path_data(points: NDArray[np.complex128], radius: float, center: tuple[float, float], splits: list[int],
+               closed: bool = True) -> str:
     x = center[0] + radius * points.real
     y = center[1] - radius * points.imag
     parts = []
     for lo, hi in zip(splits[:-1], splits[1:]):
         coords = " ".join(f"{xx:.2f} {yy:.2f}" for xx, yy in zip(x[lo:hi], y[lo:hi]))
-        parts.append(f"M{coords}Z")
+        parts.append(f"M{coords}" + ("Z" if closed else ""))
     return "".join(parts)
 
 
-def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center):
-    """(tile index, path data, centre |c|) for every drawn tile of a layer, in drawing order."""
+def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center, closed: bool = True):
+    """(instance index, path data, centre |c|, outline visible) for every drawn instance of a
+    layer, in drawing order (``closed=False``: the motif's curves are open polylines)."""
     pl = lod.plan(ta, tb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.vertex_counts, **options)
     out = []
     for k, curves in enumerate(motif.levels):
@@ -72,7 +76,7 @@ def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center):
         b = view[0, 0] * tb[sel] + view[0, 1] * np.conj(ta[sel])
         c0 = np.abs(b / np.conj(a))
         for j, i in enumerate(sel):
-            out.append((int(i), _path_data(w[j], radius, center, splits), float(c0[j]), bool(pl.lines[i])))
+            out.append((int(i), _path_data(w[j], radius, center, splits, closed), float(c0[j]), bool(pl.lines[i])))
     return out
 
 
@@ -115,16 +119,11 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
     if style.edges and style.edge_width > 0:
         if getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None:
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
-        tile_index = getattr(tiles, "tile", None)
-        if tile_index is not None:
-            _, first = np.unique(np.asarray(tile_index), return_index=True)
-        else:
-            c = tb / np.conj(ta)
-            _, first = np.unique(np.round(np.column_stack([c.real, c.imag]) * 1e7).astype(np.int64), axis=0, return_index=True)
-        first = np.sort(first)
-        edge_motif = lod.Motif.from_curves([tile_boundary(int(tiles.p), int(tiles.q))])
+        p, q = int(tiles.p), int(tiles.q)
+        ea, eb = edge_instances.edge_maps(ta, tb, edge_instances.owned_edges(tiles, ta, tb), p, q)
         eopts = dict(options, line_width=style.edge_width)
-        epaths = _layer_paths(edge_motif, ta[first], tb[first], np.zeros(len(first), bool), view, eopts, radius, center)
+        epaths = _layer_paths(edge_instances.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius, center,
+                              closed=False)
         out.extend(_stroke_group("edges", style.edge_color, style.edge_width, epaths))
     if style.outlines and style.line_width > 0:
         out.extend(_stroke_group("outlines", style.line_color, style.line_width, paths))
