@@ -206,18 +206,18 @@ def _nearest_in_ring(g, prog, r: int, c: complex, k: int) -> np.ndarray:
     return mask
 
 
-def _ring_sizes(p: int, prog, n_rings: int, cut) -> list[int]:
-    sizes = [1] + [p * prog.rings[k].m for k in range(1, n_rings)]
-    if cut is not None:
-        sizes[-1] = int(np.count_nonzero(cut))
-    return sizes
-
-
 def _assemble(g, prog, sec, cut):
-    """All sectors of rings 0..len(sec)−1 (the last one masked by cut): a, b, depth."""
+    """All sectors of rings 0..len(sec)−1 (the last one masked by cut): a, b, depth, and the layout
+    ``(sizes, cols, sub)`` (tiles per ring; the cut ring's columns kept and their mask) that
+    :func:`_assemble_colors` follows."""
     p = g.p
     n_rings = len(sec)
-    sizes = _ring_sizes(p, prog, n_rings, cut)
+    sizes = [1] + [p * len(sec[k][0]) for k in range(1, n_rings)]
+    cols = sub = None
+    if cut is not None:
+        sizes[-1] = int(np.count_nonzero(cut))
+        cols = np.flatnonzero(cut.any(axis=0))
+        sub = cut[:, cols]
     total = sum(sizes)
     a = np.empty(total, complex)
     b = np.empty(total, complex)
@@ -229,8 +229,6 @@ def _assemble(g, prog, sec, cut):
         sa, sb = sec[k]
         n = sizes[k]
         if cut is not None and k == n_rings - 1:
-            cols = np.flatnonzero(cut.any(axis=0))
-            sub = cut[:, cols]
             a[off:] = (e * sa[cols][None, :])[sub]
             b[off:] = (e * sb[cols][None, :])[sub]
         else:
@@ -238,38 +236,38 @@ def _assemble(g, prog, sec, cut):
             np.multiply(e, sb[None, :], out=b[off:off + n].reshape(p, -1))
         dep[off:off + n] = k
         off += n
-    return a, b, dep
+    return a, b, dep, (sizes, cols, sub)
 
 
-def _assemble_colors(p: int, prog, n_rings: int, table: np.ndarray, cut) -> np.ndarray:
-    """Colours of the tiles :func:`_assemble` lays out, in the same order."""
-    sizes = _ring_sizes(p, prog, n_rings, cut)
+def _assemble_colors(p: int, prog, layout, table: np.ndarray) -> np.ndarray:
+    """Colours of the tiles :func:`_assemble` laid out, in the same order."""
+    sizes, cols, sub = layout
+    n_rings = len(sizes)
     colors = np.empty(sum(sizes), np.int32)
     colors[0] = table[0, prog.points(0)[0]]
     off = 1
     for k in range(1, n_rings):
         points = prog.points(k)
         n = sizes[k]
-        if cut is not None and k == n_rings - 1:
-            cols = np.flatnonzero(cut.any(axis=0))
-            colors[off:] = table[:, points[cols]][cut[:, cols]]
+        if cols is not None and k == n_rings - 1:
+            colors[off:] = table[:, points[cols]][sub]
         else:
             colors[off:off + n].reshape(p, -1)[:] = table[:, points]
         off += n
     return colors
 
 
-def _color_source(p: int, q: int, prog, offset, steps, n_rings: int, cut, keep, tile_idx) -> Callable[[], np.ndarray]:
+def _color_source(p: int, q: int, prog, offset, steps, layout, keep, tile_idx) -> Callable[[], np.ndarray]:
     """The deferred colouring of one :func:`tiles` result: the same selection, applied to colours."""
 
     def colors() -> np.ndarray:
-        if n_rings == 0:
+        if layout is None:
             out = np.zeros(0, np.int32)
         else:
             ell = quotient(p, q).prime
             Gphi = _walk_phi(p, q, steps)
             lead = imul(tuple(int(v) for v in offset), Gphi, ell) if offset is not None else Gphi
-            out = _assemble_colors(p, prog, n_rings, prog.color_table(lead), cut)
+            out = _assemble_colors(p, prog, layout, prog.color_table(lead))
             if keep is not None:
                 out = out[keep]
         return out if tile_idx is None else out[tile_idx]
@@ -380,7 +378,7 @@ def tiles(
         Ga, Gb, steps = _walk(p, q, centre)
         c = complex((np.conj(Ga) * centre - Gb) / (-np.conj(Gb) * centre + Ga))
 
-    cut = keep = None  # (p, m) mask of the last ring's tiles kept / mask of the radius selection
+    cut = keep = layout = None  # (p, m) mask of the last ring's tiles kept / mask of the radius selection
     if (limit is not None and limit < 0) or max_tiles == 0:
         n_rings = 0
         a = b = np.zeros(0, complex)
@@ -409,7 +407,7 @@ def tiles(
         if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
             # only max_tiles cuts the last ring
             cut = _nearest_in_ring(g, prog, r, c, max_tiles - prog.totals[r - 1])
-        a, b, dep = _assemble(g, prog, sec, cut)
+        a, b, dep, layout = _assemble(g, prog, sec, cut)
         if limit is not None:
             # the radius (and then max_tiles: whole rings first, the last one cut to the nearest)
             d = _dist_to(c, b / np.conj(a))
@@ -456,5 +454,5 @@ def tiles(
         q=q,
         symmetry=symmetry,
         view=V,
-        color_source=_color_source(p, q, prog, offset, steps, n_rings, cut, keep, copy_idx),
+        color_source=_color_source(p, q, prog, offset, steps, layout, keep, copy_idx),
     )
