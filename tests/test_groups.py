@@ -403,8 +403,7 @@ def test_colours_match_the_quotient_image_of_a_walk_to_each_tile(p, q):
 
 
 def test_geometry_never_needs_the_colouring_quotient(monkeypatch):
-    import tiler.groups as groups
-    import tiler.rings as rings
+    from tiler import groups, rings
 
     def no_quotient(p, q):
         raise AssertionError("the colouring quotient was asked for")
@@ -416,4 +415,4 @@ def test_geometry_never_needs_the_colouring_quotient(monkeypatch):
     t = tiles(8, 3, max_tiles=300, view=V, symmetry="kaleidoscope")
     assert len(t) == 2 * 8 * 300 and np.all(np.isfinite(t.centers))
     with pytest.raises(AssertionError, match="colouring quotient"):
-        t.colors
+        _ = t.colors

@@ -12,9 +12,9 @@ is the tile under the view centre and carries the matrix :func:`locate` finds fo
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import Callable
 
 import numpy as np
 

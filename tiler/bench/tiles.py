@@ -84,7 +84,7 @@ def _cold(p: int, q: int, n: int, repeat: int) -> tuple[float, float, float]:
     and the first call for {p,q} once the process has made another tiling."""
     runs = []
     for _ in range(repeat):
-        proc = subprocess.run([sys.executable, "-c", _COLD_SCRIPT, str(p), str(q), str(n)], capture_output=True, text=True)
+        proc = subprocess.run([sys.executable, "-c", _COLD_SCRIPT, str(p), str(q), str(n)], capture_output=True, text=True, check=False)
         if proc.returncode != 0:
             raise RuntimeError(f"cold-start run failed: {proc.stderr.strip().splitlines()[-1:]}")
         runs.append(json.loads(proc.stdout.strip().splitlines()[-1]))
