@@ -477,7 +477,7 @@ def _distinct_edge_midpoints(p: int, q: int, matrices: np.ndarray) -> np.ndarray
     a, b = matrices[:, 0, 0][:, None], matrices[:, 0, 1][:, None]
     m = ((a * mids + b) / (np.conj(b) * mids + np.conj(a))).ravel()
     d = disc.dist(m[:, None], m[None, :])
-    dup = np.tril(d < 1e-6, k=-1).any(axis=1)  # the same edge as an earlier one
+    dup = np.tril(d < 0.01, k=-1).any(axis=1)  # the same edge as an earlier one (distinct: >= 0.49 apart)
     return m[~dup]
 
 
@@ -553,3 +553,31 @@ def test_svg_edges_are_one_open_path_per_edge():
     paths = re.findall(r'<path d="([^"]*)"', group)
     assert len(paths) == len(distinct) < 7 * len(tiles)
     assert not any(d.rstrip().endswith("Z") for d in paths)  # arcs, not closed tile boundaries
+
+
+def test_edge_owners_agree_near_and_far_from_the_origin():
+    """The hash-grid neighbour lookup and the kd-tree one find the same neighbours, and far out
+    (where only the kd-tree is used) each edge still has exactly one owner."""
+    import tiler
+    from tiler.edge_instances import _frame, neighbours, owned_edges
+
+    for depth in (0.0, 16.0):
+        view = disc.translation_matrix(depth) @ disc.rotation_matrix(0.2)
+        tiles = tiler.tiles(7, 3, radius=2.0, view=view)
+        # the tiles' own coordinates, without the (well-conditioned) view they were selected for
+        bare = SimpleNamespace(matrices=tiles.matrices, p=7, q=3)
+        a, b = tiles.a, tiles.b
+        owned = owned_edges(bare, a, b)
+        assert len(owned) == len(_distinct_edge_midpoints(7, 3, tiles.matrices))
+        assert len(owned_edges(tiles, a, b)) == len(owned)
+        c = b / np.conj(a)
+        nk = _frame(7, 3)[2] * np.exp(2j * np.pi * np.arange(7) / 7)
+        pred = ((a[:, None] * nk + b[:, None]) / (np.conj(b)[:, None] * nk + np.conj(a)[:, None])).ravel()
+        tree = neighbours(c, pred, 7, 3, method="tree")
+        # each interior edge (7 N − distinct of them) is found from both of its tiles, symmetrically
+        assert np.count_nonzero(tree >= 0) == 2 * (7 * len(tiles) - len(owned))
+        i = np.repeat(np.arange(len(tiles)), 7)
+        found = tree >= 0
+        assert all(i[e] in tree[7 * j : 7 * j + 7] for e, j in zip(np.flatnonzero(found), tree[found]))
+        if depth == 0.0:
+            assert np.array_equal(neighbours(c, pred, 7, 3, method="grid"), tree)
