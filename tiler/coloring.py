@@ -132,6 +132,17 @@ def _allowed_s(n: int, ell: int) -> np.ndarray:
     The class of an element with eigenvalue ratio ζ has tr²/det = ζ + 2 + 1/ζ, so the companion
     matrix [[s, −1], [1, 0]] (eigenvalues ζ, 1/ζ) stands for every element with that s.
     """
+    if n * ell <= 4096:
+        # M^n = [[u(n+1), −u(n)], [u(n), −u(n−1)]] with u(0) = 0, u(1) = 1, u(k+1) = s·u(k) − u(k−1),
+        # and det M^n = 1, so M^n is scalar exactly when u(n) = 0 (plain ints: cheaper than numpy here)
+        allowed = []
+        for sv in range(ell):
+            u0, u1 = 0, 1
+            for _ in range(n - 1):
+                u0, u1 = u1, (sv * u1 - u0) % ell
+            if u1 == 0:
+                allowed.append(sv)
+        return np.array(allowed, dtype=np.int64)
     s = np.arange(ell, dtype=np.int64)
     one = np.ones_like(s)
     M = (s, (-one) % ell, one, 0 * one)
@@ -159,6 +170,8 @@ def _search(p: int, q: int, tries: int = 64) -> tuple[int, tuple, tuple]:
         inv = _inverses(ell)
         cands = []
         for X in xs:
+            if not _is_scalar(_fast_power(X, p, ell), ell):
+                continue  # X^p must be scalar (checked once per X, not once per candidate Y)
             lam = X[0]
             for sv in S:
                 for a in range(1, ell):
@@ -172,7 +185,7 @@ def _search(p: int, q: int, tries: int = 64) -> tuple[int, tuple, tuple]:
                     H = (a, b, 1, (-a) % ell)
                     Xadj = (1, (-X[1]) % ell, 0, lam)
                     Y = tuple(int(v) for v in _mat_mul(Xadj, H, ell))
-                    if _is_scalar(_fast_power(Y, q, ell), ell) and _is_scalar(_fast_power(X, p, ell), ell):
+                    if _is_scalar(_fast_power(Y, q, ell), ell):
                         cands.append((X, Y))
                     if len(cands) >= tries:
                         break
