@@ -61,7 +61,7 @@ def reach_distance(curve: ArrayLike, angle: float, reach: float, base: complex =
     while gap(hi) > gap_target:
         lo, hi = hi, 2.0 * hi
         if hi > 80.0:  # tanh(40) rounds to 1: float64 cannot go further
-            raise ValueError(f"cannot reach |z| = {reach!r} in float64 along this geodesic")
+            raise ValueError(f"cannot reach |z| = {float(reach):.17g} in float64 along this geodesic")
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if mid in (lo, hi):

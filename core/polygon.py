@@ -66,7 +66,7 @@ def _as_polygon(z: ArrayLike) -> Complex:
         raise ValueError("polygon vertices contain NaN or inf")
     if np.any(np.abs(z) >= 1.0):
         k = int(np.argmax(np.abs(z) >= 1.0))
-        raise ValueError(f"vertex {k} = {z[k]} lies on or outside the unit circle (|z| = {abs(z[k])!r})")
+        raise ValueError(f"vertex {k} = {z[k]} lies on or outside the unit circle (|z| = {float(abs(z[k])):.17g})")
     return z
 
 

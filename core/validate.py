@@ -40,7 +40,7 @@ def polygon(z: ArrayLike, name: str = "polygon") -> NDArray[np.complex128]:
         raise ValueError(f"{name} contains NaN or inf (vertex {k} = {arr[k]})")
     if code == _OUTSIDE:
         raise ValueError(
-            f"{name} vertex {k} = {arr[k]} lies on or outside the unit circle (|z| = {abs(arr[k])!r}); "
+            f"{name} vertex {k} = {arr[k]} lies on or outside the unit circle (|z| = {float(abs(arr[k])):.17g}); "
             "vertices must be strictly inside the Poincaré disc"
         )
     if code == _ALL_EQUAL:
