@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from core import disc, regular
-from tiler.render import Renderer, as_curves, tile_boundary
+from tiler.render import Renderer, as_curves
 from tiler.style import Style
 
 pytestmark = pytest.mark.gl
@@ -394,11 +394,6 @@ def test_no_driver_gives_one_clear_error(monkeypatch):
 def test_curve_helpers():
     c = as_curves(np.column_stack([[0, 0.1, 0], [0, 0, 0.1]]))  # (n, 2) real pairs
     assert np.allclose(c[0], [0, 0.1, 0.1j])
-    b = tile_boundary(7, 3, samples_per_edge=4)
-    assert len(b) == 28 and np.allclose(b[::4], [regular.vertex(7, 3, k) for k in range(7)])
-    # the arc midpoints are the edge midpoints (geodesic, not chords)
-    mids = disc.geodesic(b[::4], np.roll(b[::4], -1), 0.5)
-    assert np.allclose(b[2::4], mids)
 
 
 # ----------------------------------------------------------------------------- golden images

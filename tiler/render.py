@@ -38,7 +38,7 @@ from tiler import edge_instances, lod
 from tiler.layers import Layer, write
 from tiler.style import Style
 
-__all__ = ["Renderer", "Style", "as_curves", "tile_boundary"]
+__all__ = ["Renderer", "Style", "as_curves"]
 
 _IDENTITY = np.eye(2, dtype=np.complex128)
 #: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
@@ -81,16 +81,6 @@ def as_curves(motifs: Any) -> list[NDArray[np.complex128]]:
     if not curves:
         raise ValueError("the motif has no curves")
     return curves
-
-
-def tile_boundary(p: int, q: int, samples_per_edge: int = 32) -> NDArray[np.complex128]:
-    """The central tile's boundary as a closed polyline: p geodesic arcs between its vertices."""
-    from core import disc, regular
-
-    verts = np.array([regular.vertex(p, q, k) for k in range(p)])
-    t = np.arange(samples_per_edge) / samples_per_edge
-    arcs = [disc.geodesic(verts[k], verts[(k + 1) % p], t) for k in range(p)]
-    return np.concatenate(arcs)
 
 
 def _tile_fields(tiles: Any) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.bool_], NDArray[np.int64]]:
