@@ -23,6 +23,8 @@ __all__ = [
     "geodesic",
     "mobius",
     "compose",
+    "compose_rows",
+    "mobius_rows",
     "inverse",
     "renormalize",
     "translation",
@@ -146,6 +148,21 @@ def mobius(matrix: ArrayLike, z: ArrayLike) -> Complex:
 def compose(m1: ArrayLike, m2: ArrayLike) -> Complex:
     """Matrix product ``m1 @ m2`` (the map ``m1 ∘ m2``), broadcasting over leading axes."""
     return np.matmul(np.asarray(m1, dtype=np.complex128), np.asarray(m2, dtype=np.complex128))
+
+
+def compose_rows(a1: ArrayLike, b1: ArrayLike, a2: ArrayLike, b2: ArrayLike) -> tuple[Complex, Complex]:
+    """First row ``(a, b)`` of the product ``M1 · M2`` of SU(1,1) matrices given by their first rows.
+
+    An SU(1,1) matrix ``[[a, b], [conj b, conj a]]`` is fixed by its first row, so the tiles, views
+    and edge instances carry only ``(a, b)``; the product's first row is
+    ``(a1 a2 + b1 conj b2, a1 b2 + b1 conj a2)``. Broadcasts like numpy arithmetic.
+    """
+    return a1 * a2 + b1 * np.conj(b2), a1 * b2 + b1 * np.conj(a2)
+
+
+def mobius_rows(a: ArrayLike, b: ArrayLike, z: ArrayLike) -> Complex:
+    """Apply the SU(1,1) maps with first rows ``(a, b)`` to ``z``: ``(a z + b) / (conj(b) z + conj(a))``."""
+    return (a * z + b) / (np.conj(b) * z + np.conj(a))
 
 
 def inverse(matrix: ArrayLike) -> Complex:

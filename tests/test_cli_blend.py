@@ -11,7 +11,7 @@ import pytest
 
 from core import disc, motif_placement, shapes
 from tiler.cli import main
-from tiler.motifs import FILL, motif_pair
+from tiler.animate.motifs import FILL, motif_pair
 
 DATA = Path(__file__).parent / "data"
 SVG_NS = "{http://www.w3.org/2000/svg}"

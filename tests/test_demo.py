@@ -35,8 +35,8 @@ def test_demo_writes_a_looping_video_and_a_still(tmp_path):
 
     # The still is the {7,3} tiling of the in-between curve at t = 1/2, distinct from both ends.
     from tiler import Renderer
-    from tiler.api import Animation
-    from tiler.scene import Scene
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
 
     image = iio.imread(still)
     assert image.shape == (1024, 1024, 4) and image.dtype == np.uint8

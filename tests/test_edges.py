@@ -7,8 +7,8 @@ import pytest
 
 from core import disc
 from core.regular import vertex
-from tiler.edges import edges
-from tiler.groups import tiles
+from tiler.group.edges import edges
+from tiler.group.tiles import tiles
 
 
 def _vertex_pairs(t) -> set:

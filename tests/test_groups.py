@@ -10,8 +10,8 @@ import pytest
 
 from core import disc
 from core.regular import circumradius, edge_midpoint, vertex
-from tiler.coloring import quotient
-from tiler.groups import generators, locate, tiles
+from tiler.group.coloring import quotient
+from tiler.group.tiles import generators, locate, tiles
 
 PQS = [(7, 3), (3, 7), (5, 4), (4, 5), (6, 4), (3, 8)]
 
@@ -380,13 +380,10 @@ def test_colours_belong_to_tiles_not_to_the_view():
 
 
 def test_bench_tiles_without_hypertiling_prints_a_note(monkeypatch, capsys):
-    import argparse
-
     from tiler.bench import tiles as bench
 
     monkeypatch.setattr(bench, "_hypertiling", lambda: None)
-    bench.run(argparse.Namespace(repeat=1, json=False), tilings=((7, 3),), sizes=(100, 1000))
-    out = capsys.readouterr().out
+    out = bench.report(bench.measure(repeat=1, tilings=((7, 3),), sizes=(100, 1000)))
     assert "hypertiling is not installed" in out
     assert "{7,3}" in out and "10^5 tiles under 100 ms" in out
 
@@ -403,7 +400,8 @@ def test_colours_match_the_quotient_image_of_a_walk_to_each_tile(p, q):
 
 
 def test_geometry_never_needs_the_colouring_quotient(monkeypatch):
-    from tiler import groups, rings
+    from tiler.group import tiles as groups
+    from tiler.group import rings
 
     def no_quotient(p, q):
         raise AssertionError("the colouring quotient was asked for")

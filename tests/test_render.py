@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from core import disc, regular
-from tiler.render import Renderer, as_curves
-from tiler.style import Style
+from tiler.render.renderer import Renderer, as_curves
+from tiler.render.style import Style
 
 pytestmark = pytest.mark.gl
 
@@ -223,7 +223,7 @@ def test_panning_by_a_tiling_symmetry_leaves_the_picture_unchanged(renderer):
 def test_panning_real_tiles_by_a_tiling_symmetry(renderer):
     # the group generator's tiles, selected for each view; the view is a tile's own map (a
     # symmetry of the tiling), so the picture of a 6-fold motif must not change
-    from tiler.groups import tiles
+    from tiler.group.tiles import tiles
 
     radius_px, _ = renderer.geometry(MONO)
     th = np.linspace(0, 2 * np.pi, 384, endpoint=False)
@@ -381,7 +381,7 @@ def test_bad_motifs_and_views_are_refused(renderer):
 def test_no_driver_gives_one_clear_error(monkeypatch):
     import moderngl
 
-    from tiler import context
+    from tiler.render import context
 
     def broken(**kwargs):
         raise Exception("eglGetDisplay failed")
@@ -538,7 +538,7 @@ def test_svg_edges_are_one_open_path_per_edge():
     import re
 
     import tiler
-    from tiler.svgout import svg_frame
+    from tiler.render.svg import svg_frame
 
     tiles = tiler.tiles(7, 3, radius=2.0)
     distinct = _distinct_edge_midpoints(7, 3, tiles.matrices)
@@ -554,7 +554,7 @@ def test_edge_owners_agree_near_and_far_from_the_origin():
     """The hash-grid neighbour lookup and the kd-tree one find the same neighbours, and far out
     (where only the kd-tree is used) each edge still has exactly one owner."""
     import tiler
-    from tiler.edge_instances import _frame, neighbours, owned_edges
+    from tiler.group.adjacency import edge_frame as _frame, neighbours, owned_edges
 
     for depth in (0.0, 16.0):
         view = disc.translation_matrix(depth) @ disc.rotation_matrix(0.2)

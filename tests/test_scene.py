@@ -6,8 +6,10 @@ import argparse
 
 import pytest
 
-from tiler.scene import Scene, add_timeline_options, load_scene, save_scene
-from tiler.timeline import Keyframe, Timeline, ViewPath
+from tiler.animate.scene import Scene, load_scene, save_scene
+from tiler.cli.options import add_timeline_options, scene_from_args
+from tiler.animate.camera import Keyframe, ViewPath
+from tiler.animate.clock import Timeline
 
 
 def _scene() -> Scene:
@@ -46,7 +48,7 @@ def test_flags_override_the_file(tmp_path):
     parser.add_argument("--method")
     add_timeline_options(parser)
     args = parser.parse_args(["--scene", str(path), "--p", "7", "--q", "3", "--fps", "12", "--loop", "pingpong"])
-    scene = Scene.from_args(args)
+    scene = scene_from_args(args)
     assert (scene.p, scene.q) == (7, 3)
     assert scene.timeline.fps == 12 and scene.timeline.mode == "pingpong"
     # Everything not given on the command line comes from the file.
@@ -54,7 +56,7 @@ def test_flags_override_the_file(tmp_path):
     assert scene.view == _scene().view
     # No scene file: the built-in defaults.
     args = parser.parse_args([])
-    assert Scene.from_args(args) == Scene()
+    assert scene_from_args(args) == Scene()
 
 
 def test_partial_file_keeps_defaults(tmp_path):
@@ -113,7 +115,7 @@ def test_bad_flag_value_is_reported():
 
 
 def test_make_style_builds_the_renderers_style():
-    style_mod = pytest.importorskip("tiler.style")
+    style_mod = pytest.importorskip("tiler.render.style")
     style = _scene().make_style()
     assert isinstance(style, style_mod.Style)
     assert style.line_width == 3.0

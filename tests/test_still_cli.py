@@ -34,7 +34,7 @@ def outputs(tmp_path_factory, gl_context):
 def test_png_is_an_opaque_image_of_the_requested_size(outputs):
     import imageio.v3 as iio
 
-    from tiler.style import Style
+    from tiler.render.style import Style
 
     img = iio.imread(outputs[0])
     assert img.shape == (160, 160, 4) and img.dtype == np.uint8
@@ -70,7 +70,7 @@ def test_svg_is_the_same_frame_as_the_png(outputs):
     """Pixels well inside each large SVG fill polygon have that fill's colour in the PNG."""
     import imageio.v3 as iio
 
-    from tiler.fill import contains
+    from tiler.render.fill import contains
 
     img = iio.imread(outputs[0])
     fills = _svg_fills(outputs[1])
@@ -128,7 +128,7 @@ def test_bad_t_is_refused_by_the_parser(tmp_path, capsys):
 
 
 def test_failed_svg_write_leaves_nothing_behind(tmp_path, capsys, monkeypatch):
-    import tiler.svgout as svgout
+    import tiler.render.svg as svgout
 
     def boom(src, dst):
         raise OSError("disk full")

@@ -8,16 +8,9 @@ import numpy as np
 import pytest
 
 from core import disc
-from tiler.timeline import (
-    EASINGS,
-    BlendFailure,
-    BlendTrack,
-    Keyframe,
-    Timeline,
-    ViewPath,
-    view_matrix,
-    view_parameters,
-)
+from tiler.animate.camera import Keyframe, ViewPath, view_matrix, view_parameters
+from tiler.animate.clock import EASINGS, Timeline
+from tiler.animate.track import BlendFailure, BlendTrack
 
 
 @pytest.mark.parametrize("easing", sorted(EASINGS))
@@ -210,7 +203,7 @@ def _real_pair(n=64):
     core = pytest.importorskip("core")
     if not hasattr(core, "Blender"):
         pytest.skip("core.Blender not available yet")
-    from tiler.motifs import motif_pair
+    from tiler.animate.motifs import motif_pair
 
     return motif_pair("bat", "butterfly", n=n, p=7, q=3, symmetry="tile")
 

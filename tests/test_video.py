@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tiler.video import FRAME_PATTERN, VideoWriter, check_output, output_kind, write_video
+from tiler.animate.video import FRAME_PATTERN, VideoWriter, check_output, output_kind, write_video
 
 W, H = 96, 64
 
@@ -179,7 +179,7 @@ def test_sigint_during_encoding_leaves_no_file(tmp_path):
         f"""
         import sys, time
         import numpy as np
-        from tiler.video import VideoWriter
+        from tiler.animate.video import VideoWriter
         frame = np.full(({H}, {W}, 4), 128, np.uint8)
         with VideoWriter(sys.argv[1], ({W}, {H}), fps=30) as video:
             for k in range(10_000):
@@ -216,8 +216,8 @@ def test_render_png_frames_are_the_timelines_frames(tmp_path):
     import imageio.v3 as iio
 
     from tiler import Renderer
-    from tiler.api import Animation
-    from tiler.scene import Scene
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
 
     args = ["render", "--size", "128x96", "--duration", "1", "--fps", "8", "--n", "96"]
     proc = run_tiler(*args, "--out", "a/", cwd=tmp_path)

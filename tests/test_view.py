@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from core import disc
-from tiler.groups import tiles
-from tiler.view import View, recenter
+from tiler.group.tiles import tiles
+from tiler.group.view import View, recenter
 
 
 def test_recenter_splits_the_view_into_a_symmetry_and_a_small_residual():

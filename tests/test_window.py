@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from core import disc
-from tiler.window import pan_transform, screen_to_disc
+from tiler.animate.window import pan_transform, screen_to_disc
 
 XVFB = shutil.which("xvfb-run")
 needs_xvfb = pytest.mark.skipif(XVFB is None, reason="xvfb-run is not installed (.ci/run installs it)")
@@ -41,7 +41,7 @@ def assert_same_image(a: np.ndarray, b: np.ndarray) -> None:
 
 def offscreen(scene, t: float, view) -> np.ndarray:
     from tiler import Renderer
-    from tiler.api import Animation
+    from tiler.animate.animation import Animation
 
     anim = Animation(scene, scene.size)
     with Renderer(scene.size, style=anim.style) as renderer:
@@ -83,7 +83,7 @@ def test_window_screenshot_matches_offscreen_render(tmp_path):
     """`tiler window --frames 60 --screenshot` shows frame 59 of the same scene: same t, same camera."""
     import imageio.v3 as iio
 
-    from tiler.scene import load_scene
+    from tiler.animate.scene import load_scene
 
     scene_file = tmp_path / "s.toml"
     # A moving camera, so that the view path is checked as well as t.
@@ -112,7 +112,7 @@ def test_window_screenshot_matches_offscreen_render(tmp_path):
     assert "drew 60 frames" in proc.stdout
     window = iio.imread(shot)
     scene = load_scene(scene_file).with_overrides(size=(SIZE, SIZE))
-    from tiler.api import Animation
+    from tiler.animate.animation import Animation
 
     tl = scene.timeline
     seconds = float(tl.frame_seconds(59))
@@ -131,8 +131,8 @@ import json, sys
 from pathlib import Path
 import glfw
 import numpy as np
-from tiler.scene import Scene
-from tiler.window import _App
+from tiler.animate.scene import Scene
+from tiler.animate.window import _App
 
 messages = []
 app = _App(Scene(size=(SIZE, SIZE)), strict=False, fixed_step=True, out=messages.append)
@@ -155,7 +155,7 @@ key(glfw.KEY_SPACE); out["resumed"] = not app.paused
 
 # Drag: press at one point, move the real pointer, release.
 radius, center = app._geometry()
-from tiler.window import screen_to_disc
+from tiler.animate.window import screen_to_disc
 glfw.set_cursor_pos(w, center[0], center[1])
 glfw.poll_events()
 z0 = screen_to_disc(*glfw.get_cursor_pos(w), center, radius)
@@ -188,7 +188,7 @@ print(json.dumps(out))
 def test_window_controls(tmp_path):
     import imageio.v3 as iio
 
-    from tiler.scene import Scene, load_scene
+    from tiler.animate.scene import Scene, load_scene
 
     proc = xvfb([sys.executable, "-c", DRIVER.replace("SIZE", str(SIZE))], cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
@@ -208,7 +208,7 @@ def test_window_controls(tmp_path):
     assert abs(a) < 0.01 and abs(b - complex(0.3, 0.1)) < 0.01
     expected = pan_transform(a, b)
     # Equal up to a symmetry of the tiling absorbed by recentring: same picture, so compare the images.
-    from tiler.view import View
+    from tiler.group.view import View
 
     scene = Scene(size=(SIZE, SIZE))
     drawn = np.load(tmp_path / "drawn.npy")

@@ -1,40 +1,59 @@
-"""GPU/OpenGL hyperbolic tiling animator: {p,q} group generator, renderer, window, video, CLI.
+"""GPU/OpenGL hyperbolic tiling animator: {p,q} group generator, renderer, animation, command line.
 
-Heavy or GL-touching pieces are imported lazily, so ``import tiler`` makes no GL call.
+The package is four layers, each importing only the ones below it (``tests/test_layout.py``
+keeps the rule):
+
+- :mod:`tiler.group`: the {p,q} group generator (tiles, rings, colourings, views, adjacency);
+- :mod:`tiler.render`: the GPU renderer and the SVG writer over one set of frame inputs;
+- :mod:`tiler.animate`: scenes, the clock, camera and motif track, video, window and exports;
+- :mod:`tiler.cli`: the ``tiler`` command line (the only importer of argparse), over the
+  measuring functions of :mod:`tiler.bench`.
+
+The public names below are loaded lazily, so ``import tiler`` makes no GL call.
 """
 
 from __future__ import annotations
 
 from importlib import import_module
+from importlib.metadata import PackageNotFoundError, version
 from typing import Any
 
-__version__ = "0.1.0"
+try:
+    __version__ = version("hyperblend-tiler")
+except PackageNotFoundError:  # running from a source tree that was never installed
+    __version__ = "0+unknown"
 
-#: Public names and the submodule that defines each; loaded on first access.
+#: Public names and the module that defines each; loaded on first access.
 _LAZY = {
-    # {p,q} group generator (issue 4)
-    "tiles": "tiler.groups",
-    "Tiles": "tiler.groups",
-    "View": "tiler.view",
-    "recenter": "tiler.view",
-    "edges": "tiler.edges",
-    "Edges": "tiler.edges",
-    # GPU renderer (issue 5)
-    "Renderer": "tiler.render",
-    "Style": "tiler.style",
-    "create_context": "tiler.context",
-    # animation: scenes, timeline, video, window (issue 6)
-    "Scene": "tiler.scene",
-    "load_scene": "tiler.scene",
-    "save_scene": "tiler.scene",
-    "Timeline": "tiler.timeline",
-    "render_video": "tiler.api",
-    "render_still": "tiler.api",
-    "Animation": "tiler.api",
-    "run_window": "tiler.window",
-    # curves in and out (issue 3)
-    "motif_pair": "tiler.motifs",
+    # the {p,q} group
+    "tiles": "tiler.group.tiles",
+    "Tiles": "tiler.group.tiles",
+    "View": "tiler.group.view",
+    "recenter": "tiler.group.view",
+    "edges": "tiler.group.edges",
+    "Edges": "tiler.group.edges",
+    # the renderer
+    "Renderer": "tiler.render.renderer",
+    "FrameStats": "tiler.render.renderer",
+    "Style": "tiler.render.style",
+    "create_context": "tiler.render.context",
+    "write_svg": "tiler.render.svg",
+    # the animation
+    "Scene": "tiler.animate.scene",
+    "load_scene": "tiler.animate.scene",
+    "save_scene": "tiler.animate.scene",
+    "Timeline": "tiler.animate.clock",
+    "Keyframe": "tiler.animate.camera",
+    "ViewPath": "tiler.animate.camera",
+    "Animation": "tiler.animate.animation",
+    "render_video": "tiler.animate.export",
+    "render_still": "tiler.animate.export",
+    "RenderReport": "tiler.animate.export",
+    "run_window": "tiler.animate.window",
+    "motif_pair": "tiler.animate.motifs",
 }
+
+__all__ = sorted(_LAZY) + ["__version__"]
 
 
 def __getattr__(name: str) -> Any:
@@ -42,8 +61,10 @@ def __getattr__(name: str) -> Any:
         module = _LAZY[name]
     except KeyError:
         raise AttributeError(f"module 'tiler' has no attribute {name!r}") from None
-    return getattr(import_module(module), name)
+    value = getattr(import_module(module), name)
+    globals()[name] = value  # later lookups skip __getattr__
+    return value
 
 
 def __dir__() -> list[str]:
-    return sorted(list(globals()) + list(_LAZY))
+    return sorted(set(globals()) | set(_LAZY))

@@ -1,1 +1,2 @@
-"""Benchmarks behind ``tiler bench <name>``: one module each, with ``register(subparsers)``."""
+"""Benchmarks behind ``tiler bench <name>``: one module each, with ``measure(**options) -> dict``
+(plain keyword arguments, no argparse) and ``report(result) -> str`` (the printed table)."""

@@ -11,39 +11,32 @@ time is then a lower bound.
 
 from __future__ import annotations
 
-import argparse
-import json
+import contextlib
+import io
 import time
 
+from core.validate import METHODS
 from tiler.bench.timing import time_calls
-from tiler.options import add_json_option
 
 SIZES = (353, 529, 2000, 10000)
 REFERENCE_SIZES = (101,)
 FULL_REFERENCE_SIZES = (101, 353)
-METHODS = ("angle", "curvature")
 TIMED_T = (0.25, 0.5, 0.75)
-
-
-def register(sub: argparse._SubParsersAction) -> None:
-    parser = sub.add_parser("core", help="closing solver: time per blend, SLSQP ratio, convergence")
-    add_json_option(parser)
-    parser.add_argument("--full", action="store_true", help="also time SLSQP at n = 353 (minutes)")
-    parser.add_argument("--repeat", type=int, default=7, metavar="R", help="timed repetitions per point (default: 7)")
-    parser.set_defaults(func=run)
 
 
 def _median_time(fn, repeat: int) -> float:
     return time_calls(fn, repeat).median
 
 
-def run(args: argparse.Namespace) -> int:
+def measure(*, repeat: int = 7, full: bool = False) -> dict:
+    """Time cold blends, SLSQP (n = 101, and 353 with ``full``) and convergence; see the module docstring."""
     import numpy as np
 
     import core
     from core import examples
 
-    repeat = max(1, args.repeat)
+    if repeat < 1:
+        raise ValueError(f"repeat must be >= 1, got {repeat}")
     ts = [round(0.05 * i, 2) for i in range(21)]
     z0, z1 = examples.pair("star-heart", 64)
     for m in METHODS:  # warm-up: JIT compile (cached on disk after the first run)
@@ -91,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
                                     "max_sweep_vs_cold": dev})
 
     reference = []
-    for n in FULL_REFERENCE_SIZES if args.full else REFERENCE_SIZES:
+    for n in FULL_REFERENCE_SIZES if full else REFERENCE_SIZES:
         for name in examples.PAIRS:
             z0, z1 = examples.pair(name, n)
             for m in METHODS:
@@ -111,10 +104,19 @@ def run(args: argparse.Namespace) -> int:
                     "objective_rel_diff": abs(mine.objective / ref.objective - 1) if ref is not None else None,
                 })
 
-    result = {"timing": timing, "reference": reference, "convergence": convergence}
-    if args.json:
-        print(json.dumps(result, indent=2))
-        return 0
+    return {"timing": timing, "reference": reference, "convergence": convergence}
+
+
+def report(result: dict) -> str:
+    """The tables of a :func:`measure` result, as text."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        _print_tables(result)
+    return out.getvalue()
+
+
+def _print_tables(result: dict) -> None:
+    timing, reference, convergence = result["timing"], result["reference"], result["convergence"]
     print("cold blend (validate + invariants + solve + rebuild), median over t = 0.25, 0.5, 0.75")
     print(f"{'n':>6} {'pair':<13} {'method':<10} {'median ms':>10} {'max ms':>8}  iterations")
     for r in timing:
@@ -131,4 +133,3 @@ def run(args: argparse.Namespace) -> int:
     for r in convergence:
         print(f"{r['n']:>6} {r['pair']:<13} {r['method']:<10} {100 * r['cold']:>5.0f}% {100 * r['sweep']:>5.0f}% "
               f"{r['sweep_ms_per_frame']:>15.3f} {r['max_sweep_vs_cold']:>17.1e}")
-    return 0

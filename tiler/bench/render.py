@@ -16,10 +16,8 @@ GPU machine (target >= 300 fps there, read-back included).
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import io
-import json
 import math
 import os
 import time
@@ -31,23 +29,6 @@ SIZE = (1024, 1024)
 N_VERTICES = 512
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    from tiler.options import add_json_option, add_size_option
-
-    parser = sub.add_parser(
-        "render",
-        help="renderer frames per second at 1024², side by side with hypertiling's matplotlib plots",
-        description=__doc__.split("\n\n")[0],
-        epilog="example:\n  tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --size 1920x1080 --no-baseline   (the GPU figure)",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    parser.add_argument("--frames", type=int, default=30, metavar="N", help="frames timed per row; the median is reported (default: 30)")
-    parser.add_argument("--no-baseline", action="store_true", help="skip hypertiling's matplotlib plots (they take ~10-30 s)")
-    add_size_option(parser)
-    add_json_option(parser)
-    parser.set_defaults(func=run)
-
-
 def _median_fps(fn, frames: int) -> tuple[float, float]:
     """(median, best) frames per second over ``frames`` timed calls after one warm-up call."""
     timing = time_calls(fn, frames, warmup=1)  # warm-up: shader compilation, first uploads
@@ -56,7 +37,7 @@ def _median_fps(fn, frames: int) -> tuple[float, float]:
 
 def _motif(p: int, q: int) -> list:
     import core
-    from tiler.motifs import motif_pair
+    from tiler.animate.motifs import motif_pair
 
     src, tgt = motif_pair("bat", "butterfly", n=N_VERTICES, p=p, q=q, symmetry="tile")
     return [core.blend(s, t, 0.5).vertices for s, t in zip(src, tgt)]
@@ -93,11 +74,13 @@ def _hypertiling_times(p: int, q: int, n_tiles: int, size: tuple[int, int]) -> d
 
 
 def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE) -> dict:
+    if frames < 1:
+        raise ValueError(f"frames must be >= 1, got {frames}")
     import numpy as np
 
-    from tiler.groups import tiles as make_tiles
-    from tiler.render import Renderer
-    from tiler.style import Style
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.renderer import Renderer
+    from tiler.render.style import Style
 
     rows = []
     with Renderer(size) as renderer:
@@ -146,13 +129,15 @@ def _cell(row: dict, name: str) -> str:
     return f"{row[name + '_fps']:.1f} ({row[name + '_best_fps']:.0f})"
 
 
-def run(args: argparse.Namespace) -> int:
-    if args.frames < 1:
-        raise ValueError(f"--frames must be >= 1, got {args.frames}")
-    res = measure(args.frames, baseline=not args.no_baseline, size=tuple(args.size or SIZE))
-    if args.json:
-        print(json.dumps(res, indent=2))
-        return 0
+def report(res: dict) -> str:
+    """The table of a :func:`measure` result, as text."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        _print_table(res)
+    return out.getvalue()
+
+
+def _print_table(res: dict) -> None:
     info = res["info"]
     print(f"renderer: {res['size'][0]}x{res['size'][1]}, frames per second incl. read-back, median (best) of {res['frames']} frames, "
           f"on {info['renderer']} (max_samples {info['max_samples']}); MSAA: default style at 4x")
@@ -181,4 +166,3 @@ def run(args: argparse.Namespace) -> int:
         line += (f"; >= {t['vs_geodesic']}x plot_geodesic: {ok(all(r['vs_geodesic'] >= t['vs_geodesic'] for r in base))}"
                  f"; faster than plot_tiling: {ok(all(r['vs_tiling'] > 1 for r in base))}")
     print(line)
-    return 0

@@ -19,7 +19,6 @@ Targets: faster than hypertiling at every size, 10^5 tiles in under 100 ms.
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import io
 import json
@@ -35,21 +34,6 @@ SIZES = (10**3, 10**4, 10**5, 10**6)
 HT_KERNELS = ("GRC", "GR")
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    from tiler.options import add_json_option
-
-    parser = sub.add_parser(
-        "tiles",
-        help="{p,q} tile generation speed, side by side with hypertiling",
-        description=__doc__.split("\n\n")[0],
-        epilog="example:\n  tiler bench tiles\n  tiler bench tiles --json --repeat 3",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    parser.add_argument("--repeat", type=int, default=7, metavar="N", help="runs per row below 10^6 tiles; the median is reported (default: 7; 3 at 10^6)")
-    add_json_option(parser)
-    parser.set_defaults(func=run)
-
-
 def _median_time(fn, repeat: int) -> tuple[float, object]:
     timing = time_calls(fn, repeat)
     return timing.median, timing.result
@@ -60,8 +44,9 @@ def _median_time(fn, repeat: int) -> tuple[float, object]:
 #: and the interpreter warm, everything about this {p,q} to build)
 _COLD_SCRIPT = """
 import json, sys, time
-from tiler import coloring, rings
-from tiler.groups import tiles
+from tiler.group import coloring
+from tiler.group import rings
+from tiler.group.tiles import tiles
 p, q, n = map(int, sys.argv[1:4])
 start = time.perf_counter()
 t = tiles(p, q, max_tiles=n)
@@ -95,7 +80,7 @@ def _cold(p: int, q: int, n: int, repeat: int) -> tuple[float, float, float]:
 def _ring_totals(p: int, q: int) -> list[int]:
     import numpy as np
 
-    from tiler.groups import tiles
+    from tiler.group.tiles import tiles
 
     t = tiles(p, q, max_tiles=3 * 10**6)
     return np.cumsum(np.bincount(t.depth)).tolist()
@@ -130,7 +115,9 @@ def _sizes(HT, p: int, q: int, sizes=SIZES) -> list[tuple[int | None, int]]:
 
 
 def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
-    from tiler.groups import tiles
+    if repeat < 1:
+        raise ValueError(f"repeat must be >= 1, got {repeat}")
+    from tiler.group.tiles import tiles
 
     HT = _hypertiling()
     rows = []
@@ -176,14 +163,15 @@ def _fmt_s(t: float) -> str:
     return f"{t * 1e3:9.2f} ms"
 
 
-def run(args: argparse.Namespace, **kwargs) -> int:
-    repeat = args.repeat
-    if repeat < 1:
-        raise ValueError(f"--repeat must be >= 1, got {repeat}")
-    res = measure(repeat, **kwargs)
-    if args.json:
-        print(json.dumps(res, indent=2))
-        return 0
+def report(res: dict) -> str:
+    """The table of a :func:`measure` result, as text."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        _print_table(res)
+    return out.getvalue()
+
+
+def _print_table(res: dict) -> None:
     print("tile generation: tiler.tiles(p, q, max_tiles=N) vs hypertiling GRC/GR at the same N (medians; numba compile and")
     print("tiler's ring program excluded from the main columns; 'cold' = first call in a fresh process, building the ring")
     print("program; '+colors' = then the first access to its colours; 'new {p,q}' = first call for the {p,q} in a process")
@@ -215,4 +203,3 @@ def run(args: argparse.Namespace, **kwargs) -> int:
               f" cold {'also' if cold_worst > 1 else 'NOT'} faster, smallest {cold_worst:.2f}x)")
     else:
         print()
-    return 0

@@ -14,7 +14,8 @@ Rows (medians over ``--repeat`` runs, all in this process except the window):
 
 from __future__ import annotations
 
-import argparse
+import contextlib
+import io
 import json
 import os
 import shutil
@@ -29,33 +30,21 @@ from tiler.bench.timing import time_calls
 TARGET_SECONDS = 10.0
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    from tiler.options import add_json_option
-
-    parser = sub.add_parser(
-        "video",
-        help="the default 4 s / 30 fps / 1280x720 render and the window's frame time",
-        description=__doc__.split("\n\n")[0],
-        epilog="example:\n  tiler bench video\n  tiler bench video --json --repeat 1",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    parser.add_argument("--repeat", type=int, default=3, metavar="N", help="runs per row; the median is reported (default: 3)")
-    parser.add_argument("--window-frames", type=int, default=60, metavar="N", help="frames drawn for the window row (default: 60)")
-    add_json_option(parser)
-    parser.set_defaults(func=run)
-
-
 def _median_time(fn, repeat: int) -> float:
     return time_calls(fn, repeat).median
 
 
 def measure(repeat: int = 3, window_frames: int = 60) -> dict:
+    if repeat < 1:
+        raise ValueError(f"repeat must be >= 1, got {repeat}")
     import numpy as np
 
-    from tiler import Renderer
-    from tiler.api import VIDEO_SIZE, Animation, render_video
-    from tiler.scene import Scene
-    from tiler.video import VideoWriter
+    from tiler.render.renderer import Renderer
+    from tiler.animate.animation import Animation
+    from tiler.animate.export import render_video
+    from tiler.defaults import VIDEO_SIZE
+    from tiler.animate.scene import Scene
+    from tiler.animate.video import VideoWriter
 
     scene = Scene(size=VIDEO_SIZE)
     tl = scene.timeline
@@ -131,13 +120,15 @@ def _window_frame_time(frames: int, tmp: Path) -> dict:
     }
 
 
-def run(args: argparse.Namespace) -> int:
-    if args.repeat < 1:
-        raise ValueError(f"--repeat must be at least 1, got {args.repeat}")
-    results = measure(args.repeat, args.window_frames)
-    if args.json:
-        print(json.dumps(results, indent=2))
-        return 0
+def report(results: dict) -> str:
+    """The table of a :func:`measure` result, as text."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        _print_table(results)
+    return out.getvalue()
+
+
+def _print_table(results: dict) -> None:
     print(
         f"tiler bench video: {results['frames']} frames, {results['size']}, {results['fps']:g} fps "
         f"(median of {results['repeat']})"
@@ -153,4 +144,3 @@ def run(args: argparse.Namespace) -> int:
         print(f"window {fw}x{fh} ({win['where']}): median {win['median_ms']:.1f} ms/frame, p90 {win['p90_ms']:.1f} ms ({win['frames']} frames)")
     else:
         print(f"window 1024x1024: not measured ({win['reason']})")
-    return 0

@@ -1,18 +1,18 @@
 """The GPU renderer: one motif instanced across the tiles of a {p,q} tiling, with moderngl.
 
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
-motif's filled interiors (earcut triangles, :mod:`tiler.fill`) with 1 px rims in the fill
+motif's filled interiors (earcut triangles, :mod:`tiler.render.fill`) with 1 px rims in the fill
 colour where no outline hides their aliased edge, the tiling's edges, the motif's outlines and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
 ``b`` as a vec4), a reflection flag and a colour index; the vertex shader applies the tile map
 and then the view map. The tiling's edges are one arc instanced once per edge, not once per
-tile: each edge shared by two tiles is drawn by one of them (:mod:`tiler.edge_instances`), so
+tile: each edge shared by two tiles is drawn by one of them (:mod:`tiler.group.adjacency`), so
 its anti-aliased rim is blended once. Lines are miter-joined strips anti-aliased by their
 distance in the fragment shader (``shaders/line.glsl``). Per frame only what changed is uploaded: the motif's
 buffers when the curves change, the instance buffers when the tiles, the view or the image
 size change (culling and level of detail are decided per tile on the CPU, one instanced draw
-per level, see :mod:`tiler.lod`).
+per level, see :mod:`tiler.render.lod`).
 
 Precision: the shaders work in float32. A tile drawn at all covers at least ``min_tile_px``
 pixels, which bounds ``|a|²`` by about ``ρ·R/min_tile_px`` (ρ the motif's radius, R the disc
@@ -31,98 +31,21 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from core.disc import compose_rows
 from numpy.typing import NDArray
 
 import shaders
-from tiler import edge_instances, lod
-from tiler.layers import Layer, write
-from tiler.style import Style
+from tiler.group import adjacency
+from tiler.render import edge_arc
+from tiler.render import lod
+from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
+from tiler.render.layers import Layer, write
+from tiler.render.style import Style
 
 __all__ = ["Renderer", "Style", "as_curves"]
 
-_IDENTITY = np.eye(2, dtype=np.complex128)
 #: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
 _FOLD_VIEW = 2.0
-
-
-def as_curves(motifs: Any) -> list[NDArray[np.complex128]]:
-    """Normalise a motif argument to a list of closed curves (complex arrays, closed implicitly).
-
-    Accepts one complex array, a list of them (a network), or objects with a ``vertices``
-    attribute (e.g. :class:`core.blend.Blend`).
-
-    Raises
-    ------
-    ValueError
-        For an empty motif, a curve with fewer than 3 vertices, non-finite values or points
-        outside the open unit disc.
-    """
-    if hasattr(motifs, "vertices"):
-        motifs = motifs.vertices
-    if isinstance(motifs, np.ndarray) and (
-        motifs.ndim == 1 or (motifs.ndim == 2 and motifs.shape[1] == 2 and not np.iscomplexobj(motifs))
-    ):
-        motifs = [motifs]  # one curve: complex (n,) or real (n, 2)
-    curves = []
-    for k, c in enumerate(motifs):
-        if hasattr(c, "vertices"):
-            c = c.vertices
-        arr = np.asarray(c)
-        if arr.ndim == 2 and arr.shape[1] == 2 and not np.iscomplexobj(arr):
-            arr = arr[:, 0] + 1j * arr[:, 1]
-        arr = np.asarray(arr, dtype=np.complex128).ravel()
-        if len(arr) < 3:
-            raise ValueError(f"motif curve {k} has {len(arr)} vertices; a closed curve needs at least 3")
-        if not np.all(np.isfinite(arr)):
-            raise ValueError(f"motif curve {k} has non-finite vertices")
-        if np.max(np.abs(arr)) >= 1.0:
-            raise ValueError(f"motif curve {k} leaves the open unit disc (max |z| = {np.max(np.abs(arr)):.6g})")
-        curves.append(arr)
-    if not curves:
-        raise ValueError("the motif has no curves")
-    return curves
-
-
-def _tile_fields(tiles: Any) -> tuple[NDArray[np.complex128], NDArray[np.complex128], NDArray[np.bool_], NDArray[np.int64]]:
-    """First rows ``a``, ``b`` of the tiles' matrices, reflection flags and colour indices."""
-    if hasattr(tiles, "a") and hasattr(tiles, "b"):
-        ta = np.asarray(tiles.a, dtype=np.complex128).ravel()
-        tb = np.asarray(tiles.b, dtype=np.complex128).ravel()
-        if ta.shape != tb.shape:
-            raise ValueError(f"tiles.a and tiles.b differ in shape: {ta.shape} vs {tb.shape}")
-    else:
-        m = np.asarray(tiles.matrices, dtype=np.complex128)
-        if m.ndim != 3 or m.shape[1:] != (2, 2):
-            raise ValueError(f"tiles.matrices must have shape (N, 2, 2), got {m.shape}")
-        ta, tb = m[:, 0, 0], m[:, 0, 1]
-    n = len(ta)
-    refl = getattr(tiles, "reflected", None)
-    refl = np.zeros(n, bool) if refl is None else np.asarray(refl, dtype=bool).reshape(n)
-    colors = getattr(tiles, "colors", None)
-    colors = np.zeros(n, np.int64) if colors is None else np.asarray(colors, dtype=np.int64).reshape(n)
-    return ta, tb, refl, colors
-
-
-def plan_options(size: tuple[int, int], style: Style) -> dict:
-    """The keyword arguments of :func:`tiler.lod.plan` for an image of ``size`` in ``style``."""
-    radius, center = lod.disc_geometry(size, style.margin_px)
-    return {
-        "disc_px": radius,
-        "center_px": center,
-        "size": tuple(size),
-        "min_px": style.min_tile_px,
-        "lod_px": style.lod_px,
-        "line_width": style.line_width if style.outlines else 0.0,
-    }
-
-
-def _as_view(view: Any, tiles: Any) -> NDArray[np.complex128]:
-    """The view matrix: ``view`` (a matrix or an object with ``.matrix``), else ``tiles.view``, else I."""
-    if view is None:
-        view = getattr(tiles, "view", None)
-    if view is None:
-        return _IDENTITY
-    return np.asarray(getattr(view, "matrix", view), dtype=np.complex128)
 
 
 @dataclass
@@ -156,7 +79,7 @@ class Renderer:
         Default appearance (each :meth:`frame` may pass another).
     ctx : moderngl.Context, optional
         An existing context (e.g. a glfw window's ``moderngl.create_context()``); by default the
-        renderer makes its own standalone one (:func:`tiler.context.create_context`).
+        renderer makes its own standalone one (:func:`tiler.render.context.create_context`).
     framebuffer : moderngl.Framebuffer, optional
         Where :meth:`draw` renders by default (e.g. ``ctx.screen``); :meth:`frame` always renders
         offscreen and reads back.
@@ -181,7 +104,7 @@ class Renderer:
         self.size = (w, h)
         self.style = style if style is not None else Style()
         if ctx is None:
-            from tiler.context import create_context
+            from tiler.render.context import create_context
 
             ctx = create_context()
             self._own_ctx = True
@@ -197,7 +120,7 @@ class Renderer:
         self._motif = Layer(ctx, self._progs["line"], self._progs["fill"])
         self._edges = Layer(ctx, self._progs["line"], None, closed=False)
         self._owned_key: Any = None
-        self._owned: edge_instances.OwnedEdges | None = None
+        self._owned: adjacency.OwnedEdges | None = None
         self._ring = Layer(ctx, self._progs["line"], None)
         self._ring_radius = None
         self._fbos: dict = {}
@@ -333,11 +256,11 @@ class Renderer:
 
     def _draw(self, motifs, tiles, view, style: Style, fb, *, flip: bool) -> FrameStats:
         ctx = self.ctx
-        view = _as_view(view, tiles)
+        view = as_view(view, tiles)
         if view.shape != (2, 2):
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
         curves = as_curves(motifs)
-        ta, tb, reflected, colors = _tile_fields(tiles)
+        ta, tb, reflected, colors = tile_fields(tiles)
         raw = (ta, tb)  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
@@ -346,8 +269,8 @@ class Renderer:
             # tiles selected for it are both large while their product (bounded for every tile
             # drawn) is not: float32 would cancel whole pixels away. Compose in float64 here.
             va, vb = view[0, 0], view[0, 1]
-            ta, tb = va * ta + vb * np.conj(tb), va * tb + vb * np.conj(ta)
-            view = _IDENTITY
+            ta, tb = compose_rows(va, vb, ta, tb)
+            view = IDENTITY
         n_colors = int(getattr(tiles, "n_colors", 0) or 0)
         # (a one-colour palette is a deliberate choice; a short one is probably not)
         if style.fill and n_colors > len(style.palette) > 1 and not self._warned_palette:
@@ -427,7 +350,7 @@ class Renderer:
     def _draw_edges(self, tiles, raw, ta, tb, view, style, common, geom) -> int:
         """Each edge once: the base arc instanced by ``T · R(2πk/p) · E`` for the edges k each tile owns."""
         p, q = int(tiles.p), int(tiles.q)
-        self._edges.set_curves([edge_instances.edge_arc(p, q)], (p, q))
+        self._edges.set_curves([edge_arc.edge_arc(p, q)], (p, q))
         egeom = dict(geom, line_width=style.edge_width)
         ekey = (p, q, ta.tobytes(), tb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
         if ekey != self._edges.instance_key:
@@ -440,9 +363,9 @@ class Renderer:
                     None if tile_index is None else np.asarray(tile_index).tobytes(),
                     None if sel_view is None else np.asarray(getattr(sel_view, "matrix", sel_view)).tobytes())
             if okey != self._owned_key:
-                self._owned = edge_instances.owned_edges(tiles, ra, rb)
+                self._owned = adjacency.owned_edges(tiles, ra, rb)
                 self._owned_key = okey
-            ea, eb = edge_instances.edge_maps(ta, tb, self._owned, p, q)
+            ea, eb = adjacency.edge_maps(ta, tb, self._owned, p, q)
             n = len(ea)
             self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom, ekey)
         self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)

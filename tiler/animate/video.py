@@ -28,6 +28,7 @@ from typing import Iterable, Literal
 import numpy as np
 
 from tiler.atomic import usual_permissions
+from tiler.paths import check_folder
 
 __all__ = ["VideoWriter", "check_output", "output_kind", "write_video", "FRAME_PATTERN"]
 
@@ -72,10 +73,6 @@ def check_output(path: str | os.PathLike, size: tuple[int, int] | None = None) -
             f"an MP4 (H.264, yuv420p) needs an even width and height, got {size[0]}x{size[1]}"
         )
     parent = target.parent if str(target.parent) else Path(".")
-    if not parent.exists():
-        raise FileNotFoundError(f"cannot write {str(path)!r}: folder {str(parent)!r} does not exist")
-    if not parent.is_dir():
-        raise NotADirectoryError(f"cannot write {str(path)!r}: {str(parent)!r} is not a folder")
     if kind != "png" and target.is_dir():
         raise IsADirectoryError(f"cannot write {str(path)!r}: it is a folder")
     if kind == "png" and target.exists() and not target.is_dir():
@@ -88,15 +85,7 @@ def check_output(path: str | os.PathLike, size: tuple[int, int] | None = None) -
                 f"cannot write frames into {str(path)!r}: the folder holds other files "
                 f"({', '.join(sorted(other)[:3])}{', ...' if len(other) > 3 else ''}); use an empty or new folder"
             )
-    # Creating the temporary file is the only test that holds for every file system and user.
-    try:
-        fd, probe = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".probe", dir=parent)
-    except OSError as exc:
-        raise PermissionError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
-    try:
-        os.close(fd)
-    finally:
-        os.unlink(probe)
+    check_folder(path, parent)
     return target, kind
 
 

@@ -9,9 +9,9 @@ from typing import Sequence
 
 import numpy as np
 
-from tiler.errors import CliError
+from tiler.cli.errors import CliError
 from tiler.atomic import write_text
-from tiler.options import DEFAULTS, add_motif_options, add_tiling_options
+from tiler.cli.options import DEFAULTS, add_motif_options, add_tiling_options
 
 EXAMPLES = """\
 examples:
@@ -54,7 +54,7 @@ def _path_data(z: np.ndarray) -> str:
 
 def svg_document(frames: Sequence[dict]) -> str:
     """The unit circle and one path per frame and curve, stroked along a colour ramp over t."""
-    from tiler.plot import ramp
+    from tiler.animate.plot import ramp
 
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -91,7 +91,8 @@ def json_document(frames: Sequence[dict], meta: dict) -> str:
 def run(args: argparse.Namespace) -> int:
     from core import self_intersections
     from core.blend import Blender
-    from tiler.motifs import motif_pair
+    from tiler.animate.motifs import motif_pair
+    from tiler.paths import check_output_file
 
     out = args.out
     ext = os.path.splitext(out)[1].lower()
@@ -99,9 +100,9 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--out {out!r}: unknown format {ext or '(none)'}; use .svg, .json or .png")
     if args.plot is not None and os.path.splitext(args.plot)[1].lower() != ".png":
         raise CliError(f"--plot {args.plot!r}: the diagnostics are a .png file")
-    for path in (out, args.plot):
-        if path is not None and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
-            raise CliError(f"{path}: folder {os.path.dirname(os.path.abspath(path))} does not exist")
+    check_output_file(out, FORMATS, what="--out")
+    if args.plot is not None:
+        check_output_file(args.plot, (".png",), what="--plot")
     if args.frames < 1:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
     n = DEFAULTS["n"] if args.n is None else args.n
@@ -137,11 +138,11 @@ def run(args: argparse.Namespace) -> int:
     elif ext == ".json":
         write_text(out, json_document(frames, meta))
     else:
-        from tiler.plot import frames_png
+        from tiler.animate.plot import frames_png
 
         frames_png([(f["t"], [f["z"]]) for f in frames], out)
     if args.plot is not None:
-        from tiler.plot import diagnostics_png
+        from tiler.animate.plot import diagnostics_png
 
         diagnostics_png(sources, targets, args.plot)
 

@@ -24,8 +24,9 @@ from typing import Any, Callable
 import numpy as np
 
 from core import disc
-from tiler.scene import Scene, save_scene
-from tiler.timeline import Keyframe, ViewPath, view_parameters
+from tiler.animate.scene import Scene, save_scene
+from tiler.animate.camera import Keyframe, ViewPath, view_parameters
+from tiler.defaults import STILL_SIZE
 
 __all__ = ["CONTROLS", "WindowStats", "run_window", "pan_transform", "screen_to_disc"]
 
@@ -126,7 +127,7 @@ class _App:
         import moderngl
 
         self.ctx = moderngl.create_context(require=330)
-        from tiler import Renderer
+        from tiler.render.renderer import Renderer
 
         self.fb_size = tuple(glfw.get_framebuffer_size(self.window))
         self.renderer = Renderer(self.fb_size, ctx=self.ctx, framebuffer=self.ctx.screen)
@@ -149,7 +150,7 @@ class _App:
 
     def _rebuild(self) -> None:
         """New motif pair, blend track and tiles after a change of p, q or method."""
-        from tiler.api import Animation
+        from tiler.animate.animation import Animation
 
         def warn(msg: str) -> None:
             self.failures += 1
@@ -160,7 +161,7 @@ class _App:
         self.renderer.style = self.anim.style or self.renderer.style
         if self.scene.view.is_static:
             # A still camera: one View that drags compose onto, recentred so it never drifts.
-            from tiler.view import View
+            from tiler.group.view import View
 
             start = self.scene.view.at(0.0) if self.camera is None else self.camera.matrix
             self.camera = View(self.scene.p, self.scene.q, start)
@@ -172,7 +173,7 @@ class _App:
         return float(self.scene.timeline.t_at(self.clock))
 
     def view(self) -> Any:
-        """The camera now, a recentred :class:`tiler.view.View` (draw with its ``matrix``)."""
+        """The camera now, a recentred :class:`tiler.group.view.View` (draw with its ``matrix``)."""
         if self.camera is not None:
             return self.camera
         return self.anim.view(self.clock, pan=self.pan)
@@ -335,7 +336,7 @@ class _App:
     # -- files ----------------------------------------------------------------------------------
 
     def screenshot(self, path: Path) -> Path:
-        from tiler.api import save_png
+        from tiler.animate.export import save_png
 
         return save_png(self.read_screen(), path)
 
@@ -349,7 +350,7 @@ class _App:
         return save_scene(self.current_scene(), path)
 
     def _start_recording(self) -> None:
-        from tiler.video import VideoWriter
+        from tiler.animate.video import VideoWriter
 
         w, h = self.fb_size
         size = (w - w % 2, h - h % 2)
@@ -410,14 +411,13 @@ def run_window(
     if frames is not None and frames < 1:
         raise ValueError(f"--frames must be at least 1, got {frames}")
     if screenshot is not None:
-        shot = Path(screenshot)
-        if shot.suffix.lower() != ".png":
-            raise ValueError(f"--screenshot must be a .png file, got {str(shot)!r}")
-        from tiler.api import _check_png
+        from tiler.paths import check_output_file
 
-        _check_png(shot)
+        if Path(screenshot).suffix.lower() != ".png":
+            raise ValueError(f"--screenshot must be a .png file, got {str(screenshot)!r}")
+        check_output_file(screenshot, (".png",), what="--screenshot")
     say = out or (lambda msg: print(msg, flush=True))
-    size = scene.size or (1024, 1024)
+    size = scene.size or STILL_SIZE
     app = _App(scene, strict=strict, fixed_step=frames is not None, out=say)
     stats = WindowStats(size=size)
     if frames is None:

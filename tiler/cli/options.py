@@ -8,33 +8,25 @@ mean "take it from the scene file, else from :data:`DEFAULTS`".
 from __future__ import annotations
 
 import argparse
+from typing import Any
 
-#: Built-in defaults, used where neither a flag nor a scene file gives a value.
-DEFAULTS = {
-    "source": "bat",
-    "target": "butterfly",
-    "method": "angle",
-    "n": 256,
-    "p": 7,
-    "q": 3,
-    "symmetry": "tile",
-    "size": (1024, 1024),
-    "t": 0.5,
-}
+from tiler.defaults import DEFAULTS, METHODS, SYMMETRIES, parse_size
 
-METHODS = ("angle", "curvature")
-SYMMETRIES = ("tile", "rotation", "kaleidoscope")
-
-
-def parse_size(text: str) -> tuple[int, int]:
-    """Parse ``WxH`` (e.g. ``1280x720``) into ``(width, height)``."""
+def size_type(text: str) -> tuple[int, int]:
+    """argparse ``type=`` for ``WxH``: :func:`tiler.defaults.parse_size` with argparse's error."""
     try:
-        w, h = (int(part) for part in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size must look like 1280x720, got {text!r}") from None
-    if w <= 0 or h <= 0 or w > 16384 or h > 16384:
-        raise argparse.ArgumentTypeError(f"size {text!r} out of range (1..16384 per side)")
-    return w, h
+        return parse_size(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def scene_from_args(args: argparse.Namespace) -> Any:
+    """The scene of a command line: ``--scene FILE`` (if given) with every flag given overriding it."""
+    from tiler.animate.scene import Scene, load_scene
+
+    path = getattr(args, "scene", None)
+    scene = load_scene(path) if path else Scene()
+    return scene.with_overrides(**{k: v for k, v in vars(args).items() if v is not None})
 
 
 def add_motif_options(parser: argparse.ArgumentParser) -> None:
@@ -56,7 +48,7 @@ def add_tiling_options(parser: argparse.ArgumentParser) -> None:
 
 def add_size_option(parser: argparse.ArgumentParser, default: str = "1024x1024") -> None:
     """--size WxH."""
-    parser.add_argument("--size", type=parse_size, metavar="WxH", help=f"image size in pixels (default: {default})")
+    parser.add_argument("--size", type=size_type, metavar="WxH", help=f"image size in pixels (default: {default})")
 
 
 def add_scene_option(parser: argparse.ArgumentParser) -> None:
@@ -67,3 +59,16 @@ def add_scene_option(parser: argparse.ArgumentParser) -> None:
 def add_json_option(parser: argparse.ArgumentParser) -> None:
     """--json: machine-readable output (benchmarks)."""
     parser.add_argument("--json", action="store_true", help="print the results as JSON instead of a table")
+
+
+def add_timeline_options(parser: argparse.ArgumentParser) -> None:
+    """--duration, --fps, --easing, --hold, --loop: the animation's timeline (scene [timeline])."""
+    from tiler.animate.clock import EASINGS, MODES, Timeline
+
+    d = Timeline()
+    g = parser.add_argument_group("timeline")
+    g.add_argument("--duration", type=float, metavar="SECONDS", help=f"length of one loop in seconds (default: {d.duration:g})")
+    g.add_argument("--fps", type=float, metavar="FPS", help=f"frames per second (default: {d.fps:g})")
+    g.add_argument("--easing", choices=tuple(EASINGS), help=f"shape of each transition of t (default: {d.easing})")
+    g.add_argument("--hold", type=float, metavar="SECONDS", help="seconds t stays at each end (default: 0.5, at most duration/8)")
+    g.add_argument("--loop", choices=MODES, help="pingpong: t goes 0 -> 1 -> 0 and the video loops seamlessly; once: 0 -> 1 (default: pingpong)")

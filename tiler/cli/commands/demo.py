@@ -43,8 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import sys
 
-    from tiler.api import render_still, render_video
-    from tiler.scene import Scene
+    from tiler.animate.export import render_still, render_video
+    from tiler.animate.scene import Scene
 
     out = Path(args.out_dir)
     if out.exists() and not out.is_dir():

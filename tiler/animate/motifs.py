@@ -55,7 +55,7 @@ def placement(p: int | None = None, q: int | None = None, symmetry: str | None =
     """Centre and hyperbolic radius a motif is fitted into (module docstring)."""
     if p is None and q is None and symmetry is None:
         return 0j, shapes.DEFAULT_RADIUS
-    from tiler.options import DEFAULTS
+    from tiler.defaults import DEFAULTS
 
     centre, radius = motif_placement(
         DEFAULTS["p"] if p is None else p,

@@ -21,7 +21,7 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     easing = "smoothstep"     # or "linear"
     hold = 0.5                # seconds held at each end (default: 0.5, at most duration/8)
 
-    [style]                   # passed to tiler.style.Style
+    [style]                   # passed to tiler.Style
 
     [[view]]                  # camera keyframes over the loop
     at = 0.0                  # fraction of the loop
@@ -29,12 +29,11 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     angle = 0.0               # rotation, radians
 
 Files are read with :mod:`tomllib` and written with ``tomli_w``. Command-line flags override
-the file (:meth:`Scene.from_args`). Every problem is a ValueError naming the file and the key.
+the file (:meth:`Scene.with_overrides`). Every problem is a ValueError naming the file and the key.
 """
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import difflib
 import math
@@ -44,18 +43,19 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
-from tiler.options import DEFAULTS, METHODS, SYMMETRIES
+from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES
 from tiler.atomic import write_text
-from tiler.timeline import EASINGS, MODES, Keyframe, Timeline, ViewPath
+from tiler.animate.camera import Keyframe, ViewPath
+from tiler.animate.clock import Timeline
 
-__all__ = ["Scene", "load_scene", "save_scene", "add_timeline_options", "TOP_LEVEL_KEYS"]
+__all__ = ["Scene", "load_scene", "save_scene", "TOP_LEVEL_KEYS", "TIMELINE_FLAGS"]
 
 #: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
 TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t")
 _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
 _VIEW_KEYS = ("at", "center", "angle")
 #: argparse destination -> timeline field, for the timeline flags.
-_TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
+TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,7 @@ class Scene:
     """Everything needed to draw a still, a video or the window.
 
     ``size`` None means "the command's own default" (1024×1024 for stills and the window,
-    1280×720 for videos). ``style`` is a plain mapping of :class:`tiler.style.Style` fields.
+    1280×720 for videos). ``style`` is a plain mapping of :class:`tiler.render.style.Style` fields.
     """
 
     source: str = DEFAULTS["source"]
@@ -116,13 +116,6 @@ class Scene:
         _validate_top(scene, where=where)
         return scene
 
-    @classmethod
-    def from_args(cls, args: argparse.Namespace) -> "Scene":
-        """The scene of a command line: ``--scene FILE`` (if given) with every flag given overriding it."""
-        path = getattr(args, "scene", None)
-        scene = load_scene(path) if path else cls()
-        return scene.with_overrides(**{k: v for k, v in vars(args).items() if v is not None})
-
     def with_overrides(self, **options: Any) -> "Scene":
         """A copy with top-level keys and timeline flags (duration, fps, easing, hold, loop) replaced.
 
@@ -131,7 +124,7 @@ class Scene:
         top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS}
         if "size" in top:
             top["size"] = _parse_size(top["size"], "size")
-        timeline = {_TIMELINE_FLAGS[k]: v for k, v in options.items() if k in _TIMELINE_FLAGS}
+        timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
         if timeline:
             top["timeline"] = replace(self.timeline, **timeline)
         return replace(self, **top) if top else self
@@ -156,10 +149,10 @@ class Scene:
         return "# tiler scene: tiler render --scene THIS.toml --out video.mp4\n" + tomli_w.dumps(self.to_dict())
 
     def make_style(self) -> Any:
-        """The renderer's :class:`tiler.style.Style` for this scene (None if the scene sets no style)."""
+        """The renderer's :class:`tiler.render.style.Style` for this scene (None if the scene sets no style)."""
         if not self.style:
             return None
-        from tiler.style import Style
+        from tiler.render.style import Style
 
         try:
             return Style(**self.style)
@@ -185,17 +178,6 @@ def load_scene(path: str | os.PathLike) -> Scene:
 def save_scene(scene: Scene, path: str | os.PathLike) -> Path:
     """Write a scene file atomically (temporary file beside it, then rename)."""
     return write_text(path, scene.to_toml())
-
-
-def add_timeline_options(parser: argparse.ArgumentParser) -> None:
-    """--duration, --fps, --easing, --hold, --loop: the animation's timeline (scene [timeline])."""
-    d = Timeline()
-    g = parser.add_argument_group("timeline")
-    g.add_argument("--duration", type=float, metavar="SECONDS", help=f"length of one loop in seconds (default: {d.duration:g})")
-    g.add_argument("--fps", type=float, metavar="FPS", help=f"frames per second (default: {d.fps:g})")
-    g.add_argument("--easing", choices=tuple(EASINGS), help=f"shape of each transition of t (default: {d.easing})")
-    g.add_argument("--hold", type=float, metavar="SECONDS", help="seconds t stays at each end (default: 0.5, at most duration/8)")
-    g.add_argument("--loop", choices=MODES, help="pingpong: t goes 0 -> 1 -> 0 and the video loops seamlessly; once: 0 -> 1 (default: pingpong)")
 
 
 # -- validation helpers ---------------------------------------------------------------------------
@@ -242,10 +224,10 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         ok = (
             isinstance(scene.size, tuple)
             and len(scene.size) == 2
-            and all(_is_int(v) and 0 < v <= 16384 for v in scene.size)
+            and all(_is_int(v) and 0 < v <= MAX_SIDE for v in scene.size)
         )
         if not ok:
-            raise bad("size", "'WxH' with sides in 1..16384")
+            raise bad("size", f"'WxH' with sides in 1..{MAX_SIDE}")
     if not _is_number(scene.t):
         raise bad("t", "a number")
     if not isinstance(scene.timeline, Timeline):
@@ -268,8 +250,8 @@ def _parse_size(value: Any, where: str) -> tuple[int, int]:
             raise ValueError(f"{where} must look like \"1280x720\", got {value!r}") from None
     else:
         raise ValueError(f"{where} must look like \"1280x720\" or [1280, 720], got {value!r}")
-    if not (_is_int(w) and _is_int(h) and 0 < w <= 16384 and 0 < h <= 16384):
-        raise ValueError(f"{where}: width and height must be integers in 1..16384, got {value!r}")
+    if not (_is_int(w) and _is_int(h) and 0 < w <= MAX_SIDE and 0 < h <= MAX_SIDE):
+        raise ValueError(f"{where}: width and height must be integers in 1..{MAX_SIDE}, got {value!r}")
     return (w, h)
 
 
@@ -296,7 +278,7 @@ def _style_from(data: Any, where: str) -> dict[str, Any]:
     if not isinstance(data, Mapping):
         raise ValueError(f"{where}: [style] must be a table, got {data!r}")
     try:
-        from tiler.style import Style
+        from tiler.render.style import Style
     except ImportError:  # the renderer's style module is not available: keep the table as given
         return dict(data)
     if dataclasses.is_dataclass(Style):

@@ -4,7 +4,7 @@ A view is an SU(1,1) map ``V`` applied to the whole tiling.  Since every tile sy
 the tiling onto itself, ``V`` and ``V·G`` draw the same picture; :func:`recenter` picks the ``G``
 whose tile contains the view centre ``V⁻¹(0)``, so the residual view ``V·G`` has its centre in the
 central tile and stays a well-conditioned matrix however far one pans.  The colours of
-:func:`tiler.groups.tiles` belong to the tiles, so a :class:`View` also remembers the colour
+:func:`tiler.group.tiles.tiles` belong to the tiles, so a :class:`View` also remembers the colour
 quotient image of the accumulated ``G`` (``offset``) and passes it on: recentring never changes a
 colour on screen.
 """
@@ -17,9 +17,9 @@ import math
 import numpy as np
 
 from core.regular import inradius
-from tiler.coloring import quotient
-from tiler.groups import locate
-from tiler.rings import generators, imul
+from tiler.group.coloring import mod_mul, quotient
+from tiler.group.tiles import locate
+from tiler.group.rings import generators
 
 __all__ = ["View", "recenter"]
 
@@ -121,7 +121,7 @@ class View:
             return
         a, b = self._a, self._b
         self._a, self._b = _normalize(a * ga + b * gb.conjugate(), a * gb + b * ga.conjugate())
-        self.offset = imul(self.offset, gphi, self._ell)
+        self.offset = mod_mul(self.offset, gphi, self._ell)
         self.recentrings += 1
 
     def __repr__(self) -> str:

@@ -4,8 +4,8 @@ Every edge is a geodesic: an arc of a circle orthogonal to the unit circle (or a
 are sampled at equal angles about their circle's centre, with enough points that the distance
 between the arc and each chord stays below ``pixel_size`` *as seen after the view* (a Möbius map
 sends circles to circles, so sampling in view coordinates and mapping back keeps the points on the
-edge).  An edge shared by two selected tiles is emitted once (matched by its midpoint on a grid of
-pixel_size / 8; two distinct edges can only collide there when both are below a pixel).
+edge).  An edge shared by two selected tiles is emitted once, by the tile that owns it in
+:func:`tiler.group.adjacency.owned_edges` (the renderer's and the SVG writer's choice too).
 """
 
 from __future__ import annotations
@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.regular import edge_midpoint
-from tiler.groups import Tiles, generators
+from core.disc import compose_rows, mobius_rows
+from tiler.group.adjacency import owned_edges
+from tiler.group.tiles import Tiles, generators
 
 __all__ = ["Edges", "edges"]
 
@@ -40,17 +41,13 @@ class Edges:
         return np.split(self.points, self.starts[1:-1])
 
 
-def _apply(a, b, z):
-    return (a * z + b) / (np.conj(b) * z + np.conj(a))
-
-
 def edges(tiles: Tiles, pixel_size: float, *, view=None, frame: str = "tiling") -> Edges:
     """Edges of the given tiles as geodesic polylines with chord error below ``pixel_size``.
 
     Parameters
     ----------
     tiles : Tiles
-        From :func:`tiler.groups.tiles` (in symmetry modes, each tile counts once).
+        From :func:`tiler.group.tiles.tiles` (in symmetry modes, each tile counts once).
     pixel_size : float
         Largest allowed distance between an arc and its chords, in disc units after the view
         (1 px over the disc's radius in px).
@@ -68,22 +65,11 @@ def edges(tiles: Tiles, pixel_size: float, *, view=None, frame: str = "tiling") 
     p = g.p
     V = np.asarray(getattr(view, "matrix", view) if view is not None else tiles.view, dtype=complex)
     va, vb = V[0, 0], V[0, 1]
-    first = np.flatnonzero(np.diff(tiles.tile, prepend=-1) != 0)
-    a = tiles.matrices[first, 0, 0]
-    b = tiles.matrices[first, 0, 1]
-    # compose with the view: W = V · T
-    wa = va * a + vb * np.conj(b)
-    wb = va * b + vb * np.conj(a)
-    vert = _apply(wa[:, None], wb[:, None], g.vertices[None, :])  # (n, p) in view coordinates
-    mids = np.array([edge_midpoint(p, tiles.q, k) for k in range(p)])
-    mid = _apply(wa[:, None], wb[:, None], mids[None, :]).ravel()
-    u = vert.ravel()
-    w = np.roll(vert, -1, axis=1).ravel()
-    h = max(pixel_size / 8.0, 1e-9)  # (keys below stay well inside int64)
-    key = np.round(mid.real / h).astype(np.int64) * (2 * int(2 / h) + 3) + np.round(mid.imag / h).astype(np.int64)
-    _, keep = np.unique(key, return_index=True)
-    keep.sort()
-    u, w = u[keep], w[keep]
+    # each edge once, owned as the renderer owns it (exact neighbour lookup, no rounding)
+    owned = owned_edges(tiles, np.asarray(tiles.a), np.asarray(tiles.b))
+    wa, wb = compose_rows(va, vb, tiles.a[owned.tile], tiles.b[owned.tile])  # W = V · T
+    u = mobius_rows(wa, wb, g.vertices[owned.side])
+    w = mobius_rows(wa, wb, g.vertices[(owned.side + 1) % p])
     # circle orthogonal to the unit circle through u and w: 2 Re(u conj C) = |u|² + 1 (same for w)
     det = 2 * (u.real * w.imag - u.imag * w.real)
     ru = np.abs(u) ** 2 + 1
@@ -113,5 +99,5 @@ def edges(tiles: Tiles, pixel_size: float, *, view=None, frame: str = "tiling") 
     pts[starts[1:] - 1] = w
     if frame == "tiling":
         # back through V⁻¹ = [[conj va, −vb], [−conj vb, va]]
-        pts = (np.conj(va) * pts - vb) / (-np.conj(vb) * pts + va)
+        pts = mobius_rows(np.conj(va), -vb, pts)
     return Edges(points=pts, starts=starts, frame=frame)

@@ -22,7 +22,7 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["Quotient", "quotient"]
+__all__ = ["Quotient", "quotient", "mod_mul"]
 
 
 @dataclass(frozen=True)
@@ -61,7 +61,8 @@ class Quotient:
         return np.where(den == 0, ell, num * _inverses(ell)[den] % ell)
 
 
-def _mat_mul(a, b, ell):
+def mod_mul(a, b, ell):
+    """Product of two 2×2 integer matrices mod ``ell``, each a flat 4-tuple ``(m00, m01, m10, m11)``."""
     return (
         (a[0] * b[0] + a[1] * b[2]) % ell,
         (a[0] * b[1] + a[1] * b[3]) % ell,
@@ -120,8 +121,8 @@ def _fast_power(m, n, ell):
     base = m
     while n:
         if n & 1:
-            out = base if out is None else _mat_mul(out, base, ell)
-        base = _mat_mul(base, base, ell)
+            out = base if out is None else mod_mul(out, base, ell)
+        base = mod_mul(base, base, ell)
         n >>= 1
     return out
 
@@ -184,7 +185,7 @@ def _search(p: int, q: int, tries: int = 64) -> tuple[int, tuple, tuple]:
                     b = (-a * a - det_h) % ell
                     H = (a, b, 1, (-a) % ell)
                     Xadj = (1, (-X[1]) % ell, 0, lam)
-                    Y = tuple(int(v) for v in _mat_mul(Xadj, H, ell))
+                    Y = tuple(int(v) for v in mod_mul(Xadj, H, ell))
                     if _is_scalar(_fast_power(Y, q, ell), ell):
                         cands.append((X, Y))
                     if len(cands) >= tries:

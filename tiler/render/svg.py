@@ -3,7 +3,7 @@
 Every tile the GPU renderer would draw becomes a ``<path>`` (its motif copy mapped in float64 on
 the CPU, at the same power-of-two level of detail, culled by the same rule), filled with the same
 palette colour (even–odd rule, so networks with holes match); then the tiling edges (one open
-path per edge, each edge once, chosen as on screen by :mod:`tiler.edge_instances`), the
+path per edge, each edge once, chosen as on screen by :mod:`tiler.group.adjacency`), the
 outlines and the boundary circle. SVG strokes have one width per path, so each tile's outline
 takes the width of its centre (``line_width · (1 − |c|²)``), each edge that of its midpoint,
 and sub-pixel outlines fade out as on screen. Coordinates are image pixels, y down (the PNG's
@@ -17,12 +17,16 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from core.disc import compose_rows, mobius_rows
 from numpy.typing import NDArray
 
-from tiler import edge_instances, lod
+from tiler.group import adjacency
+from tiler.render import edge_arc
+
+from tiler.render import lod
 from tiler.atomic import write_text
-from tiler.render import _as_view, _tile_fields, as_curves, plan_options
-from tiler.style import Style
+from tiler.render.inputs import as_curves, as_view, plan_options, tile_fields
+from tiler.render.style import Style
 
 __all__ = ["svg_frame", "write_svg"]
 
@@ -43,10 +47,9 @@ def _paint(attr: str, color) -> str:
 def _mapped(a, b, reflected, z: NDArray[np.complex128], view) -> NDArray[np.complex128]:
     """Points ``z`` of the central tile mapped by each tile (rows) and then the view."""
     va, vb = view[0, 0], view[0, 1]
-    A = (va * a + vb * np.conj(b))[:, None]
-    B = (va * b + vb * np.conj(a))[:, None]
+    A, B = compose_rows(va, vb, a, b)
     zz = np.where(reflected[:, None], np.conj(z)[None, :], z[None, :])
-    return (A * zz + B) / (np.conj(B) * zz + np.conj(A))
+    return mobius_rows(A[:, None], B[:, None], zz)
 
 
 def _path_data(points: NDArray[np.complex128], radius: float, center: tuple[float, float], splits: list[int],
@@ -72,8 +75,7 @@ def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center, 
         z = np.concatenate(curves)
         splits = list(np.cumsum([0] + [len(c) for c in curves]))
         w = _mapped(ta[sel], tb[sel], refl[sel], z, view)
-        a = view[0, 0] * ta[sel] + view[0, 1] * np.conj(tb[sel])
-        b = view[0, 0] * tb[sel] + view[0, 1] * np.conj(ta[sel])
+        a, b = compose_rows(view[0, 0], view[0, 1], ta[sel], tb[sel])
         c0 = np.abs(b / np.conj(a))
         for j, i in enumerate(sel):
             out.append((int(i), _path_data(w[j], radius, center, splits, closed), float(c0[j]), bool(pl.lines[i])))
@@ -94,8 +96,8 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
     """
     style = style or Style()
     curves = as_curves(motifs)
-    ta, tb, refl, colors = _tile_fields(tiles)
-    view = _as_view(view, tiles)
+    ta, tb, refl, colors = tile_fields(tiles)
+    view = as_view(view, tiles)
     if view.shape != (2, 2):
         raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
     w, h = (int(v) for v in size)
@@ -120,9 +122,9 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         if getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None:
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
         p, q = int(tiles.p), int(tiles.q)
-        ea, eb = edge_instances.edge_maps(ta, tb, edge_instances.owned_edges(tiles, ta, tb), p, q)
+        ea, eb = adjacency.edge_maps(ta, tb, adjacency.owned_edges(tiles, ta, tb), p, q)
         eopts = dict(options, line_width=style.edge_width)
-        epaths = _layer_paths(edge_instances.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius, center,
+        epaths = _layer_paths(edge_arc.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius, center,
                               closed=False)
         out.extend(_stroke_group("edges", style.edge_color, style.edge_width, epaths))
     if style.outlines and style.line_width > 0:

@@ -5,9 +5,6 @@
 >>> tiler.render_video(scene, "bat-butterfly.mp4")                      # doctest: +SKIP
 >>> tiler.render_still(scene, "half-way.png", t=0.5)                    # doctest: +SKIP
 >>> tiler.render_video("my-scene.toml", "frames/")                      # doctest: +SKIP
-
-:class:`Animation` is the piece the command line, the window and these functions share: the
-motif pair of the scene, its :class:`~tiler.timeline.BlendTrack` and the tiles.
 """
 
 from __future__ import annotations
@@ -21,114 +18,13 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from tiler.animate.animation import Animation, as_scene
+from tiler.animate.scene import Scene
 from tiler.atomic import atomic_path
-from tiler.scene import Scene, load_scene
-from tiler.timeline import BlendTrack
+from tiler.defaults import STILL_SIZE, VIDEO_SIZE
+from tiler.paths import check_output_file
 
-__all__ = ["Animation", "RenderReport", "as_scene", "render_video", "render_still", "save_png", "VIDEO_SIZE", "STILL_SIZE"]
-
-#: Default sizes when the scene gives none.
-VIDEO_SIZE = (1280, 720)
-STILL_SIZE = (1024, 1024)
-
-
-def as_scene(scene: Scene | str | os.PathLike | Mapping[str, Any] | None) -> Scene:
-    """A :class:`Scene` from a scene, a TOML file path, a mapping of scene keys, or None (defaults)."""
-    if scene is None:
-        return Scene()
-    if isinstance(scene, Scene):
-        return scene
-    if isinstance(scene, (str, os.PathLike)):
-        return load_scene(scene)
-    if isinstance(scene, Mapping):
-        return Scene.from_dict(scene)
-    raise TypeError(f"scene must be a Scene, a .toml path or a mapping, got {type(scene).__name__}")
-
-
-class Animation:
-    """A scene made ready to draw: motif pair, blend track (warm-started per frame) and tiles.
-
-    Parameters
-    ----------
-    scene : Scene
-    size : (int, int)
-        Image size the tiles are generated for (smaller tiles than a pixel are left out).
-    strict : bool
-        Stop with an error naming t at a frame that cannot be closed (see :class:`BlendTrack`).
-    warn : callable, optional
-        Receives one message per frame that could not be closed.
-    """
-
-    def __init__(
-        self,
-        scene: Scene,
-        size: tuple[int, int],
-        *,
-        strict: bool = False,
-        warn: Callable[[str], None] | None = None,
-    ) -> None:
-        from tiler.motifs import motif_pair
-
-        self.scene = scene
-        self.size = size
-        self.style = scene.make_style()
-        source, target = motif_pair(
-            scene.source, scene.target, n=scene.n, p=scene.p, q=scene.q, symmetry=scene.symmetry
-        )
-        self.source_curves, self.target_curves = source, target
-        self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)
-        self._tiles_cache: dict[Any, Any] = {}
-
-    @property
-    def timeline(self):
-        return self.scene.timeline
-
-    def motif(self, t: float) -> list[np.ndarray]:
-        """The closed in-between motif at t (or the last closed one, see :class:`BlendTrack`)."""
-        return self.track.at(t)
-
-    def view(self, seconds: float, pan: np.ndarray | None = None) -> Any:
-        """The camera at a time of the loop (after ``pan``, if given), as a recentred :class:`tiler.view.View`.
-
-        Draw with ``view.matrix``; pass the View itself to :meth:`tiles` so that tile colours stay
-        attached to the tiles however far the camera travels.
-        """
-        from core import disc
-        from tiler.view import View
-
-        m = self.scene.view.at(float(self.timeline.phase(seconds)))
-        if pan is not None:
-            m = disc.compose(pan, m)
-        return View(self.scene.p, self.scene.q, m)
-
-    def tiles(self, view: Any = None) -> Any:
-        """Tiles to draw under ``view`` (a View or a matrix; generated once per distinct view and size)."""
-        from tiler import tiles as make_tiles
-
-        matrix = getattr(view, "matrix", view)
-        key = (
-            self.size,
-            None if view is None else np.round(np.asarray(matrix), 12).tobytes(),
-            getattr(view, "offset", None),
-        )
-        tiles = self._tiles_cache.get(key)
-        if tiles is None:
-            if len(self._tiles_cache) > 64:
-                self._tiles_cache.clear()
-            tiles = make_tiles(
-                self.scene.p,
-                self.scene.q,
-                min_size=tile_min_size(self.size),
-                view=view,
-                symmetry=self.scene.symmetry,
-            )
-            self._tiles_cache[key] = tiles
-        return tiles
-
-
-def tile_min_size(size: tuple[int, int]) -> float:
-    """Smallest tile worth generating for an image: about one pixel of the disc's radius."""
-    return 1.0 / max(1.0, 0.5 * min(size))
+__all__ = ["RenderReport", "render_video", "render_still", "save_png", "VIDEO_SIZE", "STILL_SIZE"]
 
 
 @dataclass
@@ -175,7 +71,7 @@ def render_video(
     -------
     RenderReport
     """
-    from tiler.video import VideoWriter, check_output
+    from tiler.animate.video import VideoWriter, check_output
 
     scene = as_scene(scene)
     size = scene.size or VIDEO_SIZE
@@ -197,7 +93,7 @@ def render_video(
     anim = Animation(scene, size, strict=strict, warn=warn)
     own = renderer is None
     if own:
-        from tiler import Renderer
+        from tiler.render.renderer import Renderer
 
         renderer = Renderer(size, style=anim.style)
     start = time.perf_counter()
@@ -241,11 +137,11 @@ def render_still(
     scene = as_scene(scene)
     size = scene.size or STILL_SIZE
     path = Path(path)
-    _check_png(path)
+    check_output_file(path, (".png",), what="a still is written as PNG: the file")
     anim = Animation(scene, size, strict=True)
     own = renderer is None
     if own:
-        from tiler import Renderer
+        from tiler.render.renderer import Renderer
 
         renderer = Renderer(size, style=anim.style)
     try:
@@ -255,15 +151,6 @@ def render_still(
         if own:
             renderer.release()
     return save_png(image, path)
-
-
-def _check_png(path: Path) -> None:
-    from tiler.video import check_output
-
-    if path.suffix.lower() != ".png":
-        raise ValueError(f"a still is written as PNG: {str(path)!r} should end in .png")
-    # check_output's folder checks apply to any file; probe it as if it were a GIF.
-    check_output(path.with_suffix(".gif"))
 
 
 def save_png(image: np.ndarray, path: str | os.PathLike) -> Path:

@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 import sys
 
-from tiler.options import add_motif_options, add_scene_option, add_size_option, add_tiling_options
+from tiler.cli.options import (
+    add_motif_options,
+    add_scene_option,
+    add_size_option,
+    add_tiling_options,
+    add_timeline_options,
+    scene_from_args,
+)
 
 EXAMPLES = """\
 examples:
@@ -20,8 +27,6 @@ only when complete; an interrupted render leaves nothing under the asked name.
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from tiler.scene import add_timeline_options
-
     parser = sub.add_parser(
         "render",
         help="render the animation offscreen to an MP4, a GIF or numbered PNGs",
@@ -40,10 +45,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tiler.api import render_video
-    from tiler.scene import Scene
+    from tiler.animate.export import render_video
 
-    scene = Scene.from_args(args)
+    scene = scene_from_args(args)
     report = render_video(scene, args.out, strict=args.strict)
     if report.summary:
         print(f"tiler: warning: {report.summary}", file=sys.stderr)

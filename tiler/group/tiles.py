@@ -1,10 +1,10 @@
 """The {p,q} group generator: one SU(1,1) matrix per tile, ring by ring, vectorized, culled to the pixel.
 
-:func:`tiles` selects tiles around the view centre from the ring program of :mod:`tiler.rings`
+:func:`tiles` selects tiles around the view centre from the ring program of :mod:`tiler.group.rings`
 (no deduplication: every tile is produced once) and returns their matrices, centres, rings and
-colours (:mod:`tiler.coloring`).  Which of a tile's p rotations its matrix carries: vertex 0 of the
+colours (:mod:`tiler.group.coloring`).  Which of a tile's p rotations its matrix carries: vertex 0 of the
 central tile goes to the tile's attaching vertex, the last (counterclockwise, seen from ring 0)
-of the vertices it shares with earlier rings (see :mod:`tiler.rings`), so a motif's vertex-0
+of the vertices it shares with earlier rings (see :mod:`tiler.group.rings`), so a motif's vertex-0
 side faces the ring's centre.  With a view, ring 0
 is the tile under the view centre and carries the matrix :func:`locate` finds for it.
 """
@@ -18,9 +18,11 @@ from functools import cached_property
 
 import numpy as np
 
-from tiler.coloring import quotient
-from tiler.rings import MAX_GENERATED, generators, imul, program
-from tiler.rings import nearest_k as _nearest_k
+from core.disc import compose_rows, mobius_rows
+from tiler.group.coloring import quotient
+from tiler.group.coloring import mod_mul
+from tiler.group.rings import MAX_GENERATED, generators, program
+from tiler.group.rings import nearest_k as _nearest_k
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
 
@@ -53,7 +55,7 @@ class Tiles:
         (Computed on first access.)  Colour of the tile the copy lies in, ``0 .. n_colors − 1``; tiles sharing an edge always
         differ, and the colour belongs to the tile itself (it does not change with the view or when
         the tiling is regenerated around another tile).  A checkerboard (2 colours) when q is even;
-        see :mod:`tiler.coloring` for odd q.  The central tile has colour 0.
+        see :mod:`tiler.group.coloring` for odd q.  The central tile has colour 0.
     copy : int32 ndarray (N,)
         Which rotation of the tile the copy is: ``g = T R(2π·copy/p)``, ``T`` the tile's matrix
         (always 0 in ``tile`` mode).
@@ -125,7 +127,7 @@ def _walk_phi(p: int, q: int, steps) -> tuple[int, int, int, int]:
         ell = quotient(p, q).prime
         sp = generators(p, q).step_phi
         for k in steps:
-            phi = imul(phi, tuple(int(v) for v in sp[k, 1]), ell)
+            phi = mod_mul(phi, tuple(int(v) for v in sp[k, 1]), ell)
     return phi
 
 
@@ -266,7 +268,7 @@ def _color_source(p: int, q: int, prog, offset, steps, layout, keep, tile_idx) -
         else:
             ell = quotient(p, q).prime
             Gphi = _walk_phi(p, q, steps)
-            lead = imul(tuple(int(v) for v in offset), Gphi, ell) if offset is not None else Gphi
+            lead = mod_mul(tuple(int(v) for v in offset), Gphi, ell) if offset is not None else Gphi
             out = _assemble_colors(p, prog, layout, prog.color_table(lead))
             if keep is not None:
                 out = out[keep]
@@ -325,7 +327,7 @@ def tiles(
     view : (2, 2) complex array or View, optional
         The Möbius map applied to the whole tiling when drawing.  Tiles are selected and culled as
         they appear after it, but the returned matrices do not include it.  A
-        :class:`tiler.view.View` also carries the colour offset of its recentrings.
+        :class:`tiler.group.view.View` also carries the colour offset of its recentrings.
     symmetry : {"tile", "rotation", "kaleidoscope"}
         One copy per tile; p copies (the rotations R(2πk/p) of the tile's matrix); or 2p copies,
         the p rotations followed by the same p flagged ``reflected`` (``z ↦ g(conj z)``).
@@ -376,7 +378,7 @@ def tiles(
         Ga, Gb, steps, c = 1 + 0j, 0j, [], centre
     else:
         Ga, Gb, steps = _walk(p, q, centre)
-        c = complex((np.conj(Ga) * centre - Gb) / (-np.conj(Gb) * centre + Ga))
+        c = complex(mobius_rows(np.conj(Ga), -Gb, centre))
 
     cut = keep = layout = None  # (p, m) mask of the last ring's tiles kept / mask of the radius selection
     if (limit is not None and limit < 0) or max_tiles == 0:
@@ -396,7 +398,7 @@ def tiles(
                 pa, pb = sec[r]
                 ta, tb = pa[ring.btile], pb[ring.btile]
                 v = g.vertices[ring.bvert]
-                vz = (ta * v + tb) / (np.conj(tb) * v + np.conj(ta))
+                vz = mobius_rows(ta, tb, v)
                 vz = (g.rot2[:, None] * vz[None, :]).ravel()  # all p sectors
                 if np.min(_dist_to(c, vz)) - reach > limit:
                     break
@@ -424,7 +426,7 @@ def tiles(
                 keep[chosen] = True
             a, b, dep = a[keep], b[keep], dep[keep]
         if not (Ga == 1 and Gb == 0):
-            a, b = Ga * a + Gb * np.conj(b), Ga * b + Gb * np.conj(a)
+            a, b = compose_rows(Ga, Gb, a, b)
     centers = b / np.conj(a)
     n = len(a)
     copies = {"tile": 1, "rotation": p, "kaleidoscope": 2 * p}[symmetry]

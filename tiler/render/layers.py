@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from tiler import lod
-from tiler.fill import triangulate
+from tiler.render import lod
+from tiler.render.fill import triangulate
 
 __all__ = ["Layer", "line_arrays", "write"]
 

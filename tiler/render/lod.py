@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from core.disc import compose_rows
 from numpy.typing import NDArray
 
 __all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry"]
@@ -145,8 +146,7 @@ def plan(
     ta = np.asarray(a, dtype=np.complex128)
     tb = np.asarray(b, dtype=np.complex128)
     # first row of view @ tile
-    a = view[0, 0] * ta + view[0, 1] * np.conj(tb)
-    b = view[0, 0] * tb + view[0, 1] * np.conj(ta)
+    a, b = compose_rows(view[0, 0], view[0, 1], ta, tb)
     centre, radius = image_circles(a, b, rho)
     radius_px = radius * disc_px
     cx = center_px[0] + disc_px * centre.real

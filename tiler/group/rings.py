@@ -32,10 +32,11 @@ from functools import cached_property
 
 import numpy as np
 
+from core.disc import compose_rows
 from core.regular import circumradius, half_edge, inradius, validate_pq
-from tiler.coloring import quotient
+from tiler.group.coloring import mod_mul, quotient
 
-__all__ = ["Generators", "generators", "Ring", "Program", "program", "imul"]
+__all__ = ["Generators", "generators", "Ring", "Program", "program"]
 
 #: Refuse requests that would generate more tiles than this (pass max_tiles to bound the work).
 MAX_GENERATED = 30_000_000
@@ -73,11 +74,11 @@ class Generators:
         ell = Q.prime
         powX = [(1, 0, 0, 1)]
         for _ in range(self.p - 1):
-            powX.append(imul(powX[-1], Q.X, ell))
+            powX.append(mod_mul(powX[-1], Q.X, ell))
         powY = [(1, 0, 0, 1)]
         for _ in range(self.q - 1):
-            powY.append(imul(powY[-1], Q.Y, ell))
-        return np.array([[imul(x, y, ell) for y in powY] for x in powX], dtype=np.int64)
+            powY.append(mod_mul(powY[-1], Q.Y, ell))
+        return np.array([[mod_mul(x, y, ell) for y in powY] for x in powX], dtype=np.int64)
 
     @cached_property
     def step_flat(self) -> tuple[np.ndarray, np.ndarray]:
@@ -120,15 +121,6 @@ def generators(p: int, q: int) -> Generators:
     g = Generators(p, q, rot, rot * rot, (pa, pb), step_a, step_b, vertices, R, rho, half)
     _GEN_CACHE[(p, q)] = g
     return g
-
-
-def imul(m, n, ell):
-    return (
-        (m[0] * n[0] + m[1] * n[2]) % ell,
-        (m[0] * n[1] + m[1] * n[3]) % ell,
-        (m[2] * n[0] + m[3] * n[2]) % ell,
-        (m[2] * n[1] + m[3] * n[3]) % ell,
-    )
 
 
 def _phi_mul(f, step, ell):
@@ -296,8 +288,8 @@ class Program:
         sa, sb = fa[step], fb[step]
         parent = Bt[src]
         Ia, Ib = last.a[parent], last.b[parent]
-        ring = Ring(parent=parent, step=step, a=Ia * sa + Ib * np.conj(sb), b=Ia * sb + Ib * np.conj(sa),
-                    btile=tsrc, bvert=bvert)
+        ra, rb = compose_rows(Ia, Ib, sa, sb)
+        ring = Ring(parent=parent, step=step, a=ra, b=rb, btile=tsrc, bvert=bvert)
         self._Bc = Bc
         self.rings.append(ring)
         self.totals.append(self.totals[-1] + p * m)

@@ -1,4 +1,4 @@
-"""Each edge of a tiling once: which tile draws it, as an instance of one base arc.
+"""Tile adjacency: each edge of a tiling once, which tile owns it, and the map placing it.
 
 Drawing every tile's whole boundary draws each interior edge twice (once from each of the two
 tiles sharing it), so its anti-aliased rim is blended twice and comes out bolder than an edge
@@ -12,7 +12,7 @@ or a kd-tree for tiles too far out for the grid's float64 coordinates.
 Every edge is the same geometry: the central tile's edge 0 moved to its own frame, where its
 midpoint is 0 and the arc is a diameter segment (:func:`edge_arc`). The instance of edge ``k`` of
 tile ``T`` is the map ``T · R(2πk/p) · E`` (``E`` the translation taking 0 to edge 0's midpoint),
-so the per-instance culling and level of detail of :mod:`tiler.lod` see a tight bounding circle
+so the per-instance culling and level of detail of :mod:`tiler.render.lod` see a tight bounding circle
 about the edge and the width of a hyperbolic-width line at the edge's midpoint.
 """
 
@@ -25,12 +25,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from tiler import lod
+from core.disc import compose_rows, mobius_rows
 
-__all__ = ["OwnedEdges", "edge_arc", "edge_frames", "edge_maps", "edge_motif", "neighbours", "owned_edges", "tile_rows"]
+__all__ = ["OwnedEdges", "edge_frame", "edge_frames", "edge_maps", "neighbours", "owned_edges", "tile_rows"]
 
-#: Segments of the finest level of the base arc (a power of two: every level keeps both ends).
-SEGMENTS = 32
 #: A predicted neighbour centre matches a tile's centre within this many hyperbolic units over
 #: two (tile centres of any {p,q} lie at least 2 · inradius >= 1.09 apart; rounding is far below).
 _MATCH = 0.05
@@ -50,7 +48,7 @@ class OwnedEdges:
 
 
 @lru_cache(maxsize=32)
-def _frame(p: int, q: int) -> tuple[complex, complex, complex]:
+def edge_frame(p: int, q: int) -> tuple[complex, complex, complex]:
     """``E``'s first row (ea, eb), and the centre of the central tile's neighbour across edge 0."""
     from core import regular
 
@@ -58,39 +56,16 @@ def _frame(p: int, q: int) -> tuple[complex, complex, complex]:
     s = np.sqrt((1.0 - abs(m0)) * (1.0 + abs(m0)))
     ea, eb = 1.0 / s, m0 / s
     # the neighbour is the half-turn image of the tile about m0: its centre is E(m0)
-    n0 = (ea * m0 + eb) / (np.conj(eb) * m0 + np.conj(ea))
+    n0 = mobius_rows(ea, eb, m0)
     return complex(ea), complex(eb), complex(n0)
-
-
-@lru_cache(maxsize=32)
-def _arc(p: int, q: int, samples: int) -> NDArray[np.complex128]:
-    from core import disc, regular
-
-    ea, eb, _ = _frame(p, q)
-    z = disc.geodesic(regular.vertex(p, q, 0), regular.vertex(p, q, 1), np.arange(samples + 1) / samples)
-    # E⁻¹ = [[conj ea, −eb], [−conj eb, ea]]
-    w = (np.conj(ea) * z - eb) / (-np.conj(eb) * z + ea)
-    w.setflags(write=False)
-    return w
-
-
-def edge_arc(p: int, q: int, samples: int = SEGMENTS) -> NDArray[np.complex128]:
-    """The base arc, an *open* polyline of ``samples + 1`` points: the central tile's edge 0 (vertex 0
-    to vertex 1) in its own frame ``E⁻¹``, where it is a diameter segment centred at 0."""
-    return _arc(int(p), int(q), int(samples))
 
 
 def edge_frames(p: int, q: int) -> tuple[NDArray[np.complex128], NDArray[np.complex128]]:
     """First rows ``(A[k], B[k])`` of ``R(2πk/p) · E``, k = 0 … p − 1: the base arc to the central
     tile's edge k."""
-    ea, eb, _ = _frame(int(p), int(q))
+    ea, eb, _ = edge_frame(int(p), int(q))
     rot = np.exp(1j * np.pi * np.arange(p) / p)  # a of R(2πk/p)
     return rot * ea, rot * eb
-
-
-def edge_motif(p: int, q: int) -> lod.Motif:
-    """The base arc's levels of detail (open polylines) for :func:`tiler.lod.plan`."""
-    return lod.Motif.from_curves([edge_arc(p, q)], closed=False)
 
 
 def tile_rows(tiles: Any, ta: NDArray[np.complex128], tb: NDArray[np.complex128]) -> NDArray[np.int64]:
@@ -144,14 +119,14 @@ def owned_edges(tiles: Any, ta: NDArray[np.complex128], tb: NDArray[np.complex12
     view = getattr(tiles, "view", None)
     if view is not None:
         v = np.asarray(getattr(view, "matrix", view), dtype=np.complex128)
-        a, b = v[0, 0] * a + v[0, 1] * np.conj(b), v[0, 0] * b + v[0, 1] * np.conj(a)
+        a, b = compose_rows(v[0, 0], v[0, 1], a, b)
     n = len(rows)
     if n == 0:
         return OwnedEdges(tile=np.zeros(0, np.int64), side=np.zeros(0, np.int64))
-    _, _, n0 = _frame(p, q)
+    _, _, n0 = edge_frame(p, q)
     nk = n0 * np.exp(2j * np.pi * np.arange(p) / p)  # neighbours' centres of the central tile
     centers = b / np.conj(a)
-    pred = (a[:, None] * nk[None, :] + b[:, None]) / (np.conj(b)[:, None] * nk[None, :] + np.conj(a)[:, None])
+    pred = mobius_rows(a[:, None], b[:, None], nk[None, :])
     j = neighbours(centers, pred.ravel(), p, q)
     i = np.repeat(np.arange(n), p)
     own = (j < 0) | (i < j)
@@ -231,4 +206,4 @@ def edge_maps(
     A, B = edge_frames(p, q)
     a, b = ta[owned.tile], tb[owned.tile]
     ka, kb = A[owned.side], B[owned.side]
-    return a * ka + b * np.conj(kb), a * kb + b * np.conj(ka)
+    return compose_rows(a, b, ka, kb)

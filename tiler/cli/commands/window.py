@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.options import add_motif_options, add_scene_option, add_size_option, add_tiling_options
+from tiler.cli.options import (
+    add_motif_options,
+    add_scene_option,
+    add_size_option,
+    add_tiling_options,
+    add_timeline_options,
+    scene_from_args,
+)
 
 EXAMPLES = """\
 examples:
@@ -19,8 +26,7 @@ On a machine without a display run it under Xvfb:
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from tiler.scene import add_timeline_options
-    from tiler.window import CONTROLS
+    from tiler.animate.window import CONTROLS
 
     parser = sub.add_parser(
         "window",
@@ -44,10 +50,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     import json
 
-    from tiler.scene import Scene
-    from tiler.window import run_window
+    from tiler.animate.window import run_window
 
-    scene = Scene.from_args(args)
+    scene = scene_from_args(args)
     stats = run_window(scene, frames=args.frames, screenshot=args.screenshot, strict=args.strict)
     if args.frames is not None:
         msg = f"drew {stats.frames} frames at {stats.framebuffer_size[0]}x{stats.framebuffer_size[1]}, median {stats.median_ms:.1f} ms/frame"

@@ -3,11 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import os
-from pathlib import Path
 
-from tiler.errors import CliError
-from tiler.options import DEFAULTS, add_motif_options, add_scene_option, add_size_option, add_tiling_options
+from tiler.cli.options import DEFAULTS, add_motif_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
 
 EXAMPLES = """\
 examples:
@@ -49,28 +46,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.set_defaults(func=run)
 
 
-def _check_out(text: str) -> tuple[Path, str]:
-    path = Path(text)
-    kind = path.suffix.lower().lstrip(".")
-    if kind not in ("png", "svg"):
-        raise CliError(f"--out must end in .png or .svg, got {text!r}")
-    parent = path.parent if str(path.parent) else Path(".")
-    if not parent.is_dir():
-        raise CliError(f"cannot write {text!r}: folder {str(parent)!r} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise CliError(f"cannot write {text!r}: folder {str(parent)!r} is not writable")
-    if path.is_dir():
-        raise CliError(f"cannot write {text!r}: it is a folder")
-    return path, kind
-
-
 def run(args: argparse.Namespace) -> int:
-    from tiler.api import STILL_SIZE, Animation, save_png
-    from tiler.scene import Scene
-    from tiler.style import Style
+    from tiler.animate.animation import Animation
+    from tiler.animate.export import save_png
+    from tiler.defaults import STILL_SIZE
+    from tiler.paths import check_output_file
+    from tiler.render.style import Style
 
-    path, kind = _check_out(args.out)
-    scene = Scene.from_args(args)
+    path = check_output_file(args.out, (".png", ".svg"), what="--out")
+    kind = path.suffix.lower().lstrip(".")
+    scene = scene_from_args(args)
     size = tuple(scene.size or STILL_SIZE)
     anim = Animation(scene, size, strict=True)
     style = anim.style or Style()
@@ -78,11 +63,11 @@ def run(args: argparse.Namespace) -> int:
     tiles = anim.tiles(view)
     motif = anim.motif(scene.t)
     if kind == "svg":
-        from tiler.svgout import write_svg
+        from tiler.render.svg import write_svg
 
         write_svg(path, motif, tiles, size=size, view=view.matrix, style=style)
     else:
-        from tiler.render import Renderer
+        from tiler.render.renderer import Renderer
 
         with Renderer(size, style=style) as renderer:
             image = renderer.frame(motif, tiles, view=view.matrix, style=style)

@@ -1,11 +1,12 @@
 """The ``tiler`` command line: one parser, one subcommand module each.
 
-Every subcommand lives in ``tiler/commands/<name>.py`` (or ``tiler/bench/<name>.py`` for
-``tiler bench <name>``) and exposes ``register(subparsers)``, which adds its parser and sets
+Every subcommand lives in ``tiler/cli/commands/<name>.py`` (``tiler bench <name>`` in
+``tiler/cli/commands/bench.py``, over the measuring functions of :mod:`tiler.bench`) and exposes
+``register(subparsers)``, which adds its parser and sets
 ``func`` to a callable taking the parsed arguments. Command modules import their heavy
 dependencies inside that callable, so ``tiler --help`` stays fast and GL-free.
 
-Errors meant for the user are raised as :class:`tiler.errors.CliError` (or ``ValueError`` /
+Errors meant for the user are raised as :class:`tiler.cli.errors.CliError` (or ``ValueError`` /
 ``OSError`` from the library) and printed as one line on stderr with exit code 2; ``--debug``
 shows the traceback instead.
 """
@@ -18,7 +19,7 @@ import sys
 from typing import Sequence
 
 from tiler import __version__
-from tiler.errors import CliError
+from tiler.cli.errors import CliError
 
 #: Subcommands in the order ``tiler --help`` lists them.
 COMMANDS = ("demo", "still", "render", "window", "blend", "shapes", "bench")
@@ -38,13 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show full tracebacks on errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"tiler.commands.{name}")
-        except ModuleNotFoundError as exc:  # a subcommand not built yet
-            if exc.name != f"tiler.commands.{name}":
-                raise
-            continue
-        module.register(sub)
+        importlib.import_module(f"tiler.cli.commands.{name}").register(sub)
     return parser
 
 

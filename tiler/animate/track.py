@@ -1,0 +1,110 @@
+"""The motif per frame: in-between curves for each t, solved by core's Blender.
+
+A :class:`BlendTrack` solves the in-between motif for each t (warm-started frame to frame) and,
+where a frame cannot be closed, holds the last closed motif. The same sequence of t always gives
+the same motifs.
+"""
+
+from __future__ import annotations
+
+import warnings
+from typing import Callable, Sequence
+
+import numpy as np
+
+__all__ = ["BlendFailure", "BlendTrack"]
+
+
+class BlendFailure(RuntimeError):
+    """A frame's in-between polygon could not be closed and ``strict`` was asked for."""
+
+
+class BlendTrack:
+    """The in-between motif for each t: one core Blender per curve of the motif network.
+
+    Parameters
+    ----------
+    source_curves, target_curves : sequence of ndarray
+        The motif networks at t = 0 and t = 1 (matched curve by curve, as
+        :func:`tiler.animate.motifs.motif_pair` returns them).
+    method : {"angle", "curvature"}
+        Algorithm 1 (lengths + exterior angles) or Algorithm 2 (lengths + geodesic curvature).
+    strict : bool
+        Raise :class:`BlendFailure` naming t when a frame cannot be closed, instead of holding the
+        last closed motif.
+    warn : callable, optional
+        Called with a message for each frame that could not be closed (default: ``warnings.warn``).
+
+    Notes
+    -----
+    Each Blender keeps its last solution as the starting point of the next solve, so frames are
+    solved in timeline order. Motifs are cached by t (a ping-pong loop visits every t twice), which
+    keeps the result independent of whether a t was solved or looked up.
+    """
+
+    def __init__(
+        self,
+        source_curves: Sequence[np.ndarray],
+        target_curves: Sequence[np.ndarray],
+        method: str = "angle",
+        *,
+        strict: bool = False,
+        warn: Callable[[str], None] | None = None,
+        cache_size: int = 4096,
+    ) -> None:
+        import core
+
+        if len(source_curves) != len(target_curves):
+            raise ValueError(
+                f"source and target motifs have different numbers of curves "
+                f"({len(source_curves)} and {len(target_curves)})"
+            )
+        if not source_curves:
+            raise ValueError("the motif has no curves")
+        self.method = method
+        self.strict = strict
+        self._warn = warn or (lambda msg: warnings.warn(msg, RuntimeWarning, stacklevel=3))
+        self._blend_error = core.BlendError
+        self._blenders = [core.Blender(s, t, method=method) for s, t in zip(source_curves, target_curves)]
+        self._cache: dict[float, list[np.ndarray]] = {}
+        self._cache_size = cache_size
+        self._last: list[np.ndarray] | None = None
+        #: t of every frame that could not be closed (and showed the last closed motif instead).
+        self.failures: list[float] = []
+
+    def at(self, t: float) -> list[np.ndarray]:
+        """Vertices (complex arrays) of every curve of the motif at ``t``."""
+        t = float(t)
+        key = round(t, 12)
+        cached = self._cache.get(key)
+        if cached is not None:
+            self._last = cached
+            return cached
+        try:
+            motif = [np.asarray(b.at(t).vertices) for b in self._blenders]
+        except self._blend_error as exc:
+            if self.strict:
+                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({exc})") from exc
+            self.failures.append(t)
+            if self._last is None:
+                raise BlendFailure(
+                    f"the in-between motif at t = {t:.6g} cannot be closed and no earlier frame was ({exc})"
+                ) from exc
+            self._warn(f"t = {t:.4f}: the in-between motif cannot be closed ({exc}); holding the last closed motif")
+            return self._last
+        if len(self._cache) < self._cache_size:
+            self._cache[key] = motif
+        self._last = motif
+        return motif
+
+    def summary(self, total: int | None = None) -> str | None:
+        """One line counting the frames that could not be closed, or None if every frame closed."""
+        if not self.failures:
+            return None
+        distinct = sorted({round(t, 9) for t in self.failures})
+        shown = ", ".join(f"{t:.3f}" for t in distinct[:5]) + (", …" if len(distinct) > 5 else "")
+        of = f" of {total}" if total is not None else ""
+        return (
+            f"{len(self.failures)}{of} frames could not be closed (t = {shown}); "
+            f"they show the last closed motif (use --strict to stop instead)"
+        )

@@ -1,0 +1,101 @@
+"""``tiler bench``: speed benchmarks, printed as tables or ``--json``.
+
+The measuring lives in :mod:`tiler.bench` (plain functions with keyword arguments, importable
+without argparse); this module only parses the options and prints the result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import importlib.util
+import json
+from collections.abc import Callable
+from typing import Any
+
+from tiler.cli.options import add_json_option, add_size_option
+
+
+def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
+    parser.add_argument("--full", action="store_true", help="also time SLSQP at n = 353 (minutes)")
+    parser.add_argument("--repeat", type=int, default=7, metavar="R", help="timed repetitions per point (default: 7)")
+    return lambda args: {"repeat": args.repeat, "full": args.full}
+
+
+def _tiles(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
+    parser.add_argument("--repeat", type=int, default=7, metavar="N", help="runs per row below 10^6 tiles; the median is reported (default: 7; 3 at 10^6)")
+    return lambda args: {"repeat": args.repeat}
+
+
+def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
+    parser.add_argument("--frames", type=int, default=30, metavar="N", help="frames timed per row; the median is reported (default: 30)")
+    parser.add_argument("--no-baseline", action="store_true", help="skip hypertiling's matplotlib plots (they take ~10-30 s)")
+    add_size_option(parser)
+
+    def kwargs(args: argparse.Namespace) -> dict[str, Any]:
+        out: dict[str, Any] = {"frames": args.frames, "baseline": not args.no_baseline}
+        if args.size:
+            out["size"] = tuple(args.size)
+        return out
+
+    return kwargs
+
+
+def _video(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
+    parser.add_argument("--repeat", type=int, default=3, metavar="N", help="runs per row; the median is reported (default: 3)")
+    parser.add_argument("--window-frames", type=int, default=60, metavar="N", help="frames drawn for the window row (default: 60)")
+    return lambda args: {"repeat": args.repeat, "window_frames": args.window_frames}
+
+
+#: name: (help, examples, option adder returning the measure() keyword arguments)
+BENCHMARKS: dict[str, tuple[str, str, Callable[[argparse.ArgumentParser], Callable[[argparse.Namespace], dict[str, Any]]]]] = {
+    "core": ("closing solver: time per blend, SLSQP ratio, convergence",
+             "tiler bench core\n  tiler bench core --json --repeat 3", _core),
+    "tiles": ("{p,q} tile generation speed, side by side with hypertiling",
+              "tiler bench tiles\n  tiler bench tiles --json --repeat 3", _tiles),
+    "render": ("renderer frames per second at 1024², side by side with hypertiling's matplotlib plots",
+               "tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --size 1920x1080 --no-baseline   (the GPU figure)",
+               _render),
+    "video": ("the default 4 s / 30 fps / 1280x720 render and the window's frame time",
+              "tiler bench video\n  tiler bench video --json --repeat 1", _video),
+}
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    parser = sub.add_parser(
+        "bench",
+        help="run a benchmark (core solver, tile generation, rendering, video)",
+        description="Speed benchmarks: medians over repeated runs, with a baseline measured in the same run.",
+    )
+    bench_sub = parser.add_subparsers(dest="benchmark", metavar="BENCHMARK")
+    for name, (help_text, examples, add_options) in BENCHMARKS.items():
+        module = f"tiler.bench.{name}"
+        description = (importlib.util.find_spec(module) and _first_paragraph(module)) or help_text
+        p = bench_sub.add_parser(name, help=help_text, description=description,
+                                 epilog=f"example:\n  {examples}", formatter_class=argparse.RawDescriptionHelpFormatter)
+        kwargs = add_options(p)
+        add_json_option(p)
+        p.set_defaults(func=_runner(module, kwargs))
+    parser.set_defaults(func=lambda args: parser.print_help() or 2)
+
+
+def _first_paragraph(module: str) -> str:
+    # the module docstring without importing the module (it may pull in numpy, GL, ...)
+    import ast
+
+    spec = importlib.util.find_spec(module)
+    if spec is None or spec.origin is None:
+        return ""
+    with open(spec.origin, encoding="utf-8") as f:
+        doc = ast.get_docstring(ast.parse(f.read())) or ""
+    return doc.split("\n\n")[0]
+
+
+def _runner(module: str, kwargs: Callable[[argparse.Namespace], dict[str, Any]]) -> Callable[[argparse.Namespace], int]:
+    def run(args: argparse.Namespace) -> int:
+        bench = importlib.import_module(module)
+        result = bench.measure(**kwargs(args))
+        print(json.dumps(result, indent=2) if args.json else bench.report(result), end="" if not args.json else "\n")
+        return 0
+
+    return run
