@@ -8,7 +8,7 @@ criterion below is a sum of squares whose cross term is a cyclic cross-correlati
 shifts cost one FFT, O(n log n):
 
 - ``"position"`` (default): ``D(s) = Σ_k |ŵ⁰_k − ŵ¹_{k+s}|²`` where ``ŵ`` is the curve moved by
-  the isometry taking its hyperboloid centroid (:func:`core.network.centroid`) to 0. Matching
+  the isometry taking its hyperboloid centroid (:func:`core.disc.centroid`) to 0. Matching
   points by where they lie around their centre keeps the in-betweens from spinning: the blend
   interpolates the start vertex and start direction, so a start vertex on the "same side" of both
   curves is what a viewer expects; centring takes out where each curve sits (one may be out near
@@ -76,10 +76,8 @@ def counterclockwise(curve: ArrayLike) -> Complex:
 
 
 def _invariants(z: Complex) -> tuple[Real, Real, Real]:
-    try:
-        from core import invariants  # the solver's definition, so both modules agree on δ's sign
-    except ImportError:  # solver not exported yet
-        from core.polygon import invariants
+    from core.polygon import invariants  # the solver's definition, so both modules agree on δ's sign
+
     d, delta, kappa = invariants(z)
     return np.asarray(d), np.asarray(delta), np.asarray(kappa)
 
@@ -100,8 +98,7 @@ def turning_function(curve: ArrayLike) -> Real:
 
 def centred(curve: ArrayLike) -> Complex:
     """The curve moved by the isometry ``w ↦ (w − c)/(1 − conj(c) w)`` taking its centroid c to 0."""
-    from core.disc import to_origin
-    from core.network import centroid
+    from core.disc import centroid, to_origin
 
     z = np.asarray(curve, dtype=np.complex128)
     return to_origin(z, centroid(z))

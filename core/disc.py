@@ -32,6 +32,7 @@ __all__ = [
     "rotation_matrix",
     "translation_matrix",
     "to_origin",
+    "centroid",
 ]
 
 Complex = NDArray[np.complex128]
@@ -216,7 +217,7 @@ def involution(z: ArrayLike) -> Complex:
     """The paper's ``A_z = (1/√(1 − |z|²)) [[−i, i z], [−i conj z, i]]``.
 
     It acts as ``w ↦ (z − w)/(1 − conj(z) w)``: an involution swapping 0 and ``z``.
-    Its derivative at 0 is ``−(1 − |z|²)``, real and negative (MATH.md).
+    Its derivative at 0 is ``−(1 − |z|²)``, real and negative (docs/maths.md §2).
     """
     z = np.asarray(z, dtype=np.complex128)
     s = 1.0 / np.sqrt(one_minus_abs2(z))
@@ -233,3 +234,22 @@ def translation_matrix(d: ArrayLike) -> Complex:
     """``L(d) = [[cosh(d/2), sinh(d/2)], [sinh(d/2), cosh(d/2)]]``: translation by hyperbolic distance d along the real axis."""
     d = np.asarray(d, dtype=np.float64)
     return _su11(np.cosh(0.5 * d) + 0j, np.sinh(0.5 * d) + 0j)
+
+
+def centroid(curve: ArrayLike) -> complex:
+    """Hyperboloid centroid of a curve's vertices, as a point of the 
+
+    Each vertex z maps to ``(1 + |z|², 2 Re z, 2 Im z) / (1 − |z|²)`` on the hyperboloid; the mean
+    vector is timelike and is scaled back onto it, then mapped to the  The sum is formed with
+    the curve moved so that its first vertex is at 0 (and the result moved back): near the
+    boundary the raw coordinates are ~1/(1 − |z|) and their difference would cancel.
+    """
+    z = np.asarray(curve, dtype=np.complex128)
+    base = z[0]
+    w = to_origin(z, base)
+    den = one_minus_abs2(w)
+    x0 = np.mean((1.0 + np.abs(w) ** 2) / den)
+    xv = np.mean(2.0 * w / den)
+    norm = np.sqrt((x0 - abs(xv)) * (x0 + abs(xv)))
+    c = (xv / norm) / (1.0 + x0 / norm)
+    return complex(mobius(translation(base), c))

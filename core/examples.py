@@ -61,7 +61,7 @@ def ellipse(n: int, a: float = 0.6, b: float = 0.35, center: complex = 0j) -> Co
     return sample_by_arc_length(a * np.cos(phi) + 1j * b * np.sin(phi) + center, n)
 
 
-#: Benchmark pairs: a smooth one and a sharp one (MATH.md's hard case for Alg. 2).
+#: Benchmark pairs: a smooth one and a sharp one (docs/maths.md §5: the hard case for Alg. 2).
 PAIRS = {
     "ellipse-blob": (ellipse, blob),
     "star-heart": (star, heart),

@@ -20,33 +20,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from core.correspond import correspond
+from core.disc import centroid
 
 __all__ = ["blend_network", "pair_curves", "centroid", "PAIRINGS"]
 
 Complex = NDArray[np.complex128]
 
 PAIRINGS = ("order", "nearest")
-
-
-def centroid(curve: ArrayLike) -> complex:
-    """Hyperboloid centroid of a curve's vertices, as a point of the disc.
-
-    Each vertex z maps to ``(1 + |z|², 2 Re z, 2 Im z) / (1 − |z|²)`` on the hyperboloid; the mean
-    vector is timelike and is scaled back onto it, then mapped to the disc. The sum is formed with
-    the curve moved so that its first vertex is at 0 (and the result moved back): near the
-    boundary the raw coordinates are ~1/(1 − |z|) and their difference would cancel.
-    """
-    from core import disc
-
-    z = np.asarray(curve, dtype=np.complex128)
-    base = z[0]
-    w = disc.to_origin(z, base)
-    den = disc.one_minus_abs2(w)
-    x0 = np.mean((1.0 + np.abs(w) ** 2) / den)
-    xv = np.mean(2.0 * w / den)
-    norm = np.sqrt((x0 - abs(xv)) * (x0 + abs(xv)))
-    c = (xv / norm) / (1.0 + x0 / norm)
-    return complex(disc.mobius(disc.translation(base), c))
 
 
 def pair_curves(sources: Sequence[ArrayLike], targets: Sequence[ArrayLike], pairing: str = "order") -> list[tuple[int, int]]:

@@ -2,15 +2,21 @@
 ``#if defined VERTEX_SHADER … #elif defined FRAGMENT_SHADER``), shipped as package data.
 
 Load them with :func:`source`, which reads through :mod:`importlib.resources` (so both a
-regular and an editable install find them) and caches the text.
+regular and an editable install find them) and caches the text. Code shared by several
+programs lives in ``shaders/lib/`` and is pulled in by a line ``#include "NAME.glsl"``, which
+:func:`stage_sources` expands between ``#line`` directives, so a driver's error messages keep
+pointing at the right line of the right file (source string 0 is the program, 1 the include).
 """
 
 from __future__ import annotations
 
+import re
 from functools import lru_cache
 from importlib import resources
 
-__all__ = ["source", "stage_sources", "available"]
+__all__ = ["source", "stage_sources", "available", "library"]
+
+_INCLUDE = re.compile(r'^\s*#include\s+"([A-Za-z0-9_.-]+)"\s*$')
 
 
 def available() -> list[str]:
@@ -38,13 +44,37 @@ def source(name: str) -> str:
 
 
 @lru_cache(maxsize=None)
+def library(name: str) -> str:
+    """Text of the shared file ``shaders/lib/<name>`` (``name`` with its ``.glsl``)."""
+    entry = resources.files(__name__).joinpath("lib", name)
+    if not entry.is_file():
+        raise FileNotFoundError(f"no shader include {name!r} in shaders/lib")
+    return entry.read_text(encoding="utf-8")
+
+
+def _expand(text: str) -> str:
+    """Replace each ``#include "NAME"`` line of ``text`` (a program after its first line) by
+    ``shaders/lib/NAME``, with ``#line`` directives that keep the line numbers right."""
+    out = []
+    for number, line in enumerate(text.split("\n"), start=2):  # text starts at line 2, after #version
+        match = _INCLUDE.match(line)
+        if match is None:
+            out.append(line)
+            continue
+        out += ["#line 1 1", library(match.group(1)).rstrip("\n"), f"#line {number + 1} 0"]
+    return "\n".join(out)
+
+
+@lru_cache(maxsize=None)
 def stage_sources(name: str, stages: tuple[str, ...] = ("VERTEX_SHADER", "FRAGMENT_SHADER")) -> dict[str, str]:
     """Split a one-file program into per-stage sources by inserting ``#define <STAGE>`` after ``#version``.
 
-    Returns a mapping from stage name (e.g. ``"VERTEX_SHADER"``) to its complete source.
+    Returns a mapping from stage name (e.g. ``"VERTEX_SHADER"``) to its complete source, with
+    includes expanded and a ``#line 2`` after the define, so line numbers are the file's.
     """
     text = source(name)
     head, sep, rest = text.partition("\n")
     if not head.lstrip().startswith("#version"):
         raise ValueError(f"shader {name!r} must start with a #version line")
-    return {stage: f"{head}\n#define {stage} 1\n{rest}" for stage in stages}
+    rest = _expand(rest)
+    return {stage: f"{head}\n#define {stage} 1\n#line 2 0\n{rest}" for stage in stages}

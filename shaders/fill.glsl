@@ -19,10 +19,7 @@ in vec2 in_flags;    // per instance: x = 1 for a reflected copy, y = colour ind
 
 flat out vec4 v_color;
 
-vec2 cmul(vec2 a, vec2 b) { return vec2(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
-vec2 cconj(vec2 a) { return vec2(a.x, -a.y); }
-vec2 cdiv(vec2 a, vec2 b) { return vec2(a.x * b.x + a.y * b.y, a.y * b.x - a.x * b.y) / dot(b, b); }
-vec2 mobius(vec2 a, vec2 b, vec2 z) { return cdiv(cmul(a, z) + b, cmul(cconj(b), z) + cconj(a)); }
+#include "complex.glsl"
 
 void main() {
     vec2 a = in_ab.xy, b = in_ab.zw;

@@ -36,10 +36,7 @@ out float v_half;     // half the drawn width, pixels
 out float v_alpha;    // fade of sub-pixel widths
 flat out vec4 v_color;
 
-vec2 cmul(vec2 a, vec2 b) { return vec2(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
-vec2 cconj(vec2 a) { return vec2(a.x, -a.y); }
-vec2 cdiv(vec2 a, vec2 b) { return vec2(a.x * b.x + a.y * b.y, a.y * b.x - a.x * b.y) / dot(b, b); }
-vec2 mobius(vec2 a, vec2 b, vec2 z) { return cdiv(cmul(a, z) + b, cmul(cconj(b), z) + cconj(a)); }
+#include "complex.glsl"
 
 vec2 unit(vec2 v, vec2 fallback) {
     float len = length(v);

@@ -1,4 +1,4 @@
-"""A regular (non-editable) install finds the GLSL programs and the shape data as package data."""
+"""A wheel installs and runs outside the tree, with the GLSL programs and shape data as package data."""
 
 from __future__ import annotations
 
@@ -6,10 +6,12 @@ import json
 import os
 import shutil
 import subprocess
+import sys
 import textwrap
 import venv
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
@@ -24,29 +26,54 @@ PROBE = textwrap.dedent(
         "programs": {name: shaders.source(name) for name in shaders.available()},
         "core_dir": str(core_dir),
         "svg_data": sorted(p.name for p in (core_dir / "data").glob("*.svg")),
+        "version": __import__("tiler").__version__,
     }))
     """
 )
 
 
 @pytest.mark.slow
-def test_non_editable_install_ships_shaders(tmp_path: Path) -> None:
-    # install from a copy of the sources, so the build leaves no build/ or egg-info in the checkout
+def test_wheel_installs_and_runs_from_outside_the_tree(tmp_path: Path) -> None:
+    # As a user installing a release would: build a wheel from a copy of the sources (so the build
+    # leaves nothing in the checkout), install it with its dependencies into a fresh venv, and run
+    # the command line from a folder that is not the source tree.
     src = tmp_path / "src"
-    shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(".git", ".ci", "build", "*.egg-info", "__pycache__", "docs", "tests"))
+    shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(".git", ".ci", "build", "dist", "*.egg-info", "__pycache__", "docs", "tests", ".venv", "venv"))
+    dist = tmp_path / "dist"
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--disable-pip-version-check", "-w", str(dist), str(src)],
+        check=True, cwd=tmp_path, timeout=300,
+    )
+    (wheel,) = dist.glob("hyperblend_tiler-*.whl")
+    shutil.rmtree(src)  # nothing may come from the sources any more
     env_dir = tmp_path / "venv"
     venv.EnvBuilder(with_pip=True).create(env_dir)
-    python = env_dir / ("Scripts" if os.name == "nt" else "bin") / "python"
-    # --no-deps: only the project's own files matter here; the build backend comes from PyPI
-    subprocess.run(
-        [str(python), "-m", "pip", "install", "-q", "--no-deps", "--disable-pip-version-check", str(src)],
-        check=True,
-        cwd=tmp_path,
-        timeout=300,
-    )
-    out = subprocess.run([str(python), "-c", PROBE], check=True, cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    bindir = env_dir / ("Scripts" if os.name == "nt" else "bin")
+    python = bindir / "python"
+    subprocess.run([str(python), "-m", "pip", "install", "-q", "--disable-pip-version-check", str(wheel)],
+                   check=True, cwd=tmp_path, timeout=600)
+    work = tmp_path / "elsewhere"
+    work.mkdir()
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env["PATH"] = f"{bindir}{os.pathsep}{env.get('PATH', '')}"
+
+    def tiler(*args: str) -> str:
+        proc = subprocess.run([str(bindir / "tiler"), *args], cwd=work, env=env, capture_output=True, text=True, timeout=300)
+        assert proc.returncode == 0, (args, proc.stderr)
+        return proc.stdout
+
+    assert "demo" in tiler("--help") and "bench" in tiler("--help")
+    assert "bat" in tiler("shapes") and "butterfly" in tiler("shapes")
+    assert "render" in tiler("bench", "--help")
+    tiler("still", "--size", "256x256", "--out", "s.png")
+    import imageio.v3 as iio
+
+    image = iio.imread(work / "s.png")
+    assert image.shape[:2] == (256, 256)
+    assert len(np.unique(image.reshape(-1, image.shape[-1]), axis=0)) > 3  # a picture, not a blank
+    out = subprocess.run([str(python), "-c", PROBE], check=True, cwd=work, env=env, capture_output=True, text=True, timeout=60)
     info = json.loads(out.stdout)
-    # imported from the venv, not from the checkout
+    # imported from the venv, not from a checkout
     assert Path(info["shaders_file"]).resolve().is_relative_to(env_dir.resolve())
     assert Path(info["core_dir"]).resolve().is_relative_to(env_dir.resolve())
     repo_programs = sorted(p.stem for p in (REPO / "shaders").glob("*.glsl"))
@@ -55,6 +82,13 @@ def test_non_editable_install_ships_shaders(tmp_path: Path) -> None:
         assert text == (REPO / "shaders" / f"{name}.glsl").read_text(encoding="utf-8")
         assert text.lstrip().startswith("#version"), name
     assert info["svg_data"] == sorted(p.name for p in (REPO / "core" / "data").glob("*.svg"))
+    assert info["version"] == _project_version()
+
+
+def _project_version() -> str:
+    import tomllib
+
+    return tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))["project"]["version"]
 
 
 def test_shader_loader_reads_package_files() -> None:
@@ -71,3 +105,30 @@ def test_shader_loader_reads_package_files() -> None:
         assert shaders.source(name) is shaders.source(name)  # cached
     with pytest.raises(FileNotFoundError, match="no shader program"):
         shaders.source("does-not-exist")
+
+
+def test_includes_keep_driver_line_numbers() -> None:
+    # Follow GLSL's #line rule (the line after '#line N S' is line N of source string S) through
+    # each expanded stage: every line must be the line of the file it is attributed to.
+    import shaders
+
+    for name in shaders.available():
+        files = {0: (REPO / "shaders" / f"{name}.glsl").read_text(encoding="utf-8").split("\n")}
+        text = files[0]
+        included = [line.split('"')[1] for line in text if line.strip().startswith("#include")]
+        for inc in included:
+            files[1] = (REPO / "shaders" / "lib" / inc).read_text(encoding="utf-8").split("\n")
+        for stage, src in shaders.stage_sources(name).items():
+            string, number = 0, 1
+            assert "#include" not in src
+            for line in src.split("\n"):
+                if line.startswith("#line"):
+                    _, n, s = line.split()
+                    string, number = int(s), int(n)
+                    continue
+                if not line.startswith(f"#define {stage}"):
+                    assert files[string][number - 1] == line, (name, stage, string, number)
+                number += 1
+    assert "cmul" in shaders.library("complex.glsl")
+    with pytest.raises(FileNotFoundError, match="no shader include"):
+        shaders.library("missing.glsl")

@@ -132,3 +132,28 @@ def test_facade_names_resolve_and_are_listed(name: str) -> None:
 
     assert name in tiler.__all__
     assert getattr(tiler, name) is not None
+
+
+def test_core_modules_import_no_cycle() -> None:
+    # every import counts, lazy ones too: a cycle hidden inside a function is still a cycle
+    graph = {}
+    for path in (REPO / "core").rglob("*.py"):
+        me = module_name(path)
+        graph[me] = {name for _, name in imports(path) if name.startswith("core.") and name != me}
+    graph = {m: {n for n in deps if n in graph} for m, deps in graph.items()}
+
+    def reach(start: str) -> set[str]:
+        seen, todo = set(), [start]
+        while todo:
+            for n in graph[todo.pop()]:
+                if n not in seen:
+                    seen.add(n)
+                    todo.append(n)
+        return seen
+
+    # core/__init__ imports everything, and modules may import core.X through it: leave it out
+    graph.pop("core", None)
+    for deps in graph.values():
+        deps.discard("core")
+    cycles = sorted(m for m in graph if m in reach(m))
+    assert cycles == [], f"import cycle through {cycles}"

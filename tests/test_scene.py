@@ -115,7 +115,8 @@ def test_bad_flag_value_is_reported():
 
 
 def test_make_style_builds_the_renderers_style():
-    style_mod = pytest.importorskip("tiler.render.style")
+    from tiler.render import style as style_mod
+
     style = _scene().make_style()
     assert isinstance(style, style_mod.Style)
     assert style.line_width == 3.0

@@ -154,9 +154,8 @@ class _FlakyBlender:
 
 @pytest.fixture
 def flaky(monkeypatch):
-    core = pytest.importorskip("core")
-    if not hasattr(core, "BlendError"):
-        pytest.skip("core.BlendError not available yet")
+    import core
+
     fail_at = {0.3, 0.4}
     monkeypatch.setattr(core, "Blender", lambda s, t, method="angle": _FlakyBlender(s, t, method, fail_at))
     src = [np.array([0.1, 0.1j, -0.1]), np.array([0.2, 0.2j, -0.2])]
@@ -200,9 +199,7 @@ def test_cache_returns_the_same_motif_without_solving_again(flaky):
 
 
 def _real_pair(n=64):
-    core = pytest.importorskip("core")
-    if not hasattr(core, "Blender"):
-        pytest.skip("core.Blender not available yet")
+
     from tiler.animate.motifs import motif_pair
 
     return motif_pair("bat", "butterfly", n=n, p=7, q=3, symmetry="tile")

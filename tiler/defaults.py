@@ -11,7 +11,7 @@ from typing import Any
 from core.fit import SYMMETRIES
 from core.validate import METHODS
 
-__all__ = ["DEFAULTS", "METHODS", "SYMMETRIES", "VIDEO_SIZE", "STILL_SIZE", "MAX_SIDE", "parse_size"]
+__all__ = ["DEFAULTS", "METHODS", "SYMMETRIES", "VIDEO_SIZE", "STILL_SIZE", "MAX_SIDE", "parse_size", "split_size"]
 
 #: Built-in defaults, used where neither a flag nor a scene file gives a value.
 DEFAULTS: dict[str, Any] = {
@@ -34,12 +34,18 @@ STILL_SIZE = (1024, 1024)
 MAX_SIDE = 16384
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """Parse ``WxH`` (e.g. ``1280x720``) into ``(width, height)``; ValueError if malformed or out of range."""
+def split_size(text: str) -> tuple[int, int]:
+    """Split ``WxH`` (e.g. ``1280x720``) into two ints, without a range check; ValueError if malformed."""
     try:
         w, h = (int(part) for part in str(text).lower().split("x"))
     except ValueError:
         raise ValueError(f"size must look like 1280x720, got {text!r}") from None
+    return w, h
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """Parse ``WxH`` (e.g. ``1280x720``) into ``(width, height)``; ValueError if malformed or out of range."""
+    w, h = split_size(text)
     if w <= 0 or h <= 0 or w > MAX_SIDE or h > MAX_SIDE:
         raise ValueError(f"size {text!r} out of range (1..{MAX_SIDE} per side)")
     return w, h

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
-from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES
+from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
 from tiler.animate.camera import Keyframe, ViewPath
 from tiler.animate.clock import Timeline
@@ -245,7 +245,7 @@ def _parse_size(value: Any, where: str) -> tuple[int, int]:
         w, h = value
     elif isinstance(value, str):
         try:
-            w, h = (int(part) for part in value.lower().split("x"))
+            w, h = split_size(value)
         except ValueError:
             raise ValueError(f"{where} must look like \"1280x720\", got {value!r}") from None
     else:

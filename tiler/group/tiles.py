@@ -26,7 +26,7 @@ from tiler.group.rings import nearest_k as _nearest_k
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
 
-SYMMETRIES = ("tile", "rotation", "kaleidoscope")
+from core.fit import SYMMETRIES  # noqa: E402  (re-exported: the placements core fits motifs into)
 
 #: Refuse requests whose tiles would lie where float64 can no longer tell centres apart.
 MAX_RADIUS = 30.0
