@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tiler.atomic import atomic_path
+from tiler.defaults import METHODS
 
 __all__ = ["ramp", "frames_png", "diagnostics_png", "curvature_series"]
 
@@ -119,7 +120,7 @@ def diagnostics_png(
     ax0, ax1 = fig.subplots(1, 2)
     k1 = np.concatenate([curvature_profile(z) for z in targets])
     ax0.plot(k1, color="k", lw=1.4, label="target")
-    for method in ("angle", "curvature"):
+    for method in METHODS:
         blenders = [Blender(s, g, method=method) for s, g in zip(sources, targets)]
         try:
             km = np.concatenate([curvature_profile(b.at(t_mid).vertices) for b in blenders])

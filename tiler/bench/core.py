@@ -11,12 +11,10 @@ time is then a lower bound.
 
 from __future__ import annotations
 
-import contextlib
-import io
 import time
 
 from core.validate import METHODS
-from tiler.bench.timing import time_calls
+from tiler.bench.timing import printed, time_calls
 
 SIZES = (353, 529, 2000, 10000)
 REFERENCE_SIZES = (101,)
@@ -109,10 +107,7 @@ def measure(*, repeat: int = 7, full: bool = False) -> dict:
 
 def report(result: dict) -> str:
     """The tables of a :func:`measure` result, as text."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        _print_tables(result)
-    return out.getvalue()
+    return printed(_print_tables, result)
 
 
 def _print_tables(result: dict) -> None:

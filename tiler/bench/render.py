@@ -22,7 +22,7 @@ import math
 import os
 import time
 
-from tiler.bench.timing import time_calls
+from tiler.bench.timing import printed, time_calls
 
 TILINGS = ((7, 3), (6, 4))
 SIZE = (1024, 1024)
@@ -131,10 +131,7 @@ def _cell(row: dict, name: str) -> str:
 
 def report(res: dict) -> str:
     """The table of a :func:`measure` result, as text."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        _print_table(res)
-    return out.getvalue()
+    return printed(_print_table, res)
 
 
 def _print_table(res: dict) -> None:

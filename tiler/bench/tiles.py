@@ -27,7 +27,7 @@ import statistics
 import subprocess
 import sys
 
-from tiler.bench.timing import time_calls
+from tiler.bench.timing import printed, time_calls
 
 TILINGS = ((7, 3), (6, 4), (5, 4), (3, 7))
 SIZES = (10**3, 10**4, 10**5, 10**6)
@@ -165,10 +165,7 @@ def _fmt_s(t: float) -> str:
 
 def report(res: dict) -> str:
     """The table of a :func:`measure` result, as text."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        _print_table(res)
-    return out.getvalue()
+    return printed(_print_table, res)
 
 
 def _print_table(res: dict) -> None:

@@ -1,7 +1,10 @@
-"""Repeated wall-clock timing shared by every benchmark: medians, not single runs (the machine is noisy)."""
+"""What every benchmark shares: repeated wall-clock timing (medians, not single runs: the machine is
+noisy) and turning a table printer into text."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import statistics
 import time
 from dataclasses import dataclass
@@ -37,3 +40,11 @@ def time_calls(fn: Callable[[], Any], repeat: int, *, warmup: int = 0) -> Timing
         result = fn()
         seconds.append(time.perf_counter() - start)
     return Timing(seconds, result)
+
+
+def printed(print_table: Callable[[Any], None], result: Any) -> str:
+    """What ``print_table(result)`` prints, as text (the benchmarks' ``report`` functions)."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        print_table(result)
+    return out.getvalue()

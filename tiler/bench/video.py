@@ -14,8 +14,6 @@ Rows (medians over ``--repeat`` runs, all in this process except the window):
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import os
 import shutil
@@ -25,7 +23,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from tiler.bench.timing import time_calls
+from tiler.bench.timing import printed, time_calls
 
 TARGET_SECONDS = 10.0
 
@@ -122,10 +120,7 @@ def _window_frame_time(frames: int, tmp: Path) -> dict:
 
 def report(results: dict) -> str:
     """The table of a :func:`measure` result, as text."""
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        _print_table(results)
-    return out.getvalue()
+    return printed(_print_table, results)
 
 
 def _print_table(results: dict) -> None:
