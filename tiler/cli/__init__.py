@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from typing import Sequence
+from typing import NoReturn, Sequence
 
 from tiler import __version__
 from tiler.cli.errors import CliError
@@ -25,9 +25,20 @@ from tiler.cli.errors import CliError
 COMMANDS = ("demo", "still", "render", "window", "blend", "shapes", "bench")
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (``tiler still: error: ...``), exit code 2.
+
+    argparse prints its usage block before the message; the README promises one line per error,
+    and ``tiler COMMAND --help`` still shows the usage.
+    """
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Build the full ``tiler`` argument parser."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="tiler",
         description=(
             "Blend hyperbolic closed curves (Ikemakhen & Ahanchaou, SGP 2021) and animate "
@@ -37,7 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tiler {__version__}")
     parser.add_argument("--debug", action="store_true", help="show full tracebacks on errors")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     for name in COMMANDS:
         importlib.import_module(f"tiler.cli.commands.{name}").register(sub)
     return parser
@@ -62,6 +73,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.debug:
             raise
         print(f"tiler: error: {exc}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        if args.debug:
+            raise
+        print("tiler: error: out of memory: ask for less work (a smaller --size, --n, --frames or "
+              "--duration, or smaller p and q)", file=sys.stderr)
         return 2
     except SystemError as exc:
         if not _interrupted(exc):

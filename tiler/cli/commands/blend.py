@@ -103,6 +103,12 @@ def run(args: argparse.Namespace) -> int:
     check_output_file(out, FORMATS, what="--out")
     if args.plot is not None:
         check_output_file(args.plot, (".png",), what="--plot")
+    from tiler.collisions import check_distinct, check_replaceable
+
+    check_distinct([("--out", out), ("--plot", args.plot)], [("--source", args.source), ("--target", args.target)])
+    check_replaceable(out, what="--out")
+    if args.plot is not None:
+        check_replaceable(args.plot, what="--plot")
     if args.frames < 1:
         raise CliError(f"--frames must be >= 1, got {args.frames}")
     n = DEFAULTS["n"] if args.n is None else args.n

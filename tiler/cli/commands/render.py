@@ -48,6 +48,9 @@ def run(args: argparse.Namespace) -> int:
     from tiler.animate.export import render_video
 
     scene = scene_from_args(args)
+    from tiler.collisions import check_distinct
+
+    check_distinct([("--out", args.out)], [("--source", scene.source), ("--target", scene.target), ("--scene", args.scene)])
     report = render_video(scene, args.out, strict=args.strict)
     if report.summary:
         print(f"tiler: warning: {report.summary}", file=sys.stderr)

@@ -56,6 +56,10 @@ def run(args: argparse.Namespace) -> int:
     path = check_output_file(args.out, (".png", ".svg"), what="--out")
     kind = path.suffix.lower().lstrip(".")
     scene = scene_from_args(args)
+    from tiler.collisions import check_distinct, check_replaceable
+
+    check_distinct([("--out", args.out)], [("--source", scene.source), ("--target", scene.target), ("--scene", args.scene)])
+    check_replaceable(args.out, what="--out")
     size = tuple(scene.size or STILL_SIZE)
     anim = Animation(scene, size, strict=True)
     style = anim.style or Style()
