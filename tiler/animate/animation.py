@@ -101,13 +101,24 @@ class Animation:
         if tiles is None:
             if len(self._tiles_cache) > 64:
                 self._tiles_cache.clear()
-            tiles = make_tiles(
-                self.scene.p,
-                self.scene.q,
-                min_size=tile_min_size(self.size),
-                view=view,
-                symmetry=self.scene.symmetry,
-            )
+            from tiler.group.rings import MAX_GENERATED, TooManyTiles
+
+            try:
+                tiles = make_tiles(
+                    self.scene.p,
+                    self.scene.q,
+                    min_size=tile_min_size(self.size),
+                    view=view,
+                    symmetry=self.scene.symmetry,
+                )
+            except TooManyTiles as exc:
+                # tiles are generated down to one pixel: the image size is the knob users have
+                w, h = self.size
+                raise TooManyTiles(
+                    f"{{{self.scene.p},{self.scene.q}}} at {w}x{h} needs more tiles than the "
+                    f"{MAX_GENERATED:,} drawn at most (tiles are drawn down to one pixel); "
+                    "choose a smaller image size (--size, scene key size) or other p and q"
+                ) from exc
             self._tiles_cache[key] = tiles
         return tiles
 

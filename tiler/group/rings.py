@@ -42,6 +42,14 @@ __all__ = ["Generators", "generators", "Ring", "Program", "program"]
 MAX_GENERATED = 30_000_000
 
 
+class TooManyTiles(ValueError):
+    """A request for more than :data:`MAX_GENERATED` tiles, refused before they are built.
+
+    A ValueError, so callers that report bad input keep working; front ends (the animation, the
+    command line) catch this one to name their own knob (an image size) instead of the library's.
+    """
+
+
 @dataclass(frozen=True)
 class Generators:
     """Fixed matrices of the {p,q} group (as ``(a, b)`` pairs) and their images in the colouring quotient.
@@ -256,7 +264,7 @@ class Program:
         ends = np.cumsum(per)
         m = int(ends[-1])
         if self.totals[-1] + p * m > MAX_GENERATED:
-            raise ValueError(
+            raise TooManyTiles(
                 f"this request would generate more than {MAX_GENERATED:,} tiles; ask for fewer "
                 "(a smaller max_tiles or radius, or a larger min_size)"
             )

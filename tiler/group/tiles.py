@@ -21,7 +21,7 @@ import numpy as np
 from core.disc import compose_rows, mobius_rows
 from tiler.group.coloring import quotient
 from tiler.group.coloring import mod_mul
-from tiler.group.rings import MAX_GENERATED, generators, program
+from tiler.group.rings import MAX_GENERATED, TooManyTiles, generators, program
 from tiler.group.rings import nearest_k as _nearest_k
 
 __all__ = ["Tiles", "tiles", "SYMMETRIES", "generators", "locate"]
@@ -167,6 +167,24 @@ def _dist_to(c: complex, z: np.ndarray) -> np.ndarray:
     num = np.abs(z - c)
     den = np.sqrt((1 - az) * (1 + az) * (1 - abs(c)) * (1 + abs(c)))
     return 2 * np.arcsinh(num / den)
+
+
+def _beyond(c: complex, rot: np.ndarray, vz: np.ndarray, reach: float) -> bool:
+    """Whether every rotation ``rot[k] · vz`` (``rot[k] = e^{2πik/p}``) of one sector's boundary lies farther than ``reach`` from c.
+
+    The distance from c to a point of fixed modulus grows with their angle, so of the p
+    rotations of each point only the one nearest c's argument can be the nearest: O(len(vz))
+    work and memory, where the p × len(vz) points of all sectors would be 10⁹ for {1000,1000}.
+    Points that rounding puts on or outside the rim are infinitely far.
+    """
+    p = len(rot)
+    if abs(c) > 0:
+        k = np.rint((np.angle(c) - np.angle(vz)) * (p / (2 * np.pi))).astype(np.int64) % p
+        vz = rot[k] * vz
+    with np.errstate(invalid="ignore", divide="ignore"):
+        d = _dist_to(c, vz)
+    d = np.where(np.isnan(d), np.inf, d)
+    return bool(np.min(d) > reach)
 
 
 def _min_size_radius(min_size: float, R: float) -> float:
@@ -365,7 +383,7 @@ def tiles(
         # tiles within the radius ≈ disc area / tile area (Gauss–Bonnet: (p − 2)π − 2πp/q)
         estimate = 2 * math.pi * (math.cosh(limit) - 1) / (math.pi * ((p - 2) - 2 * p / q))
         if estimate > 2 * MAX_GENERATED:
-            raise ValueError(
+            raise TooManyTiles(
                 f"about {estimate:.2g} tiles lie within radius {limit:.3g}; more than {MAX_GENERATED:,} "
                 "tiles per call: ask for fewer (a smaller radius, a larger min_size, or max_tiles)"
             )
@@ -399,8 +417,7 @@ def tiles(
                 ta, tb = pa[ring.btile], pb[ring.btile]
                 v = g.vertices[ring.bvert]
                 vz = mobius_rows(ta, tb, v)
-                vz = (g.rot2[:, None] * vz[None, :]).ravel()  # all p sectors
-                if np.min(_dist_to(c, vz)) - reach > limit:
+                if _beyond(c, g.rot2, vz, reach + limit):
                     break
             r += 1
             ring = prog.ring(r)
