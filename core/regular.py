@@ -19,6 +19,11 @@ __all__ = [
 ]
 
 
+#: Largest p or q accepted: beyond it the tile's inscribed motif lies so near the rim that float64
+#: cannot close the in-between curves ({10000,3} fails where {5000,3} blends).
+MAX_PQ = 4096
+
+
 def validate_pq(p: int, q: int) -> tuple[int, int]:
     """Return ``(p, q)`` as ints, or raise ValueError stating the hyperbolicity condition."""
     try:
@@ -31,6 +36,11 @@ def validate_pq(p: int, q: int) -> tuple[int, int]:
         raise ValueError(
             f"{{{pi},{qi}}} is not a hyperbolic tiling: need p >= 3, q >= 3 and (p - 2)(q - 2) > 4 "
             f"(here (p - 2)(q - 2) = {(pi - 2) * (qi - 2)})"
+        )
+    if pi > MAX_PQ or qi > MAX_PQ:
+        raise ValueError(
+            f"{{{pi},{qi}}}: p and q must be at most {MAX_PQ} (core.regular.MAX_PQ); larger tiles put "
+            "the motif too near the rim for float64 to blend it"
         )
     return pi, qi
 

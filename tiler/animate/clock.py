@@ -39,6 +39,11 @@ EASINGS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
 MODES = ("pingpong", "once")
 
 
+#: Frames in one loop at most (9.3 hours at 30 fps): their times are arrays of this length, and a
+#: render or a recording of more is not something one command should start.
+MAX_FRAMES = 1_000_000
+
+
 @dataclass(frozen=True)
 class Timeline:
     """Blend parameter t as a function of time.
@@ -85,6 +90,18 @@ class Timeline:
             raise ValueError(f"timeline.mode must be one of {', '.join(MODES)}, got {self.mode!r}")
         if self.easing not in EASINGS:
             raise ValueError(f"timeline.easing must be one of {', '.join(EASINGS)}, got {self.easing!r}")
+        frames = self.duration * self.fps
+        if frames > MAX_FRAMES:
+            raise ValueError(
+                f"timeline.duration {self.duration:g} s x timeline.fps {self.fps:g} = {frames:.3g} frames, more "
+                f"than the {MAX_FRAMES:,} of one loop (tiler.animate.clock.MAX_FRAMES); shorten the duration "
+                "(--duration) or lower the fps (--fps)"
+            )
+        for name in ("start", "end"):
+            if not 0.0 <= getattr(self, name) <= 1.0:
+                raise ValueError(
+                    f"timeline.{name} must lie in [0, 1] (0 = source, 1 = target), got {getattr(self, name)!r}"
+                )
         if self.hold is not None and (self.hold < 0 or 2 * self.hold >= self.duration):
             raise ValueError(
                 f"timeline.hold must be >= 0 and less than half the duration "

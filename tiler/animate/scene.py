@@ -172,7 +172,21 @@ def load_scene(path: str | os.PathLike) -> Scene:
         raise IsADirectoryError(f"scene file {str(path)!r} is a directory") from None
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: {_undecodable(path, exc)}") from None
     return Scene.from_dict(data, where=str(path), base_dir=path.parent)
+
+
+def _undecodable(path: Path, exc: UnicodeDecodeError) -> str:
+    """Where a scene file stops being UTF-8 (TOML's only encoding): line, and the key on that line."""
+    raw = exc.object if isinstance(exc.object, (bytes, bytearray)) else b""
+    line = raw.count(b"\n", 0, exc.start) + 1
+    text = raw[raw.rfind(b"\n", 0, exc.start) + 1 : exc.start].decode("utf-8", "replace")
+    key = text.split("=", 1)[0].strip() if "=" in text else ""
+    where = f"line {line}" + (f", key {key!r}" if key else "")
+    return f"not UTF-8 text (byte 0x{raw[exc.start]:02x} at {where}); TOML files must be UTF-8" if raw else (
+        f"not UTF-8 text ({exc.reason}); TOML files must be UTF-8"
+    )
 
 
 def save_scene(scene: Scene, path: str | os.PathLike) -> Path:
@@ -206,8 +220,10 @@ def _validate_top(scene: Scene, *, where: str) -> None:
     for key in ("source", "target"):
         if not isinstance(getattr(scene, key), str) or not getattr(scene, key):
             raise bad(key, "a shape name or an SVG file path")
-    if not _is_int(scene.n) or scene.n < 8:
-        raise bad("n", "an integer >= 8")
+    from tiler.limits import MAX_N
+
+    if not _is_int(scene.n) or not 8 <= scene.n <= MAX_N:
+        raise bad("n", f"an integer in 8..{MAX_N} (tiler.limits.MAX_N)")
     if scene.method not in METHODS:
         raise bad("method", " or ".join(repr(m) for m in METHODS))
     if not _is_int(scene.p) or not _is_int(scene.q):
@@ -228,8 +244,8 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         )
         if not ok:
             raise bad("size", f"'WxH' with sides in 1..{MAX_SIDE}")
-    if not _is_number(scene.t):
-        raise bad("t", "a number")
+    if not _is_number(scene.t) or not 0.0 <= scene.t <= 1.0:
+        raise bad("t", "a number in [0, 1] (0 = source, 1 = target)")
     if not isinstance(scene.timeline, Timeline):
         raise bad("timeline", "a Timeline")
     if not isinstance(scene.view, ViewPath):

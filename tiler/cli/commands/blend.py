@@ -114,11 +114,16 @@ def run(args: argparse.Namespace) -> int:
     n = DEFAULTS["n"] if args.n is None else args.n
     if n < 3:
         raise CliError(f"--n must be >= 3, got {n}")
+    from tiler.limits import check_blend_work, check_n
+
+    check_n(n)
+    check_blend_work(args.frames, 1, n)
     source = args.source or DEFAULTS["source"]
     target = args.target or DEFAULTS["target"]
     method = args.method or DEFAULTS["method"]
 
     sources, targets = motif_pair(source, target, n=n, p=args.p, q=args.q, symmetry=args.symmetry, pairing=args.pairing)
+    check_blend_work(args.frames, len(sources), n)
     ts = [DEFAULTS["t"]] if args.frames == 1 else list(np.linspace(0.0, 1.0, args.frames))
     blenders = [Blender(s, g, method=method) for s, g in zip(sources, targets)]
     frames = []

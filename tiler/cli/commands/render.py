@@ -51,6 +51,10 @@ def run(args: argparse.Namespace) -> int:
     from tiler.collisions import check_distinct
 
     check_distinct([("--out", args.out)], [("--source", scene.source), ("--target", scene.target), ("--scene", args.scene)])
+    from tiler.defaults import VIDEO_SIZE
+    from tiler.limits import check_video_size
+
+    check_video_size(args.out, tuple(scene.size or VIDEO_SIZE))
     report = render_video(scene, args.out, strict=args.strict)
     if report.summary:
         print(f"tiler: warning: {report.summary}", file=sys.stderr)
