@@ -91,7 +91,7 @@ class Timeline:
         if self.easing not in EASINGS:
             raise ValueError(f"timeline.easing must be one of {', '.join(EASINGS)}, got {self.easing!r}")
         frames = self.duration * self.fps
-        if frames > MAX_FRAMES:
+        if round(frames) > MAX_FRAMES:
             raise ValueError(
                 f"timeline.duration {self.duration:g} s x timeline.fps {self.fps:g} = {frames:.3g} frames, more "
                 f"than the {MAX_FRAMES:,} of one loop (tiler.animate.clock.MAX_FRAMES); shorten the duration "
