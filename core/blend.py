@@ -64,6 +64,12 @@ class Blend:
     closure_error: float
     iterations: int
 
+    def _repr_svg_(self) -> str:
+        """The polygon in the disc as SVG text (Jupyter shows a Blend as a picture)."""
+        from core.display import curves_svg
+
+        return curves_svg(self.vertices)
+
 
 _METHOD_CODE = {"angle": closure.ANGLE, "curvature": closure.CURVATURE}
 

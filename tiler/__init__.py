@@ -51,9 +51,18 @@ _LAZY = {
     "RenderReport": "tiler.animate.export",
     "run_window": "tiler.animate.window",
     "motif_pair": "tiler.animate.motifs",
+    # notebooks
+    "show": "tiler.animate.notebook",
+    "widget": "tiler.animate.widget",
 }
 
 __all__ = sorted(_LAZY) + ["__version__"]
+
+# Tiles (tiler.group) display as PNG through the notebook helpers, three layers up: named here,
+# imported on the first display only.
+from tiler.group import display as _display  # noqa: E402
+
+_display.provide("png", "tiler.animate.notebook:png")
 
 
 def __getattr__(name: str) -> Any:

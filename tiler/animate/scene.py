@@ -159,6 +159,12 @@ class Scene:
         except TypeError as exc:
             raise ValueError(f"scene: [style]: {exc}") from None
 
+    def _repr_png_(self) -> bytes:
+        """The still at the scene's own ``t`` as PNG (Jupyter shows a Scene as a picture; EGL, no display)."""
+        from tiler.animate.notebook import png
+
+        return png(self)
+
 
 def load_scene(path: str | os.PathLike) -> Scene:
     """Read a scene file; ValueError naming the file and key on any problem, OSError if unreadable."""

@@ -87,6 +87,12 @@ class Tiles:
     def __len__(self) -> int:
         return len(self.a)
 
+    def _repr_png_(self) -> bytes:
+        """PNG of the tiles (coloured, with their edges) for Jupyter, drawn offscreen by the renderer."""
+        from tiler.group import display
+
+        return display.png(self)
+
     @cached_property
     def colors(self) -> np.ndarray:
         """Colour of each copy's tile, int32 (N,) (see the class docstring)."""

@@ -1,0 +1,158 @@
+"""A live notebook widget: the scene's frame with a t slider, play/pause and drag to pan.
+
+The frame is rendered on the kernel side by the offscreen renderer (EGL) and streamed to the
+browser by jupyter_rfb's remote frame buffer (the widget vispy and pygfx use); pointer events
+come back to :meth:`LiveView.handle_event`. :class:`LiveView` holds the state and draws frames
+without any widget library, so it can be driven (and tested) directly; :func:`widget` wraps it
+in the ipywidgets controls. The packages come with ``pip install 'hyperblend-tiler[notebook]'``.
+
+Controls: the ``t`` slider sets the blend parameter; the play button runs the scene's timeline
+(its loop mode, easing and frame rate) by setting that slider; dragging pans the plane so that
+the point under the pointer follows it, as in the window.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Mapping
+
+import numpy as np
+from numpy.typing import NDArray
+
+from core import disc
+from tiler.animate.animation import Animation, as_scene
+from tiler.animate.scene import Scene
+from tiler.animate.window import pan_transform, screen_to_disc
+
+__all__ = ["LiveView", "widget", "WIDGET_SIZE", "NOTEBOOK_EXTRA"]
+
+#: Frame size of the widget when the scene sets none.
+WIDGET_SIZE = (512, 512)
+#: What to install for the widget.
+NOTEBOOK_EXTRA = "pip install 'hyperblend-tiler[notebook]'"
+
+
+def require(module: str, feature: str) -> Any:
+    """Import ``module`` or fail in one line naming the extra that installs it."""
+    from importlib import import_module
+
+    try:
+        return import_module(module)
+    except ImportError:
+        raise ImportError(f"{feature} needs the Python package {module} ({NOTEBOOK_EXTRA})") from None
+
+
+class LiveView:
+    """The widget's state and frames: a scene at a blend parameter ``t``, panned by drags.
+
+    Parameters
+    ----------
+    scene : Scene, .toml path, mapping or None (defaults)
+    size : (int, int), optional
+        Frame size in pixels (default: the scene's size, else 512×512).
+    """
+
+    def __init__(self, scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *,
+                 size: tuple[int, int] | None = None) -> None:
+        from tiler.group.view import View
+
+        self.scene = as_scene(scene)
+        self.size = tuple(int(v) for v in (size or self.scene.size or WIDGET_SIZE))
+        self.t = float(self.scene.t)
+        self.anim = Animation(self.scene, self.size)
+        self.camera = View(self.scene.p, self.scene.q, self.scene.view.at(0.0))
+        self._drag_from: complex | None = None
+        self.frames = 0
+
+    def frame(self) -> NDArray[np.uint8]:
+        """The current frame, (h, w, 4) uint8 (h, w = size reversed)."""
+        from tiler.animate.notebook import draw
+
+        self.frames += 1
+        tiles = self.anim.tiles(self.camera)
+        return draw(self.size, self.anim.motif(self.t), tiles, view=self.camera.matrix, style=self.anim.style)
+
+    def _disc_point(self, x: float, y: float) -> complex | None:
+        from tiler.render.lod import disc_geometry
+        from tiler.render.style import Style
+
+        radius, center = disc_geometry(self.size, (self.anim.style or Style()).margin_px)
+        z = screen_to_disc(x, y, center, radius)
+        return z if abs(z) < 0.995 else None
+
+    def pan_by(self, a: complex, b: complex) -> None:
+        """Pan so that the disc point shown at ``a`` is shown at ``b``."""
+        self.camera.compose(disc.renormalize(pan_transform(a, b)))
+
+    def handle_event(self, event: Mapping[str, Any]) -> bool:
+        """Apply a jupyter_rfb event (``pointer_down`` / ``pointer_move`` / ``pointer_up`` /
+        ``resize``, coordinates in frame pixels); True when the frame changed."""
+        kind = event.get("type", event.get("event_type"))
+        if kind == "resize":
+            ratio = float(event.get("ratio", event.get("pixel_ratio", 1.0)) or 1.0)
+            size = (max(16, round(event["width"] * ratio)), max(16, round(event["height"] * ratio)))
+            if size != self.size:
+                self.size = size
+                self.anim.size = size
+                return True
+            return False
+        if kind in ("pointer_down", "pointer_move", "pointer_up"):
+            ratio = float(event.get("ratio", event.get("pixel_ratio", 1.0)) or 1.0)
+            z = self._disc_point(event["x"] * ratio, event["y"] * ratio)
+            if kind == "pointer_down":
+                self._drag_from = z
+            elif kind == "pointer_up":
+                self._drag_from = None
+            elif self._drag_from is not None and z is not None:
+                self.pan_by(self._drag_from, z)
+                self._drag_from = z
+                return True
+        return False
+
+
+def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *,
+           size: tuple[int, int] | None = None) -> Any:
+    """The live widget (an ipywidgets ``VBox``: frame, then play button and t slider).
+
+    ``.canvas`` is the frame (a jupyter_rfb ``RemoteFrameBuffer``) with ``.live`` its
+    :class:`LiveView`; ``.t_slider`` and ``.play`` are the controls.
+
+    Raises
+    ------
+    ImportError
+        One line naming the ``[notebook]`` extra when jupyter_rfb or ipywidgets is missing.
+    """
+    rfb = require("jupyter_rfb", "the notebook widget")
+    ipw = require("ipywidgets", "the notebook widget")
+    live = LiveView(scene, size=size)
+
+    class Canvas(rfb.RemoteFrameBuffer):
+        def get_frame(self) -> NDArray[np.uint8]:
+            return live.frame()[:, :, :3]
+
+        def handle_event(self, event: dict) -> None:
+            if live.handle_event(event):
+                self.request_draw()
+
+    w, h = live.size
+    canvas = Canvas(css_width=f"{w}px", css_height=f"{h}px", resizable=False, cursor="grab")
+    canvas.live = live
+    timeline = live.scene.timeline
+    ts = timeline.frame_t()
+    t_slider = ipw.FloatSlider(value=live.t, min=0.0, max=1.0, step=0.001, description="t", readout_format=".3f",
+                               continuous_update=True)
+    play = ipw.Play(value=0, min=0, max=len(ts) - 1, step=1, interval=max(1, round(1000 / timeline.fps)),
+                    description="play")
+
+    def on_t(change: dict) -> None:
+        live.t = float(change["new"])
+        canvas.request_draw()
+
+    def on_frame(change: dict) -> None:
+        t_slider.value = float(ts[int(change["new"]) % len(ts)])
+
+    t_slider.observe(on_t, names="value")
+    play.observe(on_frame, names="value")
+    box = ipw.VBox([canvas, ipw.HBox([play, t_slider])])
+    box.canvas, box.live, box.t_slider, box.play = canvas, live, t_slider, play
+    return box
