@@ -8,6 +8,9 @@ outlines and the boundary circle. SVG strokes have one width per path, so each t
 takes the width of its centre (``line_width · (1 − |c|²)``), each edge that of its midpoint,
 and sub-pixel outlines fade out as on screen. Coordinates are image pixels, y down (the PNG's
 orientation).
+
+Edges and the rim are exact circle arcs (``A`` commands, :mod:`tiler.render.svg_arcs`), the motif
+polylines at the renderer's level of detail; ``arcs=False`` draws edges as polylines as well.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from core.disc import compose_rows, mobius_rows
 from numpy.typing import NDArray
 
 from tiler.group import adjacency
-from tiler.render import edge_arc
+from tiler.render import edge_arc, svg_arcs
 
 from tiler.render import lod
 from tiler.atomic import write_text
@@ -89,10 +92,13 @@ def _stroke_width(width: float, r0: float) -> tuple[float, float]:
     return max(w, 1.0), fade
 
 
-def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> str:
+def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None,
+              arcs: bool = True) -> str:
     """The frame :meth:`tiler.Renderer.frame` would draw, as SVG text.
 
-    Parameters are those of :meth:`tiler.Renderer.frame`, plus the image ``size`` (w, h).
+    Parameters are those of :meth:`tiler.Renderer.frame`, plus the image ``size`` (w, h) and
+    ``arcs``: the tiling's edges and the disc's rim as exact circle arcs (``A`` commands, the
+    disc model keeps circles); False draws the edges as polylines at the level of detail.
     """
     style = style or Style()
     curves = as_curves(motifs)
@@ -124,12 +130,20 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         p, q = int(tiles.p), int(tiles.q)
         ea, eb = adjacency.edge_maps(ta, tb, adjacency.owned_edges(tiles, ta, tb), p, q)
         eopts = dict(options, line_width=style.edge_width)
-        epaths = _layer_paths(edge_arc.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius, center,
-                              closed=False)
+        if arcs:
+            epaths = svg_arcs.edge_arc_paths(p, q, ea, eb, view, eopts, radius, center)
+        else:
+            epaths = _layer_paths(edge_arc.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius,
+                                  center, closed=False)
         out.extend(_stroke_group("edges", style.edge_color, style.edge_width, epaths))
     if style.outlines and style.line_width > 0:
         out.extend(_stroke_group("outlines", style.line_color, style.line_width, paths))
-    if style.boundary and style.boundary_width > 0:
+    if style.boundary and style.boundary_width > 0 and arcs:
+        out.append(
+            f'<path id="boundary" d="{svg_arcs.circle_path(center[0], center[1], radius)}" fill="none" '
+            f'{_paint("stroke", style.boundary_color)} stroke-width="{style.boundary_width:.3g}"/>'
+        )
+    elif style.boundary and style.boundary_width > 0:
         out.append(
             f'<circle cx="{center[0]:.2f}" cy="{center[1]:.2f}" r="{radius:.2f}" fill="none" '
             f'{_paint("stroke", style.boundary_color)} stroke-width="{style.boundary_width:.3g}"/>'
@@ -144,11 +158,12 @@ def _stroke_group(group_id: str, color: Any, width: float, paths: list) -> list[
     for _, d, r0, visible in paths:
         sw, fade = _stroke_width(width, r0)
         if visible and fade > 0:
-            lines.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
+            lines.append(f'<path d="{d}" stroke-width="{sw:.6g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
     lines.append("</g>")
     return lines
 
 
-def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> Path:
+def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None,
+              arcs: bool = True) -> Path:
     """Write :func:`svg_frame` to ``path`` atomically (a temporary file beside it, then a rename)."""
-    return write_text(path, svg_frame(motifs, tiles, size=size, view=view, style=style))
+    return write_text(path, svg_frame(motifs, tiles, size=size, view=view, style=style, arcs=arcs))
