@@ -38,6 +38,7 @@ _LAZY = {
     "Style": "tiler.render.style",
     "create_context": "tiler.render.context",
     "write_svg": "tiler.render.svg",
+    "write_pdf": "tiler.render.pdf",
     # the animation
     "Scene": "tiler.animate.scene",
     "load_scene": "tiler.animate.scene",

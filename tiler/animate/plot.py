@@ -31,7 +31,9 @@ def ramp(t: float) -> tuple[float, float, float]:
 
 def _figure(width: float, height: float, dpi: int):
     """A figure drawn by the Agg canvas, outside pyplot (no global backend or figure state)."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from tiler.animate.extras import require
+
+    FigureCanvasAgg = require("matplotlib.backends.backend_agg", "the diagnostic plots", "plot").FigureCanvasAgg
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(width, height), dpi=dpi)

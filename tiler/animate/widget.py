@@ -24,22 +24,10 @@ from tiler.animate.animation import Animation, as_scene
 from tiler.animate.scene import Scene
 from tiler.animate.window import pan_transform, screen_to_disc
 
-__all__ = ["LiveView", "widget", "WIDGET_SIZE", "NOTEBOOK_EXTRA"]
+__all__ = ["LiveView", "widget", "WIDGET_SIZE"]
 
 #: Frame size of the widget when the scene sets none.
 WIDGET_SIZE = (512, 512)
-#: What to install for the widget.
-NOTEBOOK_EXTRA = "pip install 'hyperblend-tiler[notebook]'"
-
-
-def require(module: str, feature: str) -> Any:
-    """Import ``module`` or fail in one line naming the extra that installs it."""
-    from importlib import import_module
-
-    try:
-        return import_module(module)
-    except ImportError:
-        raise ImportError(f"{feature} needs the Python package {module} ({NOTEBOOK_EXTRA})") from None
 
 
 class LiveView:
@@ -119,11 +107,13 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
 
     Raises
     ------
-    ImportError
-        One line naming the ``[notebook]`` extra when jupyter_rfb or ipywidgets is missing.
+    tiler.animate.extras.MissingExtra
+        (an ImportError) One line naming the ``[notebook]`` extra when jupyter_rfb or ipywidgets is missing.
     """
-    rfb = require("jupyter_rfb", "the notebook widget")
-    ipw = require("ipywidgets", "the notebook widget")
+    from tiler.animate.extras import require
+
+    rfb = require("jupyter_rfb", "the notebook widget", "notebook")
+    ipw = require("ipywidgets", "the notebook widget", "notebook")
     live = LiveView(scene, size=size)
 
     class Canvas(rfb.RemoteFrameBuffer):

@@ -82,7 +82,9 @@ def _stamp() -> str:
 
 class _App:
     def __init__(self, scene: Scene, *, strict: bool, fixed_step: bool, out: Callable[[str], None]) -> None:
-        import glfw
+        from tiler.animate.extras import require
+
+        glfw = require("glfw", "the window", "window")
 
         self.glfw = glfw
         self.scene = scene

@@ -12,10 +12,12 @@ examples:
   tiler still --source heart --target star --t 0.3 --p 5 --q 4 --out heart-star.png
   tiler still --symmetry kaleidoscope --method curvature --size 2048x2048 --out print.svg
   tiler still --scene my-scene.toml --t 0.8 --out frame.png
+  tiler still --size 2048x2048 --out poster.pdf
 
 .png is the GPU renderer's image (offscreen, EGL); .svg writes the same frame as vector
-paths (same tiles, level of detail and colours), for print. The file appears only when
-complete.
+paths (same tiles, level of detail and colours; tiling edges and the rim as exact arcs), for
+print; .pdf is that SVG as one vector PDF page (0.75 pt per pixel; needs the [pdf] extra).
+The file appears only when complete.
 """
 
 
@@ -42,7 +44,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_tiling_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
-    parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg", help="output image: .png (raster) or .svg (vector paths)")
+    parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg|FILE.pdf",
+                        help="output image: .png (raster), .svg (vector paths, exact arcs) or .pdf (the SVG as a vector PDF page)")
     parser.set_defaults(func=run)
 
 
@@ -53,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
     from tiler.paths import check_output_file
     from tiler.render.style import Style
 
-    path = check_output_file(args.out, (".png", ".svg"), what="--out")
+    path = check_output_file(args.out, (".png", ".svg", ".pdf"), what="--out")
     kind = path.suffix.lower().lstrip(".")
     scene = scene_from_args(args)
     size = tuple(scene.size or STILL_SIZE)
@@ -66,6 +69,10 @@ def run(args: argparse.Namespace) -> int:
         from tiler.render.svg import write_svg
 
         write_svg(path, motif, tiles, size=size, view=view.matrix, style=style)
+    elif kind == "pdf":
+        from tiler.render.pdf import write_pdf
+
+        write_pdf(path, motif, tiles, size=size, view=view.matrix, style=style)
     else:
         from tiler.render.renderer import Renderer
 
