@@ -135,3 +135,20 @@ def test_widget_controls_drive_the_frame() -> None:
     k = box.play.max // 2
     box.play.value = k
     assert box.t_slider.value == pytest.approx(float(box.live.scene.timeline.frame_t()[k]), abs=1e-3)
+
+
+@pytest.mark.gl
+def test_widget_tiling_choices_rebuild_and_refusals_change_nothing() -> None:
+    pytest.importorskip("jupyter_rfb")
+    box = tiler.widget(tiler.Scene(n=64, size=(128, 128)))
+    f0 = box.canvas.get_frame()
+    box.choices["q"].value = 4  # {7,4}, then {5,4}: both hyperbolic
+    box.choices["p"].value = 5
+    assert (box.live.scene.p, box.live.scene.q) == (5, 4) and box.live.camera.p == 5
+    assert box.message.value == ""
+    f1 = box.canvas.get_frame()
+    assert (f1 != f0).any(axis=2).mean() > 0.01
+    box.choices["p"].value = 4  # {4,4} is Euclidean: refused, undone, reported
+    assert box.live.scene.p == 5 and box.choices["p"].value == 5
+    assert "4" in box.message.value and box.message.value
+    assert np.array_equal(box.canvas.get_frame(), f1)

@@ -8,7 +8,8 @@ in the ipywidgets controls. The packages come with ``pip install 'hyperblend-til
 
 Controls: the ``t`` slider sets the blend parameter; the play button runs the scene's timeline
 (its loop mode, easing and frame rate) by setting that slider; dragging pans the plane so that
-the point under the pointer follows it, as in the window.
+the point under the pointer follows it, as in the window; dropdowns choose ``p``, ``q``, the
+symmetry and the method (Algorithm 1 or 2).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from core import disc
 from tiler.animate.animation import Animation, as_scene
 from tiler.animate.scene import Scene
 from tiler.animate.window import pan_transform, screen_to_disc
+from tiler.defaults import METHODS, SYMMETRIES
 
 __all__ = ["LiveView", "widget", "WIDGET_SIZE"]
 
@@ -68,6 +70,18 @@ class LiveView:
         z = screen_to_disc(x, y, center, radius)
         return z if abs(z) < 0.995 else None
 
+    def change(self, **options: Any) -> None:
+        """Change scene keys (``p``, ``q``, ``symmetry``, ``method``, ``source``, ...): a new motif
+        pair and blend track; a new {p,q} starts from the scene's own view. A value the scene
+        refuses (e.g. a {p,q} that is not hyperbolic) raises ValueError and changes nothing."""
+        from tiler.group.view import View
+
+        scene = self.scene.with_overrides(**options)
+        anim = Animation(scene, self.size)
+        if (scene.p, scene.q) != (self.scene.p, self.scene.q):
+            self.camera = View(scene.p, scene.q, scene.view.at(0.0))
+        self.scene, self.anim = scene, anim
+
     def pan_by(self, a: complex, b: complex) -> None:
         """Pan so that the disc point shown at ``a`` is shown at ``b``."""
         self.camera.compose(disc.renormalize(pan_transform(a, b)))
@@ -100,10 +114,12 @@ class LiveView:
 
 def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *,
            size: tuple[int, int] | None = None) -> Any:
-    """The live widget (an ipywidgets ``VBox``: frame, then play button and t slider).
+    """The live widget (an ipywidgets ``VBox``: the frame; play button and t slider; the tiling).
 
     ``.canvas`` is the frame (a jupyter_rfb ``RemoteFrameBuffer``) with ``.live`` its
-    :class:`LiveView`; ``.t_slider`` and ``.play`` are the controls.
+    :class:`LiveView`; ``.t_slider`` and ``.play`` are the timeline's controls, ``.choices`` the
+    dropdowns of ``p``, ``q``, ``symmetry`` and ``method`` (a refused choice is undone and
+    reported in ``.message``).
 
     Raises
     ------
@@ -143,6 +159,29 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
 
     t_slider.observe(on_t, names="value")
     play.observe(on_frame, names="value")
-    box = ipw.VBox([canvas, ipw.HBox([play, t_slider])])
-    box.canvas, box.live, box.t_slider, box.play = canvas, live, t_slider, play
+    message = ipw.Label("")
+    choices = {
+        "p": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.p, description="p", layout={"width": "110px"}),
+        "q": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.q, description="q", layout={"width": "110px"}),
+        "symmetry": ipw.Dropdown(options=list(SYMMETRIES), value=live.scene.symmetry, description="symmetry"),
+        "method": ipw.Dropdown(options=list(METHODS), value=live.scene.method, description="method"),
+    }
+
+    def on_choice(change: dict) -> None:
+        key = next(k for k, w in choices.items() if w is change["owner"])
+        if getattr(live.scene, key) == change["new"]:
+            return  # the undo of a refused choice
+        try:
+            live.change(**{key: change["new"]})
+        except ValueError as exc:
+            message.value = str(exc)
+            change["owner"].value = change["old"]  # undo: the scene keeps its value
+            return
+        message.value = ""
+        canvas.request_draw()
+
+    for w in choices.values():
+        w.observe(on_choice, names="value")
+    box = ipw.VBox([canvas, ipw.HBox([play, t_slider]), ipw.HBox(list(choices.values())), message])
+    box.canvas, box.live, box.t_slider, box.play, box.choices, box.message = canvas, live, t_slider, play, choices, message
     return box
