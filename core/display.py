@@ -7,7 +7,7 @@ the disc (the SVG's y axis is flipped).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike

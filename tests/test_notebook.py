@@ -40,13 +40,13 @@ def test_tiles_repr_png_shows_the_coloured_tiling() -> None:
     image = decode(tiles._repr_png_())
     assert image.shape == (512, 512, 4)
     style = Style()
-    expect = lambda c: np.round(255 * np.array(rgba(c)[:3]))  # noqa: E731
+    expect = lambda c: np.round(255 * np.array(rgba(c)[:3]))
     # the central tile has colour 0; outside the disc is background
     assert np.abs(image[256, 256, :3] - expect(style.palette[0])).max() <= 1
     assert np.abs(image[3, 3, :3] - expect(style.background)).max() <= 1
     # a tile next to the central one (across edge 0) has another colour
     z = core.regular.edge_midpoint(7, 3, 0) * 1.4
-    x, y = int(round(256 + 254 * z.real)), int(round(256 - 254 * z.imag))
+    x, y = round(256 + 254 * z.real), round(256 - 254 * z.imag)
     assert np.abs(image[y, x, :3] - expect(style.palette[0])).max() > 10
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import re
 import sys
 
-import numpy as np
 import pytest
 
 from tiler.cli import main

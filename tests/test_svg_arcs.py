@@ -126,7 +126,7 @@ def test_a_diameter_is_a_straight_line_and_the_rim_is_two_arcs() -> None:
     svg = svg_frame([0.1 * np.exp(2j * np.pi * np.arange(8) / 8)], tiles, size=SIZE, view=view, style=EDGES)
     kinds = [parse(el.get("d"))[2] for el in edge_group(svg)]
     assert kinds.count("L") >= 1 and kinds.count("A") > 10
-    rim = [el for el in ET.fromstring(svg).iter(f"{NS}path") if el.get("id") == "boundary"][0]
+    rim = next(el for el in ET.fromstring(svg).iter(f"{NS}path") if el.get("id") == "boundary")
     nums = [float(v) for v in re.findall(r"[-\d.]+", rim.get("d"))]
     radius, (cx, cy) = disc_geometry(SIZE, EDGES.margin_px)
     x0, y0 = nums[0], nums[1]

@@ -14,8 +14,9 @@ from __future__ import annotations
 
 import io
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -24,7 +25,7 @@ from tiler.animate.animation import Animation, as_scene
 from tiler.animate.scene import Scene
 from tiler.defaults import STILL_SIZE
 
-__all__ = ["Picture", "draw", "png", "png_bytes", "show", "still", "tiles_image", "TILES_SIZE"]
+__all__ = ["TILES_SIZE", "Picture", "draw", "png", "png_bytes", "show", "still", "tiles_image"]
 
 #: Size of a displayed :class:`tiler.Tiles` (it carries no image size of its own).
 TILES_SIZE = (512, 512)
@@ -124,7 +125,9 @@ def show(obj: Any = None, *, t: float | None = None, size: tuple[int, int] | Non
         return Picture(svg=obj._repr_svg_())
     if isinstance(obj, np.ndarray) and obj.dtype == np.uint8 and obj.ndim == 3:
         return Picture(image=obj)
-    if isinstance(obj, np.ndarray) and np.iscomplexobj(obj) or isinstance(obj, list) and obj and np.iscomplexobj(obj[0]):
+    curves = (isinstance(obj, np.ndarray) and np.iscomplexobj(obj)) or (
+        isinstance(obj, list) and bool(obj) and np.iscomplexobj(obj[0]))
+    if curves:
         from core.display import curves_svg
 
         return Picture(svg=curves_svg(obj))

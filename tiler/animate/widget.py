@@ -15,7 +15,8 @@ symmetry and the method (Algorithm 1 or 2).
 from __future__ import annotations
 
 import os
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -26,7 +27,7 @@ from tiler.animate.scene import Scene
 from tiler.animate.window import pan_transform, screen_to_disc
 from tiler.defaults import METHODS, SYMMETRIES
 
-__all__ = ["LiveView", "widget", "WIDGET_SIZE"]
+__all__ = ["WIDGET_SIZE", "LiveView", "widget"]
 
 #: Frame size of the widget when the scene sets none.
 WIDGET_SIZE = (512, 512)

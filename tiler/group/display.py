@@ -8,10 +8,11 @@ here as ``"module:function"``, and it is imported on the first display only.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from importlib import import_module
-from typing import Any, Callable
+from typing import Any
 
-__all__ = ["provide", "png"]
+__all__ = ["png", "provide"]
 
 _providers: dict[str, str] = {}
 

@@ -17,7 +17,7 @@ from tiler.atomic import atomic_path
 from tiler.render.style import Style
 from tiler.render.svg import svg_frame
 
-__all__ = ["write_pdf", "svg_to_pdf", "PT_PER_PX", "PDF_EXTRA"]
+__all__ = ["PDF_EXTRA", "PT_PER_PX", "svg_to_pdf", "write_pdf"]
 
 #: Points per image pixel on the PDF page (96 px per inch, 72 pt per inch).
 PT_PER_PX = 0.75

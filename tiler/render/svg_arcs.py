@@ -14,12 +14,12 @@ that does not keep circles (a projection of another issue) draws the same edges 
 from __future__ import annotations
 
 import numpy as np
-from core.disc import compose_rows, mobius_rows
 from numpy.typing import NDArray
 
+from core.disc import compose_rows, mobius_rows
 from tiler.render import edge_arc, lod
 
-__all__ = ["geodesic_circles", "arc_commands", "edge_arc_paths", "circle_path", "STRAIGHT_SAGITTA_PX"]
+__all__ = ["STRAIGHT_SAGITTA_PX", "arc_commands", "circle_path", "edge_arc_paths", "geodesic_circles"]
 
 #: A geodesic whose arc would bulge less than this many pixels from its chord is drawn straight
 #: (``L``): a diameter, or as good as one at this image size.
