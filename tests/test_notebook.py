@@ -152,3 +152,18 @@ def test_widget_tiling_choices_rebuild_and_refusals_change_nothing() -> None:
     assert box.live.scene.p == 5 and box.choices["p"].value == 5
     assert "4" in box.message.value and box.message.value
     assert np.array_equal(box.canvas.get_frame(), f1)
+
+
+def test_curves_svg_keeps_curves_near_the_rim_and_refuses_bad_ones() -> None:
+    from core.display import curves_svg
+
+    rim = (1 - 1e-9) * np.exp(2j * np.pi * np.arange(5000) / 5000)  # many vertices, almost on the rim
+    root = ET.fromstring(curves_svg(rim, size=200))
+    circle = root.find(f"{SVG_NS}circle")
+    nums = np.array(root.find(f"{SVG_NS}path").get("d").replace("M", " ").replace("L", " ").replace("Z", " ").split(), float)
+    r = np.hypot(nums[0::2] - 100, nums[1::2] - 100)
+    assert len(r) == 5000 and np.abs(r - float(circle.get("r"))).max() < 2e-3
+    with pytest.raises(ValueError, match="curve 1 needs at least 2 finite vertices"):
+        curves_svg([rim, np.array([0.1, np.nan, 0.2j])])
+    with pytest.raises(ValueError, match="size must be a positive"):
+        curves_svg(rim, size=0)
