@@ -122,7 +122,6 @@ def test_network_from_svg(tmp_path, capsys):
         (("--target", DATA / "not_svg.svg"), r"not_svg\.svg: not a readable SVG"),
         (("--target", DATA / "no_closed_path.svg"), r"no_closed_path\.svg: no closed path"),
         (("--target", DATA / "missing.svg"), r"missing\.svg: no such SVG file"),
-        (("--target", DATA / "several_subpaths.svg"), r"networks differ in size: 1 source curve\(s\), 5 target"),
         (("--n", 2), r"--n must be >= 3"),
         (("--p", 4, "--q", 4), r"not a hyperbolic tiling"),
     ],

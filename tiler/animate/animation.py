@@ -1,4 +1,4 @@
-"""A scene made ready to draw: its motif pair, blend track, camera and tiles.
+"""A scene made ready to draw: its motif pair (or sequence), blend track, camera and tiles.
 
 :class:`Animation` is the piece the command line, the window, the video writer and
 :mod:`tiler.animate.export` share: the motif pair of the scene, its
@@ -58,11 +58,19 @@ class Animation:
         self.scene = scene
         self.size = size
         self.style = scene.make_style()
-        source, target = motif_pair(
-            scene.source, scene.target, n=scene.n, p=scene.p, q=scene.q, symmetry=scene.symmetry
-        )
-        self.source_curves, self.target_curves = source, target
-        self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)
+        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity":
+            from tiler.animate.sequence import Sequence
+
+            # a sequence of motifs, a cycle A -> B -> A or blending to infinity: one track per segment
+            self.track = Sequence.from_scene(scene, strict=strict, warn=warn)
+            self.source_curves, self.target_curves = self.track.keyframes[0], self.track.keyframes[1]
+        else:
+            source, target = motif_pair(
+                scene.source, scene.target, n=scene.n, p=scene.p, q=scene.q, symmetry=scene.symmetry,
+                pairing=scene.pairing,
+            )
+            self.source_curves, self.target_curves = source, target
+            self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)
         self._tiles_cache: dict[Any, Any] = {}
 
     @property

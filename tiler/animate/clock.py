@@ -35,8 +35,10 @@ EASINGS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "smoothstep": _smoothstep,
 }
 
-#: pingpong: 0 → 1 → 0 over one loop (seamless on repeat); once: 0 → 1, ending exactly at 1.
-MODES = ("pingpong", "once")
+#: pingpong: 0 → 1 → 0 over one loop (seamless on repeat); once: 0 → 1, ending exactly at 1;
+#: cycle: 0 → 1 and wrapping to 0 (seamless where t = 1 shows what t = 0 does: a sequence's
+#: closing segment, :mod:`tiler.animate.sequence`).
+MODES = ("pingpong", "once", "cycle")
 
 
 @dataclass(frozen=True)
@@ -49,10 +51,11 @@ class Timeline:
         Length of one loop in seconds.
     fps : float
         Frames per second of a rendered video (and of the window's fixed step).
-    mode : {"pingpong", "once"}
+    mode : {"pingpong", "once", "cycle"}
         ``pingpong``: hold at ``start``, ease to ``end``, hold, ease back; the frame after the last
         is the first again. ``once``: hold, ease from ``start`` to ``end``, hold; the last frame is
-        exactly at ``end``.
+        exactly at ``end``. ``cycle``: hold at ``start``, ease to ``end``; the frame after the last
+        is the first again (for sequences that close, A → B → C → A).
     easing : {"linear", "smoothstep"}
         Shape of each transition (smoothstep starts and stops with zero speed).
     hold : float, optional
@@ -129,6 +132,8 @@ class Timeline:
             ramp = self.duration - 2 * h
             return np.clip((u - h) / ramp, 0.0, 1.0)
         u = np.mod(s, self.duration)
+        if self.mode == "cycle":
+            return np.clip((u - h) / (self.duration - h), 0.0, 1.0)
         ramp = 0.5 * (self.duration - 2 * h)
         rise = np.clip((u - h) / ramp, 0.0, 1.0)
         fall = np.clip((u - (2 * h + ramp)) / ramp, 0.0, 1.0)

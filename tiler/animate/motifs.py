@@ -11,7 +11,9 @@ motif copy goes:
   ``"rotation"``, the (2,p,q) triangle for ``"kaleidoscope"``), centred at that incircle's centre.
 
 The curves are then paired (by order, or by nearest centroid) and every pair goes through
-:func:`core.correspond` with ``n`` vertices.
+:func:`core.correspond` with ``n`` vertices. Where one drawing has more curves than the other,
+each extra curve is paired with a tiny circle about its own centroid (:mod:`core.grow`): it grows
+from that point, or shrinks into it.
 """
 
 from __future__ import annotations
@@ -22,9 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from core import correspond, fit_to_disc, load_svg, motif_placement, shapes
-from core.network import pair_curves
 
-__all__ = ["resolve", "placement", "fitted", "motif_pair", "FILL"]
+__all__ = ["resolve", "placement", "fitted", "motif_pair", "corresponded", "FILL"]
 
 Complex = NDArray[np.complex128]
 
@@ -93,17 +94,32 @@ def motif_pair(
     Raises
     ------
     ValueError
-        Bad names or files, drawings with different numbers of curves, curves leaving the disc.
+        Bad names or files, curves leaving the disc.
     """
     src = fitted(source, p=p, q=q, symmetry=symmetry, fill=fill, role="source")
     tgt = fitted(target, p=p, q=q, symmetry=symmetry, fill=fill, role="target")
     try:
-        pairs = pair_curves(src, tgt, pairing)
+        return corresponded(src, tgt, n=n, pairing=pairing)
     except ValueError as exc:
         raise ValueError(f"source {source!r} and target {target!r}: {exc}") from None
+
+
+def corresponded(
+    sources: list[Complex], targets: list[Complex], *, n: int, pairing: str = "order"
+) -> tuple[list[Complex], list[Complex]]:
+    """Two fitted drawings paired curve by curve (:func:`core.grow.pair_networks`) and corresponded.
+
+    A curve without a partner is paired with :func:`core.grow.point_curve` about its own
+    centroid. Pairs are listed as :func:`core.grow.pair_networks` orders them.
+    """
+    from core.disc import centroid
+    from core.grow import pair_networks, point_curve
+
     out_s, out_t = [], []
-    for i, j in pairs:
-        s, t = correspond(src[i], tgt[j], n)
+    for i, j in pair_networks(sources, targets, pairing):
+        a = sources[i] if i is not None else point_curve(centroid(targets[j]), n)
+        b = targets[j] if j is not None else point_curve(centroid(sources[i]), n)
+        s, t = correspond(a, b, n)
         out_s.append(s)
         out_t.append(t)
     return out_s, out_t

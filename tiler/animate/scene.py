@@ -28,6 +28,22 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     center = [0.0, 0.0]       # the disc point shown at the image centre
     angle = 0.0               # rotation, radians
 
+Version 2 (``version = 2`` at the top; files without a version are version 1 and load as
+before) adds sequences, blending to infinity and unequal networks
+(:mod:`tiler.animate.sequence`)::
+
+    version = 2
+    pairing = "order"         # or "nearest": how the curves of two networks are paired
+    direction = 0.0           # degrees: where target = "infinity" (or a motif "infinity") travels
+
+    [[motif]]                 # keyframes on the t axis; with [[motif]], source/target are unused
+    at = 0.0                  # optional, evenly spaced by default
+    shape = "bat"             # a shape name, an SVG file, or "infinity"
+    method = "curvature"      # optional: method of the blend leaving this motif
+    hold = 0.1                # optional: length of t the motif is held
+
+A key of a later version in an earlier file is an error naming the version that knows it.
+
 Files are read with :mod:`tomllib` and written with ``tomli_w``. Command-line flags override
 the file (:meth:`Scene.with_overrides`). Every problem is a ValueError naming the file and the key.
 """
@@ -56,6 +72,9 @@ _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
 _VIEW_KEYS = ("at", "center", "angle")
 #: argparse destination -> timeline field, for the timeline flags.
 TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
+#: Scene file versions this tiler reads, and the version each later key first appeared in.
+VERSIONS = (1, 2)
+KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2}
 
 
 @dataclass(frozen=True)
@@ -78,6 +97,11 @@ class Scene:
     style: Mapping[str, Any] = field(default_factory=dict)
     timeline: Timeline = field(default_factory=Timeline)
     view: ViewPath = field(default_factory=ViewPath)
+    # version 2 (module docstring)
+    version: int = 1
+    motifs: tuple = ()
+    direction: float = 0.0
+    pairing: str = "order"
 
     def __post_init__(self) -> None:
         _validate_top(self, where="")
@@ -89,9 +113,18 @@ class Scene:
         """Build a scene from the parsed TOML mapping, with errors naming ``where`` and the key."""
         if not isinstance(data, Mapping):
             raise ValueError(f"{where}: expected a table of options, got {type(data).__name__}")
-        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view"}
+        version = data.get("version", 1)
+        if not _is_int(version) or version not in VERSIONS:
+            raise ValueError(f"{where}: version must be one of {', '.join(map(str, VERSIONS))}, got {version!r}")
+        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view", "version"}
+        known |= {k for k, v in KEY_VERSIONS.items() if v <= version}
         for key in data:
             if key not in known:
+                if KEY_VERSIONS.get(key, 0) > version:
+                    raise ValueError(
+                        f"{where}: key {key!r} needs version = {KEY_VERSIONS[key]} at the top of the file "
+                        f"(this file is version {version})"
+                    )
                 raise ValueError(f"{where}: unknown key {key!r}{_suggest(key, known)}")
         kwargs: dict[str, Any] = {}
         for key in TOP_LEVEL_KEYS:
@@ -108,6 +141,14 @@ class Scene:
             kwargs["style"] = _style_from(data["style"], where)
         if "view" in data:
             kwargs["view"] = _view_from(data["view"], where)
+        kwargs["version"] = version
+        for key in ("direction", "pairing"):
+            if key in data:
+                kwargs[key] = data[key]
+        if "motif" in data:
+            from tiler.animate.sequence import motifs_from
+
+            kwargs["motifs"] = motifs_from(data["motif"], where, lambda v: _resolve_curve(v, base_dir))
         scene = cls.__new__(cls)
         defaults = cls()
         values = {f.name: kwargs.get(f.name, getattr(defaults, f.name)) for f in dataclasses.fields(cls)}
@@ -124,6 +165,17 @@ class Scene:
         top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS}
         if "size" in top:
             top["size"] = _parse_size(top["size"], "size")
+        if options.get("sequence") is not None:
+            from tiler.animate.sequence import MotifKey
+
+            seq = options["sequence"]
+            names = [s.strip() for s in seq.split(",")] if isinstance(seq, str) else list(seq)
+            top["motifs"] = tuple(MotifKey(shape=name) for name in names)
+            top["version"] = 2
+        if options.get("to_infinity") is not None:
+            top.update(target="infinity", direction=options["to_infinity"], version=2)
+        if options.get("pairing") is not None:
+            top.update(pairing=options["pairing"], version=2)
         timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
         if timeline:
             top["timeline"] = replace(self.timeline, **timeline)
@@ -141,6 +193,12 @@ class Scene:
         out["view"] = [
             {"at": k.at, "center": [k.center.real, k.center.imag], "angle": k.angle} for k in self.view.keyframes
         ]
+        if self.version >= 2:
+            from tiler.animate.sequence import motifs_to_list
+
+            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing}
+            if self.motifs:
+                out["motif"] = motifs_to_list(self.motifs)
         return out
 
     def to_toml(self) -> str:
@@ -236,6 +294,18 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         raise bad("view", "a ViewPath")
     if not isinstance(scene.style, Mapping):
         raise bad("style", "a table")
+    if scene.version not in VERSIONS:
+        raise bad("version", " or ".join(map(str, VERSIONS)))
+    if not _is_number(scene.direction):
+        raise bad("direction", "a number (degrees)")
+    from core.network import PAIRINGS
+
+    if scene.pairing not in PAIRINGS:
+        raise bad("pairing", " or ".join(repr(s) for s in PAIRINGS))
+    if scene.motifs:
+        from tiler.animate.sequence import validate_keys
+
+        validate_keys(scene.motifs, scene.timeline.mode, where=f"{prefix}motif")
 
 
 def _parse_size(value: Any, where: str) -> tuple[int, int]:

@@ -71,4 +71,12 @@ def add_timeline_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--fps", type=float, metavar="FPS", help=f"frames per second (default: {d.fps:g})")
     g.add_argument("--easing", choices=tuple(EASINGS), help=f"shape of each transition of t (default: {d.easing})")
     g.add_argument("--hold", type=float, metavar="SECONDS", help="seconds t stays at each end (default: 0.5, at most duration/8)")
-    g.add_argument("--loop", choices=MODES, help="pingpong: t goes 0 -> 1 -> 0 and the video loops seamlessly; once: 0 -> 1 (default: pingpong)")
+    g.add_argument("--loop", choices=MODES, help="pingpong: t goes 0 -> 1 -> 0 and the video loops seamlessly; once: 0 -> 1; cycle: 0 -> 1 and a sequence's last motif blends back into its first (default: pingpong)")
+
+
+def add_sequence_options(parser: argparse.ArgumentParser) -> None:
+    """--sequence, --to-infinity, --pairing: sequences of motifs, blending to infinity, networks (scene version 2)."""
+    g = parser.add_argument_group("sequence")
+    g.add_argument("--sequence", metavar="A,B,C", help="blend a sequence of motifs (shape names or SVG files, comma-separated) instead of --source/--target; with --loop pingpong A -> B -> C -> B -> A, once A -> B -> C, cycle A -> B -> C -> A")
+    g.add_argument("--to-infinity", type=float, metavar="DEGREES", dest="to_infinity", help="blend the source to infinity: it travels along the geodesic from its centroid in this direction (degrees) until |z| = 1 - 1e-9 (target = \"infinity\")")
+    g.add_argument("--pairing", choices=("order", "nearest"), help="how the curves of two networks pair up: by document order or by nearest centroid; extra curves grow from a point (default: order)")

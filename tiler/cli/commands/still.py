@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_motif_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
+from tiler.cli.options import DEFAULTS, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
 
 EXAMPLES = """\
 examples:
@@ -38,6 +38,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_motif_options(parser)
+    add_sequence_options(parser)
     parser.add_argument("--t", type=_unit_interval, metavar="T", help=f"blend time in [0, 1]: 0 = source, 1 = target (default: {DEFAULTS['t']})")
     add_tiling_options(parser)
     add_size_option(parser)

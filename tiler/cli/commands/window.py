@@ -6,6 +6,7 @@ import argparse
 
 from tiler.cli.options import (
     add_motif_options,
+    add_sequence_options,
     add_scene_option,
     add_size_option,
     add_tiling_options,
@@ -36,6 +37,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_motif_options(parser)
+    add_sequence_options(parser)
     add_tiling_options(parser)
     add_timeline_options(parser)
     add_size_option(parser)
