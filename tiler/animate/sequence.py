@@ -99,6 +99,9 @@ def validate_keys(keys: Seq[MotifKey], loop: str, *, where: str = "motif") -> No
             raise ValueError(f"{name}.direction must be a number (degrees), got {key.direction!r}")
     if keys[0].shape == INFINITY:
         raise ValueError(f"{where}[0]: the first motif cannot be {INFINITY!r} (it moves the previous motif)")
+    for i in range(1, len(keys)):
+        if keys[i].shape == INFINITY and keys[i - 1].shape == INFINITY:
+            raise ValueError(f"{where}[{i}]: two 'infinity' motifs in a row (the first is already at the boundary)")
     ats = keyframe_times(keys, loop)
     if ats[0] != 0.0:
         raise ValueError(f"{where}[0].at must be 0 (the loop starts at the first motif), got {ats[0]!r}")
@@ -163,10 +166,14 @@ def motifs_to_list(keys: Seq[MotifKey]) -> list[dict[str, Any]]:
     return out
 
 
-def to_infinity_network(curves: Seq[np.ndarray], direction_deg: float, reach: float = INFINITY_REACH) -> list[np.ndarray]:
+def to_infinity_network(
+    curves: Seq[np.ndarray], direction_deg: float, reach: float = INFINITY_REACH
+) -> tuple[list[np.ndarray], float]:
     """Every curve moved by the same hyperbolic translation toward ``e^{i direction}`` from the network's centroid.
 
-    The translation distance is the one that puts the network's farthest point at ``|z| = reach``.
+    Returns the moved curves and the move ``(angle, distance, base)`` of
+    :func:`core.boundary.translate_along`; the distance is the one that puts the network's
+    farthest point at ``|z| = reach``.
     """
     from core.boundary import reach_distance, translate_along
     from core.disc import centroid
@@ -175,7 +182,26 @@ def to_infinity_network(curves: Seq[np.ndarray], direction_deg: float, reach: fl
     base = centroid(allz)
     angle = math.radians(direction_deg)
     d = reach_distance(allz, angle, reach, base)
-    return [translate_along(c, angle, d, base) for c in curves]
+    return [translate_along(c, angle, d, base) for c in curves], (angle, d, base)
+
+
+def steady_warp(distance: float) -> Callable[[float], float]:
+    """Blend time for a travel of hyperbolic ``distance`` so that the Euclidean motion is steady.
+
+    The blend moves the start vertex a hyperbolic distance ``s · distance`` at blend time s: the
+    curve would reach the rim's neighbourhood within the first few per cent of the loop. Mapping
+    the animation's x to ``s = 2 atanh(x tanh(distance/2)) / distance`` makes the translation's
+    parameter ``tanh(s · distance / 2)`` (a Euclidean radius) grow linearly in x; both ends stay
+    fixed (s(0) = 0, s(1) = 1).
+    """
+    r = math.tanh(0.5 * distance)
+
+    def warp(x: float) -> float:
+        if x >= 1.0:
+            return 1.0
+        return 2.0 * math.atanh(x * r) / distance if distance > 0 else x
+
+    return warp
 
 
 class Sequence:
@@ -228,12 +254,17 @@ class Sequence:
         self.times = keyframe_times(keys, loop)
         #: The motif of every keyframe: its curves fitted, counterclockwise, resampled to n.
         self.keyframes: list[list[np.ndarray]] = []
+        warps: dict[int, Callable[[float], float]] = {}  # segment -> blend time warp (travels to infinity)
+        moves: dict[int, tuple[float, float, complex]] = {}
         drawings = []  # what the segments correspond: the dense fitted curves (resampled once, in correspond)
         for i, key in enumerate(keys):
             if key.shape == INFINITY:
                 d = direction if key.direction is None else key.direction
-                self.keyframes.append(to_infinity_network(self.keyframes[-1], d))
-                drawings.append(self.keyframes[-1])
+                moved, move = to_infinity_network(self.keyframes[-1], d)
+                self.keyframes.append(moved)
+                warps[i - 1] = steady_warp(move[1])
+                moves[i] = move
+                drawings.append(drawings[-1])  # corresponded before the move, moved after (exact keyframe)
                 continue
             curves = fitted(key.shape, p=p, q=q, symmetry=symmetry, role=f"motif {i}")
             drawings.append(curves)
@@ -242,6 +273,7 @@ class Sequence:
             )
         ends = list(range(1, len(keys))) + ([0] if loop == "cycle" else [])
         self.segments: list[BlendTrack] = []
+        self._warps = [warps.get(i, lambda x: x) for i in range(len(ends))]
         #: (start, end) of each segment's blend on the t axis.
         self.spans: list[tuple[float, float]] = []
         for i, j in zip(range(len(ends)), ends):
@@ -254,6 +286,10 @@ class Sequence:
                     src, tgt = corresponded(a, b, n=n, pairing=pairing)
                 except ValueError as exc:
                     raise ValueError(f"motifs {i} ({keys[i].shape!r}) and {j} ({keys[j].shape!r}): {exc}") from None
+                if i in moves:
+                    from core.boundary import translate_along
+
+                    src = [translate_along(c, *moves[i]) for c in src]
             seg_method = keys[i].method or method
             self.segments.append(BlendTrack(src, tgt, seg_method, strict=strict, warn=warn))
             end = self.times[j] if j > 0 else 1.0
@@ -277,7 +313,7 @@ class Sequence:
         seg, x = self.locate(t)
         if seg is None:
             return [np.asarray(c) for c in self.keyframes[x]]
-        return self.segments[seg].at(min(max(x, 0.0), 1.0))
+        return self.segments[seg].at(self._warps[seg](min(max(x, 0.0), 1.0)))
 
     @property
     def failures(self) -> list[float]:
