@@ -1,7 +1,9 @@
 """Built-in motifs: named closed curves ready to blend.
 
-Geometric shapes are generated in code; the silhouettes (bat, butterfly, fish, wolf, bird) were
-drawn for this project and ship as small SVG files in ``core/data/`` read by :mod:`core.svg`.
+Geometric shapes are generated in code; the silhouettes (bat, butterfly, fish, wolf, bird) and
+the networks (``wolf-face``: outline, eyes and nose; ``bat-body``: wings and body) were drawn for
+this project and ship as small SVG files in ``core/data/`` read by :mod:`core.svg`. A network's
+curves all come with :func:`outline` (and so with the tiler); :func:`get` returns its first curve.
 
 :func:`get` returns a curve in the disc at the default size: the drawing's bounding-box centre
 at 0, scaled so that its farthest point lies at hyperbolic distance :data:`DEFAULT_RADIUS` = 2
@@ -74,6 +76,9 @@ _SHAPES: dict[str, _Shape] = {
     "fish": _Shape("fish swimming left, forked tail and fins (drawn for this project)", svg="fish.svg"),
     "wolf": _Shape("wolf's head, front view, pointed ears and cheek ruff (drawn for this project)", svg="wolf.svg"),
     "bird": _Shape("songbird perched, facing left (drawn for this project)", svg="bird.svg"),
+    # networks (several closed curves; paper Figs. 1 and 9): get() returns the first, outline() all
+    "wolf-face": _Shape("wolf's face: head outline, two eyes and a nose, 4 curves (drawn for this project)", svg="wolf-face.svg"),
+    "bat-body": _Shape("bat with its body: two wings and the body with ears, 3 curves (drawn for this project)", svg="bat-body.svg"),
 }
 
 

@@ -41,8 +41,10 @@ def test_motif_at_each_keyframe_is_that_shape(seq):
         want = expected_keyframe(shape)
         got = seq.at(seq.times[k])
         assert len(got) == len(want)
-        for g, w in zip(got, want):
-            np.testing.assert_allclose(g, w, rtol=0, atol=1e-10)
+        if k < len(seq.segments):  # where a segment starts, even vertex for vertex
+            for g, w in zip(got, want):
+                np.testing.assert_allclose(g, w, rtol=0, atol=1e-10)
+        assert roll_distance(got, want) < 1e-10
     # arriving at each keyframe from the segment before it shows the same curve (relabelled)
     for i, segment in enumerate(seq.segments):
         j = (i + 1) % len(SHAPES)
@@ -152,7 +154,7 @@ def test_animation_uses_the_sequence(tmp_path):
 
     anim = Animation(Scene(n=N).with_overrides(sequence="bat,butterfly,fish", loop="once"), (64, 64), strict=True)
     for k, shape in enumerate(SHAPES):
-        np.testing.assert_allclose(anim.motif(anim.track.times[k])[0], expected_keyframe(shape)[0], atol=1e-10)
+        assert roll_distance(anim.motif(anim.track.times[k]), expected_keyframe(shape)) < 1e-10
 
 
 def test_unknown_shape_in_a_sequence_is_one_clear_error():

@@ -312,7 +312,8 @@ class Sequence:
         """Vertices of every curve of the motif at ``t``."""
         seg, x = self.locate(t)
         if seg is None:
-            return [np.asarray(c) for c in self.keyframes[x]]
+            # held: the segment's own end, so that curves grown from a point keep their count
+            return self.segments[x].at(0.0) if x < len(self.segments) else self.segments[-1].at(1.0)
         return self.segments[seg].at(self._warps[seg](min(max(x, 0.0), 1.0)))
 
     @property
