@@ -146,7 +146,7 @@ def best_shift(source: ArrayLike, target: ArrayLike, criterion: str = "position"
 
 
 def correspond(
-    source: ArrayLike, target: ArrayLike, n: int | None = None, *, criterion: str = "position"
+    source: ArrayLike, target: ArrayLike, n: int | None = None, *, criterion: str = "position", align: str = "shift"
 ) -> tuple[Complex, Complex]:
     """Resample two closed curves to a common ``n``, orient both counterclockwise and align the start.
 
@@ -159,6 +159,11 @@ def correspond(
         Common vertex count; default the larger of the two input counts.
     criterion : {"position", "turning", "curvature"}
         The distortion the target's start vertex minimizes (module docstring).
+    align : {"shift", "features"}
+        ``"shift"``: equal arc-length samples, one cyclic shift (this module). ``"features"``: a
+        monotone reparametrisation found by dynamic programming over the exterior-angle
+        profiles, so that corners map to corners (:mod:`core.align`; start by the "position"
+        shift, samples not equally spaced).
 
     Returns
     -------
@@ -171,6 +176,12 @@ def correspond(
     t = as_curve(target, label="target")
     if n is None:
         n = max(s.size, t.size)
+    if align == "features":
+        from core.align import feature_correspond
+
+        return feature_correspond(counterclockwise(s), counterclockwise(t), n)
+    if align != "shift":
+        raise ValueError(f"unknown align {align!r}; choose 'shift' or 'features'")
     s = resample(counterclockwise(s), n, label="source")
     t = resample(counterclockwise(t), n, label="target")
     shift = best_shift(s, t, criterion)

@@ -58,7 +58,7 @@ class Animation:
         self.scene = scene
         self.size = size
         self.style = scene.make_style()
-        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity":
+        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity" or scene.align != "shift":
             from tiler.animate.sequence import Sequence
 
             # a sequence of motifs, a cycle A -> B -> A or blending to infinity: one track per segment

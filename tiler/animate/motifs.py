@@ -105,12 +105,13 @@ def motif_pair(
 
 
 def corresponded(
-    sources: list[Complex], targets: list[Complex], *, n: int, pairing: str = "order"
+    sources: list[Complex], targets: list[Complex], *, n: int, pairing: str = "order", align: str = "shift"
 ) -> tuple[list[Complex], list[Complex]]:
     """Two fitted drawings paired curve by curve (:func:`core.grow.pair_networks`) and corresponded.
 
     A curve without a partner is paired with :func:`core.grow.point_curve` about its own
-    centroid. Pairs are listed as :func:`core.grow.pair_networks` orders them.
+    centroid. Pairs are listed as :func:`core.grow.pair_networks` orders them. ``align`` is
+    :func:`core.correspond`'s ("shift" or "features").
     """
     from core.disc import centroid
     from core.grow import pair_networks, point_curve
@@ -119,7 +120,7 @@ def corresponded(
     for i, j in pair_networks(sources, targets, pairing):
         a = sources[i] if i is not None else point_curve(centroid(targets[j]), n)
         b = targets[j] if j is not None else point_curve(centroid(sources[i]), n)
-        s, t = correspond(a, b, n)
+        s, t = correspond(a, b, n, align=align)
         out_s.append(s)
         out_t.append(t)
     return out_s, out_t

@@ -34,6 +34,7 @@ before) adds sequences, blending to infinity and unequal networks
 
     version = 2
     pairing = "order"         # or "nearest": how the curves of two networks are paired
+    align = "shift"           # or "features": corners map to corners (core.align)
     direction = 0.0           # degrees: where target = "infinity" (or a motif "infinity") travels
 
     [[motif]]                 # keyframes on the t axis; with [[motif]], source/target are unused
@@ -74,7 +75,8 @@ _VIEW_KEYS = ("at", "center", "angle")
 TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
 #: Scene file versions this tiler reads, and the version each later key first appeared in.
 VERSIONS = (1, 2)
-KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2}
+KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2}
+ALIGNS = ("shift", "features")
 
 
 @dataclass(frozen=True)
@@ -102,6 +104,7 @@ class Scene:
     motifs: tuple = ()
     direction: float = 0.0
     pairing: str = "order"
+    align: str = "shift"
 
     def __post_init__(self) -> None:
         _validate_top(self, where="")
@@ -142,7 +145,7 @@ class Scene:
         if "view" in data:
             kwargs["view"] = _view_from(data["view"], where)
         kwargs["version"] = version
-        for key in ("direction", "pairing"):
+        for key in ("direction", "pairing", "align"):
             if key in data:
                 kwargs[key] = data[key]
         if "motif" in data:
@@ -176,6 +179,8 @@ class Scene:
             top.update(target="infinity", direction=options["to_infinity"], version=2)
         if options.get("pairing") is not None:
             top.update(pairing=options["pairing"], version=2)
+        if options.get("align") is not None:
+            top.update(align=options["align"], version=2)
         timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
         if timeline:
             top["timeline"] = replace(self.timeline, **timeline)
@@ -196,7 +201,7 @@ class Scene:
         if self.version >= 2:
             from tiler.animate.sequence import motifs_to_list
 
-            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing}
+            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing, "align": self.align}
             if self.motifs:
                 out["motif"] = motifs_to_list(self.motifs)
         return out
@@ -302,6 +307,8 @@ def _validate_top(scene: Scene, *, where: str) -> None:
 
     if scene.pairing not in PAIRINGS:
         raise bad("pairing", " or ".join(repr(s) for s in PAIRINGS))
+    if scene.align not in ALIGNS:
+        raise bad("align", " or ".join(repr(s) for s in ALIGNS))
     if scene.motifs:
         from tiler.animate.sequence import validate_keys
 

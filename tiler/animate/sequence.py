@@ -224,6 +224,8 @@ class Sequence:
         Default direction (degrees) of ``"infinity"`` keyframes.
     pairing : {"order", "nearest"}
         How the curves of consecutive networks are paired.
+    align : {"shift", "features"}
+        How each pair of curves is corresponded (:func:`core.correspond`).
     strict, warn
         As for :class:`~tiler.animate.track.BlendTrack`.
     """
@@ -240,6 +242,7 @@ class Sequence:
         method: str = "angle",
         direction: float = 0.0,
         pairing: str = "order",
+        align: str = "shift",
         strict: bool = False,
         warn: Callable[[str], None] | None = None,
     ) -> None:
@@ -283,7 +286,7 @@ class Sequence:
                 src, tgt = list(self.keyframes[i]), list(self.keyframes[j])
             else:
                 try:
-                    src, tgt = corresponded(a, b, n=n, pairing=pairing)
+                    src, tgt = corresponded(a, b, n=n, pairing=pairing, align=align)
                 except ValueError as exc:
                     raise ValueError(f"motifs {i} ({keys[i].shape!r}) and {j} ({keys[j].shape!r}): {exc}") from None
                 if i in moves:
@@ -344,6 +347,7 @@ class Sequence:
             method=scene.method,
             direction=scene.direction,
             pairing=scene.pairing,
+            align=scene.align,
             strict=strict,
             warn=warn,
         )

@@ -1,0 +1,180 @@
+"""Correspondence that aligns features: a monotone reparametrisation mapping corners to corners.
+
+:func:`core.correspond` with ``align="shift"`` matches equal arc-length samples after one cyclic
+shift, so a corner at 30 % of one outline blends with whatever lies at 30 % of the other: at
+t = ½ both ends' corners show at half strength in different places. ``align="features"``
+(:func:`feature_correspond`) instead finds a monotone map between the two arc-length
+parameters by dynamic programming (dynamic time warping) over the curves' exterior-angle
+profiles ``δ`` (the turning of the hyperbolic polygon at each vertex, eq. 5):
+
+1. both curves are resampled uniformly to ``M`` points and the target is shifted as today
+   (:func:`core.correspond.best_shift`, "position"), fixing where the map starts;
+2. the cheapest monotone path from (0, 0) to (M, M) through the grid of sample pairs, where a
+   diagonal step costs ``(δ⁰_i − δ¹_j)²`` and a step along one curve only costs that plus
+   :data:`STEP_PENALTY` × the profiles' mean square (so flat stretches stay in step), pairs
+   corners with corners of the same turn;
+3. the path is read as two monotone maps ``a(u)``, ``b(u)`` of its own arc parameter u, mixed
+   with ``u`` by :data:`MIX` so that both are strictly increasing (no two vertices coincide), and
+   both input curves are sampled at ``n`` equal steps of u: every vertex lies on its input
+   polygon (the corresponded curves trace their inputs).
+
+:func:`corner_ratio` is the measure of feature alignment used to tune and test this.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["feature_correspond", "warp_path", "at_fractions", "corner_ratio", "corner_count", "STEP_PENALTY", "MIX"]
+
+Complex = NDArray[np.complex128]
+Real = NDArray[np.float64]
+
+#: Cost of a step along one curve only, in units of the profiles' mean square exterior angle.
+STEP_PENALTY = 0.2
+#: Fraction of the identity mixed into the warp, keeping both maps strictly increasing.
+MIX = 0.005
+
+
+@njit(cache=True)
+def _dtw(da: np.ndarray, db: np.ndarray, penalty: float) -> tuple[np.ndarray, np.ndarray]:
+    """Cheapest monotone lattice path from (0, 0) to (m, m) (cyclic profiles, closing pair (m, m) = (0, 0))."""
+    m = da.size
+    inf = 1e300
+    cost = np.full((m + 1, m + 1), inf)
+    move = np.zeros((m + 1, m + 1), dtype=np.int8)
+    cost[0, 0] = 0.0
+    for i in range(m + 1):
+        for j in range(m + 1):
+            if i == 0 and j == 0:
+                continue
+            c = (da[i % m] - db[j % m]) ** 2
+            best = inf
+            mv = 0
+            if i > 0 and j > 0 and cost[i - 1, j - 1] < best:
+                best = cost[i - 1, j - 1]
+                mv = 0
+            if i > 0 and cost[i - 1, j] + penalty < best:
+                best = cost[i - 1, j] + penalty
+                mv = 1
+            if j > 0 and cost[i, j - 1] + penalty < best:
+                best = cost[i, j - 1] + penalty
+                mv = 2
+            cost[i, j] = best + c
+            move[i, j] = mv
+    pi = np.empty(2 * m + 1, dtype=np.int64)
+    pj = np.empty(2 * m + 1, dtype=np.int64)
+    i, j, k = m, m, 0
+    while True:
+        pi[k] = i
+        pj[k] = j
+        k += 1
+        if i == 0 and j == 0:
+            break
+        mv = move[i, j]
+        if mv == 0:
+            i -= 1
+            j -= 1
+        elif mv == 1:
+            i -= 1
+        else:
+            j -= 1
+    return pi[:k][::-1].copy(), pj[:k][::-1].copy()
+
+
+def _angles(z: Complex) -> Real:
+    from core.polygon import invariants
+
+    return np.asarray(invariants(z)[1], dtype=np.float64)
+
+
+def _smooth(x: Real) -> Real:
+    """``[1, 2, 1] / 4`` cyclic smoothing: a corner split over two samples becomes one peak."""
+    return 0.25 * (np.roll(x, 1) + 2.0 * x + np.roll(x, -1))
+
+
+def warp_path(da: ArrayLike, db: ArrayLike, penalty: float | None = None) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """The dynamic-programming path ``(i_k, j_k)`` pairing two cyclic exterior-angle profiles.
+
+    Monotone in both indices, from (0, 0) to (m, m); each step advances one or both by 1.
+    """
+    da = np.ascontiguousarray(da, dtype=np.float64)
+    db = np.ascontiguousarray(db, dtype=np.float64)
+    if da.shape != db.shape:
+        raise ValueError(f"profiles must have the same length, got {da.size} and {db.size}")
+    scale = float(np.mean(da * da) + np.mean(db * db)) * 0.5
+    return _dtw(da, db, (STEP_PENALTY if penalty is None else penalty) * scale)
+
+
+def at_fractions(curve: ArrayLike, fractions: ArrayLike) -> Complex:
+    """Points of a closed polygon at the given fractions of its hyperbolic perimeter from vertex 0.
+
+    Each point lies on the geodesic side it falls in (the polygon itself), so the points trace it.
+    """
+    from core.disc import dist, geodesic
+
+    z = np.asarray(curve, dtype=np.complex128)
+    nxt = np.roll(z, -1)
+    d = dist(z, nxt)
+    cum = np.concatenate([[0.0], np.cumsum(d)])
+    s = np.mod(np.asarray(fractions, dtype=np.float64), 1.0) * cum[-1]
+    k = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, z.size - 1)
+    frac = np.where(d[k] > 0, (s - cum[k]) / np.where(d[k] > 0, d[k], 1.0), 0.0)
+    return geodesic(z[k], nxt[k], np.clip(frac, 0.0, 1.0))
+
+
+def feature_correspond(source: Complex, target: Complex, n: int, samples: int | None = None) -> tuple[Complex, Complex]:
+    """Source and target (counterclockwise closed curves) resampled to ``n`` along a feature-aligning map.
+
+    See the module docstring. ``samples`` is the alignment grid ``M`` (default ``max(n, 256)``).
+    """
+    from core.correspond import best_shift
+    from core.resample import resample
+
+    m = max(n, 256) if samples is None else int(samples)
+    a = resample(source, m, label="source")
+    b = resample(target, m, label="target")
+    shift = best_shift(a, b, "position")
+    b = np.roll(b, -shift)
+    pi, pj = warp_path(_smooth(_angles(a)), _smooth(_angles(b)))
+    u = (pi + pj) / (2.0 * m)
+    fa, fb = pi / m, pj / m
+    grid = np.arange(n) / n
+    ua = np.interp(grid, u, fa)
+    ub = np.interp(grid, u, fb)
+    ua = (1.0 - MIX) * ua + MIX * grid
+    ub = (1.0 - MIX) * ub + MIX * grid
+    # vertex i of the uniform resample is at fraction i/m of its input's perimeter: sample the
+    # inputs themselves, so that every vertex lies on its input polygon
+    return at_fractions(source, ua), at_fractions(target, ub + shift / m)
+
+
+# -- the measure ---------------------------------------------------------------------------------
+
+
+def _peaks(x: Real, tau: float) -> int:
+    return int(np.sum((x > np.roll(x, 1)) & (x >= np.roll(x, -1)) & (x > tau)))
+
+
+def corner_count(curve: ArrayLike, tau: float) -> int:
+    """Sharp corners of a closed polygon: local maxima of ``|δ|`` above ``tau``."""
+    return _peaks(np.abs(_angles(np.asarray(curve, dtype=np.complex128))), tau)
+
+
+def corner_ratio(source: ArrayLike, target: ArrayLike, middle: ArrayLike) -> float:
+    """Corners of the in-between ``middle`` over the larger count at either end.
+
+    Corners of an end are the local maxima of ``|δ|`` above that curve's mean ``|δ|``; the
+    threshold ``τ`` is ¼ of the median strength of both ends' corners, and all three curves are
+    counted with it after resampling each uniformly (256 vertices). 1 means every corner travels
+    (none fades out in one place and in at another); above 1, corners are doubled.
+    """
+    from core.resample import resample
+
+    curves = [resample(np.asarray(c, dtype=np.complex128), 256) for c in (source, target, middle)]
+    deltas = [np.abs(_angles(c)) for c in curves]
+    ends = [x[(x > np.roll(x, 1)) & (x >= np.roll(x, -1)) & (x > np.mean(x))] for x in deltas[:2]]
+    tau = 0.25 * float(np.median(np.concatenate(ends)))
+    return _peaks(deltas[2], tau) / max(_peaks(deltas[0], tau), _peaks(deltas[1], tau))
