@@ -160,3 +160,24 @@ def test_animation_uses_the_sequence(tmp_path):
 def test_unknown_shape_in_a_sequence_is_one_clear_error():
     with pytest.raises(ValueError, match=r"motif 1 'dragon': unknown shape"):
         Sequence([MotifKey("bat"), MotifKey("dragon")], n=N)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (("--sequence", "bat"), r"a sequence needs at least 2 motifs, got 1"),
+        (("--sequence", "bat,dragon"), r"motif 1 'dragon': unknown shape"),
+        (("--sequence", "infinity,bat"), r"the first motif cannot be 'infinity'"),
+    ],
+)
+def test_bad_sequences_on_the_command_line_exit_2(tmp_path, capsys, argv, message):
+    import re
+
+    from tiler.cli import main
+
+    out = tmp_path / "x.png"
+    code = main(["still", *argv, "--n", "32", "--size", "32x32", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and re.search(message, err), err
+    assert err.startswith("tiler: error: ") and err.count("\n") == 1
+    assert not any(tmp_path.iterdir())
