@@ -1,18 +1,36 @@
 """Triangulated interiors of a motif (one closed curve or a network of several), for filling.
 
-Each curve is a polygon (closed implicitly). Interiors follow the even–odd rule for curves that
-do not cross each other: a curve inside an odd number of others is a hole of the curve directly
-around it. Triangulation is mapbox-earcut's (ear clipping with hole bridging). The same
-triangles are drawn for every tile: a Möbius map keeps which side of each vertex triple is
-which except for near-degenerate slivers, whose error stays far below a pixel.
+Fill rule: **even–odd**. A point is inside when a ray from it crosses the motif's curves an odd
+number of times, whatever their orientation and whether they cross themselves or each other.
+Even–odd (not nonzero) because every curve is turned counterclockwise, so a hole drawn as a
+curve inside another has winding number 2 and would fill under nonzero; under even–odd it stays
+a hole, and every point of every curve lies on the boundary between inside and outside (so an
+outline, or an anti-aliasing rim drawn along the curves, always follows the fill's edge). The
+SVG writer (:mod:`tiler.svgout`) uses ``fill-rule="evenodd"``, so both outputs agree.
+
+How: the curves are first resolved into simple, non-crossing rings by Clipper (pyclipper, an
+even–odd union on an integer grid of 2⁻²⁹, far below a pixel), which also handles touching and
+overlapping edges; then the rings' edges are the constraints of a constrained Delaunay
+triangulation of their vertices (Shewchuk's Triangle, divide and conquer, O(n log n)), and the
+triangles are kept by parity, flooding the triangulation from its hull and toggling across every
+constrained edge. Both steps cost about n log n in the vertex count (ear clipping, used before,
+grew like n² on finely sampled curves). The same triangles are drawn for every tile, mirrored
+copies included (fill triangles are drawn without face culling, so a copy's orientation does
+not matter); a Möbius map keeps which side of each vertex triple is which except for
+near-degenerate slivers, whose error stays far below a pixel.
 """
 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["contains", "triangulate"]
+__all__ = ["contains", "resolve", "triangulate", "SCALE"]
+
+#: Clipper works on integers: curve coordinates (inside the unit disc) are rounded to multiples
+#: of 1/SCALE. 2**29 keeps every coordinate below Clipper's 2**30 fast-arithmetic range.
+SCALE = float(1 << 29)
 
 
 def contains(polygon: NDArray[np.complex128], points: NDArray[np.complex128]) -> NDArray[np.bool_]:
@@ -28,47 +46,228 @@ def contains(polygon: NDArray[np.complex128], points: NDArray[np.complex128]) ->
     return (crossings % 2 == 1).reshape(np.shape(points))
 
 
+def _check(curves: list) -> list[NDArray[np.complex128]]:
+    out = []
+    for k, c in enumerate(curves):
+        arr = np.asarray(c)
+        if arr.ndim == 2 and arr.shape[1] == 2 and not np.iscomplexobj(arr):
+            arr = arr[:, 0] + 1j * arr[:, 1]
+        arr = np.asarray(arr, dtype=np.complex128).ravel()
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"fill: curve {k} has non-finite vertices")
+        if arr.size and np.max(np.abs(arr)) > 1.0:
+            raise ValueError(f"fill: curve {k} leaves the closed unit disc (max |z| = {float(np.max(np.abs(arr))):.6g})")
+        out.append(arr)
+    return out
+
+
+def _grid(curves: list[NDArray[np.complex128]]) -> list[list[list[int]]]:
+    """The curves with at least 3 vertices on Clipper's integer grid, as the lists pyclipper takes."""
+    return [np.rint(np.column_stack([c.real, c.imag]) * SCALE).astype(np.int64).tolist() for c in curves if len(c) >= 3]
+
+
+def _clipper(curves: list[NDArray[np.complex128]], tree: bool):
+    import pyclipper
+
+    pc = pyclipper.Pyclipper()
+    added = False
+    for ring in _grid(curves):
+        try:
+            pc.AddPath(ring, pyclipper.PT_SUBJECT, True)
+            added = True
+        except pyclipper.ClipperException:
+            continue  # a ring of zero area (all vertices collinear or equal) bounds nothing
+    if not added:
+        return None
+    run = pc.Execute2 if tree else pc.Execute
+    return run(pyclipper.CT_UNION, pyclipper.PFT_EVENODD, pyclipper.PFT_EVENODD)
+
+
+def resolve(curves: list[NDArray[np.complex128]]) -> list[NDArray[np.int64]]:
+    """The even–odd interior of ``curves`` as simple rings on Clipper's integer grid.
+
+    Parameters
+    ----------
+    curves : list of (n,) complex arrays
+        Closed curves (closed implicitly), inside the closed unit disc; they may cross
+        themselves and each other. Curves with fewer than 3 vertices bound nothing.
+
+    Returns
+    -------
+    list of (m, 2) int64 arrays
+        Rings in units of ``1 / SCALE`` that do not cross (they may touch at vertices): outer
+        boundaries counterclockwise, holes clockwise, their even–odd interior the curves'.
+
+    Raises
+    ------
+    ValueError
+        For non-finite vertices or vertices outside the closed unit disc.
+    """
+    rings = _clipper(_check(curves), tree=False)
+    return [np.asarray(r, dtype=np.int64) for r in rings or () if len(r) >= 3]
+
+
+@njit(cache=True)
+def _flood(neighbors: NDArray[np.int32], wall: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """Parity of each triangle: 0 on the outer side of the hull, toggled across each wall.
+
+    ``neighbors[t, k]`` is the triangle across the edge opposite corner k of t (−1: the hull);
+    ``wall[t, k]``: that edge lies on a ring.
+    """
+    n = neighbors.shape[0]
+    parity = np.full(n, -1, np.int8)
+    stack = np.empty(n, np.int64)
+    top = 0
+    for t in range(n):
+        for k in range(3):
+            if neighbors[t, k] < 0 and parity[t] < 0:
+                parity[t] = 1 if wall[t, k] else 0
+                stack[top] = t
+                top += 1
+        while top > 0:
+            top -= 1
+            s = stack[top]
+            for k in range(3):
+                j = neighbors[s, k]
+                if j >= 0 and parity[j] < 0:
+                    parity[j] = parity[s] ^ (1 if wall[s, k] else 0)
+                    stack[top] = j
+                    top += 1
+    return parity == 1
+
+
+def _segments(xy: NDArray, lengths: list[int]) -> tuple[NDArray[np.float64], NDArray[np.int32], bool]:
+    """Unique vertices of closed rings ``xy`` (concatenated, ``lengths`` each) and their edges as
+    index pairs, an edge walked an even number of times dropped (it separates nothing under
+    even–odd); plus whether any position repeated."""
+    xy = np.ascontiguousarray(xy)
+    rows = xy.view(np.dtype((np.void, xy.dtype.itemsize * 2))).ravel()
+    _, first, index = np.unique(rows, return_index=True, return_inverse=True)
+    index = index.ravel()
+    points = xy[first].astype(np.float64)
+    ends = np.cumsum(lengths)
+    nxt = np.arange(1, len(xy) + 1)
+    nxt[ends - 1] = ends - np.asarray(lengths)
+    a, b = index, index[nxt]
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    key, mult = np.unique(lo[lo != hi].astype(np.int64) * len(points) + hi[lo != hi], return_counts=True)
+    key = key[mult % 2 == 1]
+    segments = np.column_stack([key // len(points), key % len(points)]).astype(np.int32)
+    return points, segments, len(points) < len(xy)
+
+
+def _cdt(points: NDArray[np.float64], segments: NDArray[np.int32], strict: bool) -> tuple[NDArray[np.float64], NDArray[np.int64]] | None:
+    """Constrained Delaunay triangulation of ``segments`` kept by even–odd parity.
+
+    Triangle splits segments where they cross, adding the crossing points. The parity flood is
+    exact when every added vertex is a proper crossing of exactly two segments and no segment
+    passes through another's vertex or overlaps it; that shows in the counts (each crossing adds
+    one vertex and two subsegments, every subsegment between two input vertices is an input
+    segment). Otherwise this returns None (``strict``: raises) and the caller resolves with Clipper.
+    """
+    import triangle
+
+    if len(segments) < 3:
+        return points[:0], np.zeros((0, 3), np.int64)
+    out = triangle.triangulate({"vertices": points, "segments": segments}, "pnQ")
+    n_in, n_out = len(points), len(out["vertices"])
+    sub = np.sort(out["segments"].astype(np.int64), axis=1)
+    nv = n_out  # key base: edge (i, j), i < j, as i * nv + j
+    s = np.sort(segments.astype(np.int64), axis=1)
+    in_key = np.sort(s[:, 0] * nv + s[:, 1])
+    sub_key = sub[:, 0] * nv + sub[:, 1]
+    old = sub[:, 1] < n_in  # both ends input vertices (sorted pair: the larger one decides)
+    exact = len(sub) == len(segments) + 2 * (n_out - n_in)
+    if exact and np.any(old):
+        pos = np.minimum(np.searchsorted(in_key, sub_key[old]), len(in_key) - 1)
+        exact = bool(np.all(in_key[pos] == sub_key[old]))
+    if not exact:
+        if strict:
+            raise RuntimeError("fill: Triangle split the resolved rings (they should not cross)")
+        return None
+    tri = out["triangles"].astype(np.int64)
+    e0, e1 = np.roll(tri, -1, axis=1), np.roll(tri, -2, axis=1)  # the edge opposite corner k
+    edge_key = np.minimum(e0, e1) * nv + np.maximum(e0, e1)
+    sub_key.sort()
+    pos = np.minimum(np.searchsorted(sub_key, edge_key), len(sub_key) - 1)
+    inside = _flood(out["neighbors"].astype(np.int32), sub_key[pos] == edge_key)
+    return out["vertices"], tri[inside]
+
+
+def _earcut(tree) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Ear clipping of each outer ring of a Clipper PolyTree with its holes (exact: the rings are simple)."""
+    import mapbox_earcut
+
+    pts, tris, base = [], [], 0
+    stack = list(tree.Childs)
+    while stack:
+        node = stack.pop()  # an outer boundary
+        rings = [node.Contour] + [h.Contour for h in node.Childs]
+        for hole in node.Childs:
+            stack.extend(hole.Childs)
+        verts = np.concatenate([np.asarray(r, dtype=np.float64) for r in rings])
+        ends = np.cumsum([len(r) for r in rings]).astype(np.uint32)
+        local = mapbox_earcut.triangulate_float64(verts, ends).astype(np.int64)
+        pts.append(verts)
+        tris.append(local + base)
+        base += len(verts)
+    if not pts:
+        return np.zeros((0, 2)), np.zeros((0, 3), np.int64)
+    return np.concatenate(pts), np.concatenate(tris).reshape(-1, 3)
+
+
+#: Up to this many vertices in all, the rings Clipper resolves are ear-clipped (fast for small
+#: polygons, but quadratic in the worst case); above it the constrained Delaunay path is used.
+EARCUT_MAX = 2048
+
+
 def triangulate(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float64], NDArray[np.uint32]]:
-    """Triangles covering the even–odd interior of ``curves``.
+    """Triangles covering the even–odd interior of ``curves`` (module docstring).
+
+    Up to :data:`EARCUT_MAX` vertices, Clipper resolves the curves into simple rings and earcut
+    triangulates each outer ring with its holes. Above it, Triangle's constrained Delaunay
+    triangulation of the curves' edges is kept by parity directly when the curves only cross
+    properly (Triangle adds the crossing points), and of Clipper's rings otherwise (touching or
+    overlapping edges, a curve through another's vertex).
+
+    Parameters
+    ----------
+    curves : list of (n,) complex arrays
+        Closed curves (closed implicitly) inside the closed unit disc; they may cross themselves
+        and each other, touch, or repeat edges. Curves with fewer than 3 vertices bound nothing.
 
     Returns
     -------
     points : (V, 2) float64
-        All curves' vertices, curve after curve, in the order given.
+        Triangle vertices: the curves' vertices (on the Clipper path rounded to multiples of
+        ``1 / SCALE``, repeated and collinear ones merged) and the points where curves cross.
     indices : (3 T,) uint32
         Vertex indices into ``points``, three per triangle.
-    """
-    curves = [np.asarray(c, dtype=np.complex128).ravel() for c in curves]
-    import mapbox_earcut
 
-    offsets = np.cumsum([0] + [len(c) for c in curves])
-    points = np.concatenate(curves) if curves else np.zeros(0, np.complex128)
-    # nesting depth of each curve = how many other curves contain its first vertex
-    depth = np.zeros(len(curves), dtype=int)
-    parent = [-1] * len(curves)
-    for j, cj in enumerate(curves):
-        if len(cj) < 3:
-            continue
-        for i, ci in enumerate(curves):
-            if i != j and len(ci) >= 3 and contains(ci, cj[:1])[0]:
-                depth[j] += 1
-    for j in range(len(curves)):
-        # the parent of a hole is the containing curve of depth one less
-        if depth[j] % 2 == 1:
-            for i in range(len(curves)):
-                if i != j and depth[i] == depth[j] - 1 and contains(curves[i], curves[j][:1])[0]:
-                    parent[j] = i
-                    break
-    out = []
-    for i, ci in enumerate(curves):
-        if len(ci) < 3 or depth[i] % 2 == 1:
-            continue
-        rings = [i] + [j for j in range(len(curves)) if parent[j] == i]
-        verts = np.concatenate([curves[r] for r in rings])
-        ends = np.cumsum([len(curves[r]) for r in rings]).astype(np.uint32)
-        local = mapbox_earcut.triangulate_float64(np.column_stack([verts.real, verts.imag]), ends)
-        # map ring-local indices back to global ones
-        glob = np.concatenate([np.arange(offsets[r], offsets[r + 1]) for r in rings])
-        out.append(glob[local.astype(np.int64)])
-    indices = np.concatenate(out).astype(np.uint32) if out else np.zeros(0, np.uint32)
-    return np.column_stack([points.real, points.imag]), indices
+    Raises
+    ------
+    ValueError
+        For non-finite vertices or vertices outside the closed unit disc.
+    """
+    curves = [c for c in _check(curves) if len(c) >= 3]
+    total = sum(len(c) for c in curves)
+    out = None
+    if total <= EARCUT_MAX:
+        tree = _clipper(curves, tree=True)
+        if tree is not None:
+            pts, tri = _earcut(tree)
+            out = pts / SCALE, tri
+    else:
+        z = np.concatenate(curves)
+        points, segments, repeated = _segments(np.column_stack([z.real, z.imag]), [len(c) for c in curves])
+        if not repeated:
+            out = _cdt(points, segments, strict=False)
+        if out is None:
+            rings = resolve(curves)
+            if rings:
+                points, segments, _ = _segments(np.concatenate(rings), [len(r) for r in rings])
+                pts, tri = _cdt(points, segments, strict=True)
+                out = pts / SCALE, tri
+    if out is None:
+        return np.zeros((0, 2), np.float64), np.zeros(0, np.uint32)
+    return np.asarray(out[0], np.float64), out[1].ravel().astype(np.uint32)
