@@ -3,7 +3,8 @@
 A :class:`Layer` holds each level of detail of its closed curves (or open polylines) as a line strip (vertex and
 index buffers) and, for the motif, as filled triangles; plus per level one instance buffer of
 the tiles drawn at that level. Uploads happen only when the curves (``set_curves``) or the
-tiles, view and size (``set_instances``) change; buffers are resized in place (same GL name),
+tiles, view and size (``set_instances``) change (a level's fill triangles when it is first
+drawn after its curves changed); buffers are resized in place (same GL name),
 so the vertex arrays built on them once stay valid.
 """
 
@@ -132,10 +133,10 @@ class Layer:
             write(lv["line_ibo"], idx)
             lv["segments"] = len(idx) // 6
             if self.fill_prog is not None:
-                pts, tri = triangulate(lv_curves)
-                write(lv["fill_vbo"], pts.astype(np.float32))
-                write(lv["fill_ibo"], tri)
-                lv["fill_indices"] = len(tri)
+                # triangulated when first drawn (:meth:`_fill_level`): a frame draws only a
+                # few levels, and the finest ones of a large motif rarely
+                lv["fill_curves"] = lv_curves
+                lv["fill_indices"] = None
         self.n_levels = len(levels)
         if self.fill_prog is not None:
             # fills one level coarser than the outlines drawn over them: the chord error of
@@ -208,6 +209,17 @@ class Layer:
         self.instance_key = key
         return True
 
+    def _fill_level(self, k: int) -> int:
+        """Index count of level k's fill triangles, triangulating and uploading them first if the
+        curves changed since (one triangulation per level and motif, shared by all instances)."""
+        lv = self.levels[k]
+        if lv["fill_indices"] is None:
+            pts, tri = triangulate(lv["fill_curves"])
+            write(lv["fill_vbo"], pts.astype(np.float32))
+            write(lv["fill_ibo"], tri)
+            lv["fill_indices"] = len(tri)
+        return lv["fill_indices"]
+
     def draw_fill(self, coarser: bool = False) -> int:
         """Fill every visible tile; ``coarser``: with the next level's triangles (under outlines)."""
         tris = 0
@@ -215,10 +227,10 @@ class Layer:
             if n:
                 lv = self.levels[k]
                 if coarser:
-                    count = self.levels[lv["coarse_of"]]["fill_indices"]
+                    count = self._fill_level(lv["coarse_of"])
                     lv["coarse_vao"].render(vertices=count, instances=n)
                 else:
-                    count = lv["fill_indices"]
+                    count = self._fill_level(k)
                     lv["fill_vao"].render(vertices=count, instances=n)
                 tris += n * count // 3
         return tris
