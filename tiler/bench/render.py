@@ -5,7 +5,8 @@ copy per tile, tiles culled to the pixel (``tiler.tiles(min_size=1 px)``), shade
 each figure the median over ``--frames`` frames including the read-back into a numpy array:
 the default filled style, outlines only, tiling edges only, the default style with 4× MSAA
 (clamped to the context's max_samples), and the default style with a new motif uploaded every
-frame (as in an animation, where t changes). In the same run the same tiling is drawn by
+frame (as in an animation, where t changes), also with 4,096 and 65,536 vertices per curve
+(each over a fifth of the frames: the cost of triangulating a large motif every frame). In the same run the same tiling is drawn by
 hypertiling's matplotlib plotting to a 1024² PNG: ``plot_geodesic`` (true geodesic edges, the
 like-for-like picture of the edges-only style) and ``plot_tiling`` (straight edges), each once,
 for the hypertiling layer count whose polygon count is nearest ours.
@@ -29,6 +30,8 @@ from tiler.bench.timing import time_calls
 TILINGS = ((7, 3), (6, 4))
 SIZE = (1024, 1024)
 N_VERTICES = 512
+#: Vertex counts per curve of the extra "new motif/frame" rows (a motif's size scaling).
+LARGE = (4096, 65536)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -54,11 +57,11 @@ def _median_fps(fn, frames: int) -> tuple[float, float]:
     return 1.0 / timing.median, 1.0 / timing.best
 
 
-def _motif(p: int, q: int) -> list:
+def _motif(p: int, q: int, n: int = N_VERTICES) -> list:
     import core
     from tiler.motifs import motif_pair
 
-    src, tgt = motif_pair("bat", "butterfly", n=N_VERTICES, p=p, q=q, symmetry="tile")
+    src, tgt = motif_pair("bat", "butterfly", n=n, p=p, q=q, symmetry="tile")
     return [core.blend(s, t, 0.5).vertices for s, t in zip(src, tgt)]
 
 
@@ -92,8 +95,23 @@ def _hypertiling_times(p: int, q: int, n_tiles: int, size: tuple[int, int]) -> d
     return out
 
 
-def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE) -> dict:
+def _new_motif_fps(renderer, motif: list, tiles, frames: int) -> tuple[float, float]:
+    """Frames per second when every frame brings a new motif (as in an animation, where t
+    changes): two variants a hair apart alternate, so each frame uploads and triangulates."""
     import numpy as np
+
+    wobble = [[np.asarray(c) * (1 - 1e-9 * k) for c in motif] for k in range(2)]
+    counter = iter(range(10**9))
+    return _median_fps(lambda: renderer.frame(wobble[next(counter) % 2], tiles), frames)
+
+
+def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE,
+            large: tuple[int, ...] = LARGE, large_frames: int | None = None) -> dict:
+    """Run the benchmark (module docstring) and return its figures as a dict.
+
+    ``large``: vertex counts per curve of the extra "new motif/frame" rows, each timed over
+    ``large_frames`` frames (default: a fifth of ``frames``, at least 1).
+    """
 
     from tiler.groups import tiles as make_tiles
     from tiler.render import Renderer
@@ -121,10 +139,10 @@ def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZ
                     row["segments"] = renderer.stats.segments
                     row["triangles"] = renderer.stats.triangles
             # an animation changes the motif every frame: upload + triangulate each time
-            wobble = [np.asarray(c) * (1 - 1e-9 * k) for k in range(2) for c in motif]
-            variants = [wobble[: len(motif)], wobble[len(motif):]]
-            counter = iter(range(10**9))
-            row["new_motif_fps"], row["new_motif_best_fps"] = _median_fps(lambda: renderer.frame(variants[next(counter) % 2], tiles), frames)
+            row["new_motif_fps"], row["new_motif_best_fps"] = _new_motif_fps(renderer, motif, tiles, frames)
+            for n in large:
+                row[f"new_motif_{n}_fps"], row[f"new_motif_{n}_best_fps"] = _new_motif_fps(
+                    renderer, _motif(p, q, n), tiles, large_frames or max(1, frames // 5))
             row["samples"] = renderer.samples(styles["msaa4"])
             if baseline:
                 row.update(_hypertiling_times(p, q, len(tiles), size))
@@ -156,8 +174,10 @@ def run(args: argparse.Namespace) -> int:
     info = res["info"]
     print(f"renderer: {res['size'][0]}x{res['size'][1]}, frames per second incl. read-back, median (best) of {res['frames']} frames, "
           f"on {info['renderer']} (max_samples {info['max_samples']}); MSAA: default style at 4x")
-    cols = ("default", "outlines", "edges", "msaa4", "new_motif")
-    print(f"{'{p,q}':>6} {'tiles':>6} {'drawn':>6} {'segments':>9}" + "".join(f"{c:>17}" for c in ("default", "outlines", "edges only", "MSAA 4x", "new motif/frame")))
+    large = sorted({int(k.split("_")[2]) for r in res["rows"] for k in r if k.startswith("new_motif_") and k.split("_")[2].isdigit() and k.endswith("_best_fps")})
+    cols = ("default", "outlines", "edges", "msaa4", "new_motif") + tuple(f"new_motif_{n}" for n in large)
+    heads = ("default", "outlines", "edges only", "MSAA 4x", "new motif/frame") + tuple(f"new motif {n}" for n in large)
+    print(f"{'{p,q}':>6} {'tiles':>6} {'drawn':>6} {'segments':>9}" + "".join(f"{c:>17}" for c in heads))
     for r in res["rows"]:
         cells = "".join(f"{_cell(r, c):>17}" for c in cols)
         print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['tiles']:>6} {r['drawn']:>6} {r['segments']:>9}{cells}")
