@@ -258,3 +258,29 @@ def test_degenerate_input_fills_nothing():
 def test_bad_input_gives_one_clear_error(bad, message):
     with pytest.raises(ValueError, match=message):
         fill.triangulate([bad])
+
+
+@pytest.mark.gl
+def test_svg_fills_by_the_same_rule_as_the_png(renderer):
+    """The SVG's fill paths, read back and filled by the rule the SVG names, give the PNG's fill."""
+    import re
+
+    from tiler.svgout import svg_frame
+
+    curves = CASES["pentagram"]() + CASES["figure_eight"]()
+    text = svg_frame(curves, one_tile(), size=(SIZE, SIZE), style=STYLE)
+    group = re.search(r'<g id="fills" fill-rule="(\w+)"[^>]*>(.*?)</g>', text, re.S)
+    assert group and group.group(1) == "evenodd"
+    rings = []
+    for d in re.findall(r'd="([^"]+)"', group.group(2)):
+        for sub in re.findall(r"M([^MZ]+)Z", d):
+            xy = np.array(sub.split(), float).reshape(-1, 2)
+            rings.append(xy[:, 0] + 1j * xy[:, 1])  # pixel coordinates, y down
+    rows, cols = np.mgrid[0:SIZE, 0:SIZE]
+    svg_inside = parity(rings, (cols + 0.5) + 1j * (rows + 0.5))
+    img = renderer.frame(curves, one_tile(), style=STYLE)
+    filled = img[..., :3].astype(float).mean(axis=-1) < 128
+    radius, centre = renderer.geometry(STYLE)
+    _, band = reference(curves, one_tile(), radius, centre)
+    assert np.count_nonzero(svg_inside & ~band) > 1000
+    assert np.mean((svg_inside != filled) & ~band) <= TOLERANCE

@@ -2,7 +2,8 @@
 
 Every tile the GPU renderer would draw becomes a ``<path>`` (its motif copy mapped in float64 on
 the CPU, at the same power-of-two level of detail, culled by the same rule), filled with the same
-palette colour (even–odd rule, so networks with holes match); then the tiling edges (one open
+palette colour under the renderer's rule, even–odd (``fill-rule="evenodd"``: networks with holes
+and curves that cross themselves fill as on screen, see :mod:`tiler.fill`); then the tiling edges (one open
 path per edge, each edge once, chosen as on screen by :mod:`tiler.edge_instances`), the
 outlines and the boundary circle. SVG strokes have one width per path, so each tile's outline
 takes the width of its centre (``line_width · (1 − |c|²)``), each edge that of its midpoint,
