@@ -284,3 +284,22 @@ def test_svg_fills_by_the_same_rule_as_the_png(renderer):
     _, band = reference(curves, one_tile(), radius, centre)
     assert np.count_nonzero(svg_inside & ~band) > 1000
     assert np.mean((svg_inside != filled) & ~band) <= TOLERANCE
+
+
+@pytest.mark.gl
+def test_one_triangulation_per_level_drawn_shared_by_all_copies(renderer, monkeypatch):
+    from tiler import layers
+    from tiler.groups import tiles
+
+    calls = []
+    real = layers.triangulate
+    monkeypatch.setattr(layers, "triangulate", lambda curves: calls.append(len(curves[0])) or real(curves))
+    t = tiles(7, 3, min_size=1.0 / 160)
+    motif = [rose(5, 0.3, n=1024)]
+    renderer.frame(motif, t, style=STYLE)
+    drawn = [n for n in renderer.stats.levels if n]
+    assert len(t.a) > 100 and 0 < len(calls) == len(set(calls)) <= len(drawn)  # per level, not per tile
+    assert 1024 not in calls  # the finest level is not drawn at this size, so never triangulated
+    calls.clear()
+    renderer.frame(motif, t, style=STYLE)  # same motif: nothing to redo
+    assert calls == []
