@@ -3,27 +3,31 @@
 At time ``t`` the in-between polygon has the interpolated side lengths (eq. 14) and exterior
 angles (Alg. 1, eq. 16) or curvatures turned back into angles (Alg. 2, eqs. 15 and 6), corrected
 by the smallest ``ε`` that closes it (eqs. 21–22), and is rebuilt from the start vertex on the
-geodesic between the two start vertices (eq. 17) and the start direction interpolated along the
-shorter turn (eq. 18).
+geodesic between the two start vertices (eq. 17) and a start direction: by default the source's
+start direction parallel-transported along that geodesic and turned by ``t`` times the angle
+between the transported and the target's direction (``start="transport"``, which commutes with
+every isometry), or the paper's eq. 18, the angle with the x-axis interpolated along the shorter
+turn (``start="paper"``). See docs/solver.md §5.
 
 ``closure_error`` is the hyperbolic distance between the rebuilt ``z_n`` and ``z_0``. It is
 computed intrinsically as ``2 asinh |s2|`` from the same prefix product that places the vertices
 (``z_n = H P_n · 0``, ``z_0 = H · 0`` and H is an isometry), so it does not pick up the rounding
 of the final placement, which near the boundary is ~1 ulp × the conformal factor 2/(1 − |z|²)
-(MATH.md) and says nothing about whether the polygon closes. Curves moved toward the boundary
-by isometries ("blending to infinity", up to |z| = 1 − 1e−9) therefore close as well as at the
-centre (~1e−15); only the placed vertices carry the ulp × conformal-factor error.
+(docs/solver.md §1) and says nothing about whether the polygon closes. Curves moved toward the
+boundary by isometries ("blending to infinity", up to |z| = 1 − 1e−9) therefore close as well as
+at the centre (~1e−15); only the placed vertices carry the ulp × conformal-factor error.
 
-What float64 cannot do is close polygons of large hyperbolic *size*: the walk amplifies the
-rounding of every angle by ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, so a blend is accepted when
-``closure_error <= max(1e−10, 1e−14 √n c)`` (so 1e−10 while ``√n c <= 1e4``: a hyperbolic
-diameter up to about 6 at n = 256; actual errors are usually far below the bound). Curves much larger than that (say a shape of hyperbolic radius ≥ 3 centred at 0,
-reaching |z| > 0.9 all round) make the closing problem so stiff that its solution path in t can
-fold back; such blends may raise :class:`BlendError`.
+A blend is accepted when ``closure_error <= max(1e−10, 1e−14 √n c) · min(1, perimeter)``: the
+walk amplifies the rounding of every angle by ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}`` (so curves
+of large hyperbolic size get a looser bound), and a gap is only small relative to the polygon's
+own size (docs/solver.md §6). Curves of perimeter below :data:`TINY` are blended as their twins
+scaled up to that perimeter, about the start vertex, where the disc is Euclidean to within
+``TINY²``; the result is scaled back (docs/solver.md §6).
 """
 
 from __future__ import annotations
 
+import cmath
 import math
 from dataclasses import dataclass
 
@@ -33,7 +37,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from core import closure, polygon, validate
 
-__all__ = ["Blend", "BlendError", "blend", "Blender"]
+__all__ = ["Blend", "BlendError", "blend", "Blender", "STARTS", "TINY"]
+
+#: start-direction rules: parallel transport (default, isometry-equivariant) or the paper's eq. 18
+STARTS = ("transport", "paper")
+
+#: perimeter below which a pair is blended as its rescaled twin (the disc is Euclidean there)
+TINY = 1e-5
 
 
 class BlendError(ValueError):
@@ -51,11 +61,16 @@ class Blend:
     correction : ndarray of float, shape (n,)
         ``ε_k`` added to the interpolated exterior angles.
     objective : float
-        ``Σ 4 ε_k² / (d_{k−1} + d_k)²`` (eq. 21), i.e. ``‖κ̄ − κ‖²``.
+        ``Σ 4 ε_k² / (d_{k−1} + d_k)²`` (eq. 21), i.e. ``‖κ̄ − κ‖²`` (``inf`` where that
+        overflows, for curves of perimeter ~1e−150 and below).
     closure_error : float
         Hyperbolic distance between the rebuilt ``z_n`` and ``z_0``.
     iterations : int
         Solver iterations (Newton steps for ``sqp``, SLSQP iterations for ``slsqp``).
+    branch : float
+        The end (0.0 or 1.0) whose solution branch in t the correction lies on; NaN where it
+        is not on a followed branch (``solver="slsqp"``, or the fallback SQP from ε = 0 of
+        docs/solver.md §4 closed a polygon that neither branch reaches).
     """
 
     vertices: NDArray[np.complex128]
@@ -63,6 +78,7 @@ class Blend:
     objective: float
     closure_error: float
     iterations: int
+    branch: float = float("nan")
 
 
 _METHOD_CODE = {"angle": closure.ANGLE, "curvature": closure.CURVATURE}
@@ -73,22 +89,31 @@ def _wrap(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def _closure_tolerance(n: int, cmax: float) -> float:
-    """Largest accepted closure error: 1e−10, or the rounding floor of S where that is larger.
+def _closure_tolerance(n: int, cmax: float, size: float = 1.0) -> float:
+    """Largest accepted closure error: 1e−10, or the rounding floor of S where that is larger,
+    times ``min(1, size)`` (the perimeter).
 
     Rounding in S grows with ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, which for curves near the
-    boundary is about the squared ratio of conformal factors across the curve (MATH.md).
+    boundary is about the squared ratio of conformal factors across the curve (docs/solver.md §6).
     """
-    return max(1e-10, 1e-14 * math.sqrt(n) * cmax)
+    return max(1e-10, 1e-14 * math.sqrt(n) * cmax) * min(1.0, size)
 
 
 @njit(cache=True)
 def _start_vertex(a: complex, b: complex, t: float) -> complex:
-    """Eq. 17: the point at fraction t of the geodesic a → b (scalar :func:`core.disc.geodesic`)."""
+    """Eq. 17: the point at fraction t of the geodesic a → b, measured from the nearer end.
+
+    From the far end ``tanh(t d / 2)`` rounds to 1 once ``t d / 2 ≳ 19`` (two curves at
+    ``|z| = 1 − 1e−9`` on opposite sides are ~42 apart), which put the point off the geodesic;
+    from the nearer end the distance walked is at most ``d / 2`` and the point lands at the
+    rounding of complex128 there (docs/solver.md §5).
+    """
     if t == 0.0:
         return a
     if t == 1.0:
         return b
+    if t > 0.5:  # 1 − t is exact here
+        a, b, t = b, a, 1.0 - t
     ra = abs(a)
     ha = (1.0 - ra) * (1.0 + ra)
     rb = abs(b)
@@ -102,6 +127,43 @@ def _start_vertex(a: complex, b: complex, t: float) -> complex:
     return (v + a) / (1.0 + np.conj(a) * v)
 
 
+def _toward(p: complex, q: complex) -> complex:
+    """Euclidean direction at ``p`` of the geodesic from ``p`` to ``q`` (unnormalised; 0 if p = q).
+
+    The pull-back ``w ↦ (w − p)/((1 − |p|²) + conj(p)(p − w))`` has a real positive derivative at
+    p, so the direction of the image of q is the direction at p.
+    """
+    r = abs(p)
+    return (q - p) / ((1.0 - r) * (1.0 + r) + p.conjugate() * (p - q))
+
+
+def _transport_direction(a: complex, b: complex, p: complex, alpha0: float, alpha1: float, t: float) -> float:
+    """Start direction at ``p`` (eq. 17's point at t) by parallel transport along the geodesic a → b.
+
+    Parallel transport along a geodesic keeps the angle with the geodesic's tangent, so the
+    source's direction α0 at a, carried to b, makes the angle ``α0 − γ_a`` with the geodesic
+    (γ_a, γ_b, γ_p its tangent's directions at a, b, p, all pointing from a to b). θ is the
+    signed turn from the carried direction to the target's α1 (the shorter one), and at time t
+    the carried direction at p is turned by ``t θ``. Only angles between tangent vectors at one
+    point enter, so the result commutes with isometries. For a = b it is eq. 18.
+    """
+    if a == b:
+        return alpha0 + t * _wrap(alpha1 - alpha0)
+    ga = cmath.phase(_toward(a, b))
+    gb = cmath.phase(-_toward(b, a))
+    theta = _wrap(alpha1 - (gb + alpha0 - ga))
+    if t == 0.0:
+        return alpha0
+    if t == 1.0:
+        return gb + alpha0 - ga + theta
+    # at p the geodesic's direction toward b (or away from a, whichever point is farther)
+    if abs(_toward(p, b)) >= abs(_toward(p, a)):
+        gp = cmath.phase(_toward(p, b))
+    else:
+        gp = cmath.phase(-_toward(p, a))
+    return gp + alpha0 - ga + t * theta
+
+
 @njit(cache=True)
 def _objective(eps, d):
     """Eq. 21: ``Σ_k 4 ε_k² / (d_{k−1} + d_k)²``."""
@@ -112,40 +174,83 @@ def _objective(eps, d):
     return f
 
 
+def _turning_word(m: int) -> str:
+    if m > 0:
+        return f"counterclockwise (turning number {m})"
+    return f"clockwise (turning number {m})"
+
+
 class _Pair:
     """Invariants of a validated source/target pair, shared by :func:`blend` and :class:`Blender`."""
 
-    def __init__(self, source: ArrayLike, target: ArrayLike, method: str) -> None:
+    def __init__(self, source: ArrayLike, target: ArrayLike, method: str, start: str = "transport") -> None:
         self.z0, self.z1 = validate.pair(source, target)
         self.method = validate.method(method)
+        self.start = validate.start(start)
         self.code = _METHOD_CODE[self.method]
-        inv0, alpha0 = polygon._invariants_and_direction(self.z0)
-        inv1, alpha1 = polygon._invariants_and_direction(self.z1)
-        self.d0 = inv0.lengths
-        self.d1 = inv1.lengths
+        inv0, alpha0, m0 = polygon.describe(self.z0)
+        inv1, alpha1, m1 = polygon.describe(self.z1)
+        if m0 * m1 < 0:
+            raise ValueError(
+                f"source turns {_turning_word(m0)} and target {_turning_word(m1)}: curves of opposite "
+                "orientation cannot be blended (the in-between would have to turn inside out); reverse one "
+                "of them, or pass both through core.correspond, which turns both counterclockwise"
+            )
+        self.turning = (m0, m1)
+        size = max(float(np.sum(inv0.lengths)), float(np.sum(inv1.lengths)))
+        # tiny curves: solve the twin problem with lengths scaled up to perimeter TINY
+        self.scale = TINY / size if size < TINY else 1.0
+        self.d0 = inv0.lengths * self.scale
+        self.d1 = inv1.lengths * self.scale
         if self.method == "angle":
             self.x0, self.x1 = inv0.angles, inv1.angles
         else:
-            self.x0, self.x1 = inv0.curvatures, inv1.curvatures
+            self.x0 = 2.0 * inv0.angles / (np.roll(self.d0, 1) + self.d0)
+            self.x1 = 2.0 * inv1.angles / (np.roll(self.d1, 1) + self.d1)
         self.alpha0 = alpha0
+        self.alpha1 = alpha1
         self.turn = _wrap(alpha1 - alpha0)
+
+    def direction(self, t: float, p: complex) -> float:
+        if self.start == "paper":
+            return self.alpha0 + t * self.turn  # eq. 18
+        return _transport_direction(complex(self.z0[0]), complex(self.z1[0]), p, self.alpha0, self.alpha1, t)
 
     def finish(self, t: float, res: closure.ClosureResult) -> Blend:
         if not res.converged:
+            residual = res.residual if math.isfinite(res.residual) else float("inf")
             raise BlendError(
-                f"could not close the in-between polygon at t = {t} ({self.method} blending, "
-                f"closure residual {res.residual:.3g} after {res.iterations} iterations)"
+                f"could not close the in-between polygon at t = {t} ({self.method} blending): neither the "
+                f"solution branch from t = 0 nor the one from t = 1 reaches it, and an SQP started at ε = 0 "
+                f"does not close it (closure residual {residual:.3g} after {res.iterations} iterations)"
             )
         theta = res.angles + res.correction
         start = _start_vertex(complex(self.z0[0]), complex(self.z1[0]), t)
-        direction = self.alpha0 + t * self.turn
-        z, err, cmax = polygon.walk(theta, res.lengths, start, direction)
-        if not err <= _closure_tolerance(theta.size, cmax):
-            raise BlendError(f"the in-between polygon at t = {t} did not close (closure error {err:.3g})")
+        direction = self.direction(t, start)
+        size = float(np.sum(res.lengths))
+        if self.scale == 1.0:
+            z, err, cmax = polygon.walk(theta, res.lengths, start, direction)
+        else:
+            # the twin at 0, scaled back down and moved to the start vertex (an isometry)
+            w, err, cmax = polygon.walk(theta, res.lengths, 0j, direction)
+            w = w / self.scale
+            z = (w + start) / (1.0 + np.conj(start) * w)
+        if not err <= _closure_tolerance(theta.size, cmax, size):
+            raise BlendError(
+                f"the in-between polygon at t = {t} did not close: closure error {err / self.scale:.3g} "
+                f"for a perimeter of {size / self.scale:.3g}"
+            )
         if not np.all(np.isfinite(z)):
             raise BlendError(f"the in-between polygon at t = {t} could not be placed in the disc")
-        objective = _objective(res.correction, res.lengths)
-        return Blend(z, res.correction, objective, err, res.iterations)
+        if self.scale != 1.0 and np.any(z == np.roll(z, -1)):
+            raise BlendError(
+                f"the in-between polygon at t = {t} (perimeter {size / self.scale:.3g}) is too small to be "
+                f"placed at {complex(start):.6g}: its vertices round to the same complex128 numbers"
+            )
+        d_true = res.lengths / self.scale
+        with np.errstate(over="ignore"):
+            objective = float(_objective(res.correction, d_true)) if np.all(d_true > 0) else float("inf")
+        return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch)
 
 
 def blend(
@@ -154,6 +259,7 @@ def blend(
     t: float,
     method: str = "angle",
     solver: str = "sqp",
+    start: str = "transport",
 ) -> Blend:
     """The closed in-between polygon of ``source`` and ``target`` at time ``t``.
 
@@ -161,13 +267,19 @@ def blend(
     ----------
     source, target : array_like of complex, shape (n,)
         Closed polygons (first vertex not repeated), strictly inside the unit disc, with the
-        same number ``n >= 3`` of vertices in correspondence (index 0 with index 0).
+        same number ``n >= 3`` of vertices in correspondence (index 0 with index 0), turning
+        the same way: turning numbers of opposite sign are refused; different ones of the same
+        sign (1 and 2) and figure eights (turning number 0) are allowed.
     t : float
         Blend time in [0, 1]: 0 gives the source, 1 the target.
     method : {"angle", "curvature"}
         Algorithm 1 (interpolate exterior angles) or Algorithm 2 (interpolate curvatures).
     solver : {"sqp", "slsqp"}
         The fast Newton/SQP solver, or scipy's SLSQP as a slow reference.
+    start : {"transport", "paper"}
+        Start direction: the source's parallel-transported along the geodesic between the two
+        start vertices and turned by t times its angle to the target's (default; then
+        ``blend(M∘A, M∘B, t) = M∘blend(A, B, t)`` for every isometry M), or the paper's eq. 18.
 
     Returns
     -------
@@ -176,13 +288,13 @@ def blend(
     Raises
     ------
     ValueError
-        On bad input (the message names the problem).
+        On bad input (the message names the problem), including curves of opposite orientation.
     BlendError
         If the polygon cannot be closed.
     """
     t = validate.blend_time(t)
     solver = validate.solver(solver)
-    pair = _Pair(source, target, method)
+    pair = _Pair(source, target, method, start)
     if solver == "sqp":
         res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t)
     else:
@@ -204,18 +316,31 @@ class Blender:
 
     Parameters
     ----------
-    source, target, method
+    source, target, method, start
         As for :func:`blend` (solver ``sqp``).
     """
 
-    def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle") -> None:
-        self._pair = _Pair(source, target, method)
+    def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle", start: str = "transport") -> None:
+        self._pair = _Pair(source, target, method, start)
         p = self._pair
         self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
+        self._folds: tuple[float, ...] | None = None
 
     @property
     def method(self) -> str:
         return self._pair.method
+
+    @property
+    def folds(self) -> tuple[float, ...]:
+        """The times at which the blend switches from one solution branch to the other (computed once).
+
+        ``()`` when the branches from t = 0 and t = 1 are one branch, so that the vertices are
+        continuous in t. Otherwise each listed t is where the blend jumps: the branch from 0
+        serves ``t <= fold`` and the branch from 1 serves ``t > fold`` (docs/solver.md §7).
+        """
+        if self._folds is None:
+            self._folds = self._path.folds()
+        return self._folds
 
     def at(self, t: float) -> Blend:
         """The closed in-between polygon at time ``t`` (see :func:`blend`)."""

@@ -3,8 +3,8 @@
 Problem at blend time ``t``: with lengths ``d`` and exterior angles ``δ`` interpolated
 (Alg. 1: angles, Alg. 2: curvatures turned back into angles, eq. 6), find ``ε`` that minimizes
 ``Σ_k w_k ε_k²``, ``w_k = 4 / (d_{k−1} + d_k)²``, subject to ``F(ε) = (Re s2, Im s2, Im s1) = 0``,
-where ``S = M_0 … M_{n−1}``, ``M_k = R(δ_k + ε_k) L(d_k)`` (MATH.md: the three non-degenerate
-closure equations).
+where ``S = M_0 … M_{n−1}``, ``M_k = R(δ_k + ε_k) L(d_k)`` (docs/solver.md §2: the three
+non-degenerate closure equations).
 
 Derivatives, all O(n) from one prefix scan ``P_k = M_0 … M_{k−1}``:
 
@@ -326,9 +326,15 @@ def _hessian_solve_into(U, w, C, R, eta):
 
 
 @njit(cache=True)
-def _residuals(F, J, w, eps, lam):
-    """``(max |F|, max |g_k / w_k|)`` with ``g = W ε + Jᵀ λ`` the Lagrangian gradient (in radians)."""
-    rf = max(abs(F[0]), abs(F[1]), abs(F[2]))
+def _residuals(F, J, w, eps, lam, sigma):
+    """``(closure residual, max |g_k / w_k|)`` with ``g = W ε + Jᵀ λ`` the Lagrangian gradient (in radians).
+
+    The closure residual is ``max(|Re s2| / σ, |Im s2| / σ, |Im s1|)``: ``|s2| ≈ sinh(gap / 2)``
+    measures the gap between ``z_n`` and ``z_0`` as a length, so it is taken relative to the
+    polygon's size ``σ = min(1, perimeter)`` (a polygon of perimeter 1e−9 with a gap of 1e−14 is
+    not closed); ``Im s1`` is an angle and needs no scale.
+    """
+    rf = max(abs(F[0]) / sigma, abs(F[1]) / sigma, abs(F[2]))
     rg = 0.0
     for k in range(eps.size):
         g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
@@ -344,7 +350,7 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
 
     Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns
     ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
-    in exact arithmetic, the least-norm Gauss–Newton step of MATH.md.
+    in exact arithmetic, the least-norm Gauss–Newton step (docs/solver.md §4).
     """
     n = eps.size
     C = _curvature_matrix(s1, s2, lam)
@@ -417,8 +423,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     theta = np.empty(n)
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
+    sigma = min(1.0, np.sum(d))
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
-    rf, rg = _residuals(F, J, w, eps, lam)
+    rf, rg = _residuals(F, J, w, eps, lam, sigma)
     step = np.inf
     moved = 0.0
     it = 0
@@ -447,7 +454,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
         eps[:] = e_new
         lam[:] = l_new
         s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
-        rf, rg = _residuals(F, J, w, eps, lam)
+        rf, rg = _residuals(F, J, w, eps, lam, sigma)
         if not (np.isfinite(rf) and np.isfinite(rg)):
             return _FAILED, it, rf
 
@@ -671,14 +678,105 @@ class Path:
         return status == _OK, eps, lam, float(rf)
 
     def solve(self, t: float) -> ClosureResult:
-        """Close the blend at ``t``: the branch from the nearer end, else from the farther one."""
+        """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
+        else (neither reaches t) an SQP started at ε = 0 (:func:`_from_zero`)."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
             ok, eps, lam, rf = self.along(end, t)
             if ok:
                 return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end)
-        return ClosureResult(eps, lam, d, delta, False, self.work - work, rf)
+        ok, eps, lam, rf, iters = _from_zero(*self.args, float(t), self.maxit)
+        self.work += iters
+        return ClosureResult(eps, lam, d, delta, ok, self.work - work, rf)
+
+    def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
+        """The times at which :meth:`solve` switches from one end's branch to the other's.
+
+        Where both branches reach t = 1/2: none if they meet there (``max |Δε| <= tol``: one
+        branch joins the ends), else ``(0.5,)``. Where one branch stops short of 1/2 (it folds
+        back), the last t it reaches, found by bisection; solve uses the other branch beyond it.
+        """
+        reach = {}
+        sols = {}
+        for end in (0.0, 1.0):
+            ok, eps, _, _ = self.along(end, 0.5)
+            sols[end] = eps if ok else None
+            if not ok:
+                lo, hi = 0.0, 0.5  # distance from the end: reached, not reached
+                for _ in range(30):
+                    mid = 0.5 * (lo + hi)
+                    if self.along(end, end + mid if end == 0.0 else end - mid)[0]:
+                        lo = mid
+                    else:
+                        hi = mid
+                reach[end] = end + lo if end == 0.0 else end - lo
+        if not reach:
+            gap = float(np.max(np.abs(sols[0.0] - sols[1.0])))
+            return () if gap <= tol else (0.5,)
+        return tuple(sorted(reach.values()))
+
+
+def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iterations: int = 60):
+    """An SQP started at ε = 0, globalised by backtracking: the fallback where no branch reaches ``t``.
+
+    Least-norm Gauss–Newton steps ``ε⁺ = −W⁻¹ Jᵀ μ``, ``(J W⁻¹ Jᵀ) μ = F − J ε`` (the rows of
+    ``Re s2, Im s2`` divided by the size σ), halved until the closure residual decreases, then a
+    Newton polish on the KKT system with the exact Hessian. Returns
+    ``(ok, eps, lam, residual, iterations)``; the residual is never NaN (``inf`` if nothing finite
+    was reached).
+    """
+    d = np.empty(d0.size)
+    delta = np.empty(d0.size)
+    w = np.empty(d0.size)
+    _problem(d0, d1, x0, x1, method, t, d, delta, w)
+    n = d.size
+    ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
+    theta, pa, pb = np.empty(n), np.empty(n + 1, dtype=np.complex128), np.empty(n + 1, dtype=np.complex128)
+    sigma = min(1.0, float(np.sum(d)))
+    row = np.array([1.0 / sigma, 1.0 / sigma, 1.0])
+
+    def evaluate(e):
+        _, _, cmax = _evaluate(ch, sh, delta, e, theta, pa, pb, J, U, F)
+        return F * row, J * row[:, None], cmax
+
+    eps = np.zeros(n)
+    lam = np.zeros(3)
+    f, jac, cmax = evaluate(eps)
+    r = float(np.max(np.abs(f)))
+    winv = 1.0 / w
+    it = 0
+    while it < iterations and np.isfinite(r):
+        tol = 1e-14 + 2e-15 * np.sqrt(n) * cmax
+        k = (jac * winv) @ jac.T
+        try:
+            mu = np.linalg.solve(k, f - jac @ eps)
+        except np.linalg.LinAlgError:
+            break
+        step = -winv * (jac.T @ mu) - eps
+        lam = mu * row
+        it += 1
+        if r <= tol and float(np.max(np.abs(step))) <= 1e-12 * (1.0 + float(np.max(np.abs(eps)))):
+            break
+        a = 1.0
+        while True:
+            e_try = eps + a * step
+            f_try, jac_try, cmax_try = evaluate(e_try)
+            r_try = float(np.max(np.abs(f_try)))
+            if (np.isfinite(r_try) and r_try <= max((1.0 - 1e-4 * a) * r, tol)) or a < 1e-6:
+                break
+            a *= 0.5
+        if not np.isfinite(r_try) or a < 1e-6:
+            break
+        eps, f, jac, cmax, r = e_try, f_try, jac_try, cmax_try, r_try
+    e2, l2 = eps.copy(), lam.copy()
+    status, iters, rf = _newton(d, delta, w, e2, l2, max(maxit, 20), False)
+    if status == _OK:
+        return True, e2, l2, float(rf), it + int(iters)
+    tol = 1e-14 + 2e-15 * np.sqrt(n) * cmax
+    residual = r if np.isfinite(r) else float("inf")
+    return bool(np.isfinite(r) and r <= tol), eps, lam, residual, it + int(iters)
 
 
 def solve(

@@ -10,7 +10,7 @@ A closed polygon is ``n`` vertices ``z_0 … z_{n−1}`` of the Poincaré disc; 
 
 A frame walked along the polygon obeys ``G_{k+1} = G_k L(d_k) R(δ_{k+1})``, so the polygon
 closes iff ``S = M_0 M_1 … M_{n−1} = ±I`` with ``M_k = R(δ_k) L(d_k)`` (eq. 9; −I for a simple
-counterclockwise polygon, MATH.md). The vertices are the prefix products
+counterclockwise polygon, docs/solver.md §1). The vertices are the prefix products
 ``P_k = M_0 … M_{k−1}`` applied to 0 and placed by one isometry (eqs. 17–20).
 
 SU(1,1) matrices ``[[a, b], [conj b, conj a]]`` are carried here as their pair ``(a, b)``;
@@ -35,7 +35,10 @@ __all__ = [
     "closure_residual",
     "is_closed",
     "rebuild",
-    "curvatures_to_angles",
+    "invariants_and_direction",
+    "describe",
+    "turning_number",
+    "HAIRPIN",
 ]
 
 Complex = NDArray[np.complex128]
@@ -70,26 +73,28 @@ def _as_polygon(z: ArrayLike) -> Complex:
     return z
 
 
-def curvatures_to_angles(curvatures: ArrayLike, lengths: ArrayLike) -> Real:
-    """Exterior angles ``δ_k = κ_k (d_{k−1} + d_k) / 2`` from curvatures and side lengths (eq. 6)."""
-    d = np.asarray(lengths, dtype=np.float64)
-    return 0.5 * np.asarray(curvatures, dtype=np.float64) * (np.roll(d, 1) + d)
+#: half-width of the band about ±π in which an exterior angle counts as a hairpin (a cusp whose
+#: sign rounding decides, see :func:`_resolve_hairpins` and docs/solver.md §3)
+HAIRPIN = 1e-8
 
 
 @njit(cache=True)
 def _walk_invariants(z):
-    """``(d, δ, κ, α, k)`` in one pass, with the boundary-safe forms of :mod:`core.disc`.
+    """``(d, δ, κ, α, k, m)`` in one pass, with the boundary-safe forms of :mod:`core.disc`.
 
     ``1 − |z|²`` as ``(1 − |z|)(1 + |z|)``; directions at ``z_k`` pulled back to 0 by
     ``w ↦ (w − p)/((1 − |p|²) + conj(p)(p − w))``, whose derivative at p is real and positive.
     ``α`` is the angle of the first edge's tangent at ``z_0``; ``k`` the first zero-length edge
-    (−1 if none).
+    (−1 if none); ``m`` the turning number (see :func:`turning_number`). Hairpins (``|δ_k|``
+    within :data:`HAIRPIN` of π) get the sign of :func:`_resolve_hairpins`.
     """
     n = z.size
     d = np.empty(n)
     delta = np.empty(n)
     kappa = np.empty(n)
     h = np.empty(n)
+    outs = np.empty(n, dtype=np.complex128)
+    incs = np.empty(n, dtype=np.complex128)
     for k in range(n):
         r = abs(z[k])
         h[k] = (1.0 - r) * (1.0 + r)
@@ -99,33 +104,92 @@ def _walk_invariants(z):
         d[k] = 2.0 * np.arcsinh(abs(z[k] - z[j]) / np.sqrt(h[k] * h[j]))
         if zero < 0 and d[k] == 0.0:
             zero = k
-    alpha = 0.0
     for k in range(n):
         p = z[k]
         nxt = z[(k + 1) % n]
         prv = z[k - 1]
         # only directions matter: multiply by the conjugate denominators instead of dividing
-        out = (nxt - p) * np.conj(h[k] + np.conj(p) * (p - nxt))
-        inc = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
-        v = out * np.conj(inc)
+        outs[k] = (nxt - p) * np.conj(h[k] + np.conj(p) * (p - nxt))
+        incs[k] = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
+        v = outs[k] * np.conj(incs[k])
         delta[k] = np.arctan2(v.imag, v.real)
-        kappa[k] = 2.0 * delta[k] / (d[k - 1] + d[k])
-        if k == 0:
-            alpha = np.arctan2(out.imag, out.real)
-    return d, delta, kappa, alpha, zero
+    _resolve_hairpins(delta)
+    # Euclidean turning of the circular arc z_k → z_{k+1} (|β_k| < π): with the exterior angles
+    # (conformal, so the same in both pictures) it makes up the tangent's total turn, 2π m
+    total = 0.0
+    for k in range(n):
+        v = incs[(k + 1) % n] * np.conj(outs[k])
+        total += delta[k] + np.arctan2(v.imag, v.real)
+    m = int(np.round(total / (2.0 * np.pi)))
+    for k in range(n):
+        dsum = d[k - 1] + d[k]
+        kappa[k] = 2.0 * delta[k] / dsum if dsum > 0.0 else 0.0  # 0: a zero-length edge, refused later
+    alpha = np.arctan2(outs[0].imag, outs[0].real)
+    return d, delta, kappa, alpha, zero, m
 
 
-def _invariants_and_direction(z: Complex) -> tuple[Invariants, float]:
-    """:func:`invariants` and :func:`start_direction` of an already validated polygon."""
-    d, delta, kappa, alpha, zero = _walk_invariants(z)
+@njit(cache=True)
+def _resolve_hairpins(delta):
+    """Give every hairpin (``π − |δ_k| < HAIRPIN``) the sign opposite to its neighbours' turning.
+
+    At a cusp the walk reverses, and which way it turned is decided by rounding (a 1e−15 move
+    flips ``δ_k`` between ≈ π and ≈ −π, which changes the blend). The rule: a spike's tip turns
+    back against the turning of the vertices beside it (an outward spike of a counterclockwise
+    curve turns about −π/2 at each base and +π at the tip, an inward notch the other way), so
+    ``δ_k = −π sign(δ_{k−1} + δ_{k+1})``, neighbours that are hairpins themselves counted with
+    their computed value; where that sum is within HAIRPIN of 0 the tip keeps ``+π``. Each
+    hairpin is decided from its neighbours alone, so several hairpins are resolved independently
+    and the result is the same under perturbations far smaller than HAIRPIN.
+    """
+    n = delta.size
+    raw = delta.copy()
+    for k in range(n):
+        if np.pi - abs(raw[k]) < HAIRPIN:
+            s = raw[k - 1] + raw[(k + 1) % n]
+            # a neighbour that is itself a hairpin has an undetermined sign: count it as 0
+            if np.pi - abs(raw[k - 1]) < HAIRPIN:
+                s -= raw[k - 1]
+            if np.pi - abs(raw[(k + 1) % n]) < HAIRPIN:
+                s -= raw[(k + 1) % n]
+            delta[k] = -np.pi if s > HAIRPIN else np.pi
+
+
+def describe(z: Complex) -> tuple[Invariants, float, int]:
+    """:func:`invariants`, :func:`start_direction` and :func:`turning_number` of an already validated polygon.
+
+    Returns ``(invariants, α, m)``: α is the angle with the x-axis of the first edge's tangent
+    at ``z_0``, m the turning number.
+    """
+    d, delta, kappa, alpha, zero, m = _walk_invariants(z)
     if zero >= 0:
         raise ValueError(f"vertices {zero} and {(zero + 1) % z.size} coincide (zero-length edge)")
-    return Invariants(d, delta, kappa), float(alpha)
+    return Invariants(d, delta, kappa), float(alpha), int(m)
+
+
+def invariants_and_direction(z: Complex) -> tuple[Invariants, float]:
+    """:func:`invariants` and :func:`start_direction` of an already validated polygon: ``(invariants, α)``."""
+    inv, alpha, _ = describe(z)
+    return inv, alpha
+
+
+#: the old private name, kept for callers outside core.polygon
+_invariants_and_direction = invariants_and_direction
+
+
+def turning_number(z: ArrayLike) -> int:
+    """Rotation index of the closed geodesic polygon: its tangent's total turn over 2π.
+
+    The exterior angles (hairpins resolved as in :func:`invariants`) plus the Euclidean turn of
+    each circular-arc edge add up to exactly ``2π m``: +1 for a simple counterclockwise
+    polygon, −1 clockwise, 0 for a figure eight. By Gauss–Bonnet ``Σ δ_k = 2π m + A`` with A
+    the (signed) enclosed area, A > 0 for a simple counterclockwise polygon.
+    """
+    return int(_walk_invariants(_as_polygon(z))[5])
 
 
 def _invariants(z: Complex) -> Invariants:
     """:func:`invariants` of an already validated polygon."""
-    return _invariants_and_direction(z)[0]
+    return invariants_and_direction(z)[0]
 
 
 def invariants(z: ArrayLike) -> Invariants:

@@ -8,10 +8,11 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["METHODS", "SOLVERS", "polygon", "pair", "blend_time", "method", "solver"]
+__all__ = ["METHODS", "SOLVERS", "STARTS", "polygon", "pair", "blend_time", "method", "solver", "start"]
 
 METHODS = ("angle", "curvature")
 SOLVERS = ("sqp", "slsqp")
+STARTS = ("transport", "paper")
 
 
 def polygon(z: ArrayLike, name: str = "polygon") -> NDArray[np.complex128]:
@@ -130,4 +131,13 @@ def solver(name: object) -> str:
     """Check the solver name."""
     if not isinstance(name, str) or name not in SOLVERS:
         raise ValueError(f"unknown solver {name!r}: expected 'sqp' (fast, default) or 'slsqp' (scipy reference)")
+    return str(name)
+
+
+def start(name: object) -> str:
+    """Check the start-direction rule name."""
+    if not isinstance(name, str) or name not in STARTS:
+        raise ValueError(
+            f"unknown start {name!r}: expected 'transport' (parallel transport, default) or 'paper' (eq. 18)"
+        )
     return str(name)

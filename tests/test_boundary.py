@@ -48,8 +48,11 @@ def test_reach_puts_the_curve_at_the_requested_radius():
 @pytest.mark.parametrize("method", ["angle", "curvature"])
 def test_blend_to_infinity_stays_closed_inside_and_finite(method):
     src = shapes.get("bat", 128, radius=1.2)
-    tgt = to_infinity(shapes.get("butterfly", 128, radius=1.2), 0.5, reach=1 - 1e-9)
-    s, g = correspond(src, tgt)
+    # corresponded at the centre, then moved out: core.correspond's orientation test (a shoelace
+    # area of points at |z| ≈ 1) cannot tell the orientation of a curve at 1 − 1e−9 and turned
+    # it clockwise, which core.blend now refuses
+    s, g = correspond(src, shapes.get("butterfly", 128, radius=1.2))
+    g = to_infinity(g, 0.5, reach=1 - 1e-9)
     blender = Blender(s, g, method=method)
     previous_gap = 1.0
     for t in np.linspace(0.0, 1.0, 11):
