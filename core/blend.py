@@ -91,12 +91,13 @@ def _wrap(angle: float) -> float:
 
 def _closure_tolerance(n: int, cmax: float, size: float = 1.0) -> float:
     """Largest accepted closure error: 1e−10, or the rounding floor of S where that is larger,
-    times ``min(1, size)`` (the perimeter).
+    at most 1e−7 (a walk that diverged has an astronomical c), times ``min(1, size)`` (the
+    perimeter).
 
     Rounding in S grows with ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, which for curves near the
     boundary is about the squared ratio of conformal factors across the curve (docs/solver.md §6).
     """
-    return max(1e-10, 1e-14 * math.sqrt(n) * cmax) * min(1.0, size)
+    return min(max(1e-10, 1e-14 * math.sqrt(n) * cmax), 1e-7) * min(1.0, size)
 
 
 @njit(cache=True)
@@ -247,9 +248,11 @@ class _Pair:
                 f"the in-between polygon at t = {t} (perimeter {size / self.scale:.3g}) is too small to be "
                 f"placed at {complex(start):.6g}: its vertices round to the same complex128 numbers"
             )
-        d_true = res.lengths / self.scale
-        with np.errstate(over="ignore"):
-            objective = float(_objective(res.correction, d_true)) if np.all(d_true > 0) else float("inf")
+        # the twin's objective scaled back (inf where that overflows, never NaN)
+        objective = float(_objective(res.correction, res.lengths))
+        if self.scale != 1.0 and objective > 0.0:
+            log_objective = math.log(objective) + 2.0 * math.log(self.scale)
+            objective = math.exp(log_objective) if log_objective < 709.0 else float("inf")
         return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch)
 
 

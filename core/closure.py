@@ -431,7 +431,8 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     it = 0
     while True:
         # rounding in S grows with |P_k|² along the walk; ask no more than that allows
-        tol_f = 1e-14 + 2e-15 * np.sqrt(n) * cmax
+        # (capped: a diverged iterate has an astronomical c and must not pass as rounding)
+        tol_f = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
         tol_g = max(1e-12 * (1.0 + np.max(np.abs(eps))), tol_f)
         if loose:
             tol_f = max(tol_f, _LOOSE)
@@ -458,6 +459,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
         if not (np.isfinite(rf) and np.isfinite(rg)):
             return _FAILED, it, rf
 
+
+#: the largest closure residual ever accepted as rounding, however large ``max_k |P_k|²`` is
+_TOL_CAP = 1e-8
 
 #: closure residual from which the first continuation step is expected to converge
 _REACH = 2.0
@@ -748,7 +752,7 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
     winv = 1.0 / w
     it = 0
     while it < iterations and np.isfinite(r):
-        tol = 1e-14 + 2e-15 * np.sqrt(n) * cmax
+        tol = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
         k = (jac * winv) @ jac.T
         try:
             mu = np.linalg.solve(k, f - jac @ eps)
@@ -774,7 +778,7 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
     status, iters, rf = _newton(d, delta, w, e2, l2, max(maxit, 20), False)
     if status == _OK:
         return True, e2, l2, float(rf), it + int(iters)
-    tol = 1e-14 + 2e-15 * np.sqrt(n) * cmax
+    tol = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
     residual = r if np.isfinite(r) else float("inf")
     return bool(np.isfinite(r) and r <= tol), eps, lam, residual, it + int(iters)
 

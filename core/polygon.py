@@ -109,8 +109,13 @@ def _walk_invariants(z):
         nxt = z[(k + 1) % n]
         prv = z[k - 1]
         # only directions matter: multiply by the conjugate denominators instead of dividing
-        outs[k] = (nxt - p) * np.conj(h[k] + np.conj(p) * (p - nxt))
-        incs[k] = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
+        o = (nxt - p) * np.conj(h[k] + np.conj(p) * (p - nxt))
+        i = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
+        # unit length, so that the products below cannot underflow for curves of size 1e−300
+        ao = abs(o)
+        ai = abs(i)
+        outs[k] = o / ao if ao > 0.0 else o
+        incs[k] = i / ai if ai > 0.0 else i
         v = outs[k] * np.conj(incs[k])
         delta[k] = np.arctan2(v.imag, v.real)
     _resolve_hairpins(delta)
