@@ -1,0 +1,320 @@
+"""Robustness of the blend on the inputs users bring (issues #10 and #15): curves at the rim,
+tiny curves, opposite orientations, hairpins, isometry equivariance, the fallback solver.
+
+Every expectation here is computed independently of the code under test: 50-digit decimal
+arithmetic for the geodesic point, a Euclidean SLSQP for tiny curves (near 0 the disc is
+Euclidean), the polygon without its spikes for the hairpin rule, the moved blend for
+equivariance.
+"""
+
+from __future__ import annotations
+
+import math
+from decimal import Decimal, getcontext
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+import core
+from core import closure, disc, examples, polygon, shapes, to_infinity
+from core.blend import Blend, BlendError, Blender, _Pair
+
+METHODS = ("angle", "curvature")
+
+
+# --- eq. 17 near the boundary ------------------------------------------------------------------
+
+getcontext().prec = 60
+
+
+class _C:
+    """Complex numbers in 60-digit decimals: just what a Möbius map needs."""
+
+    def __init__(self, re, im=Decimal(0)):
+        self.re, self.im = Decimal(re), Decimal(im)
+
+    def __add__(self, o):
+        return _C(self.re + o.re, self.im + o.im)
+
+    def __sub__(self, o):
+        return _C(self.re - o.re, self.im - o.im)
+
+    def __mul__(self, o):
+        return _C(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
+
+    def __truediv__(self, o):
+        q = o.re * o.re + o.im * o.im
+        return _C((self.re * o.re + self.im * o.im) / q, (self.im * o.re - self.re * o.im) / q)
+
+    def conj(self):
+        return _C(self.re, -self.im)
+
+    def abs(self):
+        return (self.re * self.re + self.im * self.im).sqrt()
+
+
+def _geodesic_point_decimal(a: complex, b: complex, t: float) -> complex:
+    """Eq. 17 from a in 60 digits: b moved to w (a at 0), then tanh(t d / 2) w/|w| moved back."""
+    A = _C(repr(a.real), repr(a.imag))
+    B = _C(repr(b.real), repr(b.imag))
+    one = _C(1)
+    w = (B - A) / (one - A.conj() * B)
+    r = w.abs()
+    d = ((1 + r) / (1 - r)).ln()  # 2 artanh r, exact in this precision
+    x = Decimal(repr(t)) * d  # tanh(x / 2) = (e^x − 1)/(e^x + 1)
+    th = (x.exp() - 1) / (x.exp() + 1)
+    v = _C(th * w.re / r, th * w.im / r)
+    p = (v + A) / (one + A.conj() * v)
+    return complex(float(p.re), float(p.im))
+
+
+def test_start_vertex_on_the_geodesic_for_curves_at_the_rim():
+    """Curves moved to |z| = 1 − 1e−9 on opposite sides (hyperbolic distance ≈ 42 apart):
+    the start vertex within 1e−7 (hyperbolic) of the true geodesic point for t ∈ [0.9, 1)."""
+    c = shapes.get("circle", 48, radius=1.0)
+    z0 = to_infinity(c, 0.3, reach=1 - 1e-9)
+    z1 = to_infinity(shapes.get("ellipse", 48, radius=1.0), 0.3 + math.pi, reach=1 - 1e-9)
+    assert disc.dist(z0[0], z1[0]) > 40
+    for method in METHODS:
+        for t in (0.9, 0.93, 0.95, 0.99, 0.999, 1 - 1e-6):
+            b = core.blend(z0, z1, t, method=method)
+            expect = _geodesic_point_decimal(complex(z0[0]), complex(z1[0]), t)
+            assert disc.dist(b.vertices[0], expect) < 1e-7, (method, t)
+    # and from the other side (t small): the source end is the nearer one
+    b = core.blend(z0, z1, 0.05, method="angle")
+    assert disc.dist(b.vertices[0], _geodesic_point_decimal(complex(z0[0]), complex(z1[0]), 0.05)) < 1e-7
+
+
+def test_rim_blend_tolerates_a_tiny_perturbation():
+    """Perturbing the input by 1e−16 used to give 'could not be placed in the disc' for t ≥ 0.94."""
+    z0 = to_infinity(shapes.get("circle", 48, radius=1.0), 0.3, reach=1 - 1e-9)
+    z1 = to_infinity(shapes.get("circle", 48, radius=1.0), 0.3 + math.pi, reach=1 - 1e-9)
+    z1p = z1 * (1 - 1e-16)
+    for t in (0.94, 0.97, 0.999):
+        a = core.blend(z0, z1, t).vertices
+        b = core.blend(z0, z1p, t).vertices
+        assert np.all(np.abs(b) < 1)
+        assert np.max(disc.dist(a, b) / disc.conformal_factor(a)) < 1e-12
+
+
+# --- tiny curves ---------------------------------------------------------------------------------
+
+
+def _euclidean_correction(d, delta, turning=1):
+    """Eqs. 21–22 in the Euclidean plane (the disc's limit near 0), by SLSQP.
+
+    Edge k leaves in direction ``φ_k = Σ_{j≤k} θ_j``; closed when ``Σ d_k e^{iφ_k} = 0`` and the
+    angles add up to ``2π · turning``.
+    """
+    w = 4.0 / (np.roll(d, 1) + d) ** 2
+    scale = d.sum()
+
+    def cons(e):
+        th = delta + e
+        z = np.sum(d * np.exp(1j * np.cumsum(th))) / scale
+        return np.array([z.real, z.imag, th.sum() - 2 * math.pi * turning])
+
+    res = minimize(lambda e: (float(np.sum(w * e * e)) / w.mean(), 2 * w * e / w.mean()), np.zeros(d.size),
+                   jac=True, method="SLSQP", constraints=[{"type": "eq", "fun": cons}],
+                   options={"ftol": 1e-15, "maxiter": 500})
+    assert np.max(np.abs(cons(res.x))) < 1e-10
+    return res.x
+
+
+@pytest.mark.parametrize("r", [1e-9, 1e-12, 1e-300])
+@pytest.mark.parametrize("method", METHODS)
+def test_tiny_curves_blend_like_the_euclidean_problem(r, method):
+    n = 24
+    s0 = examples.blob(n, radius=0.5, wobble=0.3)
+    s1 = examples.star(n, outer=0.5, inner=0.3)
+    z0, z1 = 2 * r * s0, 2 * r * s1
+    t = 0.4
+    b = core.blend(z0, z1, t, method=method)
+    # the expected correction from the scale-free Euclidean problem (any common scale will do)
+    e0 = _Pair(z0, z1, method)
+    d, delta, _ = closure.interpolate(e0.d0, e0.d1, e0.x0, e0.x1, e0.code, t)
+    expect = _euclidean_correction(d / d.sum(), delta)
+    np.testing.assert_allclose(b.correction, expect, atol=1e-6)
+    assert np.max(np.abs(b.correction)) > 1e-3  # a real correction, not the uncorrected walk
+    # the output closes relative to its size and has the interpolated lengths (relative)
+    out = polygon.invariants(b.vertices)
+    want = (1 - t) * polygon.invariants(z0).lengths + t * polygon.invariants(z1).lengths
+    np.testing.assert_allclose(out.lengths, want, rtol=1e-8)
+    np.testing.assert_allclose(out.angles, delta + b.correction, atol=1e-8)
+    assert b.closure_error <= 1e-12 * want.sum()
+    assert not math.isnan(b.objective)
+
+
+# --- orientation ---------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", ["circle", "heart", "flower", "star"])
+def test_opposite_orientations_are_refused_naming_correspond(name):
+    z = shapes.get(name, 64)
+    with pytest.raises(ValueError, match=r"core\.correspond") as info:
+        core.blend(z, z[::-1], 0.5)
+    assert "clockwise" in str(info.value) and not isinstance(info.value, BlendError)
+    with pytest.raises(ValueError, match="opposite"):
+        Blender(z[::-1], z)
+
+
+def test_same_sign_turning_numbers_and_figure_eights_are_allowed():
+    s = np.linspace(0, 2 * np.pi, 96, endpoint=False)
+    circle = 0.4 * np.exp(1j * s)
+    double = 0.3 * np.exp(2j * s) * (1 + 0.2 * np.cos(s))  # winds twice
+    eight = 0.5 * np.sin(s) + 0.3j * np.sin(2 * s) + 0.05
+    assert polygon.turning_number(circle) == 1
+    assert polygon.turning_number(double) == 2
+    assert polygon.turning_number(eight) == 0
+    assert polygon.turning_number(circle[::-1]) == -1
+    for a, b in ((circle, double), (eight, circle), (circle, eight)):
+        bl = core.blend(a, b, 0.5)
+        assert bl.closure_error <= 1e-10
+
+
+# --- hairpins ------------------------------------------------------------------------------------
+
+
+def _spiky(n_spikes: int, outward=True):
+    """A counterclockwise circle-like polygon with zero-width spikes (tip angle exactly ±π)."""
+    m = 60
+    s = 2 * np.pi * np.arange(m) / m
+    base = 0.4 * np.exp(1j * s) * (1 + 0.1 * np.cos(3 * s))
+    pts, plain = [], []
+    where = {int(k * m / n_spikes) + 3 for k in range(n_spikes)}
+    for k, p in enumerate(base):
+        pts.append(p)
+        plain.append(p)
+        if k in where:
+            tip = p * (1.25 if outward else 0.6)
+            pts += [tip, p]
+    return np.array(pts), np.array(plain)
+
+
+@pytest.mark.parametrize("n_spikes", [1, 2, 3])
+@pytest.mark.parametrize("outward", [True, False])
+def test_hairpins_are_stable_and_keep_the_turning(n_spikes, outward):
+    z, plain = _spiky(n_spikes, outward)
+    ref = polygon.invariants(z)
+    hair = np.abs(np.abs(ref.angles) - np.pi) < 1e-6
+    assert hair.sum() == n_spikes
+    # the spikes enclose nothing: the total turning is the plain polygon's (Gauss–Bonnet)
+    assert ref.angles.sum() == pytest.approx(polygon.invariants(plain).angles.sum(), abs=1e-9)
+    assert ref.angles.sum() > 2 * np.pi
+    assert polygon.turning_number(z) == 1
+    rng = np.random.default_rng(n_spikes)
+    for _ in range(6):
+        zp = z + 1e-12 * (rng.standard_normal(z.size) + 1j * rng.standard_normal(z.size))
+        np.testing.assert_allclose(polygon.invariants(zp).angles, ref.angles, atol=1e-9)
+
+
+def test_hairpin_blend_does_not_change_under_a_tiny_perturbation():
+    z, _ = _spiky(2)
+    other = examples.blob(z.size, radius=0.35)
+    rng = np.random.default_rng(5)
+    base = core.blend(z, other, 0.5, method="angle")
+    for _ in range(3):
+        zp = z + 1e-15 * (rng.standard_normal(z.size) + 1j * rng.standard_normal(z.size))
+        b = core.blend(zp, other, 0.5, method="angle")
+        assert abs(b.objective - base.objective) <= 1e-9 * (1 + base.objective)
+        assert np.max(np.abs(b.vertices - base.vertices)) < 1e-9
+
+
+# --- equivariance --------------------------------------------------------------------------------
+
+
+def _isometry(rng, reach=0.6):
+    a = reach * math.sqrt(rng.uniform()) * np.exp(2j * np.pi * rng.uniform())
+    rot = np.exp(2j * np.pi * rng.uniform())
+    return lambda z: rot * (z + a) / (1 + np.conj(a) * z)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_transport_start_commutes_with_isometries(method):
+    rng = np.random.default_rng(11)
+    z0 = examples.blob(80, radius=0.35, wobble=0.2, center=0.1 - 0.05j)
+    z1 = examples.ellipse(80, 0.3, 0.18, center=-0.15 + 0.1j)
+    for _ in range(4):
+        g = _isometry(rng)
+        if max(np.max(np.abs(g(z0))), np.max(np.abs(g(z1)))) > 0.95:
+            continue
+        for t in (0.3, 0.5, 0.8):
+            moved = core.blend(g(z0), g(z1), t, method=method).vertices
+            expect = g(core.blend(z0, z1, t, method=method).vertices)
+            lam = float(np.max(disc.conformal_factor(expect)))
+            assert np.max(np.abs(moved - expect)) <= 1e-8 * (1 + lam)
+
+
+def test_blend_of_a_curve_and_its_translate_is_the_partial_translate():
+    """B = T_D(A) for the translation T along the geodesic through A's start vertex: the blend at t
+    is T_{tD}(A) (same invariants, so ε = 0; the start frame is carried along the geodesic)."""
+    a = examples.blob(64, radius=0.3, center=0.2 + 0.1j)
+    p, direction, dist = complex(a[0]), 2.2, 1.4
+
+    def translate(z, s):
+        return core.translate_along(z, direction, s, base=p)
+
+    b = translate(a, dist)
+    for t in (0.25, 0.6):
+        bl = core.blend(a, b, t, method="angle")
+        assert np.max(np.abs(bl.correction)) < 1e-9
+        assert np.max(disc.dist(bl.vertices, translate(a, t * dist))) < 1e-9
+    # the paper's eq. 18 measures directions against the x-axis and misses it
+    paper = core.blend(a, b, 0.6, method="angle", start="paper")
+    assert np.max(disc.dist(paper.vertices, translate(a, 0.6 * dist))) > 1e-3
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_paper_start_is_eq_18(method):
+    z0, z1 = examples.pair("ellipse-blob", 64)
+    z1 = (z1 + 0.2j) / (1 - 0.2j * z1)
+    a0, a1 = polygon.start_direction(z0), polygon.start_direction(z1)
+    turn = (a1 - a0 + np.pi) % (2 * np.pi) - np.pi
+    for t in (0.2, 0.7):
+        b = core.blend(z0, z1, t, method=method, start="paper")
+        got = polygon.start_direction(b.vertices)
+        assert abs(np.angle(np.exp(1j * (got - (a0 + t * turn))))) < 1e-9
+    with pytest.raises(ValueError, match="unknown start 'x'"):
+        core.blend(z0, z1, 0.5, start="x")
+
+
+# --- fallback, messages, folds -------------------------------------------------------------------
+
+
+def test_fallback_sqp_from_zero_closes_where_no_branch_reaches(monkeypatch):
+    z0, z1 = examples.pair("star-heart", 40)
+    monkeypatch.setattr(closure.Path, "along", lambda self, end, t: (False, np.zeros(40), np.zeros(3), float("nan")))
+    b = core.blend(z0, z1, 0.3, method="angle")
+    assert b.closure_error <= 1e-10 and math.isnan(b.branch)
+    assert b.iterations > 0
+    # a KKT point: W ε is in the row space of a finite-difference Jacobian of the closure equations
+    p = _Pair(z0, z1, "angle")
+    d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, 0.3)
+    f = lambda e: polygon.closure_residual(polygon.closure_matrix(d, delta + e))
+    jac = np.array([(f(b.correction + h) - f(b.correction - h)) / 2e-6 for h in 1e-6 * np.eye(40)]).T
+    g = w * b.correction
+    lam = np.linalg.lstsq(jac.T, -g, rcond=None)[0]
+    assert np.max(np.abs(g + jac.T @ lam) / w) < 1e-6
+    assert np.max(np.abs(f(b.correction))) < 1e-12
+
+
+def test_blend_error_message_has_no_nan(monkeypatch):
+    monkeypatch.setattr(closure.Path, "along", lambda self, end, t: (False, np.zeros(40), np.zeros(3), float("nan")))
+    monkeypatch.setattr(closure, "_from_zero", lambda *a, **k: (False, np.zeros(40), np.zeros(3), float("inf"), 3))
+    z0, z1 = examples.pair("star-heart", 40)
+    with pytest.raises(BlendError) as info:
+        core.blend(z0, z1, 0.3)
+    assert "nan" not in str(info.value).lower()
+    assert "branch" in str(info.value)
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_no_folds_means_continuous_in_t(method):
+    z0, z1 = examples.pair("ellipse-blob", 60)
+    bl = Blender(z0, z1, method=method)
+    assert bl.folds == ()
+    a = bl.at(0.5).vertices
+    b = bl.at(0.5 + 1e-9).vertices
+    assert np.max(np.abs(a - b)) < 1e-6
+    assert isinstance(bl.at(0.5), Blend) and bl.at(0.25).branch == 0.0 and bl.at(0.75).branch == 1.0
