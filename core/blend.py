@@ -29,6 +29,8 @@ from __future__ import annotations
 
 import cmath
 import math
+import os
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -181,10 +183,37 @@ def _turning_word(m: int) -> str:
     return f"clockwise (turning number {m})"
 
 
+_announced = False
+
+
+def _announce_compile() -> None:
+    """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty.
+
+    The first blend in a fresh install compiles the numba kernels (15–60 s: 40 s of CPU on the 2-core build machine); without
+    a word that looks like a hang. The cache is judged by the index file of the main Newton
+    kernel; if numba's cache layout cannot be read, nothing is said.
+    """
+    global _announced
+    if _announced:
+        return
+    _announced = True
+    try:
+        cached = os.path.exists(closure._newton._cache._cache_file._index_path)
+    except Exception:  # numba internals moved: stay quiet rather than fail
+        return
+    if not cached:
+        print(
+            "hyperblend: compiling the closing solver (first run only, usually 15-60 s; cached afterwards)",
+            file=sys.stderr,
+            flush=True,
+        )
+
+
 class _Pair:
     """Invariants of a validated source/target pair, shared by :func:`blend` and :class:`Blender`."""
 
     def __init__(self, source: ArrayLike, target: ArrayLike, method: str, start: str = "transport") -> None:
+        _announce_compile()
         self.z0, self.z1 = validate.pair(source, target)
         self.method = validate.method(method)
         self.start = validate.start(start)

@@ -318,3 +318,19 @@ def test_no_folds_means_continuous_in_t(method):
     b = bl.at(0.5 + 1e-9).vertices
     assert np.max(np.abs(a - b)) < 1e-6
     assert isinstance(bl.at(0.5), Blend) and bl.at(0.25).branch == 0.0 and bl.at(0.75).branch == 1.0
+
+
+def test_first_run_announces_the_compile_once(monkeypatch, capsys):
+    from core import blend as blend_module
+
+    monkeypatch.setattr(blend_module, "_announced", False)
+    monkeypatch.setattr(blend_module.os.path, "exists", lambda path: False)  # as if the cache were empty
+    z0, z1 = examples.pair("ellipse-blob", 20)
+    core.blend(z0, z1, 0.5)
+    core.blend(z0, z1, 0.6)
+    err = capsys.readouterr().err
+    assert err.count("compiling the closing solver") == 1
+    monkeypatch.setattr(blend_module, "_announced", False)
+    monkeypatch.setattr(blend_module.os.path, "exists", lambda path: True)
+    core.blend(z0, z1, 0.5)
+    assert capsys.readouterr().err == ""
