@@ -186,22 +186,25 @@ def _turning_word(m: int) -> str:
 _announced = False
 
 
+def _cache_is_empty() -> bool:
+    """Whether numba has no on-disk cache of the main Newton kernel (False if that cannot be told)."""
+    try:
+        return not os.path.exists(closure._newton._cache._cache_file._index_path)
+    except Exception:  # numba internals moved: stay quiet rather than fail
+        return False
+
+
 def _announce_compile() -> None:
     """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty.
 
     The first blend in a fresh install compiles the numba kernels (15–60 s: 40 s of CPU on the 2-core build machine); without
-    a word that looks like a hang. The cache is judged by the index file of the main Newton
-    kernel; if numba's cache layout cannot be read, nothing is said.
+    a word that looks like a hang (:func:`_cache_is_empty`).
     """
     global _announced
     if _announced:
         return
     _announced = True
-    try:
-        cached = os.path.exists(closure._newton._cache._cache_file._index_path)
-    except Exception:  # numba internals moved: stay quiet rather than fail
-        return
-    if not cached:
+    if _cache_is_empty():
         print(
             "hyperblend: compiling the closing solver (first run only, usually 15-60 s; cached afterwards)",
             file=sys.stderr,

@@ -324,13 +324,14 @@ def test_first_run_announces_the_compile_once(monkeypatch, capsys):
     from core import blend as blend_module
 
     monkeypatch.setattr(blend_module, "_announced", False)
-    monkeypatch.setattr(blend_module.os.path, "exists", lambda path: False)  # as if the cache were empty
+    monkeypatch.setattr(blend_module, "_cache_is_empty", lambda: True)
     z0, z1 = examples.pair("ellipse-blob", 20)
     core.blend(z0, z1, 0.5)
     core.blend(z0, z1, 0.6)
     err = capsys.readouterr().err
     assert err.count("compiling the closing solver") == 1
     monkeypatch.setattr(blend_module, "_announced", False)
-    monkeypatch.setattr(blend_module.os.path, "exists", lambda path: True)
+    monkeypatch.setattr(blend_module, "_cache_is_empty", lambda: False)
     core.blend(z0, z1, 0.5)
     assert capsys.readouterr().err == ""
+    assert blend_module._cache_is_empty() is False  # this test run has compiled the kernels
