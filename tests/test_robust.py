@@ -321,7 +321,9 @@ def test_no_folds_means_continuous_in_t(method):
 
 
 def test_first_run_announces_the_compile_once(monkeypatch, capsys):
-    from core import blend as blend_module
+    import sys
+
+    blend_module = sys.modules["core.blend"]
 
     monkeypatch.setattr(blend_module, "_announced", False)
     monkeypatch.setattr(blend_module, "_cache_is_empty", lambda: True)
