@@ -10,7 +10,7 @@ A closed polygon is ``n`` vertices ``z_0 … z_{n−1}`` of the Poincaré disc; 
 
 A frame walked along the polygon obeys ``G_{k+1} = G_k L(d_k) R(δ_{k+1})``, so the polygon
 closes iff ``S = M_0 M_1 … M_{n−1} = ±I`` with ``M_k = R(δ_k) L(d_k)`` (eq. 9; −I for a simple
-counterclockwise polygon, docs/solver.md §1). The vertices are the prefix products
+counterclockwise polygon, docs/solver.md §2). The vertices are the prefix products
 ``P_k = M_0 … M_{k−1}`` applied to 0 and placed by one isometry (eqs. 17–20).
 
 SU(1,1) matrices ``[[a, b], [conj b, conj a]]`` are carried here as their pair ``(a, b)``;

@@ -139,7 +139,7 @@ def test_blend_at_the_boundary_stays_closed_inside_and_finite():
     """"Blending to infinity": both curves moved by isometries until they reach |z| = 1 − 1e−9.
 
     Closure is intrinsic (S does not see where the polygon sits), so it holds to 1e−10; the
-    placement is only as good as float64 allows there, one ulp × the conformal factor (MATH.md).
+    placement is only as good as float64 allows there, one ulp × the conformal factor (docs/solver.md §1).
     """
     z0 = _to_boundary(examples.blob(150, radius=0.3), 0.3)
     z1 = _to_boundary(examples.ellipse(150, 0.3, 0.2), 0.6)

@@ -90,7 +90,7 @@ def test_rebuild_of_a_polygon_at_the_boundary_stays_inside_without_nan():
 
     An angle error η at z_j moves z_k by ~η sinh d(z_j, z_k): the walk amplifies the rounding of
     the input by up to ``c = max_k |P_k|²`` (~e^{diameter}); the bound is stated in units of one
-    ulp × the conformal factor (MATH.md) times that c.
+    ulp × the conformal factor (docs/solver.md §1) times that c.
     """
     z = examples.blob(200, radius=0.3)
     far = (z + 0.9) / (1 + 0.9 * z)  # push toward +1
