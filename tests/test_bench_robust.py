@@ -1,0 +1,54 @@
+"""The held-out robustness benchmark (tiler/bench/robust.py): its smoke run and its independent checks."""
+
+from __future__ import annotations
+
+import inspect
+
+import numpy as np
+
+import core
+from core import closure, examples
+from core.blend import _Pair
+from tiler.bench import robust
+
+
+def test_quick_run_reports_every_share_and_formats():
+    result = robust.measure(quick=True, seed=3)
+    assert set(result["per_method"]) == {"angle", "curvature"}
+    for stats in result["per_method"].values():
+        assert stats["pairs"] == 4 and stats["blends"] == 4 * 9
+        for key in ("share_unlisted_jump", "share_folds", "share_false_errors", "share_not_strict_minimum", "share_worse"):
+            assert 0.0 <= stats[key] <= 1.0
+        assert stats["share_unlisted_jump"] == 0.0  # a jump not at a listed fold is a bug
+    table = robust.format_table(result)
+    assert "unlisted jumps" in table and "curvature" in table
+    assert "argparse" not in inspect.getsource(robust)
+
+
+def test_independent_sqp_and_dense_hessian_agree_with_the_solver():
+    z0, z1 = examples.pair("star-heart", 30)
+    t = 0.4
+    b = core.blend(z0, z1, t, method="curvature")
+    d, delta, w = robust._problem(z0, z1, "curvature", t)
+    closed, eps = robust._sqp_from_zero(d, delta, w)
+    assert closed
+    # the followed branch is a strict local minimum, and no worse than the SQP from 0
+    assert robust._reduced_hessian_min(d, delta, w, b.correction) > 1e-6
+    assert b.objective <= 1.001 * float(np.sum(w * eps**2))
+    # the dense Lagrangian Hessian built here is the one the solver's O(n) recursion inverts
+    p = _Pair(z0, z1, "curvature")
+    res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t)
+    n = d.size
+    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
+    s1, s2, _ = closure._evaluate(np.cosh(d / 2), np.sinh(d / 2), delta, res.correction, np.empty(n),
+                                  np.empty(n + 1, complex), np.empty(n + 1, complex), J, U, F)
+    rhs = np.random.default_rng(0).standard_normal((n, 4))
+    x, ok = closure._hessian_solve(U, w, closure._curvature_matrix(s1, s2, res.multipliers), rhs)
+    assert ok
+    fr = robust._frames(d, delta + res.correction)
+    ys = np.array([p_ @ np.diag([0.5j, -0.5j]) @ np.array([[p_[1, 1], -p_[0, 1]], [-p_[1, 0], p_[0, 0]]]) for p_ in fr[:-1]])
+    prod = np.einsum("jab,kbc->jkac", ys, ys @ fr[-1])
+    lam = res.multipliers
+    tt = lam[0] * prod[..., 0, 1].real + lam[1] * prod[..., 0, 1].imag + lam[2] * prod[..., 0, 0].imag
+    h = np.triu(tt) + np.triu(tt, 1).T + np.diag(w)
+    np.testing.assert_allclose(h @ x, rhs, atol=1e-8 * np.max(np.abs(rhs)) * np.max(np.abs(h)))

@@ -1,0 +1,370 @@
+"""Held-out robustness benchmark of the closing solver (issue #10): curves of the kind users bring.
+
+Random pairs are generated here (not from core's own example curves): smooth Fourier curves,
+star polygons, jagged traces and deep non-convex outlines, n from 3 to 2000 (log-uniform), each
+curve placed by its own random Möbius map. For every pair and method a :class:`core.Blender`
+is swept over a grid of t, and
+
+- a **discontinuity** is a grid interval whose vertex change does not shrink when bisected down
+  to Δt = 1e−6 (a jump > 1e−3 in the disc); it counts as *unlisted* unless it lies within 1e−6 of
+  one of the Blender's ``folds``;
+- a **false failure** is a ``BlendError`` at a t where an independent SQP started at ε = 0
+  (written here in plain numpy, sharing no solver code) closes the polygon;
+- a **non-minimum** is a returned correction whose reduced Hessian (the Lagrangian's Hessian on
+  the tangent space of the closure constraints, built densely here) has an eigenvalue
+  ≤ 1e−9 of its largest (checked for n ≤ 200);
+- a **worse** result has an objective above 1.001× the best other closed solution found at the
+  same t (the other end's branch, and the independent SQP from 0).
+
+:func:`measure` returns the shares (of pairs, or of blends for the last three) and the cases;
+:func:`format_table` prints them. No argument parsing here: the CLI wires it up.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any, Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["measure", "format_table", "FAMILIES"]
+
+Complex = NDArray[np.complex128]
+
+#: jump size (max vertex move in the disc) that counts as a discontinuity
+JUMP = 1e-3
+#: bisection stops at this Δt
+DT = 1e-6
+
+
+# --- held-out curves ------------------------------------------------------------------------------
+
+
+def _fourier(n: int, rng: np.random.Generator) -> Complex:
+    phi = np.pi / 2 + 2 * np.pi * np.arange(n) / n
+    r = np.ones(n)
+    for k in range(2, 7):
+        r += rng.uniform(-0.12, 0.12) / (k - 1) * np.cos(k * phi + rng.uniform(0, 2 * np.pi))
+    return r * np.exp(1j * phi)
+
+
+def _star(n: int, rng: np.random.Generator) -> Complex:
+    p = int(rng.integers(3, 10))
+    inner = rng.uniform(0.35, 0.8)
+    k = np.arange(2 * p)
+    corners = np.where(k % 2 == 0, 1.0, inner) * np.exp(1j * (np.pi / 2 + np.pi * k / p))
+    if n <= 2 * p:  # too few vertices for every corner: the first n corners' hull is still a polygon
+        return np.exp(1j * (np.pi / 2 + 2 * np.pi * np.arange(n) / n)) * np.where(np.arange(n) % 2 == 0, 1.0, inner)
+    s = np.arange(n) * (2 * p / n)
+    j = np.floor(s).astype(int)
+    f = s - j
+    return corners[j] * (1 - f) + corners[(j + 1) % (2 * p)] * f
+
+
+def _jagged(n: int, rng: np.random.Generator) -> Complex:
+    phi = np.pi / 2 + 2 * np.pi * np.arange(n) / n
+    walk = np.cumsum(rng.normal(0, 1, n))
+    walk -= np.linspace(0, walk[-1], n)  # closes
+    r = 1 + 0.25 * walk / max(1.0, float(np.max(np.abs(walk)))) + 0.03 * rng.normal(0, 1, n)
+    return np.maximum(r, 0.2) * np.exp(1j * phi)
+
+
+def _nonconvex(n: int, rng: np.random.Generator) -> Complex:
+    phi = np.pi / 2 + 2 * np.pi * np.arange(n) / n
+    k = int(rng.integers(2, 6))
+    depth = rng.uniform(0.45, 0.7)
+    return (1 + depth * np.cos(k * (phi - np.pi / 2))) * np.exp(1j * phi)
+
+
+FAMILIES: dict[str, Callable[[int, np.random.Generator], Complex]] = {
+    "fourier": _fourier,
+    "star": _star,
+    "jagged": _jagged,
+    "nonconvex": _nonconvex,
+}
+
+
+def _placed(z: Complex, rng: np.random.Generator) -> Complex:
+    """Scaled to a Euclidean radius 0.15–0.5 about 0, then moved by a random Möbius map."""
+    z = z / np.max(np.abs(z)) * rng.uniform(0.15, 0.5)
+    a = rng.uniform(0, 0.6) * np.exp(2j * np.pi * rng.uniform())
+    rot = np.exp(2j * np.pi * rng.uniform())
+    w = rot * (z + a) / (1 + np.conj(a) * z)
+    return w
+
+
+def _pair(rng: np.random.Generator, n_max: int) -> tuple[str, Complex, Complex]:
+    n = int(round(math.exp(rng.uniform(math.log(3), math.log(n_max)))))
+    names = list(FAMILIES)
+    fa, fb = names[int(rng.integers(len(names)))], names[int(rng.integers(len(names)))]
+    return f"{fa}->{fb} n={n}", _placed(FAMILIES[fa](n, rng), rng), _placed(FAMILIES[fb](n, rng), rng)
+
+
+# --- an independent SQP from ε = 0, and the second-order check ---------------------------------
+
+
+def _problem(z0: Complex, z1: Complex, method: str, t: float):
+    from core import polygon
+
+    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    d = (1 - t) * i0.lengths + t * i1.lengths
+    dsum = np.roll(d, 1) + d
+    if method == "angle":
+        delta = (1 - t) * i0.angles + t * i1.angles
+    else:
+        delta = 0.5 * ((1 - t) * i0.curvatures + t * i1.curvatures) * dsum
+    return d, delta, 4.0 / dsum**2
+
+
+def _frames(d, theta):
+    """Prefix products P_k (k = 0..n) as (n+1, 2, 2) matrices, by plain sequential products."""
+    n = d.size
+    out = np.empty((n + 1, 2, 2), dtype=np.complex128)
+    p = np.eye(2, dtype=np.complex128)
+    out[0] = p
+    for k in range(n):
+        r = np.exp(0.5j * theta[k])
+        c, s = math.cosh(0.5 * d[k]), math.sinh(0.5 * d[k])
+        m = np.array([[r * c, r * s], [np.conj(r) * s, np.conj(r) * c]])
+        p = p @ m
+        out[k + 1] = p
+    return out
+
+
+def _f(s):
+    return np.array([s[0, 1].real, s[0, 1].imag, s[0, 0].imag])
+
+
+def _jacobian(frames):
+    """∂F/∂ε_k from ∂S/∂ε_k = P_k X P_k⁻¹ S, X = diag(i/2, −i/2)."""
+    s = frames[-1]
+    x = np.diag([0.5j, -0.5j])
+    jac = np.empty((3, frames.shape[0] - 1))
+    for k in range(frames.shape[0] - 1):
+        p = frames[k]
+        pinv = np.array([[p[1, 1], -p[0, 1]], [-p[1, 0], p[0, 0]]])
+        jac[:, k] = _f(p @ x @ pinv @ s)
+    return jac, s
+
+
+def _sqp_from_zero(d, delta, w, iterations: int = 80) -> tuple[bool, NDArray[np.float64]]:
+    """Least-norm SQP steps from ε = 0 with residual backtracking; ``(closed, ε)``."""
+    n = d.size
+    sigma = min(1.0, float(d.sum()))
+    row = np.array([1 / sigma, 1 / sigma, 1.0])
+    eps = np.zeros(n)
+
+    def resid(e):
+        fr = _frames(d, delta + e)
+        return float(np.max(np.abs(_f(fr[-1]) * row))), fr
+
+    r, fr = resid(eps)
+    for _ in range(iterations):
+        jac, s = _jacobian(fr)
+        jac = jac * row[:, None]
+        f = _f(s) * row
+        try:
+            mu = np.linalg.solve((jac / w) @ jac.T, f - jac @ eps)
+        except np.linalg.LinAlgError:
+            return False, eps
+        step = -(jac.T @ mu) / w - eps
+        if r < 1e-11 and np.max(np.abs(step)) < 1e-10:
+            break
+        a = 1.0
+        while a > 1e-6:
+            r_try, fr_try = resid(eps + a * step)
+            if np.isfinite(r_try) and r_try < (1 - 1e-4 * a) * r + 1e-13:
+                break
+            a *= 0.5
+        if a <= 1e-6:
+            break
+        eps, r, fr = eps + a * step, r_try, fr_try
+    return bool(r < 1e-9), eps
+
+
+def _reduced_hessian_min(d, delta, w, eps) -> float:
+    """Smallest eigenvalue of the Lagrangian Hessian on the constraints' tangent space, over its largest."""
+    fr = _frames(d, delta + eps)
+    jac, s = _jacobian(fr)
+    lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
+    n = d.size
+    x = np.diag([0.5j, -0.5j])
+    ys = np.empty((n, 2, 2), dtype=np.complex128)
+    for k in range(n):
+        p = fr[k]
+        ys[k] = p @ x @ np.array([[p[1, 1], -p[0, 1]], [-p[1, 0], p[0, 0]]])
+    ys_s = ys @ s  # Y_k S
+    # ∂²S/∂ε_j∂ε_k = Y_j Y_k S for j ≤ k
+    prod = np.einsum("jab,kbc->jkac", ys, ys_s)
+    t = lam[0] * prod[..., 0, 1].real + lam[1] * prod[..., 0, 1].imag + lam[2] * prod[..., 0, 0].imag
+    h = np.triu(t) + np.triu(t, 1).T + np.diag(w)
+    q, _ = np.linalg.qr(jac.T, mode="complete")
+    z = q[:, 3:]
+    ev = np.linalg.eigvalsh(z.T @ h @ z)
+    return float(ev[0] / max(abs(ev[-1]), 1e-300))
+
+
+# --- the measurement ------------------------------------------------------------------------------
+
+
+def _sweep(blender, ts):
+    from core import BlendError
+
+    out = {}
+    for t in ts:
+        try:
+            out[float(t)] = blender.at(float(t))
+        except BlendError:
+            out[float(t)] = None
+    return out
+
+
+def _jump(blender, a: float, b: float, va, vb) -> float | None:
+    """Bisect [a, b] to DT: the t of a jump > JUMP that does not shrink, else None."""
+    from core import BlendError
+
+    while b - a > DT:
+        m = 0.5 * (a + b)
+        try:
+            vm = blender.at(m).vertices
+        except BlendError:
+            return None
+        if np.max(np.abs(vm - va)) >= np.max(np.abs(vb - vm)):
+            b, vb = m, vm
+        else:
+            a, va = m, vm
+    return 0.5 * (a + b) if np.max(np.abs(vb - va)) > JUMP else None
+
+
+def measure(
+    *,
+    seed: int = 0,
+    pairs: int = 40,
+    methods: tuple[str, ...] = ("angle", "curvature"),
+    quick: bool = False,
+    n_max: int = 2000,
+    grid: int = 21,
+    second_order_n: int = 200,
+) -> dict[str, Any]:
+    """Run the benchmark; see the module docstring for what is counted.
+
+    Parameters
+    ----------
+    seed : int
+        Seed of the pair generator (the pairs are reproducible per seed).
+    pairs : int
+        Number of random pairs (each blended with every method).
+    methods : tuple of str
+        Blending methods to run.
+    quick : bool
+        A smoke-test run: 4 pairs, n ≤ 60, 9 values of t (seconds).
+    n_max : int
+        Largest vertex count drawn.
+    grid : int
+        Number of t values of the sweep (0 … 1).
+    second_order_n : int
+        Largest n at which the dense second-order check and the independent SQP are run.
+
+    Returns
+    -------
+    dict
+        ``per_method[method]`` with the counts and shares, ``cases`` with the pairs that
+        showed something, and ``seconds``.
+    """
+    import core
+
+    if quick:
+        pairs, n_max, grid, second_order_n = min(pairs, 4), min(n_max, 60), 9, min(second_order_n, 60)
+    rng = np.random.default_rng(seed)
+    drawn = [_pair(rng, n_max) for _ in range(pairs)]
+    ts = np.linspace(0.0, 1.0, grid)
+    start = time.perf_counter()
+    per_method: dict[str, dict[str, Any]] = {}
+    cases: list[dict[str, Any]] = []
+    for method in methods:
+        stats = {"pairs": 0, "with_unlisted_jump": 0, "with_folds": 0, "blends": 0, "errors": 0,
+                 "false_errors": 0, "checked_second_order": 0, "not_strict_minimum": 0,
+                 "compared": 0, "worse_than_other": 0}
+        for label, z0, z1 in drawn:
+            blender = core.Blender(z0, z1, method=method)
+            folds = blender.folds
+            stats["pairs"] += 1
+            stats["with_folds"] += bool(folds)
+            res = _sweep(blender, ts)
+            small = z0.size <= second_order_n
+            unlisted = []
+            for a, b in zip(ts[:-1], ts[1:]):
+                ra, rb = res[float(a)], res[float(b)]
+                if ra is None or rb is None:
+                    continue
+                if np.max(np.abs(rb.vertices - ra.vertices)) <= JUMP:
+                    continue
+                tj = _jump(blender, float(a), float(b), ra.vertices, rb.vertices)
+                if tj is not None and not any(abs(tj - f) <= 2 * DT for f in folds):
+                    unlisted.append(tj)
+            stats["with_unlisted_jump"] += bool(unlisted)
+            for t, r in res.items():
+                stats["blends"] += 1
+                if 0.0 < t < 1.0 and (r is None or small):
+                    d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, t)
+                    closed, e_ref = _sqp_from_zero(d, delta, w) if small or r is None else (False, None)
+                    if r is None:
+                        stats["errors"] += 1
+                        if closed:
+                            stats["false_errors"] += 1
+                            cases.append({"pair": label, "method": method, "t": t, "what": "false BlendError"})
+                        continue
+                    stats["checked_second_order"] += 1
+                    if _reduced_hessian_min(d, delta, w, r.correction) <= 1e-9:
+                        stats["not_strict_minimum"] += 1
+                        cases.append({"pair": label, "method": method, "t": t, "what": "not a strict local minimum"})
+                    others = [float(np.sum(w * e_ref**2))] if closed else []
+                    other_end = 1.0 if r.branch == 0.0 else 0.0
+                    ok, e_other, _, _ = blender._path.along(other_end, t)
+                    if ok:
+                        others.append(float(np.sum(w * e_other**2)))
+                    if others:
+                        stats["compared"] += 1
+                        if r.objective > 1.001 * min(others) + 1e-12:
+                            stats["worse_than_other"] += 1
+                            cases.append({"pair": label, "method": method, "t": t,
+                                          "what": f"objective {r.objective:.4g} > best other {min(others):.4g}"})
+                elif r is None:
+                    stats["errors"] += 1
+            if unlisted or folds:
+                cases.append({"pair": label, "method": method, "folds": list(folds), "unlisted_jumps": unlisted})
+        p = max(stats["pairs"], 1)
+        stats["share_unlisted_jump"] = stats["with_unlisted_jump"] / p
+        stats["share_folds"] = stats["with_folds"] / p
+        stats["share_false_errors"] = stats["false_errors"] / max(stats["blends"], 1)
+        stats["share_not_strict_minimum"] = stats["not_strict_minimum"] / max(stats["checked_second_order"], 1)
+        stats["share_worse"] = stats["worse_than_other"] / max(stats["compared"], 1)
+        per_method[method] = stats
+    return {"seed": seed, "pairs": pairs, "grid": grid, "n_max": n_max, "per_method": per_method,
+            "cases": cases, "seconds": time.perf_counter() - start}
+
+
+def format_table(result: dict[str, Any]) -> str:
+    """The result of :func:`measure` as a plain-text table (one line per method, then the cases)."""
+    lines = [
+        f"held-out robustness: {result['pairs']} random pairs (seed {result['seed']}, n 3-{result['n_max']}), "
+        f"{result['grid']} values of t, {result['seconds']:.0f} s",
+        f"{'method':<10} {'unlisted jumps':>15} {'with folds':>11} {'false errors':>13} "
+        f"{'not strict min':>15} {'> 1.001x other':>15}",
+    ]
+    for method, s in result["per_method"].items():
+        lines.append(
+            f"{method:<10} {100 * s['share_unlisted_jump']:>14.1f}% {100 * s['share_folds']:>10.1f}% "
+            f"{100 * s['share_false_errors']:>12.2f}% {100 * s['share_not_strict_minimum']:>14.2f}% "
+            f"{100 * s['share_worse']:>14.2f}%"
+        )
+        lines.append(
+            f"{'':<10} ({s['with_unlisted_jump']}/{s['pairs']} pairs, {s['with_folds']}/{s['pairs']} pairs, "
+            f"{s['false_errors']}/{s['blends']} blends ({s['errors']} errors), "
+            f"{s['not_strict_minimum']}/{s['checked_second_order']}, {s['worse_than_other']}/{s['compared']})"
+        )
+    for c in result["cases"][:40]:
+        lines.append("  " + ", ".join(f"{k} {v}" for k, v in c.items()))
+    return "\n".join(lines)
