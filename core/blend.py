@@ -73,6 +73,13 @@ class Blend:
         The end (0.0 or 1.0) whose solution branch in t the correction lies on; NaN where it
         is not on a followed branch (``solver="slsqp"``, or the fallback SQP from ε = 0 of
         docs/solver.md §4 closed a polygon that neither branch reaches).
+    better : float or None
+        The objective of the other end's branch at the same t where that is a closed solution
+        with a clearly lower objective (below 0.999 × ``objective``): the price of staying on
+        one continuous branch instead of taking the paper's "smallest correction". Filled by
+        :meth:`Blender.at` on pairs with :attr:`Blender.folds` (elsewhere both ends' branches
+        are one and the same); ``None`` when there is none or it was not looked for (cold
+        :func:`blend`, which solves one branch only to stay fast).
     """
 
     vertices: NDArray[np.complex128]
@@ -81,6 +88,7 @@ class Blend:
     closure_error: float
     iterations: int
     branch: float = float("nan")
+    better: float | None = None
 
 
 _METHOD_CODE = {"angle": closure.ANGLE, "curvature": closure.CURVATURE}
@@ -249,7 +257,7 @@ class _Pair:
             return self.alpha0 + t * self.turn  # eq. 18
         return _transport_direction(complex(self.z0[0]), complex(self.z1[0]), p, self.alpha0, self.alpha1, t)
 
-    def finish(self, t: float, res: closure.ClosureResult) -> Blend:
+    def finish(self, t: float, res: closure.ClosureResult, better: float | None = None) -> Blend:
         if not res.converged:
             residual = res.residual if math.isfinite(res.residual) else float("inf")
             raise BlendError(
@@ -285,7 +293,9 @@ class _Pair:
         if self.scale != 1.0 and objective > 0.0:
             log_objective = math.log(objective) + 2.0 * math.log(self.scale)
             objective = math.exp(log_objective) if log_objective < 709.0 else float("inf")
-        return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch)
+        if better is not None and not better < 0.999 * objective:
+            better = None
+        return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch, better)
 
 
 def blend(
@@ -380,4 +390,12 @@ class Blender:
     def at(self, t: float) -> Blend:
         """The closed in-between polygon at time ``t`` (see :func:`blend`)."""
         t = validate.blend_time(t)
-        return self._pair.finish(t, self._path.solve(t))
+        res = self._path.solve(t)
+        better = None
+        if res.converged and self.folds and res.branch in (0.0, 1.0):
+            ok, eps, _, _ = self._path.along(1.0 - res.branch, t)
+            if ok:
+                better = float(_objective(eps, res.lengths))
+                if self._pair.scale != 1.0:
+                    better = better * self._pair.scale**2 if better > 0 else 0.0
+        return self._pair.finish(t, res, better)

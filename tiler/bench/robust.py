@@ -202,6 +202,8 @@ def _reduced_hessian_min(d, delta, w, eps) -> float:
     h = np.triu(t) + np.triu(t, 1).T + np.diag(w)
     q, _ = np.linalg.qr(jac.T, mode="complete")
     z = q[:, 3:]
+    if z.shape[1] == 0:  # n = 3: the closed polygons near ε are isolated, trivially a strict minimum
+        return 1.0
     ev = np.linalg.eigvalsh(z.T @ h @ z)
     return float(ev[0] / max(abs(ev[-1]), 1e-300))
 
