@@ -54,6 +54,10 @@ CURVATURE = 1
 # status codes returned by the compiled kernels
 _OK = 0
 _FAILED = 1
+_SADDLE = 2  # converged, but not to a local minimum (the reduced Hessian has a negative eigenvalue)
+
+#: refuse converged points whose KKT inertia says saddle (see :func:`_step`)
+_CHECK_SADDLE = True
 
 
 @njit(cache=True)
@@ -202,8 +206,16 @@ def _hessian_solve(U, w, C, R):
     Returns ``(X, ok)``; see :func:`_hessian_solve_into`.
     """
     X = R.copy()
-    ok = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
+    ok, _ = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
     return X, ok
+
+
+@njit(cache=True)
+def _hessian_solve_det(U, w, C, R):
+    """As :func:`_hessian_solve`, also returning ``det(I − B_n)``: ``det(W + T) = Π w_j · det(I − B_n)``."""
+    X = R.copy()
+    ok, det = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
+    return X, ok, det
 
 
 @njit(cache=True)
@@ -213,7 +225,10 @@ def _hessian_solve_into(U, w, C, R, eta):
     Row j reads ``w_j x_j + u_jᵀ C Σ − 2 u_jᵀ C_a A_j = r_j`` with ``A_j = Σ_{k<j} u_k x_k``,
     ``Σ = A_n`` and ``C_a`` the antisymmetric part of C; carrying ``A_j`` as an affine function of
     the unknown ``Σ`` (``A_j = a_j + B_j Σ``, ``x_j = ξ_j + η_jᵀ Σ``) turns that into one forward
-    recursion and a final 3×3 system ``(I − B_n) Σ = a_n``. Returns ``ok`` (False: singular).
+    recursion and a final 3×3 system ``(I − B_n) Σ = a_n``. Returns ``(ok, det(I − B_n))``
+    (ok False: singular). The recursion is a block LU factorisation whose triangular factor has
+    the diagonal ``w``, so ``det(W + T) = Π w_j · det(I − B_n)``: its sign is that of
+    ``det(I − B_n)``.
     """
     n = R.shape[0]
     Ca2 = C - C.T  # 2 C_a
@@ -315,6 +330,9 @@ def _hessian_solve_into(U, w, C, R, eta):
     IB = -B
     for al in range(3):
         IB[al, al] += 1.0
+    det = (IB[0, 0] * (IB[1, 1] * IB[2, 2] - IB[1, 2] * IB[2, 1])
+           - IB[0, 1] * (IB[1, 0] * IB[2, 2] - IB[1, 2] * IB[2, 0])
+           + IB[0, 2] * (IB[1, 0] * IB[2, 1] - IB[1, 1] * IB[2, 0]))
     sig, ok = _solve_small(IB, a)
     for j in range(n):
         e0 = eta[j, 0]
@@ -322,7 +340,7 @@ def _hessian_solve_into(U, w, C, R, eta):
         e2 = eta[j, 2]
         for c in range(4):
             R[j, c] = xi[j, c] + e0 * sig[0, c] + e1 * sig[1, c] + e2 * sig[2, c]
-    return ok
+    return ok, det
 
 
 @njit(cache=True)
@@ -348,8 +366,12 @@ def _residuals(F, J, w, eps, lam, sigma):
 def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
     """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
-    Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns
-    ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
+    Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns ``(ok, max |Δε|, curv)``.
+    ``curv = det(H_ρ) · det(J H_ρ⁻¹ Jᵀ)`` (up to the positive ``Π w_j``) has the sign of
+    ``−det`` of the KKT matrix, which is congruent for every ρ to the one with the plain
+    Hessian: it is positive when the Hessian restricted to ``J Δε = 0`` has an even number of
+    negative eigenvalues (none, at a strict local minimum) and negative at a saddle with one, as
+    on the far side of a fold (docs/solver.md §7). At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
     in exact arithmetic, the least-norm Gauss–Newton step (docs/solver.md §4).
     """
     n = eps.size
@@ -368,10 +390,10 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
         R[k, 1] = J[0, k]
         R[k, 2] = J[1, k]
         R[k, 3] = J[2, k]
-    ok = _hessian_solve_into(U, w, C, R, eta)
+    ok, det_h = _hessian_solve_into(U, w, C, R, eta)
     Z = R
     if not ok:
-        return False, np.inf
+        return False, np.inf, 0.0
     # H Δε + Jᵀ Δλ = −g − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (g + ρ JᵀF)
     K = np.zeros((3, 3))
     rhs = np.empty((3, 1))
@@ -385,9 +407,12 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
             K[i, 0] += jik * Z[k, 1]
             K[i, 1] += jik * Z[k, 2]
             K[i, 2] += jik * Z[k, 3]
+    det_k = (K[0, 0] * (K[1, 1] * K[2, 2] - K[1, 2] * K[2, 1])
+             - K[0, 1] * (K[1, 0] * K[2, 2] - K[1, 2] * K[2, 0])
+             + K[0, 2] * (K[1, 0] * K[2, 1] - K[1, 1] * K[2, 0]))
     lp, ok = _solve_small(K, rhs)
     if not ok:
-        return False, np.inf
+        return False, np.inf, 0.0
     step = 0.0
     for k in range(n):
         de = -Z[k, 0] - Z[k, 1] * lp[0, 0] - Z[k, 2] * lp[1, 0] - Z[k, 3] * lp[2, 0]
@@ -397,7 +422,7 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
     lam_out[0] = lam[0] + lp[0, 0]
     lam_out[1] = lam[1] + lp[1, 0]
     lam_out[2] = lam[2] + lp[2, 0]
-    return np.isfinite(step), step
+    return np.isfinite(step), step, det_h * det_k
 
 
 @njit(cache=True)
@@ -428,6 +453,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
     step = np.inf
     moved = 0.0
+    curv = 1.0  # no step taken yet: judged a minimum (ε = 0 at an end, or a known solution)
     it = 0
     while True:
         # rounding in S grows with |P_k|² along the walk; ask no more than that allows
@@ -438,19 +464,20 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
             tol_f = max(tol_f, _LOOSE)
             tol_g = max(tol_g, _LOOSE)
         if rf <= tol_f and rg <= tol_g:
-            return _OK, it, rf
+            return (_SADDLE if (_CHECK_SADDLE and curv <= 0.0) else _OK), it, rf
         # closed, and the last correction was already tiny: what is left is rounding noise
         at_floor = rf <= tol_f and step <= 1e-9
         if it >= maxit:
-            return (_OK if at_floor else _FAILED), it, rf
-        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
+            return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it, rf
+        ok, new_step, c = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
+        curv = c
         it += 1
         moved += new_step
         # contraction is only asked of macroscopic corrections: steps of a micro-radian cannot
         # reach another KKT point, and on large polygons (|P_k|² ~ 1e5) the first two are often
         # of one size, one fixing closure, the next stationarity
         if not ok or moved > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-6):
-            return (_OK if at_floor else _FAILED), it - 1, rf
+            return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it - 1, rf
         step = new_step
         eps[:] = e_new
         lam[:] = l_new

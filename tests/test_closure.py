@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from core import closure, examples, polygon
 from core.blend import _Pair
@@ -83,3 +84,47 @@ def test_solution_is_a_kkt_point():
     # stationarity W ε + Jᵀ λ = 0 with an independent (finite-difference) Jacobian
     g = w * res.correction + _jacobian_fd(d, theta).T @ res.multipliers
     assert np.max(np.abs(g / w)) < 1e-7
+
+
+def test_hessian_determinant_sign_from_the_recursion():
+    """``det(W + T) = Π w_j · det(I − B_n)`` (matrix determinant lemma on the recursion's
+    triangular factor): checked on the augmented Hessian ``H + ρ JᵀJ`` that the corrector's
+    saddle test reads, at solutions of real blends and at perturbed multipliers."""
+    z0, z1 = examples.pair("star-heart", N)
+    for method, t in (("curvature", 0.4), ("angle", 0.5), ("curvature", 0.7)):
+        p = _Pair(z0, z1, method)
+        res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t)
+        d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, t)
+        eps = res.correction
+        J, U, _, s1, s2 = _evaluate(d, delta, eps)
+        for lam in (res.multipliers, res.multipliers * 1.5, -res.multipliers):
+            C = closure._curvature_matrix(s1, s2, lam)
+            rho = 2.0 * np.max(np.abs(C)) + closure._RHO0
+            _, ok, det = closure._hessian_solve_det(U, w, C + rho * closure._closure_gram(s1, s2), np.zeros((N, 4)))
+            dense = np.diag(w) + _dense_t(d, delta, eps, lam) + rho * J.T @ J
+            sign, logdet = np.linalg.slogdet(dense)
+            assert ok
+            assert np.sign(det) == sign
+            assert np.log(abs(det)) + np.sum(np.log(w)) == pytest.approx(logdet, abs=1e-6)
+
+
+def _dense_t(d, delta, eps, lam):
+    """The curvature part T of the Lagrangian Hessian from ∂²S/∂ε_j∂ε_k = Y_j Y_k S (j ≤ k), densely."""
+    n = d.size
+    theta = delta + eps
+    p = np.eye(2, dtype=complex)
+    ys = []
+    for k in range(n):
+        pinv = np.array([[p[1, 1], -p[0, 1]], [-p[1, 0], p[0, 0]]])
+        ys.append(p @ np.diag([0.5j, -0.5j]) @ pinv)
+        r = np.exp(0.5j * theta[k])
+        c, s = np.cosh(d[k] / 2), np.sinh(d[k] / 2)
+        p = p @ np.array([[r * c, r * s], [np.conj(r) * s, np.conj(r) * c]])
+    S = p
+    t = np.zeros((n, n))
+    for j in range(n):
+        for k in range(j, n):
+            m = ys[j] @ ys[k] @ S
+            t[j, k] = lam[0] * m[0, 1].real + lam[1] * m[0, 1].imag + lam[2] * m[0, 0].imag
+            t[k, j] = t[j, k]
+    return t
