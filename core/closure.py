@@ -3,8 +3,8 @@
 Problem at blend time ``t``: with lengths ``d`` and exterior angles ``δ`` interpolated
 (Alg. 1: angles, Alg. 2: curvatures turned back into angles, eq. 6), find ``ε`` that minimizes
 ``Σ_k w_k ε_k²``, ``w_k = 4 / (d_{k−1} + d_k)²``, subject to ``F(ε) = (Re s2, Im s2, Im s1) = 0``,
-where ``S = M_0 … M_{n−1}``, ``M_k = R(δ_k + ε_k) L(d_k)`` (MATH.md: the three non-degenerate
-closure equations).
+where ``S = M_0 … M_{n−1}``, ``M_k = R(δ_k + ε_k) L(d_k)`` (docs/solver.md §2: the three
+non-degenerate closure equations).
 
 Derivatives, all O(n) from one prefix scan ``P_k = M_0 … M_{k−1}``:
 
@@ -54,6 +54,10 @@ CURVATURE = 1
 # status codes returned by the compiled kernels
 _OK = 0
 _FAILED = 1
+_SADDLE = 2  # converged, but not to a local minimum (the reduced Hessian has a negative eigenvalue)
+
+#: refuse converged points whose KKT inertia says saddle (see :func:`_step`)
+_CHECK_SADDLE = True
 
 
 @njit(cache=True)
@@ -202,8 +206,16 @@ def _hessian_solve(U, w, C, R):
     Returns ``(X, ok)``; see :func:`_hessian_solve_into`.
     """
     X = R.copy()
-    ok = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
+    ok, _ = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
     return X, ok
+
+
+@njit(cache=True)
+def _hessian_solve_det(U, w, C, R):
+    """As :func:`_hessian_solve`, also returning ``det(I − B_n)``: ``det(W + T) = Π w_j · det(I − B_n)``."""
+    X = R.copy()
+    ok, det = _hessian_solve_into(U, w, C, X, np.empty((R.shape[0], 3)))
+    return X, ok, det
 
 
 @njit(cache=True)
@@ -213,7 +225,10 @@ def _hessian_solve_into(U, w, C, R, eta):
     Row j reads ``w_j x_j + u_jᵀ C Σ − 2 u_jᵀ C_a A_j = r_j`` with ``A_j = Σ_{k<j} u_k x_k``,
     ``Σ = A_n`` and ``C_a`` the antisymmetric part of C; carrying ``A_j`` as an affine function of
     the unknown ``Σ`` (``A_j = a_j + B_j Σ``, ``x_j = ξ_j + η_jᵀ Σ``) turns that into one forward
-    recursion and a final 3×3 system ``(I − B_n) Σ = a_n``. Returns ``ok`` (False: singular).
+    recursion and a final 3×3 system ``(I − B_n) Σ = a_n``. Returns ``(ok, det(I − B_n))``
+    (ok False: singular). The recursion is a block LU factorisation whose triangular factor has
+    the diagonal ``w``, so ``det(W + T) = Π w_j · det(I − B_n)``: its sign is that of
+    ``det(I − B_n)``.
     """
     n = R.shape[0]
     Ca2 = C - C.T  # 2 C_a
@@ -315,6 +330,9 @@ def _hessian_solve_into(U, w, C, R, eta):
     IB = -B
     for al in range(3):
         IB[al, al] += 1.0
+    det = (IB[0, 0] * (IB[1, 1] * IB[2, 2] - IB[1, 2] * IB[2, 1])
+           - IB[0, 1] * (IB[1, 0] * IB[2, 2] - IB[1, 2] * IB[2, 0])
+           + IB[0, 2] * (IB[1, 0] * IB[2, 1] - IB[1, 1] * IB[2, 0]))
     sig, ok = _solve_small(IB, a)
     for j in range(n):
         e0 = eta[j, 0]
@@ -322,13 +340,19 @@ def _hessian_solve_into(U, w, C, R, eta):
         e2 = eta[j, 2]
         for c in range(4):
             R[j, c] = xi[j, c] + e0 * sig[0, c] + e1 * sig[1, c] + e2 * sig[2, c]
-    return ok
+    return ok, det
 
 
 @njit(cache=True)
-def _residuals(F, J, w, eps, lam):
-    """``(max |F|, max |g_k / w_k|)`` with ``g = W ε + Jᵀ λ`` the Lagrangian gradient (in radians)."""
-    rf = max(abs(F[0]), abs(F[1]), abs(F[2]))
+def _residuals(F, J, w, eps, lam, sigma):
+    """``(closure residual, max |g_k / w_k|)`` with ``g = W ε + Jᵀ λ`` the Lagrangian gradient (in radians).
+
+    The closure residual is ``max(|Re s2| / σ, |Im s2| / σ, |Im s1|)``: ``|s2| ≈ sinh(gap / 2)``
+    measures the gap between ``z_n`` and ``z_0`` as a length, so it is taken relative to the
+    polygon's size ``σ = min(1, perimeter)`` (a polygon of perimeter 1e−9 with a gap of 1e−14 is
+    not closed); ``Im s1`` is an angle and needs no scale.
+    """
+    rf = max(abs(F[0]) / sigma, abs(F[1]) / sigma, abs(F[2]))
     rg = 0.0
     for k in range(eps.size):
         g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
@@ -342,9 +366,13 @@ def _residuals(F, J, w, eps, lam):
 def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
     """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
-    Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns
-    ``(ok, max |Δε|)``. At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
-    in exact arithmetic, the least-norm Gauss–Newton step of MATH.md.
+    Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns ``(ok, max |Δε|, curv)``.
+    ``curv = det(H_ρ) · det(J H_ρ⁻¹ Jᵀ)`` (up to the positive ``Π w_j``) has the sign of
+    ``−det`` of the KKT matrix, which is congruent for every ρ to the one with the plain
+    Hessian: it is positive when the Hessian restricted to ``J Δε = 0`` has an even number of
+    negative eigenvalues (none, at a strict local minimum) and negative at a saddle with one, as
+    on the far side of a fold (docs/solver.md §7). At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
+    in exact arithmetic, the least-norm Gauss–Newton step (docs/solver.md §4).
     """
     n = eps.size
     C = _curvature_matrix(s1, s2, lam)
@@ -362,10 +390,10 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
         R[k, 1] = J[0, k]
         R[k, 2] = J[1, k]
         R[k, 3] = J[2, k]
-    ok = _hessian_solve_into(U, w, C, R, eta)
+    ok, det_h = _hessian_solve_into(U, w, C, R, eta)
     Z = R
     if not ok:
-        return False, np.inf
+        return False, np.inf, 0.0
     # H Δε + Jᵀ Δλ = −g − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (g + ρ JᵀF)
     K = np.zeros((3, 3))
     rhs = np.empty((3, 1))
@@ -379,9 +407,12 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
             K[i, 0] += jik * Z[k, 1]
             K[i, 1] += jik * Z[k, 2]
             K[i, 2] += jik * Z[k, 3]
+    det_k = (K[0, 0] * (K[1, 1] * K[2, 2] - K[1, 2] * K[2, 1])
+             - K[0, 1] * (K[1, 0] * K[2, 2] - K[1, 2] * K[2, 0])
+             + K[0, 2] * (K[1, 0] * K[2, 1] - K[1, 1] * K[2, 0]))
     lp, ok = _solve_small(K, rhs)
     if not ok:
-        return False, np.inf
+        return False, np.inf, 0.0
     step = 0.0
     for k in range(n):
         de = -Z[k, 0] - Z[k, 1] * lp[0, 0] - Z[k, 2] * lp[1, 0] - Z[k, 3] * lp[2, 0]
@@ -391,7 +422,7 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
     lam_out[0] = lam[0] + lp[0, 0]
     lam_out[1] = lam[1] + lp[1, 0]
     lam_out[2] = lam[2] + lp[2, 0]
-    return np.isfinite(step), step
+    return np.isfinite(step), step, det_h * det_k
 
 
 @njit(cache=True)
@@ -417,40 +448,47 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
     theta = np.empty(n)
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
+    sigma = min(1.0, np.sum(d))
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
-    rf, rg = _residuals(F, J, w, eps, lam)
+    rf, rg = _residuals(F, J, w, eps, lam, sigma)
     step = np.inf
     moved = 0.0
+    curv = 1.0  # no step taken yet: judged a minimum (ε = 0 at an end, or a known solution)
     it = 0
     while True:
         # rounding in S grows with |P_k|² along the walk; ask no more than that allows
-        tol_f = 1e-14 + 2e-15 * np.sqrt(n) * cmax
+        # (capped: a diverged iterate has an astronomical c and must not pass as rounding)
+        tol_f = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
         tol_g = max(1e-12 * (1.0 + np.max(np.abs(eps))), tol_f)
         if loose:
             tol_f = max(tol_f, _LOOSE)
             tol_g = max(tol_g, _LOOSE)
         if rf <= tol_f and rg <= tol_g:
-            return _OK, it, rf
+            return (_SADDLE if (_CHECK_SADDLE and curv <= 0.0) else _OK), it, rf
         # closed, and the last correction was already tiny: what is left is rounding noise
         at_floor = rf <= tol_f and step <= 1e-9
         if it >= maxit:
-            return (_OK if at_floor else _FAILED), it, rf
-        ok, new_step = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
+            return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it, rf
+        ok, new_step, c = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
+        curv = c
         it += 1
         moved += new_step
         # contraction is only asked of macroscopic corrections: steps of a micro-radian cannot
         # reach another KKT point, and on large polygons (|P_k|² ~ 1e5) the first two are often
         # of one size, one fixing closure, the next stationarity
         if not ok or moved > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-6):
-            return (_OK if at_floor else _FAILED), it - 1, rf
+            return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it - 1, rf
         step = new_step
         eps[:] = e_new
         lam[:] = l_new
         s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
-        rf, rg = _residuals(F, J, w, eps, lam)
+        rf, rg = _residuals(F, J, w, eps, lam, sigma)
         if not (np.isfinite(rf) and np.isfinite(rg)):
             return _FAILED, it, rf
 
+
+#: the largest closure residual ever accepted as rounding, however large ``max_k |P_k|²`` is
+_TOL_CAP = 1e-8
 
 #: closure residual from which the first continuation step is expected to converge
 _REACH = 2.0
@@ -671,14 +709,105 @@ class Path:
         return status == _OK, eps, lam, float(rf)
 
     def solve(self, t: float) -> ClosureResult:
-        """Close the blend at ``t``: the branch from the nearer end, else from the farther one."""
+        """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
+        else (neither reaches t) an SQP started at ε = 0 (:func:`_from_zero`)."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
             ok, eps, lam, rf = self.along(end, t)
             if ok:
                 return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end)
-        return ClosureResult(eps, lam, d, delta, False, self.work - work, rf)
+        ok, eps, lam, rf, iters = _from_zero(*self.args, float(t), self.maxit)
+        self.work += iters
+        return ClosureResult(eps, lam, d, delta, ok, self.work - work, rf)
+
+    def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
+        """The times at which :meth:`solve` switches from one end's branch to the other's.
+
+        Where both branches reach t = 1/2: none if they meet there (``max |Δε| <= tol``: one
+        branch joins the ends), else ``(0.5,)``. Where one branch stops short of 1/2 (it folds
+        back), the last t it reaches, found by bisection; solve uses the other branch beyond it.
+        """
+        reach = {}
+        sols = {}
+        for end in (0.0, 1.0):
+            ok, eps, _, _ = self.along(end, 0.5)
+            sols[end] = eps if ok else None
+            if not ok:
+                lo, hi = 0.0, 0.5  # distance from the end: reached, not reached
+                for _ in range(30):
+                    mid = 0.5 * (lo + hi)
+                    if self.along(end, end + mid if end == 0.0 else end - mid)[0]:
+                        lo = mid
+                    else:
+                        hi = mid
+                reach[end] = end + lo if end == 0.0 else end - lo
+        if not reach:
+            gap = float(np.max(np.abs(sols[0.0] - sols[1.0])))
+            return () if gap <= tol else (0.5,)
+        return tuple(sorted(reach.values()))
+
+
+def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iterations: int = 60):
+    """An SQP started at ε = 0, globalised by backtracking: the fallback where no branch reaches ``t``.
+
+    Least-norm Gauss–Newton steps ``ε⁺ = −W⁻¹ Jᵀ μ``, ``(J W⁻¹ Jᵀ) μ = F − J ε`` (the rows of
+    ``Re s2, Im s2`` divided by the size σ), halved until the closure residual decreases, then a
+    Newton polish on the KKT system with the exact Hessian. Returns
+    ``(ok, eps, lam, residual, iterations)``; the residual is never NaN (``inf`` if nothing finite
+    was reached).
+    """
+    d = np.empty(d0.size)
+    delta = np.empty(d0.size)
+    w = np.empty(d0.size)
+    _problem(d0, d1, x0, x1, method, t, d, delta, w)
+    n = d.size
+    ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
+    theta, pa, pb = np.empty(n), np.empty(n + 1, dtype=np.complex128), np.empty(n + 1, dtype=np.complex128)
+    sigma = min(1.0, float(np.sum(d)))
+    row = np.array([1.0 / sigma, 1.0 / sigma, 1.0])
+
+    def evaluate(e):
+        _, _, cmax = _evaluate(ch, sh, delta, e, theta, pa, pb, J, U, F)
+        return F * row, J * row[:, None], cmax
+
+    eps = np.zeros(n)
+    lam = np.zeros(3)
+    f, jac, cmax = evaluate(eps)
+    r = float(np.max(np.abs(f)))
+    winv = 1.0 / w
+    it = 0
+    while it < iterations and np.isfinite(r):
+        tol = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
+        k = (jac * winv) @ jac.T
+        try:
+            mu = np.linalg.solve(k, f - jac @ eps)
+        except np.linalg.LinAlgError:
+            break
+        step = -winv * (jac.T @ mu) - eps
+        lam = mu * row
+        it += 1
+        if r <= tol and float(np.max(np.abs(step))) <= 1e-12 * (1.0 + float(np.max(np.abs(eps)))):
+            break
+        a = 1.0
+        while True:
+            e_try = eps + a * step
+            f_try, jac_try, cmax_try = evaluate(e_try)
+            r_try = float(np.max(np.abs(f_try)))
+            if (np.isfinite(r_try) and r_try <= max((1.0 - 1e-4 * a) * r, tol)) or a < 1e-6:
+                break
+            a *= 0.5
+        if not np.isfinite(r_try) or a < 1e-6:
+            break
+        eps, f, jac, cmax, r = e_try, f_try, jac_try, cmax_try, r_try
+    e2, l2 = eps.copy(), lam.copy()
+    status, iters, rf = _newton(d, delta, w, e2, l2, max(maxit, 20), False)
+    if status == _OK:
+        return True, e2, l2, float(rf), it + int(iters)
+    tol = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
+    residual = r if np.isfinite(r) else float("inf")
+    return bool(np.isfinite(r) and r <= tol), eps, lam, residual, it + int(iters)
 
 
 def solve(
