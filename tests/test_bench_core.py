@@ -30,3 +30,22 @@ def test_bench_core_table(monkeypatch, capsys):
     assert cli.main(["bench", "core", "--repeat", "1"]) == 0
     text = capsys.readouterr().out
     assert "median ms" in text and "SLSQP" in text and "ratio" in text and "100%" in text
+
+
+def test_bench_core_robust_is_wired_to_the_robustness_benchmark(monkeypatch, capsys):
+    # the CLI passes its options through and prints the robustness benchmark's own table
+    from tiler.bench import robust
+
+    seen = {}
+
+    def fake_measure(**kwargs):
+        seen.update(kwargs)
+        return {"marker": 1}
+
+    monkeypatch.setattr(robust, "measure", fake_measure)
+    monkeypatch.setattr(robust, "report", lambda result: f"table of {sorted(result)}\n")
+    assert cli.main(["bench", "core", "--robust", "--quick", "--pairs", "3", "--seed", "5"]) == 0
+    assert seen == {"pairs": 3, "seed": 5, "quick": True}
+    assert capsys.readouterr().out == "table of ['marker']\n"
+    assert cli.main(["bench", "core", "--robust", "--json", "--pairs", "2"]) == 0
+    assert json.loads(capsys.readouterr().out) == {"marker": 1}

@@ -370,3 +370,7 @@ def format_table(result: dict[str, Any]) -> str:
     for c in result["cases"][:40]:
         lines.append("  " + ", ".join(f"{k} {v}" for k, v in c.items()))
     return "\n".join(lines)
+
+
+#: The name every benchmark module's table function has (:mod:`tiler.cli.commands.bench`).
+report = format_table

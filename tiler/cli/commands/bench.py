@@ -19,7 +19,20 @@ from tiler.cli.options import add_json_option, add_size_option
 def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
     parser.add_argument("--full", action="store_true", help="also time SLSQP at n = 353 (minutes)")
     parser.add_argument("--repeat", type=int, default=7, metavar="R", help="timed repetitions per point (default: 7)")
-    return lambda args: {"repeat": args.repeat, "full": args.full}
+    g = parser.add_argument_group("robustness (instead of speed)")
+    g.add_argument("--robust", action="store_true",
+                   help="held-out random pairs (Fourier, star, jagged, non-convex; random Moebius placements; n 3-2000): "
+                        "unlisted jumps in t, folds, false failures, non-minima, worse than another closed solution")
+    g.add_argument("--pairs", type=int, default=40, metavar="K", help="with --robust: random pairs (default: 40)")
+    g.add_argument("--seed", type=int, default=0, metavar="S", help="with --robust: random seed (default: 0)")
+    g.add_argument("--quick", action="store_true", help="with --robust: a few small pairs (seconds)")
+
+    def kwargs(args: argparse.Namespace) -> dict[str, Any]:
+        if args.robust:
+            return {"module": "tiler.bench.robust", "pairs": args.pairs, "seed": args.seed, "quick": args.quick}
+        return {"repeat": args.repeat, "full": args.full}
+
+    return kwargs
 
 
 def _tiles(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
@@ -49,8 +62,8 @@ def _video(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], di
 
 #: name: (help, examples, option adder returning the measure() keyword arguments)
 BENCHMARKS: dict[str, tuple[str, str, Callable[[argparse.ArgumentParser], Callable[[argparse.Namespace], dict[str, Any]]]]] = {
-    "core": ("closing solver: time per blend, SLSQP ratio, convergence",
-             "tiler bench core\n  tiler bench core --json --repeat 3", _core),
+    "core": ("closing solver: time per blend, SLSQP ratio, convergence (or --robust)",
+             "tiler bench core\n  tiler bench core --json --repeat 3\n  tiler bench core --robust --pairs 40", _core),
     "tiles": ("{p,q} tile generation speed, side by side with hypertiling",
               "tiler bench tiles\n  tiler bench tiles --json --repeat 3", _tiles),
     "render": ("renderer frames per second at 1024², side by side with hypertiling's matplotlib plots",
@@ -93,8 +106,9 @@ def _first_paragraph(module: str) -> str:
 
 def _runner(module: str, kwargs: Callable[[argparse.Namespace], dict[str, Any]]) -> Callable[[argparse.Namespace], int]:
     def run(args: argparse.Namespace) -> int:
-        bench = importlib.import_module(module)
-        result = bench.measure(**kwargs(args))
+        options = kwargs(args)
+        bench = importlib.import_module(options.pop("module", module))
+        result = bench.measure(**options)
         print(json.dumps(result, indent=2) if args.json else bench.report(result), end="" if not args.json else "\n")
         return 0
 
