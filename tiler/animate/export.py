@@ -52,8 +52,12 @@ def render_video(
     progress: bool | None = None,
     warn: Callable[[str], None] | None = None,
     renderer: Any = None,
+    quality: str = "medium",
+    crf: int | None = None,
+    colors: int | None = None,
 ) -> RenderReport:
-    """Render one loop of the scene's timeline to ``FILE.mp4``, ``FILE.gif`` or ``DIR/`` (PNGs).
+    """Render one loop of the scene's timeline to a video file (``.mp4``, ``.webm``, ``.webp``,
+    ``.apng``, ``.mov``, ``.gif``; see :data:`tiler.animate.video.FORMATS`) or ``DIR/`` (PNGs).
 
     The output is checked for writability before anything is rendered; it is written under a
     temporary name and renamed onto ``path`` only when complete.
@@ -66,6 +70,9 @@ def render_video(
     progress : show a tqdm progress bar (default: when stderr is a terminal)
     warn : receives a message per frame that could not be closed (default: printed to stderr)
     renderer : an existing :class:`tiler.Renderer` of the right size to draw with (optional)
+    quality : "low", "medium" or "high": preset of the lossy codecs
+    crf : H.264 (0..51) or VP9 (0..63) constant rate factor, overriding ``quality``
+    colors : GIF palette size (2..256)
 
     Returns
     -------
@@ -75,7 +82,8 @@ def render_video(
 
     scene = as_scene(scene)
     size = scene.size or VIDEO_SIZE
-    check_output(path, size)  # before any solving or rendering
+    options = {"quality": quality, "crf": crf, "colors": colors}
+    check_output(path, size, **options)  # before any solving or rendering
     timeline = scene.timeline
     n = timeline.n_frames
     from tqdm import tqdm
@@ -103,7 +111,7 @@ def render_video(
         static = scene.view.is_static
         view0 = anim.view(0.0)
         tiles0 = anim.tiles(view0)
-        with VideoWriter(path, size, timeline.fps) as video:
+        with VideoWriter(path, size, timeline.fps, **options) as video:
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)

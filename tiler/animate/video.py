@@ -1,27 +1,36 @@
 """Offscreen video output: frames stream to an encoder, the file appears only when complete.
 
-Three kinds of output, chosen by the path:
+The output's kind is chosen by its path (see :data:`FORMATS`):
 
-- ``FILE.mp4``: H.264 in yuv420p (plays everywhere; width and height must be even), encoded by
-  the ffmpeg that ships with imageio-ffmpeg through its ``write_frames`` pipe — frames are
-  streamed, never collected in memory, and ffmpeg encodes in its own process while the next
-  frame renders;
-- ``FILE.gif``: the same pipe through ffmpeg's palettegen/paletteuse (one palette for the loop);
-- ``DIR/`` (a trailing slash, or an existing directory): numbered PNGs ``frame-00000.png`` ….
+- ``FILE.mp4``: H.264 in yuv420p (plays everywhere; width and height must be even);
+- ``FILE.webm``: VP9; ``FILE.webp``: animated WebP; ``FILE.apng``: animated PNG (lossless);
+- ``FILE.mov``: ProRes 4444 with alpha, for video editors;
+- ``FILE.gif``: one palette (``colors`` entries, from the first frame) for the loop, dithered;
+- ``DIR/`` (a trailing slash, or an existing folder): numbered PNGs ``frame-00000.png`` ….
 
-Everything is written under a temporary name beside the target and renamed onto it with
-:func:`os.replace` only after the last frame, so a crash or Ctrl-C never leaves a truncated file
-under the asked name. :func:`check_output` runs the same checks up front so that an unwritable
-output is reported before any rendering starts.
+Files are encoded in this process by FFmpeg's libraries through PyAV, on an encoder thread fed
+by a small queue, so encoding overlaps drawing and frames are never collected in memory. The
+older route, a pipe into the ffmpeg program of imageio-ffmpeg (``backend="pipe"``, MP4 only), is
+kept as the measured baseline of ``tiler bench video``.
+
+Everything is written under a temporary name beside the target (for an existing folder: a
+staging folder inside it) and moved onto the target only after the last frame, once the encoder
+has finished without an error and the file opens again as a video, so a full disk, a crash or
+Ctrl-C never leaves a truncated file under the asked name, nor a temporary beside it.
+:func:`check_output` runs the same checks up front so that an unwritable output is reported
+before any rendering starts.
 """
 
 from __future__ import annotations
 
+import errno as _errno
 import os
 import queue
 import shutil
+import subprocess
 import tempfile
 import threading
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Literal
 
@@ -30,67 +39,153 @@ import numpy as np
 from tiler.atomic import usual_permissions
 from tiler.paths import check_folder
 
-__all__ = ["VideoWriter", "check_output", "output_kind", "write_video", "FRAME_PATTERN"]
+__all__ = [
+    "FORMATS",
+    "QUALITIES",
+    "Format",
+    "VideoWriter",
+    "check_output",
+    "output_kind",
+    "write_video",
+    "FRAME_PATTERN",
+]
 
-Kind = Literal["mp4", "gif", "png"]
+Kind = Literal["mp4", "webm", "webp", "apng", "mov", "gif", "png"]
 
 #: File names of a PNG sequence.
 FRAME_PATTERN = "frame-{:05d}.png"
+
+#: Quality presets, worst (smallest file) to best.
+QUALITIES = ("low", "medium", "high")
 
 #: x264 settings: "veryfast" keeps encoding ahead of the renderer on two cores at 1280x720.
 X264_PRESET = "veryfast"
 X264_CRF = 20
 
 
+@dataclass(frozen=True)
+class Format:
+    """One output format: the container and codec FFmpeg writes, and what it can hold."""
+
+    kind: str
+    container: str
+    codec: str
+    pix_fmt: str
+    alpha: bool
+    even: bool
+    crf: dict[str, int] | None
+    description: str
+
+
+#: Every video format by file extension; ``DIR/`` (PNG frames) is the one without an extension.
+FORMATS: dict[str, Format] = {
+    ".mp4": Format("mp4", "mp4", "libx264", "yuv420p", False, True, {"low": 28, "medium": X264_CRF, "high": 16}, "H.264, yuv420p: plays everywhere"),
+    ".webm": Format("webm", "webm", "libvpx-vp9", "yuv420p", False, True, {"low": 42, "medium": 34, "high": 24}, "VP9: smaller files for the web"),
+    ".webp": Format("webp", "webp", "libwebp_anim", "yuva420p", True, False, None, "animated WebP, lossy, with alpha"),
+    ".apng": Format("apng", "apng", "apng", "rgba", True, False, None, "animated PNG, lossless, with alpha"),
+    ".mov": Format("mov", "mov", "prores_ks", "yuva444p10le", True, False, None, "ProRes 4444 with alpha, for video editors"),
+    ".gif": Format("gif", "gif", "gif", "pal8", False, False, None, "GIF, one palette of up to --colors entries"),
+}
+
+#: WebP quality (0..100) per preset.
+WEBP_QUALITY = {"low": 60, "medium": 80, "high": 95}
+#: VP9 speed per preset (libvpx ``cpu-used`` at the realtime deadline: higher is faster).
+VP9_SPEED = {"low": 8, "medium": 8, "high": 6}
+
+
+def _fail(path: str | os.PathLike, message: str) -> OSError:
+    return OSError(f"cannot write {os.fspath(path)!r}: {message}")
+
+
 def output_kind(path: str | os.PathLike) -> Kind:
-    """``"mp4"``, ``"gif"`` or ``"png"`` (a directory of numbered PNGs) from the output path."""
+    """The kind of output (a key of :data:`FORMATS` without the dot, or ``"png"`` for a folder)."""
     text = os.fspath(path)
+    if not text.strip():
+        raise ValueError("the output path is empty: name a file such as out.mp4 or a folder such as frames/")
     if text.endswith(("/", os.sep)):
         return "png"
     suffix = Path(text).suffix.lower()
-    if suffix == ".mp4":
-        return "mp4"
-    if suffix == ".gif":
-        return "gif"
+    if suffix in FORMATS:
+        return FORMATS[suffix].kind  # type: ignore[return-value]
     if Path(text).is_dir():
         return "png"
+    others = ", ".join(s for s in FORMATS if s not in (".mp4", ".gif"))
     raise ValueError(
-        f"cannot tell the video format of {text!r}: use a name ending in .mp4 or .gif, "
-        f"or a directory ending in / for numbered PNGs"
+        f"cannot tell the video format of {text!r}: use a name ending in .mp4 or .gif ({others} also work), "
+        f"or a folder ending in / for numbered PNGs"
     )
 
 
-def check_output(path: str | os.PathLike, size: tuple[int, int] | None = None) -> tuple[Path, Kind]:
-    """Check that ``path`` can be written, before rendering anything.
+def _format(kind: str) -> Format | None:
+    return FORMATS.get("." + kind)
 
-    Returns the target path and its kind. Raises ValueError for an unknown format or an odd MP4
-    size, and OSError (naming the path) when the folder is missing or not writable.
+
+def check_output(
+    path: str | os.PathLike,
+    size: tuple[int, int] | None = None,
+    *,
+    quality: str = "medium",
+    crf: int | None = None,
+    colors: int | None = None,
+) -> tuple[Path, Kind]:
+    """Check that ``path`` can be written with these settings, before rendering anything.
+
+    Returns the target path and its kind. Raises ValueError for an unknown format, an odd size
+    where the codec needs even ones, or settings the format does not take, and OSError (naming
+    the path) when the folder is missing or not writable.
     """
     kind = output_kind(path)
-    target = Path(os.fspath(path).rstrip("/" + os.sep) or ".")
-    if kind == "mp4" and size is not None and (size[0] % 2 or size[1] % 2):
-        raise ValueError(
-            f"an MP4 (H.264, yuv420p) needs an even width and height, got {size[0]}x{size[1]}"
-        )
+    fmt = _format(kind)
+    target = Path(os.fspath(path).rstrip("/" + os.sep) or os.sep)
+    if quality not in QUALITIES:
+        raise ValueError(f"quality must be one of {', '.join(QUALITIES)}, got {quality!r}")
+    if crf is not None:
+        if fmt is None or fmt.crf is None:
+            raise ValueError(f"--crf applies to .mp4 and .webm only, not to {os.fspath(path)!r}")
+        top = 51 if kind == "mp4" else 63
+        if not 0 <= int(crf) <= top:
+            raise ValueError(f"crf for .{kind} must lie in 0..{top}, got {crf}")
+    if colors is not None:
+        if kind != "gif":
+            raise ValueError(f"--colors (the palette size) applies to .gif only, not to {os.fspath(path)!r}")
+        if not 2 <= int(colors) <= 256:
+            raise ValueError(f"a GIF palette has 2..256 colours, got {colors}")
+    if fmt is not None and fmt.even and size is not None and (size[0] % 2 or size[1] % 2):
+        codec = "an MP4 (H.264, yuv420p)" if kind == "mp4" else f"a .{kind} ({fmt.codec}, {fmt.pix_fmt})"
+        raise ValueError(f"{codec} needs an even width and height, got {size[0]}x{size[1]}")
+    if kind == "mp4" and size is not None and max(size) > 16384:
+        raise ValueError(f"H.264 frames are at most 16384 px a side, got {size[0]}x{size[1]}")
     parent = target.parent if str(target.parent) else Path(".")
     if kind != "png" and target.is_dir():
-        raise IsADirectoryError(f"cannot write {str(path)!r}: it is a folder")
+        raise IsADirectoryError(f"cannot write {os.fspath(path)!r}: it is a folder")
     if kind == "png" and target.exists() and not target.is_dir():
-        raise NotADirectoryError(f"cannot write frames into {str(path)!r}: it is a file")
+        raise NotADirectoryError(f"cannot write frames into {os.fspath(path)!r}: it is a file")
     if kind == "png" and target.is_dir():
-        # The finished sequence replaces the folder, so it may only hold an earlier sequence.
+        # Frames are written into the folder itself: it may only hold an earlier sequence.
         other = [p.name for p in target.iterdir() if not _is_frame_name(p.name)]
         if other:
             raise FileExistsError(
-                f"cannot write frames into {str(path)!r}: the folder holds other files "
+                f"cannot write frames into {os.fspath(path)!r}: the folder holds other files "
                 f"({', '.join(sorted(other)[:3])}{', ...' if len(other) > 3 else ''}); use an empty or new folder"
             )
-    check_folder(path, parent)
+        check_folder(path, target)
+    else:
+        check_folder(path, parent)
     return target, kind
 
 
 def _is_frame_name(name: str) -> bool:
     return name.startswith("frame-") and name.endswith(".png") and name[6:-4].isdigit()
+
+
+def _cause(exc: BaseException) -> str:
+    """The cause of an encoder failure in a few lowercase words ("no space left on device")."""
+    code = getattr(exc, "errno", None)
+    if isinstance(code, int) and code in _errno.errorcode:
+        text = os.strerror(code)
+    else:
+        text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    return text[:1].lower() + text[1:]
 
 
 class VideoWriter:
@@ -99,13 +194,21 @@ class VideoWriter:
     Parameters
     ----------
     path : str or PathLike
-        ``FILE.mp4``, ``FILE.gif`` or ``DIR/``.
+        ``FILE.mp4``, ``.webm``, ``.webp``, ``.apng``, ``.mov``, ``.gif`` or ``DIR/``.
     size : (int, int)
         Frame width and height in pixels; every frame must be ``(height, width, 3 or 4)`` uint8.
     fps : float
         Frames per second.
     queue_size : int
         Frames buffered between the caller and the encoder thread.
+    quality : {"low", "medium", "high"}
+        Preset of the lossy codecs (H.264 and VP9 crf, WebP quality); lossless formats ignore it.
+    crf : int, optional
+        Constant rate factor of H.264 (0..51) or VP9 (0..63), overriding ``quality``.
+    colors : int, optional
+        GIF palette size, 2..256 (default 256).
+    backend : {"av", "pipe"}
+        ``"av"``: PyAV in this process; ``"pipe"``: the ffmpeg program of imageio-ffmpeg (MP4 only).
 
     Examples
     --------
@@ -116,23 +219,58 @@ class VideoWriter:
     The file ``out.mp4`` exists only after the ``with`` block ends without an exception.
     """
 
-    def __init__(self, path: str | os.PathLike, size: tuple[int, int], fps: float, *, queue_size: int = 4) -> None:
-        self.target, self.kind = check_output(path, size)
+    def __init__(
+        self,
+        path: str | os.PathLike,
+        size: tuple[int, int],
+        fps: float,
+        *,
+        queue_size: int = 4,
+        quality: str = "medium",
+        crf: int | None = None,
+        colors: int | None = None,
+        backend: Literal["av", "pipe"] = "av",
+    ) -> None:
+        self.target, self.kind = check_output(path, size, quality=quality, crf=crf, colors=colors)
+        if backend not in ("av", "pipe"):
+            raise ValueError(f"backend must be 'av' or 'pipe', got {backend!r}")
+        if backend == "pipe" and self.kind != "mp4":
+            raise ValueError("the ffmpeg pipe backend writes .mp4 only")
+        self.path = os.fspath(path)
         self.size = (int(size[0]), int(size[1]))
         self.fps = float(fps)
+        self.quality = quality
+        self.crf = crf
+        self.colors = 256 if colors is None else int(colors)
+        self.backend = backend
         self.frames_written = 0
         self._queue: queue.Queue = queue.Queue(maxsize=queue_size)
         self._error: BaseException | None = None
         self._closed = False
+        self._abort_requested = False
         self._channels: int | None = None
-        parent = self.target.parent
+        self._encoder = None
+        self._png_index = 0
+        # The temporary name is short whatever the target's (a 254-byte name is legal, its
+        # temporary twin with a prefix and suffix would not be).
+        stem = self.target.name[:64]
         if self.kind == "png":
-            self._tmp = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.", suffix=".part", dir=parent))
+            # An existing folder (".", "frames") is filled in place through a staging folder
+            # inside it; a new one is staged beside it and renamed.
+            self._in_place = self.target.is_dir()
+            where = self.target if self._in_place else self.target.parent
+            try:
+                self._tmp = Path(tempfile.mkdtemp(prefix=f".{stem}.", suffix=".part", dir=where))
+            except OSError as exc:
+                raise _fail(path, _cause(exc)) from None
         else:
-            fd, tmp = tempfile.mkstemp(prefix=f".{self.target.name}.", suffix=".part", dir=parent)
+            self._in_place = False
+            try:
+                fd, tmp = tempfile.mkstemp(prefix=f".{stem}.", suffix=".part", dir=self.target.parent)
+            except OSError as exc:
+                raise _fail(path, _cause(exc)) from None
             os.close(fd)
             self._tmp = Path(tmp)
-        self._gen = None
         self._thread = threading.Thread(target=self._run, name="tiler-video-encoder", daemon=True)
         self._thread.start()
 
@@ -161,38 +299,38 @@ class VideoWriter:
             except queue.Full:
                 self._raise_encoder_error()
                 if not self._thread.is_alive():
-                    raise RuntimeError("video encoder stopped unexpectedly")
+                    self.abort()
+                    raise RuntimeError(f"encoding {self.path!r} stopped unexpectedly")
         self.frames_written += 1
 
     def close(self) -> Path:
-        """Finish encoding and rename the file onto the target; returns the target path."""
+        """Finish encoding and move the file onto the target; returns the target path.
+
+        On any failure (the encoder's, the check of the finished file, the rename, or an
+        interrupt while waiting) the temporary output is removed and the error propagates.
+        """
         if self._closed:
             return self.target
         self._closed = True
-        self._queue.put(None)
-        self._thread.join()
-        if self._error is not None:
+        try:
+            self._queue.put(None)
+            self._thread.join()
+            if self._error is not None:
+                raise self._as_user_error(self._error)
+            if self.frames_written == 0:
+                raise ValueError("no frames were written")
+            self._verify()
+            self._commit()
+        except BaseException:
+            self._stop_thread()
             self._discard()
-            raise self._as_user_error(self._error)
-        if self.frames_written == 0:
-            self._discard()
-            raise ValueError("no frames were written")
-        self._commit()
+            raise
         return self.target
 
     def abort(self) -> None:
         """Stop the encoder and remove the temporary output; the target is left untouched."""
-        if not self._closed:
-            self._closed = True
-            self._abort_requested = True
-            # Unblock the thread whether it waits for a frame or the queue is full.
-            while True:
-                try:
-                    self._queue.get_nowait()
-                except queue.Empty:
-                    break
-            self._queue.put(None)
-            self._thread.join(timeout=10)
+        self._closed = True
+        self._stop_thread()
         self._discard()
 
     def __enter__(self) -> "VideoWriter":
@@ -200,13 +338,28 @@ class VideoWriter:
 
     def __exit__(self, exc_type, exc, tb) -> None:
         if exc_type is None:
-            self.close()
+            self.close()  # discards on its own failure
         else:
             self.abort()
 
     # -- encoder thread -----------------------------------------------------------------------
 
-    _abort_requested = False
+    def _stop_thread(self) -> None:
+        if not self._thread.is_alive():
+            return
+        self._abort_requested = True
+        # Unblock the thread whether it waits for a frame or the queue is full.
+        while True:
+            try:
+                self._queue.get_nowait()
+            except queue.Empty:
+                break
+        try:
+            self._queue.put_nowait(None)
+        except queue.Full:
+            pass
+        # The encoder may be writing a trailer; wait for it so the temporary can be removed.
+        self._thread.join(timeout=30)
 
     def _run(self) -> None:
         try:
@@ -230,80 +383,66 @@ class VideoWriter:
             iio.imwrite(self._tmp / FRAME_PATTERN.format(self._png_index), frame, extension=".png")
             self._png_index += 1
             return
-        if self._gen is None:
-            self._gen = self._open_ffmpeg(frame.shape[2])
-        self._gen.send(frame)
-
-    _png_index = 0
-
-    def _open_ffmpeg(self, channels: int):
-        import imageio_ffmpeg
-
-        pix_in = "rgba" if channels == 4 else "rgb24"
-        if self.kind == "mp4":
-            gen = imageio_ffmpeg.write_frames(
-                str(self._tmp),
-                self.size,
-                pix_fmt_in=pix_in,
-                pix_fmt_out="yuv420p",
-                fps=self.fps,
-                codec="libx264",
-                quality=None,
-                macro_block_size=1,  # even sizes are checked up front; never rescale
-                output_params=["-preset", X264_PRESET, "-crf", str(X264_CRF), "-movflags", "+faststart", "-f", "mp4"],
-            )
-        else:
-            gen = imageio_ffmpeg.write_frames(
-                str(self._tmp),
-                self.size,
-                pix_fmt_in=pix_in,
-                pix_fmt_out="pal8",
-                fps=self.fps,
-                codec="gif",
-                quality=None,
-                macro_block_size=1,
-                ffmpeg_log_level="error",  # palettegen reports every duplicate colour as a warning
-                output_params=[
-                    "-filter_complex",
-                    "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=bayer:bayer_scale=4",
-                    "-loop",
-                    "0",
-                    "-f",
-                    "gif",
-                ],
-            )
-        gen.send(None)
-        return gen
+        if self._encoder is None:
+            self._encoder = (_PipeEncoder if self.backend == "pipe" else _AvEncoder)(self)
+        self._encoder.send(frame)
 
     def _finish(self) -> None:
-        if self._gen is not None:
-            self._gen.close()  # waits for ffmpeg to write the trailer
-            self._gen = None
+        if self._encoder is not None:
+            encoder, self._encoder = self._encoder, None
+            encoder.finish()
 
     def _kill(self) -> None:
-        gen, self._gen = self._gen, None
-        if gen is not None:
+        encoder, self._encoder = self._encoder, None
+        if encoder is not None:
             try:
-                gen.throw(_Abort())  # imageio-ffmpeg kills ffmpeg on a BaseException
+                encoder.kill()
             except BaseException:
                 pass
 
     # -- files --------------------------------------------------------------------------------
 
-    def _commit(self) -> None:
-        usual_permissions(self._tmp)
-        if self.kind != "png":
-            os.replace(self._tmp, self.target)
+    def _verify(self) -> None:
+        """The finished temporary file must open as a video again (catches a lost trailer or index)."""
+        if self.kind in ("png", "webp"):  # FFmpeg cannot read animated WebP; libwebp checked its writes
             return
-        if self.target.exists():
-            # A directory cannot be replaced atomically while it has entries: move the old one
-            # aside, rename the new one in, then delete the old.
-            old = Path(tempfile.mkdtemp(prefix=f".{self.target.name}.", suffix=".old", dir=self.target.parent))
-            os.replace(self.target, old / "d")
-            os.replace(self._tmp, self.target)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(self._tmp, self.target)
+        import av
+
+        try:
+            with av.open(str(self._tmp), "r", format=_format(self.kind).container) as probe:
+                stream = probe.streams.video[0]
+                frames = stream.frames
+        except (OSError, IndexError, ValueError, av.FFmpegError) as exc:
+            raise _fail(self.path, f"the encoded file does not read back ({_cause(exc)})") from None
+        if self.kind in ("mp4", "mov") and frames not in (0, self.frames_written):
+            raise _fail(self.path, f"the encoded file holds {frames} of {self.frames_written} frames")
+
+    def _commit(self) -> None:
+        if not self._in_place:
+            usual_permissions(self._tmp)
+            if self.kind == "png":
+                for name in os.listdir(self._tmp):
+                    usual_permissions(self._tmp / name)
+            try:
+                os.replace(self._tmp, self.target)
+            except OSError as exc:
+                raise _fail(self.path, _cause(exc)) from None
+            return
+        # Into an existing folder: move each new frame over its old namesake, then remove the
+        # earlier sequence's frames past the new end; any failure is an error, never success.
+        names = sorted(os.listdir(self._tmp))
+        try:
+            for name in names:
+                usual_permissions(self._tmp / name)
+                os.replace(self._tmp / name, self.target / name)
+            keep = set(names)
+            for old in sorted(os.listdir(self.target)):
+                if _is_frame_name(old) and old not in keep:
+                    os.unlink(self.target / old)
+            os.rmdir(self._tmp)
+        except OSError as exc:
+            where = f" ({exc.filename})" if exc.filename else ""
+            raise _fail(self.path, f"{_cause(exc)}{where}") from None
 
     def _discard(self) -> None:
         if self._tmp.is_dir():
@@ -320,21 +459,162 @@ class VideoWriter:
             raise self._as_user_error(self._error)
 
     def _as_user_error(self, exc: BaseException) -> BaseException:
-        if isinstance(exc, (OSError, ValueError, RuntimeError)):
-            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            return RuntimeError(f"encoding {str(self.target)!r} failed: {first}")
+        if isinstance(exc, OSError):
+            return _fail(self.path, _cause(exc))
+        if isinstance(exc, (ValueError, RuntimeError)):
+            return RuntimeError(f"encoding {self.path!r} failed: {_cause(exc)}")
         return exc
 
 
-class _Abort(BaseException):
-    """Thrown into imageio-ffmpeg's generator so that it kills ffmpeg instead of waiting."""
+class _AvEncoder:
+    """One output container written by PyAV (FFmpeg's libraries in this process)."""
+
+    def __init__(self, writer: VideoWriter) -> None:
+        import av
+        from fractions import Fraction
+
+        self.writer = writer
+        fmt = _format(writer.kind)
+        self.fmt = fmt
+        options: dict[str, str] = {}
+        container_options: dict[str, str] = {}
+        level = writer.quality
+        if fmt.codec == "libx264":
+            options = {"preset": X264_PRESET, "crf": str(writer.crf if writer.crf is not None else fmt.crf[level])}
+            container_options = {"movflags": "+faststart"}
+        elif fmt.codec == "libvpx-vp9":
+            options = {
+                "crf": str(writer.crf if writer.crf is not None else fmt.crf[level]),
+                "b": "0",
+                "deadline": "realtime",
+                "cpu-used": str(VP9_SPEED[level]),
+                "row-mt": "1",
+            }
+        elif fmt.codec == "libwebp_anim":
+            options = {"quality": str(WEBP_QUALITY[level])}
+            container_options = {"loop": "0"}
+        elif fmt.codec == "apng":
+            container_options = {"plays": "0"}
+        elif fmt.codec == "prores_ks":
+            options = {"profile": "4444", "vendor": "apl0"}
+        self.container = av.open(str(writer._tmp), "w", format=fmt.container, options=container_options)
+        rate = Fraction(writer.fps).limit_denominator(1001)
+        self.stream = self.container.add_stream(fmt.codec, rate=rate, options=options)
+        self.stream.width, self.stream.height = writer.size
+        self.stream.pix_fmt = fmt.pix_fmt
+        self.palette: np.ndarray | None = None
+        self._av = av
+
+    def send(self, frame: np.ndarray) -> None:
+        av = self._av
+        if self.fmt.kind == "gif":
+            video_frame = self._paletted(frame)
+        elif frame.shape[2] == 4 and not self.fmt.alpha:
+            video_frame = av.VideoFrame.from_ndarray(frame[:, :, :3], format="rgb24")
+        else:
+            video_frame = av.VideoFrame.from_ndarray(frame, format="rgba" if frame.shape[2] == 4 else "rgb24")
+        for packet in self.stream.encode(video_frame):
+            self.container.mux(packet)
+
+    def _paletted(self, frame: np.ndarray):
+        """A pal8 frame: the first frame's palette (median cut), every frame dithered onto it.
+
+        One palette for the loop keeps colours from flickering; taking it from the first frame
+        keeps memory flat however long the video (ffmpeg's palettegen holds every frame).
+        """
+        from PIL import Image
+
+        rgb = Image.fromarray(np.ascontiguousarray(frame[:, :, :3]))
+        if self.palette is None:
+            self.palette = rgb.quantize(colors=self.writer.colors, method=Image.Quantize.MEDIANCUT)
+        indices = np.asarray(rgb.quantize(palette=self.palette, dither=Image.Dither.FLOYDSTEINBERG))
+        rgb_palette = np.zeros((256, 3), np.uint8)
+        entries = np.asarray(self.palette.getpalette()[: 3 * 256], np.uint8).reshape(-1, 3)
+        rgb_palette[: len(entries)] = entries
+        # PyAV takes the pal8 palette as rows of A, R, G, B.
+        argb = np.empty((256, 4), np.uint8)
+        argb[:, 0], argb[:, 1:] = 255, rgb_palette
+        return self._av.VideoFrame.from_ndarray([np.ascontiguousarray(indices), argb], format="pal8")
+
+    def finish(self) -> None:
+        try:
+            for packet in self.stream.encode():
+                self.container.mux(packet)
+        finally:
+            self.container.close()
+
+    def kill(self) -> None:
+        self.container.close()
+
+
+class _PipeEncoder:
+    """H.264 through a pipe into the ffmpeg program that ships with imageio-ffmpeg.
+
+    Its exit status and the end of its stderr are checked, so that a full disk is reported as
+    such rather than as the broken pipe it causes.
+    """
+
+    def __init__(self, writer: VideoWriter) -> None:
+        import imageio_ffmpeg
+
+        self.writer = writer
+        w, h = writer.size
+        self.channels: int | None = None
+        self.cmd_head = [imageio_ffmpeg.get_ffmpeg_exe(), "-y", "-v", "error", "-f", "rawvideo", "-s", f"{w}x{h}", "-r", f"{writer.fps:g}"]
+        crf = writer.crf if writer.crf is not None else FORMATS[".mp4"].crf[writer.quality]
+        self.cmd_tail = ["-i", "-", "-an", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", X264_PRESET, "-crf", str(crf), "-movflags", "+faststart", "-f", "mp4", str(writer._tmp)]
+        self.proc: subprocess.Popen | None = None
+        self.log = tempfile.TemporaryFile()
+
+    def _start(self, channels: int) -> None:
+        pix = "rgba" if channels == 4 else "rgb24"
+        self.proc = subprocess.Popen(
+            self.cmd_head + ["-pix_fmt", pix] + self.cmd_tail, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self.log
+        )
+
+    def send(self, frame: np.ndarray) -> None:
+        if self.proc is None:
+            self._start(frame.shape[2])
+        try:
+            self.proc.stdin.write(frame.data)
+        except BrokenPipeError:
+            self.proc.wait()
+            raise self._error() from None
+
+    def _error(self) -> OSError:
+        self.log.seek(0)
+        text = self.log.read().decode("utf-8", "replace")
+        if "No space left on device" in text:
+            return OSError(_errno.ENOSPC, os.strerror(_errno.ENOSPC))
+        lines = [line.strip() for line in text.splitlines() if line.strip()]
+        return OSError(f"ffmpeg exited with status {self.proc.returncode}" + (f": {lines[-1]}" if lines else ""))
+
+    def finish(self) -> None:
+        try:
+            self.proc.stdin.close()
+        except BrokenPipeError:
+            pass
+        self.proc.wait()
+        if self.proc.returncode != 0:
+            raise self._error()
+        self.log.close()
+
+    def kill(self) -> None:
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        self.log.close()
 
 
 def write_video(
-    frames: Iterable[np.ndarray], path: str | os.PathLike, size: tuple[int, int], fps: float
+    frames: Iterable[np.ndarray],
+    path: str | os.PathLike,
+    size: tuple[int, int],
+    fps: float,
+    **options,
 ) -> Path:
-    """Write an iterable of frames to ``path`` (see :class:`VideoWriter`); returns the path."""
-    with VideoWriter(path, size, fps) as video:
+    """Write an iterable of frames to ``path`` (see :class:`VideoWriter` for ``options``); returns the path."""
+    with VideoWriter(path, size, fps, **options) as video:
         for frame in frames:
             video.write(frame)
     return video.target

@@ -40,7 +40,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_size_option(parser, default="1280x720")
     add_scene_option(parser)
     parser.add_argument("--strict", action="store_true", help="stop with an error at a frame whose in-between curve cannot be closed (default: hold the last closed motif and warn)")
-    parser.add_argument("--out", required=True, metavar="FILE.mp4|FILE.gif|DIR/", help="output: .mp4 (H.264), .gif, or a folder ending in / for frame-00000.png ...")
+    parser.add_argument("--out", required=True, metavar="FILE.mp4|FILE.gif|DIR/", help="output: .mp4 (H.264), .webm (VP9), .webp, .apng, .mov (ProRes 4444 with alpha), .gif, or a folder ending in / for frame-00000.png ...")
+    g = parser.add_argument_group("encoding")
+    g.add_argument("--quality", choices=("low", "medium", "high"), default="medium", help="preset of the lossy codecs: H.264/VP9 crf, WebP quality (default: medium)")
+    g.add_argument("--crf", type=int, metavar="N", help="constant rate factor of .mp4 (0..51, default 20) or .webm (0..63), overriding --quality")
+    g.add_argument("--colors", type=int, metavar="N", help="GIF palette size, 2..256 (default: 256)")
     parser.set_defaults(func=run)
 
 
@@ -48,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     from tiler.animate.export import render_video
 
     scene = scene_from_args(args)
-    report = render_video(scene, args.out, strict=args.strict)
+    report = render_video(scene, args.out, strict=args.strict, quality=args.quality, crf=args.crf, colors=args.colors)
     if report.summary:
         print(f"tiler: warning: {report.summary}", file=sys.stderr)
     w, h = report.size
