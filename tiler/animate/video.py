@@ -403,7 +403,8 @@ class VideoWriter:
     # -- files --------------------------------------------------------------------------------
 
     def _verify(self) -> None:
-        """The finished temporary file must open as a video again (catches a lost trailer or index)."""
+        """The finished temporary file must read back with every frame: its packets are counted
+        (demuxed, not decoded), which catches a lost trailer or index and a file cut short."""
         if self.kind in ("png", "webp"):  # FFmpeg cannot read animated WebP; libwebp checked its writes
             return
         import av
@@ -411,11 +412,11 @@ class VideoWriter:
         try:
             with av.open(str(self._tmp), "r", format=_format(self.kind).container) as probe:
                 stream = probe.streams.video[0]
-                frames = stream.frames
+                packets = sum(1 for packet in probe.demux(stream) if packet.size)
         except (OSError, IndexError, ValueError, av.FFmpegError) as exc:
             raise _fail(self.path, f"the encoded file does not read back ({_cause(exc)})") from None
-        if self.kind in ("mp4", "mov") and frames not in (0, self.frames_written):
-            raise _fail(self.path, f"the encoded file holds {frames} of {self.frames_written} frames")
+        if packets != self.frames_written:
+            raise _fail(self.path, f"the encoded file holds {packets} of {self.frames_written} frames")
 
     def _commit(self) -> None:
         if not self._in_place:
@@ -526,7 +527,7 @@ class _AvEncoder:
 
         rgb = Image.fromarray(np.ascontiguousarray(frame[:, :, :3]))
         if self.palette is None:
-            self.palette = rgb.quantize(colors=self.writer.colors, method=Image.Quantize.MEDIANCUT)
+            self.palette = _loop_palette(rgb, self.writer.colors)
         indices = np.asarray(rgb.quantize(palette=self.palette, dither=Image.Dither.FLOYDSTEINBERG))
         rgb_palette = np.zeros((256, 3), np.uint8)
         entries = np.asarray(self.palette.getpalette()[: 3 * 256], np.uint8).reshape(-1, 3)
@@ -545,6 +546,26 @@ class _AvEncoder:
 
     def kill(self) -> None:
         self.container.close()
+
+
+def _loop_palette(first, colors: int):
+    """A GIF palette of ``colors`` entries: a median cut of the first frame, and where there is
+    room (a quarter, at most 64 entries) a uniform colour cube, so that colours which appear only
+    later are dithered from nearby entries rather than snapped to the first frame's."""
+    from PIL import Image
+
+    levels = 1
+    while (levels + 1) ** 3 <= min(64, colors // 4):
+        levels += 1
+    cube = [] if levels < 2 else [
+        (r, g, b) for r in np.linspace(0, 255, levels) for g in np.linspace(0, 255, levels) for b in np.linspace(0, 255, levels)
+    ]
+    main = first.quantize(colors=colors - len(cube), method=Image.Quantize.MEDIANCUT)
+    used = len(set(np.asarray(main).ravel().tolist()))
+    entries = list(main.getpalette()[: 3 * used]) + [int(round(v)) for rgb in cube for v in rgb]
+    palette = Image.new("P", (1, 1))
+    palette.putpalette(entries)  # exactly these entries: padding would add black to the choice
+    return palette
 
 
 class _PipeEncoder:
