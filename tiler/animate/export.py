@@ -55,6 +55,7 @@ def render_video(
     quality: str = "medium",
     crf: int | None = None,
     colors: int | None = None,
+    backend: str = "av",
 ) -> RenderReport:
     """Render one loop of the scene's timeline to a video file (``.mp4``, ``.webm``, ``.webp``,
     ``.apng``, ``.mov``, ``.gif``; see :data:`tiler.animate.video.FORMATS`) or ``DIR/`` (PNGs).
@@ -73,6 +74,7 @@ def render_video(
     quality : "low", "medium" or "high": preset of the lossy codecs
     crf : H.264 (0..51) or VP9 (0..63) constant rate factor, overriding ``quality``
     colors : GIF palette size (2..256)
+    backend : "av" (PyAV, in this process) or "pipe" (the ffmpeg program; MP4 only, a baseline)
 
     Returns
     -------
@@ -111,7 +113,7 @@ def render_video(
         static = scene.view.is_static
         view0 = anim.view(0.0)
         tiles0 = anim.tiles(view0)
-        with VideoWriter(path, size, timeline.fps, **options) as video:
+        with VideoWriter(path, size, timeline.fps, backend=backend, **options) as video:
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)

@@ -510,10 +510,11 @@ class _AvEncoder:
         av = self._av
         if self.fmt.kind == "gif":
             video_frame = self._paletted(frame)
-        elif frame.shape[2] == 4 and not self.fmt.alpha:
-            video_frame = av.VideoFrame.from_ndarray(frame[:, :, :3], format="rgb24")
         else:
-            video_frame = av.VideoFrame.from_ndarray(frame, format="rgba" if frame.shape[2] == 4 else "rgb24")
+            # Wrapped, not copied (from_ndarray copies row by row holding the GIL, which would
+            # stall the drawing thread); the conversion to the codec's pixel format and the
+            # encoding then run without the GIL.
+            video_frame = av.VideoFrame.from_numpy_buffer(frame, format="rgba" if frame.shape[2] == 4 else "rgb24")
         for packet in self.stream.encode(video_frame):
             self.container.mux(packet)
 

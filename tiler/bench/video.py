@@ -1,13 +1,15 @@
-"""``tiler bench video``: the default video render against its parts, and the window's frame time.
+"""``tiler bench video``: the default video render against its parts, per format, and the window's frame time.
 
 Rows (medians over ``--repeat`` runs, all in this process except the window):
 
-- ``encode only``: the same number of synthetic 1280×720 frames through the MP4 writer — the
-  encoder's own cost, the baseline the full render cannot beat;
+- ``encode mp4 pipe``: synthetic frames through the ffmpeg program's pipe (imageio-ffmpeg), the
+  route used before PyAV, kept as the baseline;
+- ``encode .EXT``: the same frames through PyAV for each format (``--formats``);
 - ``solve + draw``: the motif per frame (core's Blender) and the offscreen render with read-back,
   no encoding;
-- ``tiler render``: the whole default render (4 s, 30 fps, 1280×720, bat → butterfly on {7,3}),
-  target <= 10 s, i.e. >= 12 encoded frames per second;
+- ``render mp4 pipe`` and ``tiler render``: the whole default render (4 s, 30 fps, 1280×720,
+  bat → butterfly on {7,3}) through the pipe and through PyAV; target <= 10 s, i.e. >= 12
+  encoded frames per second, and PyAV within 10 % of the pipe;
 - ``window``: the median frame time of ``tiler window --frames`` at 1024×1024 (vsync off), under
   Xvfb when DISPLAY is unset and ``xvfb-run`` exists; otherwise "not measured".
 """
@@ -34,7 +36,14 @@ def _median_time(fn, repeat: int) -> float:
     return time_calls(fn, repeat).median
 
 
-def measure(repeat: int = 3, window_frames: int = 60) -> dict:
+def measure(
+    repeat: int = 3,
+    window_frames: int = 60,
+    size: tuple[int, int] | None = None,
+    formats: tuple[str, ...] | None = None,
+    window: bool = True,
+) -> dict:
+    """Time the rows above; ``formats`` are extensions of :data:`tiler.animate.video.FORMATS`."""
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat}")
     import numpy as np
@@ -44,12 +53,17 @@ def measure(repeat: int = 3, window_frames: int = 60) -> dict:
     from tiler.animate.export import render_video
     from tiler.defaults import VIDEO_SIZE
     from tiler.animate.scene import Scene
-    from tiler.animate.video import VideoWriter
+    from tiler.animate.video import FORMATS, VideoWriter
 
-    scene = Scene(size=VIDEO_SIZE)
+    size = tuple(size or VIDEO_SIZE)
+    formats = tuple(FORMATS) if formats is None else tuple(f if f.startswith(".") else "." + f for f in formats)
+    unknown = [f for f in formats if f not in FORMATS]
+    if unknown:
+        raise ValueError(f"unknown video format {unknown[0]!r}: choose from {', '.join(FORMATS)}")
+    scene = Scene(size=size)
     tl = scene.timeline
     n = tl.n_frames
-    w, h = VIDEO_SIZE
+    w, h = size
     results: dict = {"frames": n, "size": f"{w}x{h}", "fps": tl.fps, "duration_s": tl.duration, "repeat": repeat}
     tmp = Path(tempfile.mkdtemp(prefix="tiler-bench-video-"))
     try:
@@ -57,35 +71,45 @@ def measure(repeat: int = 3, window_frames: int = 60) -> dict:
         for k, f in enumerate(frames):
             f[:, :, k % 3] = np.linspace(0, 255, w, dtype=np.uint8)[None, :]
 
-        def encode_only() -> None:
-            with VideoWriter(tmp / "encode.mp4", (w, h), tl.fps) as video:
-                for k in range(n):
-                    video.write(frames[k % 4])
+        def encode_only(suffix: str, backend: str = "av"):
+            def run() -> None:
+                with VideoWriter(tmp / f"encode{suffix}", (w, h), tl.fps, backend=backend) as video:
+                    for k in range(n):
+                        video.write(frames[k % 4])
+
+            return run
 
         def solve_draw() -> None:
-            anim = Animation(scene, VIDEO_SIZE)
-            with Renderer(VIDEO_SIZE, style=anim.style) as renderer:
+            anim = Animation(scene, size)
+            with Renderer(size, style=anim.style) as renderer:
                 view = anim.view(0.0)
                 tiles = anim.tiles(view)
                 for t in tl.frame_t():
                     renderer.frame(anim.motif(t), tiles, view=view.matrix)
 
-        def full() -> None:
-            render_video(scene, tmp / "render.mp4", progress=False)
+        def full(backend: str):
+            return lambda: render_video(scene, tmp / "render.mp4", progress=False, backend=backend)
 
-        full()  # warm-up: JIT compilation, shader compilation, caches
-        rows = [
-            ("encode only", _median_time(encode_only, repeat)),
-            ("solve + draw", _median_time(solve_draw, repeat)),
-            ("tiler render", _median_time(full, repeat)),
-        ]
+        full("av")()  # warm-up: JIT compilation, shader compilation, caches
+        rows = [("encode mp4 pipe", _median_time(encode_only(".mp4", "pipe"), repeat))]
+        rows += [(f"encode {suffix}", _median_time(encode_only(suffix), repeat)) for suffix in formats]
+        rows.append(("solve + draw", _median_time(solve_draw, repeat)))
+        # Alternate the two full renders so that load drifting over the run hits both alike.
+        pipe_times, av_times = [], []
+        for _ in range(repeat):
+            pipe_times.append(time_calls(full("pipe"), 1).median)
+            av_times.append(time_calls(full("av"), 1).median)
+        rows.append(("render mp4 pipe", statistics.median(pipe_times)))
+        rows.append(("tiler render", statistics.median(av_times)))
         results["rows"] = [
             {"name": name, "seconds": s, "frames_per_s": n / s} for name, s in rows
         ]
         results["render_seconds"] = rows[-1][1]
+        results["pipe_render_seconds"] = rows[-2][1]
+        results["av_over_pipe"] = rows[-1][1] / rows[-2][1]
         results["target_seconds"] = TARGET_SECONDS
         results["meets_target"] = rows[-1][1] <= TARGET_SECONDS
-        results["window"] = _window_frame_time(window_frames, tmp)
+        results["window"] = _window_frame_time(window_frames, tmp) if window else {"measured": False, "reason": "--no-window"}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return results
@@ -133,11 +157,14 @@ def _print_table(results: dict) -> None:
         f"tiler bench video: {results['frames']} frames, {results['size']}, {results['fps']:g} fps "
         f"(median of {results['repeat']})"
     )
-    print(f"{'step':<16}{'seconds':>10}{'frames/s':>12}")
+    print(f"{'step':<18}{'seconds':>10}{'frames/s':>12}")
     for row in results["rows"]:
-        print(f"{row['name']:<16}{row['seconds']:>10.2f}{row['frames_per_s']:>12.1f}")
+        print(f"{row['name']:<18}{row['seconds']:>10.2f}{row['frames_per_s']:>12.1f}")
     verdict = "meets" if results["meets_target"] else "MISSES"
     print(f"target: tiler render <= {TARGET_SECONDS:g} s (>= {results['frames'] / TARGET_SECONDS:g} frames/s): {verdict}")
+    if "av_over_pipe" in results:
+        ratio = results["av_over_pipe"]
+        print(f"PyAV render / ffmpeg pipe render: {ratio:.2f} ({'within' if ratio <= 1.1 else 'OUTSIDE'} 10 %)")
     win = results["window"]
     if win["measured"]:
         fw, fh = win["framebuffer_size"]

@@ -44,7 +44,19 @@ def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], d
 def _video(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
     parser.add_argument("--repeat", type=int, default=3, metavar="N", help="runs per row; the median is reported (default: 3)")
     parser.add_argument("--window-frames", type=int, default=60, metavar="N", help="frames drawn for the window row (default: 60)")
-    return lambda args: {"repeat": args.repeat, "window_frames": args.window_frames}
+    parser.add_argument("--formats", metavar="EXT,...", help="video formats timed in the encode rows, e.g. mp4,webm (default: all)")
+    parser.add_argument("--no-window", action="store_true", help="skip the window row")
+    add_size_option(parser, default="1280x720")
+
+    def kwargs(args: argparse.Namespace) -> dict[str, Any]:
+        out: dict[str, Any] = {"repeat": args.repeat, "window_frames": args.window_frames, "window": not args.no_window}
+        if args.size:
+            out["size"] = tuple(args.size)
+        if args.formats:
+            out["formats"] = tuple(f.strip() for f in args.formats.split(",") if f.strip())
+        return out
+
+    return kwargs
 
 
 #: name: (help, examples, option adder returning the measure() keyword arguments)
