@@ -142,24 +142,40 @@ def render_still(
     *,
     t: float | None = None,
     renderer: Any = None,
+    supersample: int = 1,
+    transparent: bool = False,
 ) -> Path:
-    """Render the motif at ``t`` (default: the scene's ``t``) over the tiling into a PNG file."""
+    """Render the motif at ``t`` (default: the scene's ``t``) over the tiling into a PNG file.
+
+    Without a ``renderer``, any size up to :data:`tiler.defaults.MAX_SIDE` that fits in memory
+    is drawn (in windows beyond the GL's framebuffer, :mod:`tiler.render.tiled`);
+    ``supersample`` = N draws at N× and averages; ``transparent`` leaves the outside of the disc
+    transparent (alpha 0).
+    """
+    from tiler.defaults import check_still_memory
+
     scene = as_scene(scene)
     size = scene.size or STILL_SIZE
     path = Path(path)
     check_output_file(path, (".png",), what="a still is written as PNG: the file")
+    check_still_memory(size, supersample=supersample)
     anim = Animation(scene, size, strict=True)
-    own = renderer is None
-    if own:
-        from tiler.render.renderer import Renderer
+    style = anim.style
+    if transparent:
+        from tiler.render.style import Style
+        from tiler.render.tiled import transparent_style
 
-        renderer = Renderer(size, style=anim.style)
-    try:
-        view = anim.view(0.0)
-        image = renderer.frame(anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style)
-    finally:
-        if own:
-            renderer.release()
+        style = transparent_style(style or Style())
+    view = anim.view(0.0)
+    motif, tiles = anim.motif(scene.t if t is None else t), anim.tiles(view)
+    if renderer is None:
+        from tiler.render.tiled import render_large
+
+        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=supersample)
+    else:
+        if supersample != 1:
+            raise ValueError("supersample needs the tiled renderer: leave renderer out")
+        image = renderer.frame(motif, tiles, view=view.matrix, style=style)
     return save_png(image, path)
 
 

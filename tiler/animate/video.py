@@ -62,6 +62,9 @@ QUALITIES = ("low", "medium", "high")
 X264_PRESET = "veryfast"
 X264_CRF = 20
 
+#: Largest video frame side (frames are drawn whole; H.264 also stops here).
+VIDEO_MAX_SIDE = 16384
+
 
 @dataclass(frozen=True)
 class Format:
@@ -153,8 +156,11 @@ def check_output(
     if fmt is not None and fmt.even and size is not None and (size[0] % 2 or size[1] % 2):
         codec = "an MP4 (H.264, yuv420p)" if kind == "mp4" else f"a .{kind} ({fmt.codec}, {fmt.pix_fmt})"
         raise ValueError(f"{codec} needs an even width and height, got {size[0]}x{size[1]}")
-    if kind == "mp4" and size is not None and max(size) > 16384:
-        raise ValueError(f"H.264 frames are at most 16384 px a side, got {size[0]}x{size[1]}")
+    if fmt is not None and size is not None and max(size) > VIDEO_MAX_SIDE:
+        raise ValueError(
+            f"video frames are drawn in one piece, at most {VIDEO_MAX_SIDE} px a side, got {size[0]}x{size[1]} "
+            f"(larger stills: tiler still)"
+        )
     parent = target.parent if str(target.parent) else Path(".")
     if kind != "png" and target.is_dir():
         raise IsADirectoryError(f"cannot write {os.fspath(path)!r}: it is a folder")

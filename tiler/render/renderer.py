@@ -127,6 +127,10 @@ class Renderer:
         self._warned_palette = False
         self._motif_uploads = 0
         self._instance_uploads = 0
+        #: ``((W, H), (x, y))``: draw the window of a larger W×H image whose top-left pixel is
+        #: (x, y), at this renderer's size (culling and level of detail as for the whole image;
+        #: :mod:`tiler.render.tiled` stitches such windows). None: the whole image.
+        self.window: tuple[tuple[int, int], tuple[int, int]] | None = None
 
     # ----------------------------------------------------------------- set-up
     def _program(self, name: str) -> Any:
@@ -175,13 +179,13 @@ class Renderer:
 
     def _outside_strip(self, radius: float, center: tuple[float, float]) -> int:
         """Upload (once per size) a triangle strip covering the image outside radius − 2 px."""
-        key = (self.size, radius, center)
+        key = (self.size, radius, center, self.window)
         if key != self._disc_key:
             n = 256
             ang = 2 * np.pi * np.arange(n + 1) / n
             d = np.exp(1j * ang)
             inner = (radius - 2.0) * d
-            w, h = self.size
+            w, h = self._image_size()
             # out along each direction to (beyond) the image border
             reach = np.minimum(w / np.maximum(np.abs(d.real), 1e-9), h / np.maximum(np.abs(d.imag), 1e-9))
             outer = (reach + 2.0) * d
@@ -194,8 +198,17 @@ class Renderer:
         return self._disc_count
 
     def geometry(self, style: Style | None = None) -> tuple[float, tuple[float, float]]:
-        """Disc radius and centre in pixels for the current size and ``style.margin_px``."""
-        return lod.disc_geometry(self.size, (style or self.style).margin_px)
+        """Disc radius and centre in pixels for the current size and ``style.margin_px``
+        (in a :attr:`window`: the whole image's disc, centre in the window's GL pixels)."""
+        radius, center = lod.disc_geometry(self._image_size(), (style or self.style).margin_px)
+        if self.window is not None:
+            (_, full_h), (x, y) = self.window
+            # GL counts rows bottom-up: the window's bottom row is full_h - y - h in the image.
+            center = (center[0] - x, center[1] - (full_h - y - self.size[1]))
+        return radius, center
+
+    def _image_size(self) -> tuple[int, int]:
+        return self.size if self.window is None else tuple(self.window[0])
 
     # ----------------------------------------------------------------- drawing
     def frame(self, motifs: Any, tiles: Any, view: Any = None, style: Style | None = None) -> NDArray[np.uint8]:
@@ -311,7 +324,7 @@ class Renderer:
         key = tuple(c.tobytes() for c in curves)
         if self._motif.set_curves(curves, key):
             self._motif_uploads += 1
-        geom = plan_options(self.size, style)
+        geom = plan_options(self._image_size(), style)
         tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
         if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
             self._instance_uploads += 1

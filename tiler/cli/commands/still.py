@@ -43,6 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_size_option(parser)
     add_scene_option(parser)
     parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg", help="output image: .png (raster) or .svg (vector paths)")
+    parser.add_argument("--supersample", type=int, default=1, metavar="N", help="PNG: draw at N times the size and average N x N pixels (default: 1)")
+    parser.add_argument("--transparent", action="store_true", help="PNG: transparent (alpha 0) outside the disc")
     parser.set_defaults(func=run)
 
 
@@ -57,8 +59,20 @@ def run(args: argparse.Namespace) -> int:
     kind = path.suffix.lower().lstrip(".")
     scene = scene_from_args(args)
     size = tuple(scene.size or STILL_SIZE)
+    if kind == "svg" and (args.supersample != 1 or args.transparent):
+        raise ValueError("--supersample and --transparent apply to .png stills")
+    if args.supersample < 1:
+        raise ValueError(f"--supersample must be a whole number >= 1, got {args.supersample}")
+    if kind == "png":
+        from tiler.defaults import check_still_memory
+
+        check_still_memory(size, supersample=args.supersample)  # before any solving
     anim = Animation(scene, size, strict=True)
     style = anim.style or Style()
+    if args.transparent:
+        from tiler.render.tiled import transparent_style
+
+        style = transparent_style(style)
     view = anim.view(0.0)
     tiles = anim.tiles(view)
     motif = anim.motif(scene.t)
@@ -67,10 +81,9 @@ def run(args: argparse.Namespace) -> int:
 
         write_svg(path, motif, tiles, size=size, view=view.matrix, style=style)
     else:
-        from tiler.render.renderer import Renderer
+        from tiler.render.tiled import render_large
 
-        with Renderer(size, style=style) as renderer:
-            image = renderer.frame(motif, tiles, view=view.matrix, style=style)
+        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=args.supersample)
         save_png(image, path)
     print(f"wrote {path} ({size[0]}x{size[1]}, {{{scene.p},{scene.q}}} {scene.symmetry}, {scene.source} -> {scene.target} at t = {scene.t:g}, {len(tiles)} tiles)")
     return 0
