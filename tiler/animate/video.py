@@ -509,6 +509,10 @@ class _AvEncoder:
         self.stream = self.container.add_stream(fmt.codec, rate=rate, options=options)
         self.stream.width, self.stream.height = writer.size
         self.stream.pix_fmt = fmt.pix_fmt
+        if fmt.codec == "libx264":
+            # As the ffmpeg program does: frame threads (PyAV's default, slice threads, makes
+            # x264 use sliced threading, which encodes more slowly).
+            self.stream.codec_context.thread_type = "FRAME"
         self.palette: np.ndarray | None = None
         self._av = av
 
