@@ -198,3 +198,25 @@ def test_old_frame_that_cannot_be_removed_is_an_error(tmp_path, monkeypatch):
         write_video((noise(k) for k in range(3)), folder, (W, H), fps=30)
     monkeypatch.undo()
     assert leftovers(folder) == [] and leftovers(tmp_path) == []
+
+
+def test_tiler_render_on_a_full_disk_is_one_line_exit_2(full_disk):
+    """The issue's reproduction through the command line: no "wrote", no file, the cause named."""
+    (full_disk / "filler").write_bytes(bytes(280 * 1024))  # leave a few KB: a short render fills them
+    proc = subprocess.run(
+        ["tiler", "render", "--size", "320x240", "--duration", "1", "--fps", "10", "--n", "96", "--out", f"{full_disk}/a.mp4"],
+        capture_output=True, text=True, timeout=300,
+    )
+    assert proc.returncode == 2, (proc.stdout, proc.stderr)
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("tiler: error: cannot write "), proc.stderr
+    assert lines[0].endswith("a.mp4': no space left on device")
+    assert "wrote" not in proc.stdout
+    assert os.listdir(full_disk) == ["filler"]
+
+
+def test_tiler_render_empty_out_refused(tmp_path):
+    proc = subprocess.run(["tiler", "render", "--out", ""], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.strip() == "tiler: error: the output path is empty: name a file such as out.mp4 or a folder such as frames/"
+    assert list(tmp_path.iterdir()) == []

@@ -319,7 +319,12 @@ class VideoWriter:
             return self.target
         self._closed = True
         try:
-            self._queue.put(None)
+            while self._thread.is_alive():  # an encoder that died leaves a full queue behind
+                try:
+                    self._queue.put(None, timeout=0.2)
+                    break
+                except queue.Full:
+                    pass
             self._thread.join()
             if self._error is not None:
                 raise self._as_user_error(self._error)
