@@ -52,8 +52,13 @@ def render_video(
     progress: bool | None = None,
     warn: Callable[[str], None] | None = None,
     renderer: Any = None,
+    quality: str = "medium",
+    crf: int | None = None,
+    colors: int | None = None,
+    backend: str = "av",
 ) -> RenderReport:
-    """Render one loop of the scene's timeline to ``FILE.mp4``, ``FILE.gif`` or ``DIR/`` (PNGs).
+    """Render one loop of the scene's timeline to a video file (``.mp4``, ``.webm``, ``.webp``,
+    ``.apng``, ``.mov``, ``.gif``; see :data:`tiler.animate.video.FORMATS`) or ``DIR/`` (PNGs).
 
     The output is checked for writability before anything is rendered; it is written under a
     temporary name and renamed onto ``path`` only when complete.
@@ -66,6 +71,10 @@ def render_video(
     progress : show a tqdm progress bar (default: when stderr is a terminal)
     warn : receives a message per frame that could not be closed (default: printed to stderr)
     renderer : an existing :class:`tiler.Renderer` of the right size to draw with (optional)
+    quality : "low", "medium" or "high": preset of the lossy codecs
+    crf : H.264 (0..51) or VP9 (0..63) constant rate factor, overriding ``quality``
+    colors : GIF palette size (2..256)
+    backend : "av" (PyAV, in this process) or "pipe" (the ffmpeg program; MP4 only, a baseline)
 
     Returns
     -------
@@ -75,7 +84,8 @@ def render_video(
 
     scene = as_scene(scene)
     size = scene.size or VIDEO_SIZE
-    check_output(path, size)  # before any solving or rendering
+    options = {"quality": quality, "crf": crf, "colors": colors}
+    check_output(path, size, **options)  # before any solving or rendering
     timeline = scene.timeline
     n = timeline.n_frames
     from tqdm import tqdm
@@ -103,7 +113,7 @@ def render_video(
         static = scene.view.is_static
         view0 = anim.view(0.0)
         tiles0 = anim.tiles(view0)
-        with VideoWriter(path, size, timeline.fps) as video:
+        with VideoWriter(path, size, timeline.fps, backend=backend, **options) as video:
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)
@@ -132,24 +142,40 @@ def render_still(
     *,
     t: float | None = None,
     renderer: Any = None,
+    supersample: int = 1,
+    transparent: bool = False,
 ) -> Path:
-    """Render the motif at ``t`` (default: the scene's ``t``) over the tiling into a PNG file."""
+    """Render the motif at ``t`` (default: the scene's ``t``) over the tiling into a PNG file.
+
+    Without a ``renderer``, any size up to :data:`tiler.defaults.MAX_SIDE` that fits in memory
+    is drawn (in windows beyond the GL's framebuffer, :mod:`tiler.render.tiled`);
+    ``supersample`` = N draws at N× and averages; ``transparent`` leaves the outside of the disc
+    transparent (alpha 0).
+    """
+    from tiler.defaults import check_still_memory
+
     scene = as_scene(scene)
     size = scene.size or STILL_SIZE
     path = Path(path)
     check_output_file(path, (".png",), what="a still is written as PNG: the file")
+    check_still_memory(size, supersample=supersample)
     anim = Animation(scene, size, strict=True)
-    own = renderer is None
-    if own:
-        from tiler.render.renderer import Renderer
+    style = anim.style
+    if transparent:
+        from tiler.render.style import Style
+        from tiler.render.tiled import transparent_style
 
-        renderer = Renderer(size, style=anim.style)
-    try:
-        view = anim.view(0.0)
-        image = renderer.frame(anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style)
-    finally:
-        if own:
-            renderer.release()
+        style = transparent_style(style or Style())
+    view = anim.view(0.0)
+    motif, tiles = anim.motif(scene.t if t is None else t), anim.tiles(view)
+    if renderer is None:
+        from tiler.render.tiled import render_large
+
+        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=supersample)
+    else:
+        if supersample != 1:
+            raise ValueError("supersample needs the tiled renderer: leave renderer out")
+        image = renderer.frame(motif, tiles, view=view.matrix, style=style)
     return save_png(image, path)
 
 
