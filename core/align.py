@@ -23,6 +23,8 @@ profiles ``δ`` (the turning of the hyperbolic polygon at each vertex, eq. 5):
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
@@ -125,18 +127,21 @@ def at_fractions(curve: ArrayLike, fractions: ArrayLike) -> Complex:
     return geodesic(z[k], nxt[k], np.clip(frac, 0.0, 1.0))
 
 
-def feature_correspond(source: Complex, target: Complex, n: int, samples: int | None = None) -> tuple[Complex, Complex]:
+def feature_correspond(
+    source: Complex, target: Complex, n: int, samples: int | None = None, *, start: Callable[[Complex, Complex], int]
+) -> tuple[Complex, Complex]:
     """Source and target (counterclockwise closed curves) resampled to ``n`` along a feature-aligning map.
 
-    See the module docstring. ``samples`` is the alignment grid ``M`` (default ``max(n, 256)``).
+    See the module docstring. ``samples`` is the alignment grid ``M`` (default ``max(n, 256)``);
+    ``start(a, b)`` is the cyclic shift of ``b`` matched to ``a``'s start (``core.correspond``
+    passes its :func:`~core.correspond.best_shift`, so this module need not import it).
     """
-    from core.correspond import best_shift
     from core.resample import resample
 
     m = max(n, 256) if samples is None else int(samples)
     a = resample(source, m, label="source")
     b = resample(target, m, label="target")
-    shift = best_shift(a, b, "position")
+    shift = start(a, b)
     b = np.roll(b, -shift)
     pi, pj = warp_path(_smooth(_angles(a)), _smooth(_angles(b)))
     u = (pi + pj) / (2.0 * m)

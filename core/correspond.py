@@ -179,7 +179,7 @@ def correspond(
     if align == "features":
         from core.align import feature_correspond
 
-        return feature_correspond(counterclockwise(s), counterclockwise(t), n)
+        return feature_correspond(counterclockwise(s), counterclockwise(t), n, start=best_shift)
     if align != "shift":
         raise ValueError(f"unknown align {align!r}; choose 'shift' or 'features'")
     s = resample(counterclockwise(s), n, label="source")
