@@ -32,6 +32,8 @@ _LAZY = {
     "recenter": "tiler.group.view",
     "edges": "tiler.group.edges",
     "Edges": "tiler.group.edges",
+    "tiling": "tiler.group.wythoff",
+    "Tiling": "tiler.group.wythoff",
     # the renderer
     "Renderer": "tiler.render.renderer",
     "FrameStats": "tiler.render.renderer",

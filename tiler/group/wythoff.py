@@ -1,0 +1,758 @@
+"""Uniform tilings by Wythoff's construction on the (2, p, q) triangle group, and their duals.
+
+The fundamental triangle of the {p,q} tiling has its vertices at ``P = 0`` (the central tile's
+centre, angle π/p), ``Q`` (the central tile's vertex 0 on the positive real axis, angle π/q) and
+``E`` (the midpoint of edge (0, 1), right angle).  Its sides are three mirrors: ``m_E`` (the line
+P–Q, the real axis), ``m_Q`` (the line P–E) and ``m_P`` (the line Q–E, the tile's edge).  A
+*Wythoff point* ``w`` in the triangle is placed by which mirrors it lies on, at equal distances
+from the others (so every edge of the tiling has the same length):
+
+=========  ===================  ====================================
+form       w                    faces (at P, at Q, at E)
+=========  ===================  ====================================
+{p,q}      Q                    p-gons
+t{p,q}     on m_P               2p-gons, q-gons
+r{p,q}     E                    p-gons, q-gons
+rr{p,q}    on m_E               p-gons, q-gons, squares
+tr{p,q}    inside               2p-gons, 2q-gons, squares
+sr{p,q}    inside (snub)        p-gons, q-gons, snub triangles
+=========  ===================  ====================================
+
+``t{q,p}`` (= ``2t{p,q}``) and ``{q,p}`` are the same forms read in the (2, q, p) frame.  Every
+face is centred at a P, Q or E point of the triangle group (the snub's triangles at the images of
+one point under the rotation group), so the faces come from three kinds of *anchors*, all from
+the vectorized {p,q} machinery: the {p,q} tiles (P), the {q,p} tiles moved onto the {p,q}
+vertices (Q), and the {p,q} edges, each once (E, :func:`tiler.group.adjacency.owned_edges`).  A
+face's map is its anchor's map times a fixed local placement; its polygon is a fixed polygon of
+its kind in that local frame.  The dual of a uniform tiling (its Laves tiling) has one face per
+vertex, around it, with the centres of the faces meeting there as its vertices, and one edge per
+edge, joining the centres of the two faces on either side.
+
+The prototypes (Wythoff point, polygons, placements) are solved once per form and cached; a call
+only multiplies anchor maps by them and culls by distance, like :func:`tiler.group.tiles.tiles`.
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+import re
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+
+import numpy as np
+
+from core.disc import compose_rows, mobius_rows
+from core.regular import circumradius, edge_midpoint, inradius, validate_pq
+from tiler.group.adjacency import edge_maps, owned_edges
+from tiler.group.coloring import quotient
+from tiler.group.tiles import _as_view, _dist_to, _min_size_radius
+from tiler.group.tiles import tiles as _tiles
+
+__all__ = ["FORMS", "FaceKind", "Tiling", "TilingEdges", "parse_tiling", "tiling", "tiling_names"]
+
+#: The Wythoff forms, their usual names and the mirrors w lies off (Coxeter–Dynkin rings on the
+#: diagram o–p–o–q–o, whose nodes are the mirrors m_Q, m_E, m_P).
+FORMS: dict[str, tuple[str, str]] = {
+    "": ("regular", "xoo"),
+    "t": ("truncated", "xxo"),
+    "r": ("rectified", "oxo"),
+    "rr": ("rhombi- (cantellated)", "xox"),
+    "tr": ("omnitruncated (truncated rectified)", "xxx"),
+    "sr": ("snub", "sss"),
+}
+_RINGS = {v[1]: k for k, v in FORMS.items()}
+_RINGS.update({"oxx": "2t", "oox": "2"})  # read in the (2, q, p) frame
+
+_NAMES = {3: "triangle", 4: "square", 5: "pentagon", 6: "hexagon", 7: "heptagon", 8: "octagon",
+          9: "enneagon", 10: "decagon", 12: "dodecagon"}
+
+_TOL = 1e-9
+
+
+def parse_tiling(name: str) -> tuple[str, int, int, bool]:
+    """``(form, p, q, dual)`` from a Schläfli-like name or a ring-notation string.
+
+    Accepted: ``{7,3}``, ``t{7,3}``, ``r{5,4}``, ``2t{7,3}`` (= ``t{3,7}``), ``rr{7,3}``,
+    ``tr{7,3}``, ``sr{7,3}``, any of them after ``dual`` (``dual t{7,3}``), and the
+    Coxeter–Dynkin rings ``x7x3o`` (x: ringed, o: not, s: snub; nodes m_Q, m_E, m_P).
+    """
+    if not isinstance(name, str):
+        raise ValueError(f"tiling name must be a string like 't{{7,3}}', got {name!r}")
+    text = name.strip().lower()
+    dual = False
+    if text.startswith("dual"):
+        dual, text = True, text[4:].strip()
+    m = re.fullmatch(r"(t|r|rr|tr|sr|2t)?\s*\{\s*(\d+)\s*,\s*(\d+)\s*\}", text)
+    if m:
+        form, p, q = m.group(1) or "", int(m.group(2)), int(m.group(3))
+    else:
+        m = re.fullmatch(r"([xos])(\d+)([xos])(\d+)([xos])", text)
+        if not m or m.group(1) + m.group(3) + m.group(5) not in _RINGS:
+            raise ValueError(
+                f"unknown tiling {name!r}: expected a name like {{7,3}}, t{{7,3}}, r{{5,4}}, rr{{7,3}}, "
+                "tr{7,3}, sr{7,3}, 2t{7,3}, 'dual t{7,3}', or rings like x7x3o"
+            )
+        form, p, q = _RINGS[m.group(1) + m.group(3) + m.group(5)], int(m.group(2)), int(m.group(4))
+    if form in ("2t", "2"):  # t{q,p} and {q,p}: the same forms in the (2, q, p) frame
+        form, p, q = form[1:], q, p
+    p, q = validate_pq(p, q)
+    return form, p, q, dual
+
+
+def _canonical(form: str, p: int, q: int, dual: bool) -> str:
+    return ("dual " if dual else "") + f"{form}{{{p},{q}}}"
+
+
+def tiling_names(p: int = 7, q: int = 3) -> list[tuple[str, str]]:
+    """Every tiling this module makes for one {p,q}: ``(name, one-line description)``."""
+    out = []
+    for dual in (False, True):
+        for form, pp, qq in (("", p, q), ("t", p, q), ("r", p, q), ("t", q, p), ("", q, p),
+                             ("rr", p, q), ("tr", p, q), ("sr", p, q)):
+            s = _spec(form, pp, qq, dual)
+            faces = ", ".join(f"{k.name}s" for k in s.kinds)
+            what = f"dual of {_canonical(form, pp, qq, False)}" if dual else FORMS[form][0]
+            out.append((s.name, f"{what}: {faces}; vertex {s.vertex_config}"))
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# the fundamental triangle
+
+
+def _rows_translation(u: complex) -> tuple[complex, complex]:
+    """First row of the translation taking 0 to u."""
+    s = math.sqrt((1 - abs(u)) * (1 + abs(u)))
+    return 1 / s, u / s
+
+
+def _rows_rotation(theta: float) -> tuple[complex, complex]:
+    return cmath.exp(0.5j * theta), 0j
+
+
+def _apply(rows, z):
+    return mobius_rows(rows[0], rows[1], z)
+
+
+def _inv(rows):
+    return np.conj(rows[0]), -rows[1]
+
+
+def _hd(z1, z2):
+    """Hyperbolic distance (accurate for small distances)."""
+    z1, z2 = np.asarray(z1, complex), np.asarray(z2, complex)
+    num = np.abs(z1 - z2)
+    den = np.sqrt((1 - np.abs(z1) ** 2) * (1 - np.abs(z2) ** 2))
+    return 2 * np.arcsinh(num / den)
+
+
+class _Triangle:
+    """Mirrors, rotations and anchor frames of the (2, p, q) triangle of the {p,q} tiling."""
+
+    def __init__(self, p: int, q: int) -> None:
+        self.p, self.q = p, q
+        self.r = math.tanh(0.5 * circumradius(p, q))
+        self.Q = complex(self.r)
+        self.E = complex(edge_midpoint(p, q, 0))
+        self.Et = _rows_translation(self.E)
+        self.e2p = cmath.exp(2j * math.pi / p)
+        s = math.sqrt((1 - self.r) * (1 + self.r))
+        # anchor frames: local → tiling.  Q: z ↦ T_r(−z) (the {q,p} frame: Q at 0, P at r);
+        # E: the translation to E after a rotation by π/p (local real axis = the mirror m_Q)
+        self.frames = {
+            "P": (1 + 0j, 0j),
+            "Q": (1j / s, -1j * self.r / s),
+            "E": compose_rows(*self.Et, *_rows_rotation(math.pi / p)),
+        }
+        self.order = {"P": p, "Q": q, "E": 2}
+
+    def sE(self, z):
+        return np.conj(z)
+
+    def sQ(self, z):
+        return self.e2p * np.conj(z)
+
+    def sP(self, z):
+        zl = _apply(_inv(self.Et), z)
+        return _apply(self.Et, -self.e2p * np.conj(zl))
+
+    def mirror_dist(self, z):
+        """Distances from z to m_E, m_Q, m_P."""
+        return np.array([0.5 * _hd(z, f(z)) for f in (self.sE, self.sQ, self.sP)])
+
+    def rotations(self, z):
+        """R_P z, R_Q z, R_E z (rotations by 2π/p, 2π/q, π about P, Q, E)."""
+        return self.sQ(self.sE(z)), self.sP(self.sE(z)), self.sP(self.sQ(z))
+
+    def wythoff_point(self, form: str) -> complex:
+        from scipy.optimize import brentq, fsolve
+
+        P, Q, E = 0j, self.Q, self.E
+        if form == "":
+            return Q
+        if form == "r":
+            return E
+        if form == "t":  # on m_P, between Q and E: d(w, m_E) = d(w, m_Q)
+            from core.disc import geodesic
+
+            def f(t):
+                d = self.mirror_dist(complex(geodesic(Q, E, t)))
+                return d[0] - d[1]
+
+            return complex(geodesic(Q, E, brentq(f, 0.0, 1.0, xtol=1e-15)))
+        if form == "rr":  # on m_E: d(w, m_Q) = d(w, m_P)
+
+            def f(x):
+                d = self.mirror_dist(complex(x))
+                return d[1] - d[2]
+
+            return complex(brentq(f, 0.0, self.r, xtol=1e-15))
+
+        if form == "tr":
+
+            def eqs(v):
+                d = self.mirror_dist(complex(v[0], v[1]))
+                return [d[0] - d[1], d[1] - d[2]]
+
+        else:  # snub: |w − R_P w| = |w − R_Q w| = |w − R_E w|
+
+            def eqs(v):
+                z = complex(v[0], v[1])
+                d = [float(_hd(z, rz)) for rz in self.rotations(z)]
+                return [d[0] - d[1], d[1] - d[2]]
+
+        c = (P + Q + E) / 3
+        with warnings.catch_warnings():  # "xtol too small": the residual below is the test
+            warnings.simplefilter("ignore", RuntimeWarning)
+            sol = fsolve(eqs, [c.real, c.imag], xtol=1e-14)
+        w = complex(sol[0], sol[1])
+        if max(abs(x) for x in eqs(sol)) > 1e-11 or min(self.mirror_dist(w)) < 1e-3:  # pragma: no cover - (p, q) validated
+            raise RuntimeError(f"no Wythoff point for {form}{{{self.p},{self.q}}}")
+        return w
+
+    def local(self, anchor: str, z):
+        return _apply(_inv(self.frames[anchor]), z)
+
+    def glob(self, anchor: str, z):
+        return _apply(self.frames[anchor], z)
+
+    def orbit(self, anchor: str, z: complex, snub: bool) -> list[tuple[complex, int, bool]]:
+        """Distinct images of the local point z under the anchor's stabiliser (rotations by 2π/n
+        about 0, and the reflection in the real axis unless snub): ``(point, k, reflected)``,
+        rotations preferred."""
+        n = self.order[anchor]
+        out: list[tuple[complex, int, bool]] = []
+        for refl in (False, True) if not snub else (False,):
+            base = z.conjugate() if refl else z
+            for k in range(n):
+                u = cmath.exp(2j * math.pi * k / n) * base
+                if all(abs(u - v) > _TOL for v, _, _ in out):
+                    out.append((u, k, refl))
+        return out
+
+
+def _sort_around(points: np.ndarray, centre: complex = 0j) -> np.ndarray:
+    """Points in counterclockwise order about ``centre`` (seen in the centre's frame)."""
+    loc = mobius_rows(*_inv(_rows_translation(centre)), points)
+    return points[np.argsort(np.angle(loc))]
+
+
+def _kind_name(n: int) -> str:
+    return _NAMES.get(n, f"{n}-gon")
+
+
+# --------------------------------------------------------------------------------------------
+# prototypes
+
+
+@dataclass(frozen=True)
+class FaceKind:
+    """One kind of face: its name, number of sides and polygon in the face's own frame.
+
+    ``polygon``: the vertices (counterclockwise) in the frame of the face's map, where the face's
+    centre is 0; ``circumradius``: the largest hyperbolic distance from 0 to a vertex;
+    ``anchor``: ``"P"``, ``"Q"`` or ``"E"`` (the triangle vertex the face is attached to).
+    """
+
+    name: str
+    sides: int
+    polygon: np.ndarray = field(repr=False)
+    circumradius: float
+    anchor: str
+
+
+@dataclass(frozen=True)
+class _Placements:
+    """Local maps (first rows) after the anchor's map, and which are orientation-reversing."""
+
+    a: np.ndarray
+    b: np.ndarray
+    reflected: np.ndarray
+
+    @property
+    def reach(self) -> float:
+        """Largest hyperbolic distance from the anchor to a placement's origin."""
+        return float(np.max(_hd(0j, self.b / np.conj(self.a)))) if len(self.a) else 0.0
+
+
+@dataclass(frozen=True)
+class _Spec:
+    name: str
+    form: str
+    p: int
+    q: int
+    dual: bool
+    w: complex
+    kinds: tuple[FaceKind, ...]
+    place: tuple[_Placements, ...]
+    color_mode: tuple[str, ...]  # per kind: "P" / "Q" (anchor tile colours), "parity" or "none"
+    proper: bool
+    edges: tuple[tuple[str, np.ndarray, np.ndarray], ...]  # (anchor, local u, local v)
+    vertex_config: str
+    edge_length: float
+
+
+def _placements(tri: _Triangle, anchor: str, items) -> _Placements:
+    """Placements from ``(k, reflected, origin)`` triples: z ↦ ρ^k(conj?(C_origin(z)))."""
+    n = tri.order[anchor]
+    a, b, refl = [], [], []
+    for k, r, origin in items:
+        rot = _rows_rotation(2 * math.pi * k / n)
+        ta, tb = _rows_translation(origin.conjugate() if r else origin)
+        ca, cb = compose_rows(rot[0], rot[1], ta, tb)
+        a.append(ca)
+        b.append(cb)
+        refl.append(r)
+    return _Placements(np.array(a, complex), np.array(b, complex), np.array(refl, bool))
+
+
+@lru_cache(maxsize=64)
+def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
+    tri = _Triangle(p, q)
+    w = tri.wythoff_point(form)
+    snub = form == "sr"
+    dmir = tri.mirror_dist(w)
+    kinds: list[FaceKind] = []
+    place: list[_Placements] = []
+    modes: list[str] = []
+    # faces at P, Q, E
+    for anchor in ("P", "Q", "E"):
+        wl = complex(tri.local(anchor, w))
+        pts = np.array([u for u, _, _ in tri.orbit(anchor, wl, snub)])
+        if len(pts) < 3:
+            continue
+        poly = _sort_around(pts)
+        kname = _kind_name(len(poly))
+        if any(k.name == kname for k in kinds):
+            kname += " at the edges" if anchor == "E" else f" at the {anchor} points"
+        kinds.append(FaceKind(kname, len(poly), poly, float(np.max(_hd(0j, poly))), anchor))
+        place.append(_placements(tri, anchor, [(0, False, 0j)]))
+        modes.append(anchor if anchor != "E" else "none")
+    # the snub's triangles: w, R_E w and their common neighbour, one per rotation-group element
+    edge_len = float(2 * min(d for d in dmir if d > _TOL))
+    if snub:
+        rp, rq, re_ = tri.rotations(w)
+        edge_len = float(_hd(w, rp))
+        rq_inv = complex(tri.sE(tri.sP(w)))  # R_Q⁻¹ = σ_E σ_P
+        third = next(u for u in (complex(rp), complex(np.conj(tri.e2p) * w), complex(rq), rq_inv)
+                     if abs(float(_hd(u, re_)) - edge_len) < 1e-9)
+        tri_pts = np.array([w, complex(re_), third])
+        c = _hyperbolic_centroid(tri_pts)
+        poly = _sort_around(mobius_rows(*_inv(_rows_translation(c)), tri_pts))
+        kinds.append(FaceKind("snub triangle", 3, poly, float(np.max(_hd(0j, poly))), "P"))
+        place.append(_placements(tri, "P", [(k, False, c) for k in range(p)]))
+        modes.append("P")
+    # edges: w to its mirror images (rotation images for the snub), each orbit once per anchor
+    protos: list[tuple[str, complex, complex]] = []
+    if snub:
+        rp, rq, re_ = tri.rotations(w)
+        protos = [("P", w, complex(rp)), ("Q", w, complex(rq)), ("E", w, complex(re_))]
+    else:
+        for d, f in zip(dmir, (tri.sE, tri.sQ, tri.sP)):
+            if d <= _TOL:
+                continue
+            u, v = w, complex(f(w))
+            mid = complex(_midpoint(u, v))
+            on_mp = tri.mirror_dist(mid)[2] <= _TOL
+            protos.append(("E" if on_mp else "P", u, v))
+    edges = []
+    for anchor, u, v in protos:
+        ul, vl = complex(tri.local(anchor, u)), complex(tri.local(anchor, v))
+        seen: list[tuple[complex, complex]] = []
+        n = tri.order[anchor]
+        for refl in (False, True) if not snub else (False,):
+            for k in range(n):
+                e = cmath.exp(2j * math.pi * k / n)
+                x, y = (e * ul.conjugate(), e * vl.conjugate()) if refl else (e * ul, e * vl)
+                if all(not ((abs(x - s) < _TOL and abs(y - t) < _TOL) or (abs(x - t) < _TOL and abs(y - s) < _TOL))
+                       for s, t in seen):
+                    seen.append((x, y))
+        edges.append((anchor, np.array([s for s, _ in seen]), np.array([t for _, t in seen])))
+    # vertices: owned by E where w lies on the tile's edge (Q if w is the vertex), else by P
+    if dmir[2] <= _TOL:
+        vanchor = "Q" if abs(w - tri.Q) < _TOL else "E"
+    else:
+        vanchor = "P"
+    wl = complex(tri.local(vanchor, w))
+    vorbit = tri.orbit(vanchor, wl, snub)
+    primal = _Spec(_canonical(form, p, q, False), form, p, q, False, w, tuple(kinds), tuple(place),
+                   tuple(modes), True, tuple(edges), "", edge_len)
+    config = _vertex_config(tri, primal, w)
+    primal = _replace(primal, vertex_config=config)
+    if not dual:
+        return primal
+    # the dual: a face about each vertex, through the centres of the faces meeting there
+    patch = _Patch(primal, tri)
+    faces_at_w = patch.faces_at(w)
+    centres = _sort_around(patch.centre[faces_at_w], w)
+    wt = _rows_translation(wl)
+    poly = mobius_rows(*_inv(wt), tri.local(vanchor, centres))
+    dual_kind = FaceKind(_kind_name(len(poly)), len(poly), poly, float(np.max(_hd(0j, poly))), vanchor)
+    dual_place = _placements(tri, vanchor, [(k, r, wl) for _, k, r in vorbit])
+    dual_edges = []
+    for anchor, ul, vl in edges:
+        cu, cv = [], []
+        for x, y in zip(ul, vl):
+            pair = patch.faces_on_edge(complex(tri.glob(anchor, x)), complex(tri.glob(anchor, y)))
+            cu.append(complex(tri.local(anchor, patch.centre[pair[0]])))
+            cv.append(complex(tri.local(anchor, patch.centre[pair[1]])))
+        dual_edges.append((anchor, np.array(cu), np.array(cv)))
+    face_config = "V" + primal.vertex_config
+    return _Spec(_canonical(form, p, q, True), form, p, q, True, w, (dual_kind,), (dual_place,),
+                 ("parity" if form == "tr" else "none",), form == "tr", tuple(dual_edges), face_config, float("nan"))
+
+
+def _replace(spec: _Spec, **kw) -> _Spec:
+    from dataclasses import replace
+
+    return replace(spec, **kw)
+
+
+def _midpoint(u: complex, v: complex) -> complex:
+    from core.disc import geodesic
+
+    return complex(geodesic(u, v, 0.5))
+
+
+def _hyperbolic_centroid(pts: np.ndarray) -> complex:
+    """Normalised mean on the hyperboloid (the circumcentre of an equilateral polygon)."""
+    s = 1 - np.abs(pts) ** 2
+    x = np.sum(2 * pts / s)
+    t = np.sum((1 + np.abs(pts) ** 2) / s)
+    n = math.sqrt(t * t - abs(x) ** 2)
+    x, t = x / n, t / n
+    return complex(x / (1 + t))
+
+
+class _Patch:
+    """The primal faces near the origin, as global polygons (for the dual's prototypes)."""
+
+    def __init__(self, spec: _Spec, tri: _Triangle) -> None:
+        reach = circumradius(spec.p, spec.q) + 2 * max(k.circumradius for k in spec.kinds) + 0.5
+        t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)
+        self.centre = t["centers"]
+        self.sides = np.array([spec.kinds[k].sides for k in t["kind"]])
+        polys = []
+        for i in range(len(t["a"])):
+            kd = spec.kinds[t["kind"][i]]
+            z = np.conj(kd.polygon) if t["reflected"][i] else kd.polygon
+            polys.append(mobius_rows(t["a"][i], t["b"][i], z))
+        self.polys = polys
+
+    def faces_at(self, z: complex) -> list[int]:
+        return [i for i, poly in enumerate(self.polys) if np.min(np.abs(poly - z)) < 1e-8]
+
+    def faces_on_edge(self, u: complex, v: complex) -> list[int]:
+        out = [i for i, poly in enumerate(self.polys)
+               if np.min(np.abs(poly - u)) < 1e-8 and np.min(np.abs(poly - v)) < 1e-8]
+        if len(out) != 2:  # pragma: no cover - a prototype edge always has two faces
+            raise RuntimeError(f"edge ({u}, {v}) borders {len(out)} faces")
+        return out
+
+
+def _vertex_config(tri: _Triangle, spec: _Spec, w: complex) -> str:
+    """The faces about w, counterclockwise, as a vertex configuration like ``3.14.14``."""
+    patch = _Patch(spec, tri)
+    faces = patch.faces_at(w)
+    ang = np.angle(mobius_rows(*_inv(_rows_translation(w)), patch.centre[faces]))
+    sides = [int(patch.sides[f]) for f in np.array(faces)[np.argsort(ang)]]
+    # the lexicographically smallest rotation or reflection, as usually written
+    rots = [sides[i:] + sides[:i] for i in range(len(sides))]
+    rots += [list(reversed(r)) for r in rots]
+    return ".".join(str(s) for s in min(rots))
+
+
+# --------------------------------------------------------------------------------------------
+# generation
+
+
+def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, want_colors: bool):
+    """Anchor maps (first rows, in the tiling frame), ring and colour source per anchor kind."""
+    p, q = spec.p, spec.q
+    out = {}
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    rp = max(need.get("P", -1.0), need["E"] + inradius(p, q) if "E" in need else -1.0)
+    if rp >= 0:
+        tp = _tiles(p, q, radius=rp, view=view)
+        out["P"] = (tp.a, tp.b, tp.depth, (lambda tp=tp: tp.colors), (lambda: quotient(p, q).n_colors))
+        if "E" in need:
+            owned = owned_edges(tp, tp.a, tp.b)
+            ea, eb = edge_maps(tp.a, tp.b, owned, p, q)
+            ea, eb = compose_rows(ea, eb, *_rows_rotation(math.pi / p))
+            out["E"] = (ea, eb, tp.depth[owned.tile], None, lambda: 1)
+    if "Q" in need and need["Q"] >= 0:
+        M = tri.frames["Q"]
+        Mm = np.array([[M[0], M[1]], [np.conj(M[1]), np.conj(M[0])]])
+        tq = _tiles(q, p, radius=need["Q"], view=V @ Mm)
+        qa, qb = compose_rows(M[0], M[1], tq.a, tq.b)
+        out["Q"] = (qa, qb, tq.depth, (lambda tq=tq: tq.colors), (lambda: quotient(q, p).n_colors))
+    return out
+
+
+def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, _unused) -> dict:
+    """Faces of every kind whose centre lies within its limit of the view centre."""
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    c = complex(-V[0, 1] / V[0, 0])
+    need: dict[str, float] = {}
+    for kd, pl, lim in zip(spec.kinds, spec.place, limits):
+        if lim >= 0:
+            need[kd.anchor] = max(need.get(kd.anchor, -1.0), lim + pl.reach)
+    anchors = _anchors(tri, spec, need, view, True)
+    parts = {k: [] for k in ("a", "b", "reflected", "centers", "kind", "ring", "anchor_index")}
+    for ki, (kd, pl, lim) in enumerate(zip(spec.kinds, spec.place, limits)):
+        if lim < 0 or kd.anchor not in anchors:
+            continue
+        fa, fb, dep = anchors[kd.anchor][:3]
+        a, b = compose_rows(fa[:, None], fb[:, None], pl.a[None, :], pl.b[None, :])
+        a, b = a.ravel(), b.ravel()
+        cen = b / np.conj(a)
+        keep = np.flatnonzero(_dist_to(c, cen) <= lim)
+        m = len(pl.a)
+        parts["a"].append(a[keep])
+        parts["b"].append(b[keep])
+        parts["centers"].append(cen[keep])
+        parts["reflected"].append(np.tile(pl.reflected, len(fa))[keep])
+        parts["kind"].append(np.full(len(keep), ki, np.int32))
+        parts["ring"].append(dep[keep // m].astype(np.int32))
+        parts["anchor_index"].append(keep // m)
+    cat = {}
+    for k, v in parts.items():
+        dtype = {"a": complex, "b": complex, "centers": complex, "reflected": bool}.get(k, np.int64)
+        cat[k] = np.concatenate(v) if v else np.zeros(0, dtype)
+    cat["anchors"] = anchors
+    return cat
+
+
+def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndarray, np.ndarray]:
+    """Endpoints (tiling frame) of every edge whose midpoint lies within ``limit`` of the view centre."""
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    c = complex(-V[0, 1] / V[0, 0])
+    need: dict[str, float] = {}
+    for anchor, ul, vl in spec.edges:
+        reach = float(np.max(np.maximum(_hd(0j, ul), _hd(0j, vl))))
+        need[anchor] = max(need.get(anchor, -1.0), limit + reach)
+    anchors = _anchors(tri, spec, need, view, False)
+    us, vs = [], []
+    for anchor, ul, vl in spec.edges:
+        fa, fb = anchors[anchor][:2]
+        u = mobius_rows(fa[:, None], fb[:, None], ul[None, :]).ravel()
+        v = mobius_rows(fa[:, None], fb[:, None], vl[None, :]).ravel()
+        mid = _geodesic_mid(u, v)
+        keep = _dist_to(c, mid) <= limit
+        us.append(u[keep])
+        vs.append(v[keep])
+    return np.concatenate(us), np.concatenate(vs)
+
+
+def _geodesic_mid(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Hyperbolic midpoints (hyperboloid mean of two points)."""
+    su, sv = 1 - np.abs(u) ** 2, 1 - np.abs(v) ** 2
+    x = 2 * u / su + 2 * v / sv
+    t = (1 + np.abs(u) ** 2) / su + (1 + np.abs(v) ** 2) / sv
+    n = np.sqrt(t * t - np.abs(x) ** 2)
+    return (x / n) / (1 + t / n)
+
+
+# --------------------------------------------------------------------------------------------
+# public API
+
+
+@dataclass(frozen=True)
+class TilingEdges:
+    """Each edge of a tiling once, as its two endpoints (tiling frame, without the view)."""
+
+    u: np.ndarray
+    v: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.u)
+
+
+@dataclass(frozen=True)
+class Tiling:
+    """The faces of a uniform tiling (or its dual) near the view centre.
+
+    Attributes
+    ----------
+    name : str
+        Canonical name, e.g. ``"t{7,3}"`` or ``"dual rr{7,3}"``.
+    p, q : int
+        The (2, p, q) triangle group the tiling is built on.
+    kinds : tuple of FaceKind
+        The kinds of face; ``kind`` indexes it.
+    a, b : complex ndarray (N,)
+        First row of each face's SU(1,1) map: the face is ``g(kinds[kind].polygon)`` (with the
+        polygon conjugated first where ``reflected``).  The view is not included.
+    reflected : bool ndarray (N,)
+    centers : complex ndarray (N,)
+        ``g(0)``: the face's centre (for a dual face, the vertex of the uniform tiling it surrounds).
+    kind, ring : int32 ndarray (N,)
+        Face kind, and the ring (:func:`tiler.group.tiles.tiles`' depth) of the {p,q} tile, {q,p}
+        tile or {p,q} edge the face is attached to.
+    colors : int32 ndarray (N,)
+        (On first access.)  Colours ``0 .. n_colors − 1``: each kind its own range; within a kind,
+        the {p,q} (or {q,p}) proper colouring of the anchor tiles where faces of one kind share
+        edges, so that the colouring is proper wherever ``proper`` is True (the uniform tilings and
+        the dual of tr).
+    vertex_config : str
+        E.g. ``"3.14.14"`` (for a dual: the face configuration, ``"V3.14.14"``).
+    edge_length : float
+        The hyperbolic length of every edge (uniform tilings; NaN for duals).
+    """
+
+    name: str
+    p: int
+    q: int
+    kinds: tuple[FaceKind, ...]
+    a: np.ndarray
+    b: np.ndarray
+    reflected: np.ndarray
+    centers: np.ndarray
+    kind: np.ndarray
+    ring: np.ndarray
+    view: np.ndarray = field(repr=False)
+    proper: bool
+    vertex_config: str
+    edge_length: float
+    color_source: Callable[[], tuple[np.ndarray, int]] = field(repr=False, compare=False)
+    edge_source: Callable[[], TilingEdges] = field(repr=False, compare=False)
+
+    def __len__(self) -> int:
+        return len(self.a)
+
+    @cached_property
+    def _colors(self) -> tuple[np.ndarray, int]:
+        return self.color_source()
+
+    @property
+    def colors(self) -> np.ndarray:
+        return self._colors[0]
+
+    @property
+    def n_colors(self) -> int:
+        return self._colors[1]
+
+    def polygons(self, kind: int | None = None) -> list[np.ndarray]:
+        """The faces' vertices (tiling frame), one complex array per face (of one kind, if given)."""
+        idx = range(len(self)) if kind is None else np.flatnonzero(self.kind == kind)
+        out = []
+        for i in idx:
+            poly = self.kinds[self.kind[i]].polygon
+            out.append(mobius_rows(self.a[i], self.b[i], np.conj(poly) if self.reflected[i] else poly))
+        return out
+
+    def edges(self) -> TilingEdges:
+        """Every edge whose midpoint lies within the faces' reach, each once."""
+        return self.edge_source()
+
+
+def tiling(
+    name: str,
+    *,
+    radius: float | None = None,
+    min_size: float | None = None,
+    view=None,
+) -> Tiling:
+    """The faces of a uniform tiling, or of its dual, around the view centre.
+
+    Parameters
+    ----------
+    name : str
+        ``"{7,3}"``, ``"t{7,3}"``, ``"r{5,4}"``, ``"2t{7,3}"`` (= ``t{3,7}``), ``"rr{7,3}"``,
+        ``"tr{7,3}"``, ``"sr{7,3}"``, ``"dual t{7,3}"``, or rings like ``"x7x3o"``
+        (:func:`parse_tiling`).
+    radius : float, optional
+        Keep the faces whose centre lies within this hyperbolic distance of the view centre.
+    min_size : float, optional
+        Keep the faces whose Euclidean circumradius after the view is at least ``min_size``.
+    view : (2, 2) complex or View, optional
+        As for :func:`tiler.group.tiles.tiles` (a View of the {p,q} keeps the {p,q} colours).
+
+    Faces come kind by kind (``kinds`` order), each kind in its anchors' ring order.
+    """
+    form, p, q, dual = parse_tiling(name)
+    if radius is None and min_size is None:
+        raise ValueError("give radius or min_size (otherwise the tiling is infinite)")
+    if radius is not None:
+        radius = float(radius)
+        if not math.isfinite(radius) or radius < 0:
+            raise ValueError(f"radius must be a finite number >= 0, got {radius!r}")
+    if min_size is not None:
+        min_size = float(min_size)
+        if not (min_size > 0 and math.isfinite(min_size)):
+            raise ValueError(f"min_size must be a positive number, got {min_size!r}")
+    spec = _spec(form, p, q, dual)
+    tri = _tri(p, q)
+    V, _ = _as_view(view)
+    view_arg = view if view is not None else V
+    limits = []
+    for kd in spec.kinds:
+        lim = radius if radius is not None else math.inf
+        if min_size is not None:
+            lim = min(lim, _min_size_radius(min_size, max(kd.circumradius, 1e-12)))
+        limits.append(lim)
+    t = _generate(spec, tri, limits, view_arg, None)
+    anchors = t["anchors"]
+    kind, aidx, refl = t["kind"], t["anchor_index"], t["reflected"]
+
+    def colors() -> tuple[np.ndarray, int]:
+        out = np.zeros(len(kind), np.int32)
+        off = 0
+        for ki, (kd, mode) in enumerate(zip(spec.kinds, spec.color_mode)):
+            sel = kind == ki
+            if mode in ("P", "Q") and mode in anchors and np.any(sel):
+                src = anchors[mode]
+                out[sel] = off + src[3]()[aidx[sel]]
+                off += src[4]()
+            elif mode == "parity":
+                out[sel] = off + refl[sel]
+                off += 2
+            else:
+                out[sel] = off
+                off += 1
+        return out, off
+
+    reach = max(limits) if limits else -1.0
+
+    def edge_source() -> TilingEdges:
+        if reach < 0 or len(kind) == 0:
+            z = np.zeros(0, complex)
+            return TilingEdges(z, z)
+        lim = reach + max(k.circumradius for k in spec.kinds)
+        u, v = _edge_rows(spec, tri, lim, view_arg)
+        return TilingEdges(u, v)
+
+    return Tiling(
+        name=spec.name, p=p, q=q, kinds=spec.kinds, a=t["a"], b=t["b"], reflected=refl,
+        centers=t["centers"], kind=kind.astype(np.int32), ring=t["ring"], view=V, proper=spec.proper,
+        vertex_config=spec.vertex_config, edge_length=spec.edge_length,
+        color_source=colors, edge_source=edge_source,
+    )
+
+
+@lru_cache(maxsize=64)
+def _tri(p: int, q: int) -> _Triangle:
+    return _Triangle(p, q)
