@@ -348,7 +348,18 @@ def test_names():
     for bad in ("t{4,4}", "q{7,3}", "t{7}", "", "t{2,9}"):
         with pytest.raises(ValueError):
             parse_tiling(bad)
-    with pytest.raises(ValueError, match="radius or min_size"):
+    with pytest.raises(ValueError, match="radius, min_size or max_tiles"):
         tiling("t{7,3}")
     with pytest.raises(ValueError, match="radius"):
         tiling("t{7,3}", radius=-1)
+
+
+def test_max_tiles_takes_the_faces_of_the_nearest_anchors():
+    t = tiling("rr{7,3}", max_tiles=50)
+    # every face of the 50 nearest {p,q} tiles: one heptagon each, squares on their edges
+    kinds = [k.name for k in t.kinds]
+    assert np.count_nonzero(t.kind == kinds.index("heptagon")) == 50
+    assert len(t) == len(_unique(t.centers))
+    assert t.colors.shape == (len(t),)
+    with pytest.raises(ValueError, match="max_tiles"):
+        tiling("rr{7,3}", max_tiles=0)

@@ -114,7 +114,11 @@ def _sizes(HT, p: int, q: int, sizes=SIZES) -> list[tuple[int | None, int]]:
     return [min(counts.items(), key=lambda kv: abs(math.log(kv[1] / size))) for size in sizes]
 
 
-def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES) -> dict:
+def measure(repeat: int = 7, tilings=TILINGS, sizes=SIZES, tiling=None) -> dict:
+    if tiling:  # uniform tilings by name: tiler.bench.wythoff
+        from tiler.bench import wythoff
+
+        return wythoff.measure(tuple(tiling), repeat=repeat)
     if repeat < 1:
         raise ValueError(f"repeat must be >= 1, got {repeat}")
     from tiler.group.tiles import tiles
@@ -165,6 +169,10 @@ def _fmt_s(t: float) -> str:
 
 def report(res: dict) -> str:
     """The table of a :func:`measure` result, as text."""
+    if "baseline" in res:
+        from tiler.bench import wythoff
+
+        return wythoff.report(res)
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         _print_table(res)

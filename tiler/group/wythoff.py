@@ -452,7 +452,7 @@ class _Patch:
 
     def __init__(self, spec: _Spec, tri: _Triangle) -> None:
         reach = circumradius(spec.p, spec.q) + 2 * max(k.circumradius for k in spec.kinds) + 0.5
-        t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)
+        t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)  # noqa
         self.centre = t["centers"]
         self.sides = np.array([spec.kinds[k].sides for k in t["kind"]])
         polys = []
@@ -489,30 +489,38 @@ def _vertex_config(tri: _Triangle, spec: _Spec, w: complex) -> str:
 # generation
 
 
-def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, want_colors: bool):
-    """Anchor maps (first rows, in the tiling frame), ring and colour source per anchor kind."""
+def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, max_tiles: int | None):
+    """Anchor maps (first rows, in the tiling frame), ring and colour source per anchor kind.
+
+    ``need``: the radius each anchor kind is needed within (inf: no radius); ``max_tiles``: at
+    most that many {p,q} tiles (and the {q,p} tiles of the same area, p/q as many)."""
     p, q = spec.p, spec.q
     out = {}
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
     rp = max(need.get("P", -1.0), need["E"] + inradius(p, q) if "E" in need else -1.0)
     if rp >= 0:
-        tp = _tiles(p, q, radius=rp, view=view)
-        out["P"] = (tp.a, tp.b, tp.depth, (lambda tp=tp: tp.colors), (lambda: quotient(p, q).n_colors))
+        tp = _tiles(p, q, radius=None if math.isinf(rp) else rp, max_tiles=max_tiles, view=view)
+        out["P"] = (tp.a, tp.b, tp.depth, (lambda tp=tp: tp.colors), (lambda: quotient(p, q).n_colors), tp.centers)
         if "E" in need:
             owned = owned_edges(tp, tp.a, tp.b)
             ea, eb = edge_maps(tp.a, tp.b, owned, p, q)
             ea, eb = compose_rows(ea, eb, *_rows_rotation(math.pi / p))
-            out["E"] = (ea, eb, tp.depth[owned.tile], None, lambda: 1)
+            out["E"] = (ea, eb, tp.depth[owned.tile], None, lambda: 1, None)
     if "Q" in need and need["Q"] >= 0:
         M = tri.frames["Q"]
         Mm = np.array([[M[0], M[1]], [np.conj(M[1]), np.conj(M[0])]])
-        tq = _tiles(q, p, radius=need["Q"], view=V @ Mm)
+        mq = None if max_tiles is None else math.ceil(max_tiles * p / q)
+        unbounded = math.isinf(need["Q"])
+        # max_tiles alone with no view: the {q,p} tiles nearest Q (the nearest {p,q} vertex), whose
+        # selection needs no distances (tiles() sorts rings about a tile centre for free)
+        W = None if unbounded and np.allclose(V, np.eye(2)) else V @ Mm
+        tq = _tiles(q, p, radius=None if unbounded else need["Q"], max_tiles=mq, view=W)
         qa, qb = compose_rows(M[0], M[1], tq.a, tq.b)
-        out["Q"] = (qa, qb, tq.depth, (lambda tq=tq: tq.colors), (lambda: quotient(q, p).n_colors))
+        out["Q"] = (qa, qb, tq.depth, (lambda tq=tq: tq.colors), (lambda: quotient(q, p).n_colors), None)
     return out
 
 
-def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, _unused) -> dict:
+def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, max_tiles: int | None) -> dict:
     """Faces of every kind whose centre lies within its limit of the view centre."""
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
     c = complex(-V[0, 1] / V[0, 0])
@@ -520,28 +528,47 @@ def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, _unused) -
     for kd, pl, lim in zip(spec.kinds, spec.place, limits):
         if lim >= 0:
             need[kd.anchor] = max(need.get(kd.anchor, -1.0), lim + pl.reach)
-    anchors = _anchors(tri, spec, need, view, True)
+    anchors = _anchors(tri, spec, need, view, max_tiles)
     parts = {k: [] for k in ("a", "b", "reflected", "centers", "kind", "ring", "anchor_index")}
     for ki, (kd, pl, lim) in enumerate(zip(spec.kinds, spec.place, limits)):
         if lim < 0 or kd.anchor not in anchors:
             continue
         fa, fb, dep = anchors[kd.anchor][:3]
-        a, b = compose_rows(fa[:, None], fb[:, None], pl.a[None, :], pl.b[None, :])
-        a, b = a.ravel(), b.ravel()
-        cen = b / np.conj(a)
-        keep = np.flatnonzero(_dist_to(c, cen) <= lim)
         m = len(pl.a)
-        parts["a"].append(a[keep])
-        parts["b"].append(b[keep])
-        parts["centers"].append(cen[keep])
-        parts["reflected"].append(np.tile(pl.reflected, len(fa))[keep])
-        parts["kind"].append(np.full(len(keep), ki, np.int32))
-        parts["ring"].append(dep[keep // m].astype(np.int32))
-        parts["anchor_index"].append(keep // m)
-    cat = {}
+        if m == 1 and pl.a[0] == 1 and pl.b[0] == 0:
+            a, b = fa, fb
+            cen = anchors[kd.anchor][5]
+            if cen is None:
+                cen = b / np.conj(a)
+        else:
+            a, b = compose_rows(fa[:, None], fb[:, None], pl.a[None, :], pl.b[None, :])
+            a, b = a.ravel(), b.ravel()
+            cen = b / np.conj(a)
+        refl = np.tile(pl.reflected, len(fa)) if pl.reflected.any() else np.zeros(len(a), bool)
+        if math.isinf(lim):
+            anchor = (len(a), m)  # every placement of every anchor (indices made on demand)
+            ring = np.repeat(dep, m) if m > 1 else dep
+        else:
+            keep = np.flatnonzero(_dist_to(c, cen) <= lim)
+            a, b, cen, refl = a[keep], b[keep], cen[keep], refl[keep]
+            anchor = keep // m
+            ring = dep[anchor]
+        parts["a"].append(a)
+        parts["b"].append(b)
+        parts["centers"].append(cen)
+        parts["reflected"].append(refl)
+        parts["kind"].append(np.full(len(a), ki, np.int32))
+        parts["ring"].append(ring.astype(np.int32, copy=False))
+        parts["anchor_index"].append(anchor)
+    cat = {"anchor_index": parts.pop("anchor_index")}
     for k, v in parts.items():
         dtype = {"a": complex, "b": complex, "centers": complex, "reflected": bool}.get(k, np.int64)
-        cat[k] = np.concatenate(v) if v else np.zeros(0, dtype)
+        cat[k] = (v[0] if len(v) == 1 else np.concatenate(v)) if v else np.zeros(0, dtype)
+    def anchor_index(raw=cat["anchor_index"]) -> np.ndarray:
+        idx = [np.arange(x[0]) // x[1] if isinstance(x, tuple) else x for x in raw]
+        return np.concatenate(idx) if idx else np.zeros(0, np.int64)
+
+    cat["anchor_index"] = anchor_index
     cat["anchors"] = anchors
     return cat
 
@@ -554,7 +581,7 @@ def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndar
     for anchor, ul, vl in spec.edges:
         reach = float(np.max(np.maximum(_hd(0j, ul), _hd(0j, vl))))
         need[anchor] = max(need.get(anchor, -1.0), limit + reach)
-    anchors = _anchors(tri, spec, need, view, False)
+    anchors = _anchors(tri, spec, need, view, None)
     us, vs = [], []
     for anchor, ul, vl in spec.edges:
         fa, fb = anchors[anchor][:2]
@@ -674,6 +701,7 @@ def tiling(
     *,
     radius: float | None = None,
     min_size: float | None = None,
+    max_tiles: int | None = None,
     view=None,
 ) -> Tiling:
     """The faces of a uniform tiling, or of its dual, around the view centre.
@@ -688,14 +716,22 @@ def tiling(
         Keep the faces whose centre lies within this hyperbolic distance of the view centre.
     min_size : float, optional
         Keep the faces whose Euclidean circumradius after the view is at least ``min_size``.
+    max_tiles : int, optional
+        Bound the work: the faces attached to the ``max_tiles`` {p,q} tiles nearest the view
+        centre (whole rings, as :func:`tiler.group.tiles.tiles`) and to the ``max_tiles·p/q``
+        nearest {q,p} tiles; with a radius or min_size as well, both apply.
     view : (2, 2) complex or View, optional
         As for :func:`tiler.group.tiles.tiles` (a View of the {p,q} keeps the {p,q} colours).
 
     Faces come kind by kind (``kinds`` order), each kind in its anchors' ring order.
     """
     form, p, q, dual = parse_tiling(name)
-    if radius is None and min_size is None:
-        raise ValueError("give radius or min_size (otherwise the tiling is infinite)")
+    if radius is None and min_size is None and max_tiles is None:
+        raise ValueError("give radius, min_size or max_tiles (otherwise the tiling is infinite)")
+    if max_tiles is not None:
+        if int(max_tiles) != max_tiles or max_tiles < 1:
+            raise ValueError(f"max_tiles must be an integer >= 1, got {max_tiles!r}")
+        max_tiles = int(max_tiles)
     if radius is not None:
         radius = float(radius)
         if not math.isfinite(radius) or radius < 0:
@@ -714,12 +750,13 @@ def tiling(
         if min_size is not None:
             lim = min(lim, _min_size_radius(min_size, max(kd.circumradius, 1e-12)))
         limits.append(lim)
-    t = _generate(spec, tri, limits, view_arg, None)
+    t = _generate(spec, tri, limits, view_arg, max_tiles)
     anchors = t["anchors"]
-    kind, aidx, refl = t["kind"], t["anchor_index"], t["reflected"]
+    kind, refl = t["kind"], t["reflected"]
 
     def colors() -> tuple[np.ndarray, int]:
         out = np.zeros(len(kind), np.int32)
+        aidx = t["anchor_index"]()
         off = 0
         for ki, (kd, mode) in enumerate(zip(spec.kinds, spec.color_mode)):
             sel = kind == ki
@@ -741,7 +778,11 @@ def tiling(
         if reach < 0 or len(kind) == 0:
             z = np.zeros(0, complex)
             return TilingEdges(z, z)
-        lim = reach + max(k.circumradius for k in spec.kinds)
+        if math.isinf(reach):  # max_tiles alone: the edges of the faces' own radius
+            reach_f = float(np.max(_dist_to(complex(-V[0, 1] / V[0, 0]), t["centers"])))
+        else:
+            reach_f = reach
+        lim = reach_f + max(k.circumradius for k in spec.kinds)
         u, v = _edge_rows(spec, tri, lim, view_arg)
         return TilingEdges(u, v)
 

@@ -24,7 +24,9 @@ def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dic
 
 def _tiles(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
     parser.add_argument("--repeat", type=int, default=7, metavar="N", help="runs per row below 10^6 tiles; the median is reported (default: 7; 3 at 10^6)")
-    return lambda args: {"repeat": args.repeat}
+    parser.add_argument("--tiling", action="append", metavar="NAME",
+                        help="time ~10^5 faces of a uniform tiling instead, e.g. 't{7,3}' (repeatable; see 'tiler tilings')")
+    return lambda args: {"repeat": args.repeat, **({"tiling": args.tiling} if args.tiling else {})}
 
 
 def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dict[str, Any]]:
