@@ -363,3 +363,17 @@ def test_max_tiles_takes_the_faces_of_the_nearest_anchors():
     assert t.colors.shape == (len(t),)
     with pytest.raises(ValueError, match="max_tiles"):
         tiling("rr{7,3}", max_tiles=0)
+
+
+def test_cli_tilings_lists_every_form():
+    from tiler.cli import main
+    import contextlib
+    import io
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main(["tilings", "--p", "5", "--q", "4"]) == 0
+    lines = out.getvalue().splitlines()
+    assert len(lines) == 16
+    assert any(line.startswith("sr{5,4}") and "3.3.4.3.5" in line for line in lines)
+    assert any(line.startswith("t{4,5}") and "5.8.8" in line for line in lines)

@@ -22,7 +22,7 @@ from tiler import __version__
 from tiler.cli.errors import CliError
 
 #: Subcommands in the order ``tiler --help`` lists them.
-COMMANDS = ("demo", "still", "render", "window", "blend", "shapes", "bench")
+COMMANDS = ("demo", "still", "render", "window", "blend", "shapes", "tilings", "bench")
 
 
 def build_parser() -> argparse.ArgumentParser:

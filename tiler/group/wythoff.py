@@ -37,7 +37,6 @@ from __future__ import annotations
 import cmath
 import math
 import re
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
@@ -188,8 +187,6 @@ class _Triangle:
         return self.sQ(self.sE(z)), self.sP(self.sE(z)), self.sP(self.sQ(z))
 
     def wythoff_point(self, form: str) -> complex:
-        from scipy.optimize import brentq, fsolve
-
         P, Q, E = 0j, self.Q, self.E
         if form == "":
             return Q
@@ -202,14 +199,14 @@ class _Triangle:
                 d = self.mirror_dist(complex(geodesic(Q, E, t)))
                 return d[0] - d[1]
 
-            return complex(geodesic(Q, E, brentq(f, 0.0, 1.0, xtol=1e-15)))
+            return complex(geodesic(Q, E, _bisect(f, 0.0, 1.0, xtol=1e-15)))
         if form == "rr":  # on m_E: d(w, m_Q) = d(w, m_P)
 
             def f(x):
                 d = self.mirror_dist(complex(x))
                 return d[1] - d[2]
 
-            return complex(brentq(f, 0.0, self.r, xtol=1e-15))
+            return complex(_bisect(f, 0.0, self.r, xtol=1e-15))
 
         if form == "tr":
 
@@ -225,9 +222,7 @@ class _Triangle:
                 return [d[0] - d[1], d[1] - d[2]]
 
         c = (P + Q + E) / 3
-        with warnings.catch_warnings():  # "xtol too small": the residual below is the test
-            warnings.simplefilter("ignore", RuntimeWarning)
-            sol = fsolve(eqs, [c.real, c.imag], xtol=1e-14)
+        sol = _newton2(eqs, np.array([c.real, c.imag]))
         w = complex(sol[0], sol[1])
         if max(abs(x) for x in eqs(sol)) > 1e-11 or min(self.mirror_dist(w)) < 1e-3:  # pragma: no cover - (p, q) validated
             raise RuntimeError(f"no Wythoff point for {form}{{{self.p},{self.q}}}")
@@ -252,6 +247,37 @@ class _Triangle:
                 if all(abs(u - v) > _TOL for v, _, _ in out):
                     out.append((u, k, refl))
         return out
+
+
+def _bisect(f, lo: float, hi: float, xtol: float = 1e-15) -> float:
+    """A root of f in [lo, hi] by bisection (f(lo), f(hi) of opposite signs); scipy's import
+    alone costs seconds on a loaded machine, and this runs once per form."""
+    flo = f(lo)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        fm = f(mid)
+        if (fm < 0) == (flo < 0):
+            lo, flo = mid, fm
+        else:
+            hi = mid
+        if hi - lo <= xtol:
+            break
+    return 0.5 * (lo + hi)
+
+
+def _newton2(eqs, x: np.ndarray) -> np.ndarray:
+    """Newton's method in two unknowns with a central-difference Jacobian."""
+    for _ in range(60):
+        f = np.array(eqs(x))
+        if np.max(np.abs(f)) < 1e-14:
+            break
+        J = np.empty((2, 2))
+        for j in range(2):
+            h = np.zeros(2)
+            h[j] = 1e-7
+            J[:, j] = (np.array(eqs(x + h)) - np.array(eqs(x - h))) / 2e-7
+        x = x - np.linalg.solve(J, f)
+    return x
 
 
 def _sort_around(points: np.ndarray, centre: complex = 0j) -> np.ndarray:
