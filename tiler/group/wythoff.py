@@ -717,9 +717,13 @@ class Tiling:
             out.append(mobius_rows(self.a[i], self.b[i], np.conj(poly) if self.reflected[i] else poly))
         return out
 
-    def edges(self) -> TilingEdges:
-        """Every edge whose midpoint lies within the faces' reach, each once."""
+    @cached_property
+    def _edges(self) -> TilingEdges:
         return self.edge_source()
+
+    def edges(self) -> TilingEdges:
+        """Every edge whose midpoint lies within the faces' reach, each once (made on first call)."""
+        return self._edges
 
 
 def tiling(

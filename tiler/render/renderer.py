@@ -261,6 +261,7 @@ class Renderer:
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
         curves = as_curves(motifs)
         ta, tb, reflected, colors = tile_fields(tiles)
+        self._edge_view = view  # (edges given by the tiles themselves are composed with it when folded)
         raw = (ta, tb)  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
@@ -350,6 +351,18 @@ class Renderer:
     def _draw_edges(self, tiles, raw, ta, tb, view, style, common, geom) -> int:
         """Each edge once: the base arc instanced by ``T · R(2πk/p) · E`` for the edges k each tile owns."""
         p, q = int(tiles.p), int(tiles.q)
+        own_edges = getattr(tiles, "edge_instances", None)  # uniform tilings: tiler.render.uniform
+        if own_edges is not None:
+            key, arc, ea, eb = own_edges()
+            self._edges.set_curves([arc], key)
+            if ta is not raw[0]:  # the view was folded into the tiles' maps: fold it into the edges'
+                ea, eb = compose_rows(self._edge_view[0, 0], self._edge_view[0, 1], ea, eb)
+            egeom = dict(geom, line_width=style.edge_width)
+            n = len(ea)
+            self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom,
+                                      (key, ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items()))))
+            self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
+            return self._edges.draw_lines(outlined_only=True)
         self._edges.set_curves([edge_arc.edge_arc(p, q)], (p, q))
         egeom = dict(geom, line_width=style.edge_width)
         ekey = (p, q, ta.tobytes(), tb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
