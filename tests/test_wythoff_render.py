@@ -72,3 +72,21 @@ def test_refusals():
     # a per-face function colours the faces
     fi = face_instances(tiler.tiling("rr{7,3}", radius=2), "square", colors=lambda tt: tt.ring.astype(int))
     assert fi.n_colors >= 2
+
+
+def test_still_with_a_uniform_tiling_and_the_scene_key(tmp_path):
+    from tiler.animate.scene import Scene
+    from tiler.cli import main
+
+    out = tmp_path / "rr.png"
+    assert main(["still", "--tiling", "rr{7,3}", "--motif-on", "heptagon", "--size", "128x128", "--out", str(out)]) == 0
+    assert out.stat().st_size > 0
+    # the scene key round-trips, and is left out of a regular scene
+    s = Scene.from_dict({"tiling": "t{7,3}", "motif_on": "triangle"})
+    assert s.to_dict()["tiling"] == "t{7,3}" and "tiling" not in Scene().to_dict()
+    with pytest.raises(ValueError, match="unknown tiling"):
+        Scene.from_dict({"tiling": "t{7}"})
+    with pytest.raises(ValueError, match="symmetry"):
+        Scene.from_dict({"tiling": "t{7,3}", "symmetry": "rotation"})
+    assert main(["still", "--tiling", "rr{7,3}", "--motif-on", "dodo", "--out", str(tmp_path / "x.png")]) == 2
+    assert not (tmp_path / "x.png").exists()

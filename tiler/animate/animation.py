@@ -58,8 +58,17 @@ class Animation:
         self.scene = scene
         self.size = size
         self.style = scene.make_style()
+        self.p, self.q = scene.p, scene.q
+        self.face_kind = None  # uniform tilings: the FaceKind carrying the motif
+        if scene.tiling:
+            from tiler.group.wythoff import parse_tiling, tiling
+            from tiler.render.uniform import select_kind
+
+            _, self.p, self.q, _ = parse_tiling(scene.tiling)
+            probe = tiling(scene.tiling, radius=0)
+            self.face_kind = probe.kinds[select_kind(probe, scene.motif_on or 0)]
         source, target = motif_pair(
-            scene.source, scene.target, n=scene.n, p=scene.p, q=scene.q, symmetry=scene.symmetry
+            scene.source, scene.target, n=scene.n, p=self.p, q=self.q, symmetry=scene.symmetry
         )
         self.source_curves, self.target_curves = source, target
         self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)
@@ -71,6 +80,10 @@ class Animation:
 
     def motif(self, t: float) -> list[np.ndarray]:
         """The closed in-between motif at t (or the last closed one, see :class:`BlendTrack`)."""
+        if self.face_kind is not None:
+            from tiler.render.uniform import fit_motif
+
+            return fit_motif(self.track.at(t), self.p, self.q, self.face_kind)
         return self.track.at(t)
 
     def view(self, seconds: float, pan: np.ndarray | None = None) -> Any:
@@ -85,7 +98,7 @@ class Animation:
         m = self.scene.view.at(float(self.timeline.phase(seconds)))
         if pan is not None:
             m = disc.compose(pan, m)
-        return View(self.scene.p, self.scene.q, m)
+        return View(self.p, self.q, m)
 
     def tiles(self, view: Any = None) -> Any:
         """Tiles to draw under ``view`` (a View or a matrix; generated once per distinct view and size)."""
@@ -101,6 +114,14 @@ class Animation:
         if tiles is None:
             if len(self._tiles_cache) > 64:
                 self._tiles_cache.clear()
+            if self.face_kind is not None:
+                from tiler.group.wythoff import tiling
+                from tiler.render.uniform import face_instances
+
+                t = tiling(self.scene.tiling, min_size=tile_min_size(self.size), view=view)
+                tiles = face_instances(t, self.face_kind.name)
+                self._tiles_cache[key] = tiles
+                return tiles
             tiles = make_tiles(
                 self.scene.p,
                 self.scene.q,

@@ -51,7 +51,7 @@ from tiler.animate.clock import Timeline
 __all__ = ["Scene", "load_scene", "save_scene", "TOP_LEVEL_KEYS", "TIMELINE_FLAGS"]
 
 #: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
-TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t")
+TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t", "tiling", "motif_on")
 _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
 _VIEW_KEYS = ("at", "center", "angle")
 #: argparse destination -> timeline field, for the timeline flags.
@@ -78,6 +78,10 @@ class Scene:
     style: Mapping[str, Any] = field(default_factory=dict)
     timeline: Timeline = field(default_factory=Timeline)
     view: ViewPath = field(default_factory=ViewPath)
+    #: a uniform tiling by name (``"rr{7,3}"``, see ``tiler tilings``; "" = the regular {p,q}) and
+    #: the kind of face carrying the motif ("" = its first kind)
+    tiling: str = ""
+    motif_on: str = ""
 
     def __post_init__(self) -> None:
         _validate_top(self, where="")
@@ -134,6 +138,9 @@ class Scene:
     def to_dict(self) -> dict[str, Any]:
         """The scene as a TOML-ready mapping (complex numbers as ``[re, im]``, size as ``"WxH"``)."""
         out: dict[str, Any] = {k: getattr(self, k) for k in TOP_LEVEL_KEYS if k != "size"}
+        for k in ("tiling", "motif_on"):  # written only when set
+            if not out[k]:
+                del out[k]
         if self.size is not None:
             out["size"] = f"{self.size[0]}x{self.size[1]}"
         out["timeline"] = {k: v for k, v in dataclasses.asdict(self.timeline).items() if v is not None}
@@ -220,6 +227,18 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         raise ValueError(f"{prefix}{exc}") from None
     if scene.symmetry not in SYMMETRIES:
         raise bad("symmetry", " or ".join(repr(s) for s in SYMMETRIES))
+    if not isinstance(scene.tiling, str) or not isinstance(scene.motif_on, str):
+        raise bad("tiling" if not isinstance(scene.tiling, str) else "motif_on", "a string")
+    if scene.tiling:
+        from tiler.group.wythoff import parse_tiling
+
+        try:
+            parse_tiling(scene.tiling)
+        except ValueError as exc:
+            raise ValueError(f"{prefix}{exc}") from None
+        if scene.symmetry != "tile":
+            raise ValueError(f"{prefix}symmetry {scene.symmetry!r} is for the regular {{p,q}}; a uniform tiling "
+                             "takes symmetry 'tile'")
     if scene.size is not None:
         ok = (
             isinstance(scene.size, tuple)

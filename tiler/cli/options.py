@@ -44,6 +44,8 @@ def add_tiling_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--p", type=int, metavar="P", help=f"sides of each tile (default: {DEFAULTS['p']})")
     g.add_argument("--q", type=int, metavar="Q", help=f"tiles meeting at each vertex; (p-2)(q-2) > 4 (default: {DEFAULTS['q']})")
     g.add_argument("--symmetry", choices=SYMMETRIES, help="tile: one copy per tile; rotation: p copies per tile; kaleidoscope: 2p copies with mirrored ones (default: tile)")
+    g.add_argument("--tiling", metavar="NAME", help="a uniform tiling instead of {p,q}: t{7,3}, r{5,4}, rr{7,3}, sr{7,3}, ... (see 'tiler tilings')")
+    g.add_argument("--motif-on", metavar="KIND", help="the kind of face of --tiling carrying the motif, e.g. heptagon (default: its first kind)")
 
 
 def add_size_option(parser: argparse.ArgumentParser, default: str = "1024x1024") -> None:
