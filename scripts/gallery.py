@@ -39,6 +39,26 @@ STILLS = {
     ),
 }
 
+#: Uniform tilings (Wythoff's construction), the motif on one kind of face, the tiling's edges drawn.
+UNIFORM = {
+    "gallery-t73.png": (
+        {"source": "fish", "target": "bird", "tiling": "t{7,3}", "motif_on": "14-gon", "t": 0.3, "style": {"edges": True}},
+        "fish → bird on the 14-gons of t{7,3} (3.14.14)",
+    ),
+    "gallery-rr73.png": (
+        {"source": "bat", "target": "butterfly", "tiling": "rr{7,3}", "motif_on": "heptagon", "t": 0.5, "style": {"edges": True}},
+        "bat → butterfly on the heptagons of rr{7,3} (3.4.7.4)",
+    ),
+    "gallery-sr54.png": (
+        {"source": "heart", "target": "star", "tiling": "sr{5,4}", "motif_on": "pentagon", "t": 0.5, "style": {"edges": True}},
+        "heart → star on the pentagons of the snub sr{5,4} (3.3.4.3.5)",
+    ),
+    "gallery-tr54.png": (
+        {"source": "wolf", "target": "flower", "tiling": "tr{5,4}", "motif_on": "decagon", "t": 0.6, "style": {"edges": True}},
+        "wolf → flower on the decagons of tr{5,4} (4.8.10)",
+    ),
+}
+
 #: The GIF: one ping-pong loop, small enough for a README.
 GIF = (
     "gallery-loop.gif",
@@ -52,17 +72,21 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out-dir", default=str(ROOT / "docs"), help="where to write (default: docs/)")
     parser.add_argument("--size", default="640x640", help="size of the stills (default: 640x640)")
+    parser.add_argument("--uniform-only", action="store_true", help="only the uniform tilings' stills")
     args = parser.parse_args(argv)
 
     import tiler
 
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    for name, (data, caption) in STILLS.items():
+    stills = UNIFORM if args.uniform_only else {**STILLS, **UNIFORM}
+    for name, (data, caption) in stills.items():
         start = time.perf_counter()
         scene = tiler.Scene.from_dict({**data, "size": args.size})
         tiler.render_still(scene, out / name)
         print(f"wrote {out / name}  ({caption}; {time.perf_counter() - start:.1f} s)")
+    if args.uniform_only:
+        return 0
     name, data, caption = GIF
     report = tiler.render_video(tiler.Scene.from_dict(data), out / name, progress=False)
     print(f"wrote {out / name}  ({caption}; {report.frames} frames, {report.seconds:.1f} s)")
