@@ -72,6 +72,10 @@ def test_refusals():
     # a per-face function colours the faces
     fi = face_instances(tiler.tiling("rr{7,3}", radius=2), "square", colors=lambda tt: tt.ring.astype(int))
     assert fi.n_colors >= 2
+    fr = face_instances(tiler.tiling("rr{7,3}", radius=2), "square", colors="ring")
+    assert np.array_equal(fr.colors, fi.colors)
+    with pytest.raises(ValueError, match="coloring must be one of"):
+        face_instances(t, 0, colors="zebra")
 
 
 def test_still_with_a_uniform_tiling_and_the_scene_key(tmp_path):

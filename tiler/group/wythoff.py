@@ -50,7 +50,10 @@ from tiler.group.coloring import quotient
 from tiler.group.tiles import _as_view, _dist_to, _min_size_radius
 from tiler.group.tiles import tiles as _tiles
 
-__all__ = ["FORMS", "FaceKind", "Tiling", "TilingEdges", "parse_tiling", "tiling", "tiling_names"]
+__all__ = ["COLORINGS", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "tiling", "tiling_names"]
+
+#: Colourings of a tiling's faces by name (:func:`coloring`).
+COLORINGS = ("proper", "kind", "ring")
 
 #: The Wythoff forms, their usual names and the mirrors w lies off (Coxeter–Dynkin rings on the
 #: diagram o–p–o–q–o, whose nodes are the mirrors m_Q, m_E, m_P).
@@ -827,3 +830,15 @@ def tiling(
 @lru_cache(maxsize=64)
 def _tri(p: int, q: int) -> _Triangle:
     return _Triangle(p, q)
+
+
+def coloring(t: Tiling, name: str = "proper") -> tuple[np.ndarray, int]:
+    """Colour indices of the faces and their number: ``"proper"`` (``t.colors``), ``"kind"`` (one
+    colour per face kind) or ``"ring"`` (the anchor's ring, for a colormap)."""
+    if name == "proper":
+        return t.colors, t.n_colors
+    if name == "kind":
+        return t.kind.astype(np.int32), len(t.kinds)
+    if name == "ring":
+        return t.ring.astype(np.int32), int(t.ring.max()) + 1 if len(t) else 0
+    raise ValueError(f"coloring must be one of {', '.join(COLORINGS)}, got {name!r}")

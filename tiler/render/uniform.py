@@ -98,9 +98,13 @@ class FaceInstances:
 def face_instances(t: Tiling, motif_on: str | int = 0, colors: Any = None) -> FaceInstances:
     """The faces of kind ``motif_on`` of ``t`` (index or name) as renderer input.
 
-    ``colors``: None (the tiling's colouring), a per-face int array (all faces of ``t``), or a
-    function of the Tiling returning one.
+    ``colors``: None (the tiling's colouring), a colouring's name (:data:`tiler.group.wythoff.COLORINGS`),
+    a per-face int array (all faces of ``t``), or a function of the Tiling returning one.
     """
+    if isinstance(colors, str):
+        from tiler.group.wythoff import coloring
+
+        colors = coloring(t, colors)[0] if colors != "proper" else None
     k = select_kind(t, motif_on)
     sel = np.flatnonzero(t.kind == k)
     if colors is None:  # the kind's own range of the tiling's colouring, from 0
