@@ -133,7 +133,7 @@ def _anchor_points(name):
 
 @pytest.mark.parametrize("p,q,name", CASES)
 def test_faces_per_kind_match_a_reflection_walk(p, q, name):
-    form, pp, qq = _anchor_points(name)
+    _, pp, qq = _anchor_points(name)
     R = 2.3
     t = tiling(name, radius=R)
     walk = _walk_cached(pp, qq, R + 1.5)
@@ -366,9 +366,10 @@ def test_max_tiles_takes_the_faces_of_the_nearest_anchors():
 
 
 def test_cli_tilings_lists_every_form():
-    from tiler.cli import main
     import contextlib
     import io
+
+    from tiler.cli import main
 
     out = io.StringIO()
     with contextlib.redirect_stdout(out):

@@ -21,7 +21,7 @@ def renderer(ctx):
 
 def _px(r, z):
     radius, (cx, cy) = r.geometry()
-    return int(round(cy - radius * z.imag - 0.5)), int(round(cx + radius * z.real - 0.5))
+    return round(cy - radius * z.imag - 0.5), round(cx + radius * z.real - 0.5)
 
 
 def test_motifs_on_heptagons_and_the_tilings_own_edges(renderer):

@@ -28,7 +28,7 @@ def measure(tilings=TILINGS, repeat: int = 7, faces: int = FACES) -> dict:
     for name in tilings:
         per = len(tiling(name, max_tiles=2000)) / len(tiles(*_pq(name), max_tiles=2000))  # faces per {p,q} tile
         n = max(1, math.ceil(faces / per))
-        timing = time_calls(lambda: tiling(name, max_tiles=n), repeat, warmup=1)
+        timing = time_calls(lambda name=name, n=n: tiling(name, max_tiles=n), repeat, warmup=1)
         t = timing.result
         rows.append({"tiling": t.name, "faces": len(t), "kinds": {k.name: int((t.kind == i).sum()) for i, k in enumerate(t.kinds)},
                      "s": timing.median, "faces_per_s": len(t) / timing.median,

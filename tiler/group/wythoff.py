@@ -82,7 +82,7 @@ def parse_tiling(name: str) -> tuple[str, int, int, bool]:
     Coxeter–Dynkin rings ``x7x3o`` (x: ringed, o: not, s: snub; nodes m_Q, m_E, m_P).
     """
     if not isinstance(name, str):
-        raise ValueError(f"tiling name must be a string like 't{{7,3}}', got {name!r}")
+        raise ValueError(f"tiling name must be a string like 't{{7,3}}', got {name!r}")  # noqa: TRY004 (the CLI reports ValueError)
     text = name.strip().lower()
     dual = False
     if text.startswith("dual"):
@@ -481,7 +481,7 @@ class _Patch:
 
     def __init__(self, spec: _Spec, tri: _Triangle) -> None:
         reach = circumradius(spec.p, spec.q) + 2 * max(k.circumradius for k in spec.kinds) + 0.5
-        t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)  # noqa
+        t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)
         self.centre = t["centers"]
         self.sides = np.array([spec.kinds[k].sides for k in t["kind"]])
         polys = []
