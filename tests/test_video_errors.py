@@ -113,7 +113,7 @@ def test_sigint_while_the_encoder_finishes(tmp_path, delay):
     """A real Ctrl-C just after the last frame, while the encoder flushes and the file is moved:
     either a complete file and nothing else, or nothing at all."""
     script = textwrap.dedent(
-        f"""
+        """
         import sys
         import numpy as np
         from tiler.animate.video import VideoWriter
