@@ -8,7 +8,8 @@ parameters by dynamic programming (dynamic time warping) over the curves' exteri
 profiles ``δ`` (the turning of the hyperbolic polygon at each vertex, eq. 5):
 
 1. both curves are resampled uniformly to ``M`` points and the target is shifted as today
-   (:func:`core.correspond.best_shift`, "position"), fixing where the map starts;
+   (:func:`core.correspond.best_shift`, passed in by :func:`core.correspond`), fixing where the
+   map starts;
 2. the cheapest monotone path from (0, 0) to (M, M) through the grid of sample pairs, where a
    diagonal step costs ``(δ⁰_i − δ¹_j)²`` and a step along one curve only costs that plus
    :data:`STEP_PENALTY` × the profiles' mean square (so flat stretches stay in step), pairs
@@ -26,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
+from typing import Callable
 
 __all__ = ["feature_correspond", "warp_path", "at_fractions", "corner_ratio", "corner_count", "STEP_PENALTY", "MIX"]
 
@@ -125,18 +127,25 @@ def at_fractions(curve: ArrayLike, fractions: ArrayLike) -> Complex:
     return geodesic(z[k], nxt[k], np.clip(frac, 0.0, 1.0))
 
 
-def feature_correspond(source: Complex, target: Complex, n: int, samples: int | None = None) -> tuple[Complex, Complex]:
+def feature_correspond(
+    source: Complex,
+    target: Complex,
+    n: int,
+    shift: Callable[[Complex, Complex], int] | None = None,
+    samples: int | None = None,
+) -> tuple[Complex, Complex]:
     """Source and target (counterclockwise closed curves) resampled to ``n`` along a feature-aligning map.
 
-    See the module docstring. ``samples`` is the alignment grid ``M`` (default ``max(n, 256)``).
+    See the module docstring. ``shift(a, b)`` gives the cyclic shift of the target's uniform
+    resample ``b`` matched to the source's ``a`` (:func:`core.correspond` passes its
+    ``best_shift``; default none); ``samples`` is the alignment grid ``M`` (default ``max(n, 256)``).
     """
-    from core.correspond import best_shift
     from core.resample import resample
 
     m = max(n, 256) if samples is None else int(samples)
     a = resample(source, m, label="source")
     b = resample(target, m, label="target")
-    shift = best_shift(a, b, "position")
+    shift = 0 if shift is None else int(shift(a, b))
     b = np.roll(b, -shift)
     pi, pj = warp_path(_smooth(_angles(a)), _smooth(_angles(b)))
     u = (pi + pj) / (2.0 * m)

@@ -162,8 +162,8 @@ def correspond(
     align : {"shift", "features"}
         ``"shift"``: equal arc-length samples, one cyclic shift (this module). ``"features"``: a
         monotone reparametrisation found by dynamic programming over the exterior-angle
-        profiles, so that corners map to corners (:mod:`core.align`; start by the "position"
-        shift, samples not equally spaced).
+        profiles, so that corners map to corners (:mod:`core.align`; it starts from the
+        ``criterion``'s shift; samples are not equally spaced).
 
     Returns
     -------
@@ -179,7 +179,9 @@ def correspond(
     if align == "features":
         from core.align import feature_correspond
 
-        return feature_correspond(counterclockwise(s), counterclockwise(t), n)
+        return feature_correspond(
+            counterclockwise(s), counterclockwise(t), n, shift=lambda a, b: best_shift(a, b, criterion)
+        )
     if align != "shift":
         raise ValueError(f"unknown align {align!r}; choose 'shift' or 'features'")
     s = resample(counterclockwise(s), n, label="source")
