@@ -20,6 +20,7 @@ in vec2 in_flags;    // per instance: x = 1 for a reflected copy, y = colour ind
 flat out vec4 v_color;
 
 #include "complex.glsl"
+#include "models.glsl"
 
 void main() {
     vec2 a = in_ab.xy, b = in_ab.zw;
@@ -27,6 +28,7 @@ void main() {
     vec2 B = cmul(u_view.xy, b) + cmul(u_view.zw, cconj(a));
     vec2 z = in_flags.x > 0.5 ? cconj(in_pos) : in_pos;
     vec2 w = mobius(A, B, z);
+    if (u_model_on == 1) w = model_screen(w);  // a projection model (models.glsl)
     vec2 p = u_center + u_radius * w * vec2(1.0, u_flip);
     v_color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
     gl_Position = vec4(p / u_viewport * 2.0 - 1.0, 0.0, 1.0);

@@ -37,6 +37,7 @@ out float v_alpha;    // fade of sub-pixel widths
 flat out vec4 v_color;
 
 #include "complex.glsl"
+#include "models.glsl"
 
 vec2 unit(vec2 v, vec2 fallback) {
     float len = length(v);
@@ -57,15 +58,24 @@ void main() {
         float r = length(w1);
         width *= (1.0 - r) * (1.0 + r);
     }
+    vec2 flip = vec2(1.0, u_flip);
+    vec2 p0, p1, p2;
+    if (u_model_on == 0) {
+        p0 = u_center + u_radius * mobius(A, B, z0) * flip;
+        p1 = u_center + u_radius * w1 * flip;
+        p2 = u_center + u_radius * mobius(A, B, z2) * flip;
+    } else {  // a projection model (models.glsl), its local scale across the line on the width
+        vec2 w0 = mobius(A, B, z0), w2 = mobius(A, B, z2);
+        if (u_hyperbolic == 1) width *= model_width_scale(w1, unit(w2 - w0, vec2(1.0, 0.0)));
+        p0 = u_center + u_radius * model_screen(w0) * flip;
+        p1 = u_center + u_radius * model_screen(w1) * flip;
+        p2 = u_center + u_radius * model_screen(w2) * flip;
+    }
     // sub-pixel lines: drawn 1 px wide with their coverage as alpha, gone below ~1/4 px
     v_alpha = min(width, 1.0) * smoothstep(0.25, 0.5, width);
     v_half = 0.5 * max(width, 1.0);
     float ext = v_half + 1.0;  // half width + the anti-aliasing ramp
 
-    vec2 flip = vec2(1.0, u_flip);
-    vec2 p0 = u_center + u_radius * mobius(A, B, z0) * flip;
-    vec2 p1 = u_center + u_radius * w1 * flip;
-    vec2 p2 = u_center + u_radius * mobius(A, B, z2) * flip;
     float len0 = length(p1 - p0), len1 = length(p2 - p1);
     vec2 t1 = unit(p2 - p1, vec2(1.0, 0.0));
     vec2 t0 = unit(p1 - p0, t1);

@@ -14,6 +14,7 @@ So the segments drawn per frame grow with the pixels the tiles cover, not with t
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from core.disc import compose_rows
@@ -125,6 +126,7 @@ def plan(
     min_px: float,
     lod_px: float,
     line_width: float,
+    model: Any = None,
 ) -> Plan:
     """Choose per tile the level of detail, or cull it.
 
@@ -142,6 +144,9 @@ def plan(
         Disc radius and centre in pixels, and the image size (for off-screen culling).
     min_px, lod_px, line_width : float
         Cull below this motif radius, target segment length, outline width at the centre.
+    model : tiler.render.models.Model, optional
+        A projection model other than the plain disc: sizes, positions and widths are then
+        those on its screen (:func:`tiler.render.models.image_extent`).
     """
     ta = np.asarray(a, dtype=np.complex128)
     tb = np.asarray(b, dtype=np.complex128)
@@ -151,8 +156,22 @@ def plan(
     radius_px = radius * disc_px
     cx = center_px[0] + disc_px * centre.real
     cy = center_px[1] + disc_px * centre.imag
+    z0 = b / np.conj(a)  # where the tile's centre lands
+    scale0 = 1.0
+    reach_px = radius_px
+    if model is not None and not model.is_disc:
+        from tiler.render import models
+
+        sc, diag = models.image_extent(a, b, centre, radius, model)
+        reach_px = diag * disc_px  # half the bounding box's diagonal: safe for off-screen culling
+        cx = center_px[0] + disc_px * sc.real
+        cy = center_px[1] + disc_px * sc.imag
+        # the radius of a circle with that box (about the right perimeter for long thin images too)
+        radius = diag / np.sqrt(2.0)
+        radius_px = radius * disc_px
+        scale0 = models.width_scale(z0, model)
     w, h = size
-    on_screen = (cx + radius_px >= 0) & (cx - radius_px <= w) & (cy + radius_px >= 0) & (cy - radius_px <= h)
+    on_screen = (cx + reach_px >= 0) & (cx - reach_px <= w) & (cy + reach_px >= 0) & (cy - reach_px <= h)
     visible = (radius_px >= min_px) & on_screen
     # segments needed for the motif's on-screen perimeter at about lod_px per segment
     needed = perimeter * (radius / max(rho, 1e-300)) * disc_px / lod_px
@@ -161,9 +180,8 @@ def plan(
     level = np.searchsorted(-counts, -np.maximum(needed, 1.0), side="right") - 1
     level = np.clip(level, 0, len(counts) - 1)
     level = np.where(visible, level, -1)
-    z0 = b / np.conj(a)  # where the tile's centre lands
     r0 = np.abs(z0)
-    width0 = line_width * (1.0 - r0) * (1.0 + r0)
+    width0 = line_width * (1.0 - r0) * (1.0 + r0) * scale0
     lines = visible & (width0 >= 0.2)
     covered = visible & ((width0 >= 1.2) | (radius_px < 2.5))
     return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered)

@@ -38,6 +38,7 @@ import shaders
 from tiler.group import adjacency
 from tiler.render import edge_arc
 from tiler.render import lod
+from tiler.render import models as projection
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, write
 from tiler.render.style import Style
@@ -83,6 +84,9 @@ class Renderer:
     framebuffer : moderngl.Framebuffer, optional
         Where :meth:`draw` renders by default (e.g. ``ctx.screen``); :meth:`frame` always renders
         offscreen and reads back.
+    model : str or tiler.render.models.Model, optional
+        Default projection model (``"disc"``; each :meth:`frame` may pass another), see
+        :mod:`tiler.render.models`.
 
     Examples
     --------
@@ -97,12 +101,14 @@ class Renderer:
         style: Style | None = None,
         ctx: Any = None,
         framebuffer: Any = None,
+        model: Any = None,
     ) -> None:
         w, h = (int(v) for v in size)
         if w <= 0 or h <= 0:
             raise ValueError(f"size must be positive (width, height), got {size!r}")
         self.size = (w, h)
         self.style = style if style is not None else Style()
+        self.model = projection.as_model(model)
         if ctx is None:
             from tiler.render.context import create_context
 
@@ -124,6 +130,11 @@ class Renderer:
         self._ring = Layer(ctx, self._progs["line"], None)
         self._ring_radius = None
         self._fbos: dict = {}
+        self._region_vbo = ctx.buffer(reserve=16)
+        self._region_vao = ctx.vertex_array(self._progs["disc"], [(self._region_vbo, "2f", "in_pos")])
+        self._region_key: Any = None
+        self._bounds = (Layer(ctx, self._progs["line"], None), Layer(ctx, self._progs["line"], None, closed=False))
+        self._bounds_key: Any = None
         self._warned_palette = False
         self._motif_uploads = 0
         self._instance_uploads = 0
@@ -198,7 +209,8 @@ class Renderer:
         return lod.disc_geometry(self.size, (style or self.style).margin_px)
 
     # ----------------------------------------------------------------- drawing
-    def frame(self, motifs: Any, tiles: Any, view: Any = None, style: Style | None = None) -> NDArray[np.uint8]:
+    def frame(self, motifs: Any, tiles: Any, view: Any = None, style: Style | None = None, *,
+              model: Any = None) -> NDArray[np.uint8]:
         """Render offscreen and read back.
 
         Parameters
@@ -214,6 +226,8 @@ class Renderer:
             the tiles were selected for, if they carry one; else the identity).
         style : Style, optional
             Appearance for this frame (default: the renderer's).
+        model : str or Model, optional
+            Projection model for this frame (default: the renderer's ``model``).
 
         Returns
         -------
@@ -225,7 +239,7 @@ class Renderer:
         # Drawn in GL's own bottom-up orientation, exactly as into a window, and the rows turned
         # over on read-back: a mirrored projection would rasterize the anti-aliased lines
         # differently (pixel rules are not mirror-symmetric), so windows and stills would differ.
-        self._draw(motifs, tiles, view, style, drawn, flip=False)
+        self._draw(motifs, tiles, view, style, drawn, flip=False, model=model)
         if samples:
             self.ctx.copy_framebuffer(plain, drawn)
         w, h = self.size
@@ -241,6 +255,7 @@ class Renderer:
         style: Style | None = None,
         framebuffer: Any = None,
         flip: bool = False,
+        model: Any = None,
     ) -> FrameStats:
         """Render into ``framebuffer`` (default: the one given at construction) without read-back.
 
@@ -252,10 +267,11 @@ class Renderer:
         if own:
             fb = self._offscreen(self.samples(style or self.style))[0]
             flip = True
-        return self._draw(motifs, tiles, view, style or self.style, fb, flip=flip)
+        return self._draw(motifs, tiles, view, style or self.style, fb, flip=flip, model=model)
 
-    def _draw(self, motifs, tiles, view, style: Style, fb, *, flip: bool) -> FrameStats:
+    def _draw(self, motifs, tiles, view, style: Style, fb, *, flip: bool, model: Any = None) -> FrameStats:
         ctx = self.ctx
+        model = self.model if model is None else projection.as_model(model)
         view = as_view(view, tiles)
         if view.shape != (2, 2):
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
@@ -296,15 +312,21 @@ class Renderer:
             "u_radius": radius,
             "u_viewport": (float(w), float(h)),
             "u_flip": -1.0 if flip else 1.0,
+            "u_model_on": 0,
         }
+        if not model.is_disc:
+            common.update(projection.uniforms(model), u_model_on=1)
         palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
         line, fill, disc_p = self._progs["line"], self._progs["fill"], self._progs["disc"]
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
-        fb.clear(*style.disc_color)
-        ctx.disable(ctx.BLEND)  # the background replaces what is there: no read of the old pixels
-        self._disc_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
-        ctx.enable(ctx.BLEND)
+        if model.is_disc:
+            fb.clear(*style.disc_color)
+            ctx.disable(ctx.BLEND)  # the background replaces what is there: no read of the old pixels
+            self._disc_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
+            ctx.enable(ctx.BLEND)
+        else:
+            self._draw_region(model, radius, center, flip, style, fb)
 
         stats = FrameStats(tiles=len(ta))
         # ---- motif: upload curves when they change, instances when tiles/view/size change
@@ -312,6 +334,8 @@ class Renderer:
         if self._motif.set_curves(curves, key):
             self._motif_uploads += 1
         geom = plan_options(self.size, style)
+        if not model.is_disc:
+            geom["model"] = model
         tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
         if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
             self._instance_uploads += 1
@@ -341,7 +365,10 @@ class Renderer:
             stats.segments += self._motif.draw_lines(outlined_only=True)
         if style.boundary and style.boundary_width > 0:
             self._uniforms(line, u_color=style.boundary_color)
-            stats.segments += self._draw_ring(radius, style, common)
+            if model.is_disc:
+                stats.segments += self._draw_ring(radius, style, common)
+            else:
+                stats.segments += self._draw_bounds(model, radius, style, common)
         stats.motif_uploads = self._motif_uploads
         stats.instance_uploads = self._instance_uploads
         self.stats = stats
@@ -388,6 +415,52 @@ class Renderer:
         self._uniforms(self._progs["line"], **ring_common, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0)
         return self._ring.draw_lines()
 
+    def _reach(self, radius: float) -> float:
+        """Half the screen's larger side in disc radii, doubled: what boundary images are clipped to."""
+        return max(self.size) / radius + 1.0
+
+    def _draw_region(self, model: projection.Model, radius: float, center, flip: bool, style: Style, fb) -> None:
+        """The background, then the model's image of the disc in the disc's colour (a fan about the
+        image of the centre; the whole screen for models whose boundary lies at infinity)."""
+        ctx = self.ctx
+        poly = projection.region_polygon(model, self._reach(radius))
+        if poly is None:
+            fb.clear(*style.disc_color)
+            return
+        fb.clear(*style.background)
+        key = (model, self.size, radius, center, flip)
+        if key != self._region_key:
+            pts = np.concatenate([projection.screen(np.zeros(1), model), poly, poly[:1]])
+            sy = -1.0 if flip else 1.0
+            data = np.column_stack([center[0] + radius * pts.real, center[1] + sy * radius * pts.imag])
+            write(self._region_vbo, data.astype(np.float32))
+            self._region_key = key
+            self._region_count = len(data)
+        self._uniforms(self._progs["disc"], u_radius=1e9)  # every pixel of the fan is "inside"
+        ctx.disable(ctx.BLEND)
+        self._region_vao.render(mode=ctx.TRIANGLE_FAN, vertices=self._region_count)
+        ctx.enable(ctx.BLEND)
+
+    def _draw_bounds(self, model: projection.Model, radius: float, style: Style, common: dict) -> int:
+        """The image of the boundary (circle, line, two lines, horizon), constant width, clipped."""
+        key = (model, self.size, radius)
+        if key != self._bounds_key:
+            runs = projection.boundary_runs(model, self._reach(radius))
+            for layer, closed in zip(self._bounds, (True, False)):
+                curves = [pts for pts, c in runs if c == closed]
+                layer.counts = [(0, 0)] * max(layer.n_levels, 1)
+                if not curves:
+                    continue
+                layer.set_curves(curves, (key, closed))
+                layer.plan = None
+                data = np.array([[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]], dtype=np.float32)
+                write(layer.levels[0]["inst"], data)
+                layer.counts = [(1, 1)] + [(0, 0)] * (layer.n_levels - 1)
+            self._bounds_key = key
+        flat = dict(common, u_view=(1.0, 0.0, 0.0, 0.0), u_model_on=0)  # the points are on the screen already
+        self._uniforms(self._progs["line"], **flat, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0)
+        return sum(layer.draw_lines() for layer in self._bounds)
+
     @staticmethod
     def _uniforms(prog: Any, **values: Any) -> None:
         for name, value in values.items():
@@ -400,8 +473,10 @@ class Renderer:
 
     def release(self) -> None:
         """Free the GPU objects (and the context, if the renderer made it)."""
-        for layer in (self._motif, self._edges, self._ring):
+        for layer in (self._motif, self._edges, self._ring, *self._bounds):
             layer.release()
+        self._region_vao.release()
+        self._region_vbo.release()
         self.resize((1, 1))
         self._disc_vao.release()
         self._disc_vbo.release()

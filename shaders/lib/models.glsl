@@ -1,0 +1,65 @@
+// Projection models (needs complex.glsl): disc points w (|w| < 1) to the screen, in disc radii
+// about the image centre, y up. The float64 twin with the formulas' table is tiler/render/models.py;
+// ids are its MODEL_NAMES order. A transition blends two models: mix(A(w), B(w), u_model_mix),
+// each through its own window (m - pan) * zoom.
+
+uniform int u_model_on;      // 0: the plain disc, drawn by the caller's original expressions
+uniform int u_model_a;       // model ids
+uniform int u_model_b;
+uniform float u_model_mix;   // 0: model a only
+uniform vec4 u_window_a;     // pan (xy), zoom (z)
+uniform vec4 u_window_b;
+uniform vec4 u_camera_a;     // hyperboloid: camera y, t, sin tilt, cos tilt; hemisphere: cos, sin, y shift
+uniform vec4 u_camera_b;
+uniform vec4 u_fit_a;        // hyperboloid: scale, horizon centre (yz)
+uniform vec4 u_fit_b;
+
+vec2 catanh(vec2 z) {
+    vec2 q = cdiv(vec2(1.0, 0.0) + z, vec2(1.0, 0.0) - z);
+    return vec2(0.5 * log(length(q)), 0.5 * atan(q.y, q.x));
+}
+
+vec2 model_plane(int id, vec2 w, vec4 cam, vec4 fit) {
+    float r2 = dot(w, w);
+    if (id == 1) {  // half-plane: z / 2 - i, z = i (1 + w) / (1 - w)
+        vec2 q = cdiv(vec2(1.0, 0.0) + w, vec2(1.0, 0.0) - w);
+        return 0.5 * vec2(-q.y, q.x) - vec2(0.0, 1.0);
+    }
+    if (id == 2) return 2.0 * w / (1.0 + r2);                // klein
+    if (id == 3) return 1.2732395447351628 * catanh(w);      // band: (4 / pi) artanh w
+    if (id == 4) {                                           // hyperboloid, perspective
+        vec3 p = vec3(2.0 * w, 1.0 + r2) / (1.0 - r2) - vec3(0.0, cam.x, cam.y);
+        float depth = p.y * cam.z + p.z * cam.w;
+        vec2 img = vec2(p.x, p.y * cam.w - p.z * cam.z) / depth;
+        return fit.x * (img - fit.yz);
+    }
+    if (id == 5) {                                           // hemisphere, orthographic
+        vec3 s = vec3(2.0 * w, 1.0 - r2) / (1.0 + r2);
+        return vec2(s.x, s.y * cam.x + s.z * cam.y - cam.z);
+    }
+    if (id == 6) return w / (1.0 - r2);                      // gans
+    if (id == 7) {                                           // azimuthal equidistant
+        float t = sqrt(r2);
+        return t > 1e-4 ? w * (0.5 * log((1.0 + t) / (1.0 - t)) / t) : w * (1.0 + r2 / 3.0);
+    }
+    return w;                                                // disc
+}
+
+vec2 model_screen(vec2 w) {
+    vec2 s = (model_plane(u_model_a, w, u_camera_a, u_fit_a) - u_window_a.xy) * u_window_a.z;
+    if (u_model_mix > 0.0) {
+        vec2 t = (model_plane(u_model_b, w, u_camera_b, u_fit_b) - u_window_b.xy) * u_window_b.z;
+        s = mix(s, t, u_model_mix);
+    }
+    return s;
+}
+
+// How much wider than in the plain disc a line of constant hyperbolic width through w along the
+// disc direction t (unit) is drawn: |det J| / |J t|, J the screen map's Jacobian (differences).
+float model_width_scale(vec2 w, vec2 t) {
+    float h = 1e-3 * max(1.0 - length(w), 1e-4);
+    vec2 dx = (model_screen(w + vec2(h, 0.0)) - model_screen(w - vec2(h, 0.0))) / (2.0 * h);
+    vec2 dy = (model_screen(w + vec2(0.0, h)) - model_screen(w - vec2(0.0, h))) / (2.0 * h);
+    float det = abs(dx.x * dy.y - dx.y * dy.x);
+    return det / max(length(dx * t.x + dy * t.y), 1e-12);
+}
