@@ -18,6 +18,7 @@ in vec4 in_ab;       // per instance: tile map a (xy), b (zw)
 in vec2 in_flags;    // per instance: x = 1 for a reflected copy, y = colour index
 
 flat out vec4 v_color;
+out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 
 #include "complex.glsl"
 #include "models.glsl"
@@ -28,6 +29,7 @@ void main() {
     vec2 B = cmul(u_view.xy, b) + cmul(u_view.zw, cconj(a));
     vec2 z = in_flags.x > 0.5 ? cconj(in_pos) : in_pos;
     vec2 w = mobius(A, B, z);
+    v_front = u_model_on == 1 ? model_front(w) : 1.0;
     if (u_model_on == 1) w = model_screen(w);  // a projection model (models.glsl)
     vec2 p = u_center + u_radius * w * vec2(1.0, u_flip);
     v_color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
@@ -37,9 +39,11 @@ void main() {
 #elif defined FRAGMENT_SHADER
 
 flat in vec4 v_color;
+in float v_front;
 out vec4 f_color;
 
 void main() {
+    if (v_front < 0.0) discard;
     f_color = v_color;
 }
 

@@ -35,6 +35,7 @@ flat out vec4 v_seg;  // the segment ending at this point: previous and this poi
 out float v_half;     // half the drawn width, pixels
 out float v_alpha;    // fade of sub-pixel widths
 flat out vec4 v_color;
+out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 
 #include "complex.glsl"
 #include "models.glsl"
@@ -60,6 +61,7 @@ void main() {
     }
     vec2 flip = vec2(1.0, u_flip);
     vec2 p0, p1, p2;
+    v_front = 1.0;
     if (u_model_on == 0) {
         p0 = u_center + u_radius * mobius(A, B, z0) * flip;
         p1 = u_center + u_radius * w1 * flip;
@@ -67,6 +69,7 @@ void main() {
     } else {  // a projection model (models.glsl), its local scale across the line on the width
         vec2 w0 = mobius(A, B, z0), w2 = mobius(A, B, z2);
         if (u_hyperbolic == 1) width *= model_width_scale(w1, unit(w2 - w0, vec2(1.0, 0.0)));
+        v_front = model_front(w1);
         p0 = u_center + u_radius * model_screen(w0) * flip;
         p1 = u_center + u_radius * model_screen(w1) * flip;
         p2 = u_center + u_radius * model_screen(w2) * flip;
@@ -101,9 +104,11 @@ flat in vec4 v_seg;
 in float v_half;
 in float v_alpha;
 flat in vec4 v_color;
+in float v_front;
 out vec4 f_color;
 
 void main() {
+    if (v_front < 0.0) discard;
     vec2 p = gl_FragCoord.xy - v_seg.xy, d = v_seg.zw - v_seg.xy;
     float h = clamp(dot(p, d) / max(dot(d, d), 1e-12), 0.0, 1.0);
     float coverage = clamp(v_half + 0.5 - length(p - d * h), 0.0, 1.0);

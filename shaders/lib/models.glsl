@@ -63,3 +63,13 @@ float model_width_scale(vec2 w, vec2 t) {
     float det = abs(dx.x * dy.y - dx.y * dy.x);
     return det / max(length(dx * t.x + dy * t.y), 1e-12);
 }
+
+// > 0 where the point is seen (< 0: the far side of the hemisphere's dome, hidden behind it)
+float model_front(vec2 w) {
+    int id = u_model_mix < 0.5 ? u_model_a : u_model_b;
+    float m = u_model_mix < 0.5 ? u_model_mix : 1.0 - u_model_mix;
+    if (id != 5 || m > 0.0) return 1.0;
+    vec4 cam = u_model_mix < 0.5 ? u_camera_a : u_camera_b;
+    float r2 = dot(w, w);
+    return (-2.0 * w.y * cam.y + (1.0 - r2) * cam.x) / (1.0 + r2);
+}

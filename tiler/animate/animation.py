@@ -87,6 +87,17 @@ class Animation:
             m = disc.compose(pan, m)
         return View(self.scene.p, self.scene.q, m)
 
+    def model(self, seconds: float = 0.0) -> Any:
+        """The projection model (:class:`tiler.render.models.Model`) at a time of the loop."""
+        return self.model_path.at(float(self.timeline.phase(seconds)))
+
+    @property
+    def model_path(self) -> Any:
+        """The scene's :class:`tiler.animate.projection.ModelPath` (built once)."""
+        if getattr(self, "_model_path", None) is None:
+            self._model_path = self.scene.model_path
+        return self._model_path
+
     def tiles(self, view: Any = None) -> Any:
         """Tiles to draw under ``view`` (a View or a matrix; generated once per distinct view and size)."""
         from tiler.group.tiles import tiles as make_tiles

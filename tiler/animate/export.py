@@ -107,7 +107,7 @@ def render_video(
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)
-                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view.matrix, style=anim.style)
+                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view.matrix, style=anim.style, model=anim.model(seconds[k]))
                 video.write(frame)
                 bar.update(1)
         elapsed = time.perf_counter() - start
@@ -146,7 +146,8 @@ def render_still(
         renderer = Renderer(size, style=anim.style)
     try:
         view = anim.view(0.0)
-        image = renderer.frame(anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style)
+        image = renderer.frame(anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style,
+                               model=anim.model(0.0))
     finally:
         if own:
             renderer.release()

@@ -28,6 +28,10 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     center = [0.0, 0.0]       # the disc point shown at the image centre
     angle = 0.0               # rotation, radians
 
+    model = "disc"            # projection model, or [[model]] keyframes (tiler.animate.projection)
+    zoom = 1.0                # the model's screen window: scale and the point at the centre
+    pan = [0.0, 0.0]
+
 Files are read with :mod:`tomllib` and written with ``tomli_w``. Command-line flags override
 the file (:meth:`Scene.with_overrides`). Every problem is a ValueError naming the file and the key.
 """
@@ -47,11 +51,14 @@ from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
 from tiler.animate.camera import Keyframe, ViewPath
 from tiler.animate.clock import Timeline
+from tiler.animate.projection import ModelPath, model_path_from
 
 __all__ = ["Scene", "load_scene", "save_scene", "TOP_LEVEL_KEYS", "TIMELINE_FLAGS"]
 
 #: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
 TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t")
+#: The projection model's keys (a name or [[model]] keyframes, and the screen window).
+MODEL_KEYS = ("model", "zoom", "pan")
 _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
 _VIEW_KEYS = ("at", "center", "angle")
 #: argparse destination -> timeline field, for the timeline flags.
@@ -78,6 +85,9 @@ class Scene:
     style: Mapping[str, Any] = field(default_factory=dict)
     timeline: Timeline = field(default_factory=Timeline)
     view: ViewPath = field(default_factory=ViewPath)
+    model: Any = "disc"
+    zoom: float = 1.0
+    pan: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         _validate_top(self, where="")
@@ -89,12 +99,12 @@ class Scene:
         """Build a scene from the parsed TOML mapping, with errors naming ``where`` and the key."""
         if not isinstance(data, Mapping):
             raise ValueError(f"{where}: expected a table of options, got {type(data).__name__}")
-        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view"}
+        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view"} | set(MODEL_KEYS)
         for key in data:
             if key not in known:
                 raise ValueError(f"{where}: unknown key {key!r}{_suggest(key, known)}")
         kwargs: dict[str, Any] = {}
-        for key in TOP_LEVEL_KEYS:
+        for key in TOP_LEVEL_KEYS + MODEL_KEYS:
             if key in data:
                 kwargs[key] = data[key]
         if "size" in kwargs:
@@ -121,7 +131,7 @@ class Scene:
 
         Keys that are neither (e.g. argparse's ``func``) are ignored.
         """
-        top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS}
+        top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS + MODEL_KEYS}
         if "size" in top:
             top["size"] = _parse_size(top["size"], "size")
         timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
@@ -141,7 +151,13 @@ class Scene:
         out["view"] = [
             {"at": k.at, "center": [k.center.real, k.center.imag], "angle": k.angle} for k in self.view.keyframes
         ]
+        out.update(self.model_path.to_toml())
         return out
+
+    @property
+    def model_path(self) -> ModelPath:
+        """The projection model over the loop (:class:`tiler.animate.projection.ModelPath`)."""
+        return model_path_from(self.model, self.zoom, self.pan)
 
     def to_toml(self) -> str:
         import tomli_w
@@ -236,6 +252,7 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         raise bad("view", "a ViewPath")
     if not isinstance(scene.style, Mapping):
         raise bad("style", "a table")
+    model_path_from(scene.model, scene.zoom, scene.pan, where=where or "scene")
 
 
 def _parse_size(value: Any, where: str) -> tuple[int, int]:

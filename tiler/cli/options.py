@@ -61,6 +61,45 @@ def add_json_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the results as JSON instead of a table")
 
 
+def _model_type(text: str) -> str:
+    """argparse ``type=`` for --model: a model name (or alias), canonicalised."""
+    from tiler.render.models import as_model
+
+    try:
+        return as_model(text).name
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def _zoom_type(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"zoom must be a number > 0, got {text!r}") from None
+    if not (value > 0 and value != float("inf")):
+        raise argparse.ArgumentTypeError(f"zoom must be a finite number > 0, got {text!r}")
+    return value
+
+
+def _pan_type(text: str) -> tuple[float, float]:
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"pan must look like X,Y (two numbers), got {text!r}") from None
+    return (x, y)
+
+
+def add_model_options(parser: argparse.ArgumentParser) -> None:
+    """--model, --zoom, --pan: the projection model and its screen window (scene keys model, zoom, pan)."""
+    from tiler.render.models import MODEL_NAMES
+
+    g = parser.add_argument_group("projection model")
+    g.add_argument("--model", type=_model_type, metavar="{" + ",".join(MODEL_NAMES) + "}",
+                   help="projection model the tiling is drawn in (default: disc)")
+    g.add_argument("--zoom", type=_zoom_type, metavar="Z", help="scale of the model's screen window, for the unbounded models half-plane, band, gans, azimuthal (default: 1)")
+    g.add_argument("--pan", type=_pan_type, metavar="X,Y", help="model-plane point shown at the image centre, in disc radii (default: 0,0)")
+
+
 def add_timeline_options(parser: argparse.ArgumentParser) -> None:
     """--duration, --fps, --easing, --hold, --loop: the animation's timeline (scene [timeline])."""
     from tiler.animate.clock import EASINGS, MODES, Timeline

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = ["MODEL_NAMES", "ALIASES", "Model", "as_model", "model_plane", "screen", "jacobian",
-           "width_scale", "hyperboloid_points", "boundary_runs", "region_polygon", "image_extent", "cycle"]
+           "width_scale", "front", "hyperboloid_points", "boundary_runs", "region_polygon", "image_extent", "cycle"]
 
 #: The models, in the order the window's ``m`` key cycles them.
 MODEL_NAMES: tuple[str, ...] = ("disc", "half-plane", "klein", "band", "hyperboloid", "hemisphere", "gans", "azimuthal")
@@ -300,7 +300,7 @@ def boundary_runs(model: Model | str | None, reach: float, n: int = 4096) -> lis
         return []
     ring = np.exp(2j * np.pi * (np.arange(n) + 0.5) / n) * (1 - 1e-9)
     pts = screen(ring, model)
-    inside = (np.abs(pts.real) <= reach) & (np.abs(pts.imag) <= reach)
+    inside = (np.abs(pts.real) <= reach) & (np.abs(pts.imag) <= reach) & front(ring, model)
     if inside.all():
         return [(pts, True)]
     # runs of consecutive inside points, the ring's start joined to its end
@@ -326,7 +326,24 @@ def region_polygon(model: Model | str | None, reach: float, n: int = 2048) -> ND
         return None
     ring = np.exp(2j * np.pi * np.arange(n) / n) * (1 - 1e-9)
     pts = screen(ring, model)
+    if model.name == "hemisphere" and len(model.ends()) == 1:
+        # the dome's outline: the equator's ellipse below, the sphere's silhouette above
+        y_mid = 0.5 * (1 - math.cos(model.tilt))
+        top = ring.imag > 0
+        pts = np.where(top, (ring.real + 1j * (ring.imag - y_mid) - model.pan) * model.zoom, pts)
     return np.clip(pts.real, -reach, reach) + 1j * np.clip(pts.imag, -reach, reach)
+
+
+def front(w: NDArray[np.complex128], model: Model | str | None) -> NDArray[np.bool_]:
+    """Whether the points are seen (False: on the far side of the hemisphere's dome, hidden by it)."""
+    model = as_model(model)
+    w = np.asarray(w, dtype=np.complex128)
+    ends = model.ends()
+    if len(ends) != 1 or ends[0][0].name != "hemisphere":
+        return np.ones(w.shape, bool)
+    tilt = ends[0][0].tilt
+    r2 = np.abs(w) ** 2
+    return -2 * w.imag * math.sin(tilt) + (1 - r2) * math.cos(tilt) >= 0
 
 
 def image_extent(a: NDArray[np.complex128], b: NDArray[np.complex128], centre: NDArray[np.complex128],
@@ -337,7 +354,8 @@ def image_extent(a: NDArray[np.complex128], b: NDArray[np.complex128], centre: N
     """
     k = np.exp(2j * np.pi * np.arange(8) / 8)
     pts = np.concatenate([centre[:, None], centre[:, None] + radius[:, None] * k[None, :]], axis=1)
-    pts = np.where(np.abs(pts) < 1.0, pts, pts / np.abs(pts) * (1 - 1e-12))
+    mag = np.abs(pts)
+    pts = np.where(mag < 1.0, pts, pts / np.maximum(mag, 1e-300) * (1 - 1e-12))
     s = screen(pts, model)
     lo_x, hi_x = s.real.min(axis=1), s.real.max(axis=1)
     lo_y, hi_y = s.imag.min(axis=1), s.imag.max(axis=1)

@@ -24,6 +24,7 @@ from tiler.group import adjacency
 from tiler.render import edge_arc
 
 from tiler.render import lod
+from tiler.render import models as projection
 from tiler.atomic import write_text
 from tiler.render.inputs import as_curves, as_view, plan_options, tile_fields
 from tiler.render.style import Style
@@ -64,8 +65,11 @@ def _path_data(points: NDArray[np.complex128], radius: float, center: tuple[floa
 
 
 def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center, closed: bool = True):
-    """(instance index, path data, centre |c|, outline visible) for every drawn instance of a
-    layer, in drawing order (``closed=False``: the motif's curves are open polylines)."""
+    """(instance index, path data, centre |c|, outline visible[, width scale]) for every drawn
+    instance of a layer, in drawing order (``closed=False``: the motif's curves are open polylines).
+    With ``options["model"]`` the points are those of the model's screen, and the fifth entry is its
+    local width scale at the instance's centre; tiles centred on the hemisphere's hidden side are left out."""
+    model = options.get("model")
     pl = lod.plan(ta, tb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.vertex_counts, **options)
     out = []
     for k, curves in enumerate(motif.levels):
@@ -77,6 +81,15 @@ def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center, 
         w = _mapped(ta[sel], tb[sel], refl[sel], z, view)
         a, b = compose_rows(view[0, 0], view[0, 1], ta[sel], tb[sel])
         c0 = np.abs(b / np.conj(a))
+        if model is not None:
+            z0 = b / np.conj(a)
+            scale, seen = projection.width_scale(z0, model), projection.front(z0, model)
+            w = projection.screen(w, model)
+            for j, i in enumerate(sel):
+                if seen[j]:
+                    out.append((int(i), _path_data(w[j], radius, center, splits, closed), float(c0[j]), bool(pl.lines[i]),
+                                float(scale[j])))
+            continue
         for j, i in enumerate(sel):
             out.append((int(i), _path_data(w[j], radius, center, splits, closed), float(c0[j]), bool(pl.lines[i])))
     return out
@@ -89,12 +102,14 @@ def _stroke_width(width: float, r0: float) -> tuple[float, float]:
     return max(w, 1.0), fade
 
 
-def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> str:
+def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None,
+              model: Any = None) -> str:
     """The frame :meth:`tiler.Renderer.frame` would draw, as SVG text.
 
     Parameters are those of :meth:`tiler.Renderer.frame`, plus the image ``size`` (w, h).
     """
     style = style or Style()
+    model = projection.as_model(model)
     curves = as_curves(motifs)
     ta, tb, refl, colors = tile_fields(tiles)
     view = as_view(view, tiles)
@@ -103,6 +118,8 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
     w, h = (int(v) for v in size)
     radius, center = lod.disc_geometry((w, h), style.margin_px)
     options = plan_options((w, h), style)
+    if not model.is_disc:
+        options["model"] = model
     motif = lod.Motif.from_curves(curves)
     paths = _layer_paths(motif, ta, tb, refl, view, options, radius, center)
 
@@ -112,9 +129,11 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         f'<rect width="{w}" height="{h}" {_paint("fill", style.background)}/>',
         f'<circle cx="{center[0]:.2f}" cy="{center[1]:.2f}" r="{radius:.2f}" {_paint("fill", style.disc_color)}/>',
     ]
+    if not model.is_disc:
+        out[-1] = _model_region(model, radius, center, (w, h), style)
     if style.fill:
         out.append('<g id="fills" fill-rule="evenodd" stroke="none">')
-        for i, d, _, _ in paths:
+        for i, d, *_ in paths:
             color = style.palette[int(colors[i]) % len(style.palette)]
             out.append(f'<path d="{d}" {_paint("fill", color)}/>')
         out.append("</g>")
@@ -129,7 +148,13 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         out.extend(_stroke_group("edges", style.edge_color, style.edge_width, epaths))
     if style.outlines and style.line_width > 0:
         out.extend(_stroke_group("outlines", style.line_color, style.line_width, paths))
-    if style.boundary and style.boundary_width > 0:
+    if style.boundary and style.boundary_width > 0 and not model.is_disc:
+        reach = max(w, h) / radius + 1.0
+        for pts, closed in projection.boundary_runs(model, reach):
+            d = _path_data(pts, radius, center, [0, len(pts)], closed)
+            out.append(f'<path d="{d}" fill="none" {_paint("stroke", style.boundary_color)} '
+                       f'stroke-width="{style.boundary_width:.3g}"/>')
+    elif style.boundary and style.boundary_width > 0:
         out.append(
             f'<circle cx="{center[0]:.2f}" cy="{center[1]:.2f}" r="{radius:.2f}" fill="none" '
             f'{_paint("stroke", style.boundary_color)} stroke-width="{style.boundary_width:.3g}"/>'
@@ -141,14 +166,24 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
 def _stroke_group(group_id: str, color: Any, width: float, paths: list) -> list[str]:
     """A ``<g>`` of stroked paths, each at its metric-scaled width and faded below half a pixel."""
     lines = [f'<g id="{group_id}" fill="none" {_paint("stroke", color)} stroke-linejoin="round">']
-    for _, d, r0, visible in paths:
-        sw, fade = _stroke_width(width, r0)
+    for _, d, r0, visible, *scale in paths:
+        sw, fade = _stroke_width(width * (scale[0] if scale else 1.0), r0)
         if visible and fade > 0:
             lines.append(f'<path d="{d}" stroke-width="{sw:.3g}"' + (f' opacity="{fade:.3g}"' if fade < 1 else "") + "/>")
     lines.append("</g>")
     return lines
 
 
-def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None) -> Path:
+def write_svg(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None, style: Style | None = None,
+              model: Any = None) -> Path:
     """Write :func:`svg_frame` to ``path`` atomically (a temporary file beside it, then a rename)."""
-    return write_text(path, svg_frame(motifs, tiles, size=size, view=view, style=style))
+    return write_text(path, svg_frame(motifs, tiles, size=size, view=view, style=style, model=model))
+
+
+def _model_region(model: projection.Model, radius: float, center, size, style: Style) -> str:
+    """The model's image of the disc in the disc's colour (the whole image where it is unbounded)."""
+    w, h = size
+    poly = projection.region_polygon(model, max(w, h) / radius + 1.0)
+    if poly is None:
+        return f'<rect width="{w}" height="{h}" {_paint("fill", style.disc_color)}/>'
+    return f'<path d="{_path_data(poly, radius, center, [0, len(poly)])}" {_paint("fill", style.disc_color)}/>'

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from tiler.cli.options import (
+    add_model_options,
     add_motif_options,
     add_scene_option,
     add_size_option,
@@ -39,6 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_timeline_options(parser)
     add_size_option(parser, default="1280x720")
     add_scene_option(parser)
+    add_model_options(parser)
     parser.add_argument("--strict", action="store_true", help="stop with an error at a frame whose in-between curve cannot be closed (default: hold the last closed motif and warn)")
     parser.add_argument("--out", required=True, metavar="FILE.mp4|FILE.gif|DIR/", help="output: .mp4 (H.264), .gif, or a folder ending in / for frame-00000.png ...")
     parser.set_defaults(func=run)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_motif_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
+from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
 
 EXAMPLES = """\
 examples:
@@ -42,6 +42,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_tiling_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
+    add_model_options(parser)
     parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg", help="output image: .png (raster) or .svg (vector paths)")
     parser.set_defaults(func=run)
 
@@ -65,12 +66,12 @@ def run(args: argparse.Namespace) -> int:
     if kind == "svg":
         from tiler.render.svg import write_svg
 
-        write_svg(path, motif, tiles, size=size, view=view.matrix, style=style)
+        write_svg(path, motif, tiles, size=size, view=view.matrix, style=style, model=anim.model(0.0))
     else:
         from tiler.render.renderer import Renderer
 
         with Renderer(size, style=style) as renderer:
-            image = renderer.frame(motif, tiles, view=view.matrix, style=style)
+            image = renderer.frame(motif, tiles, view=view.matrix, style=style, model=anim.model(0.0))
         save_png(image, path)
     print(f"wrote {path} ({size[0]}x{size[1]}, {{{scene.p},{scene.q}}} {scene.symmetry}, {scene.source} -> {scene.target} at t = {scene.t:g}, {len(tiles)} tiles)")
     return 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from tiler.cli.options import (
+    add_model_options,
     add_motif_options,
     add_scene_option,
     add_size_option,
@@ -40,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_timeline_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
+    add_model_options(parser)
     parser.add_argument("--strict", action="store_true", help="stop with an error at a frame whose in-between curve cannot be closed")
     parser.add_argument("--frames", type=int, metavar="N", help="draw N frames, advancing t by the fixed step 1/fps, then exit")
     parser.add_argument("--screenshot", metavar="FILE.png", help="with --frames: save the last frame as a PNG")
