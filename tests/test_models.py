@@ -1,0 +1,266 @@
+"""Projection models against independent geometry: straight Klein edges, half-plane circles on
+the real axis, the band's mirror symmetry, the hyperboloid's quadric, analytic circle sizes in
+every model (on the CPU twin and in the GPU's pixels), transitions without jumps, one golden
+image per model, and the disc's picture unchanged by the model path.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+from test_render import _compare, rose, standin_tiles
+
+import tiler
+from core.disc import mobius_rows
+from tiler.group import adjacency
+from tiler.render import edge_arc, models
+from tiler.render.models import MODEL_NAMES, Model
+from tiler.render.renderer import Renderer
+from tiler.render.style import Style
+
+SIZE = 256
+R = SIZE / 2 - 2.0  # disc radius in pixels at the default margin
+
+
+@pytest.fixture(scope="module")
+def tiles73():
+    return tiler.tiles(7, 3, min_size=1 / 128)
+
+
+def _edge_points(tiles, n_max=400):
+    """Disc points of the tiling edges (each edge once), as an (edges, points) array."""
+    p, q = tiles.p, tiles.q
+    ta, tb = np.asarray(tiles.a), np.asarray(tiles.b)
+    ea, eb = adjacency.edge_maps(ta, tb, adjacency.owned_edges(tiles, ta, tb), p, q)
+    arc = edge_arc.edge_arc(p, q)
+    return mobius_rows(ea[:n_max, None], eb[:n_max, None], arc[None, :])
+
+
+def _circle(r: float, n: int = 720) -> np.ndarray:
+    """The circle of hyperbolic radius r about the disc's centre."""
+    return math.tanh(r / 2) * np.exp(2j * np.pi * np.arange(n) / n)
+
+
+# --------------------------------------------------------------------------------- names, API
+def test_names_and_aliases():
+    assert MODEL_NAMES == ("disc", "half-plane", "klein", "band", "hyperboloid", "hemisphere", "gans", "azimuthal")
+    assert Model("Poincare").name == "disc" and Model("upper_half_plane").name == "half-plane"
+    with pytest.raises(ValueError, match="unknown model 'mercator'"):
+        Model("mercator")
+    with pytest.raises(ValueError, match="zoom"):
+        Model("band", zoom=0)
+    with pytest.raises(ValueError, match="tilt"):
+        Model("hyperboloid", tilt=1.2)
+
+
+# ------------------------------------------------------------------------- independent geometry
+def test_klein_edges_are_straight(tiles73):
+    pts = models.screen(_edge_points(tiles73), "klein") * R  # pixels
+    for e in pts:
+        d = e[-1] - e[0]
+        if abs(d) < 1.0:
+            continue
+        off = np.abs(((e - e[0]) * np.conj(d)).imag) / abs(d)  # distance from the chord
+        assert off.max() < 1e-6 * SIZE
+
+
+def test_half_plane_edges_are_circles_on_the_real_axis(tiles73):
+    pts = models.screen(_edge_points(tiles73), "half-plane")
+    z = 2 * (pts + 1j)  # back to the half-plane's own coordinates (real axis at y = 0)
+    assert np.all(z.imag > 0)
+    for e in z:
+        x, y = e.real, e.imag
+        if np.ptp(x) < 1e-9 * max(1.0, np.abs(x).max()):
+            continue  # a vertical line
+        # x² + y² = 2 c x + k: a circle centred at (c, 0) on the real axis
+        A = np.column_stack([2 * x, np.ones_like(x)])
+        (c, k), *_ = np.linalg.lstsq(A, x * x + y * y, rcond=None)
+        radius = math.sqrt(k + c * c)
+        assert np.max(np.abs(np.abs(e - c) - radius)) < 1e-7 * max(radius, 1.0)
+
+
+def test_hyperboloid_points_on_the_quadric_and_its_camera():
+    rng = np.random.default_rng(1)
+    w = rng.uniform(0, 0.999, 500) * np.exp(2j * np.pi * rng.uniform(size=500))
+    x, y, t = models.hyperboloid_points(w).T
+    assert np.allclose(x * x + y * y - t * t, -1.0, atol=1e-9 * np.max(t * t))
+    assert np.all(t >= 1.0)
+    # from (0, 0, -1) the sheet is the disc, from the origin it is Klein (no tilt)
+    assert np.allclose(models.model_plane(w, Model("hyperboloid", tilt=0.0, distance=2.0)), w)
+    assert np.allclose(models.model_plane(w, Model("hyperboloid", tilt=0.0, distance=1.0)), models.model_plane(w, Model("klein")))
+
+
+def _analytic_extent(name: str, r: float) -> tuple[float, float, float, float]:
+    """(x min, x max, y min, y max) of the image of the circle of hyperbolic radius r at the centre."""
+    th = math.tanh(r / 2)
+    if name == "disc":
+        return -th, th, -th, th
+    if name == "klein":
+        k = math.tanh(r)
+        return -k, k, -k, k
+    if name == "half-plane":  # centre i cosh r, radius sinh r; drawn as z/2 - i
+        return -math.sinh(r) / 2, math.sinh(r) / 2, math.exp(-r) / 2 - 1, math.exp(r) / 2 - 1
+    if name == "band":
+        x, y = 2 * r / math.pi, (4 / math.pi) * math.atan(th)
+        return -x, x, -y, y
+    if name == "gans":
+        return -math.sinh(r) / 2, math.sinh(r) / 2, -math.sinh(r) / 2, math.sinh(r) / 2
+    if name == "azimuthal":
+        return -r / 2, r / 2, -r / 2, r / 2
+    if name == "hemisphere":  # the circle at height 1/cosh r with radius tanh r, tilted, y-centred
+        a = Model("hemisphere").tilt
+        k, hgt, mid = math.tanh(r), 1 / math.cosh(r), 0.5 * (1 - math.cos(a))
+        return -k, k, -k * math.cos(a) + hgt * math.sin(a) - mid, k * math.cos(a) + hgt * math.sin(a) - mid
+    if name == "hyperboloid":  # the camera re-derived: the circle (sinh r e^{iφ}, cosh r) in perspective
+        m = Model("hyperboloid")
+        a, dist = m.tilt, m.distance
+        cam = np.array([0.0, -dist * math.sin(a), 1 - dist * math.cos(a)])
+        fwd, up = np.array([0, math.sin(a), math.cos(a)]), np.array([0, math.cos(a), -math.sin(a)])
+        phi = np.linspace(0, 2 * np.pi, 20001)
+        P = np.stack([math.sinh(r) * np.cos(phi), math.sinh(r) * np.sin(phi), np.full_like(phi, math.cosh(r))], 1) - cam
+        img = (P[:, 0] + 1j * (P @ up)) / (P @ fwd)
+        # the horizon (light-cone directions) fitted into [-1, 1]²
+        hd = np.stack([np.cos(phi), np.sin(phi), np.ones_like(phi)], 1)
+        hor = (hd[:, 0] + 1j * (hd @ up)) / (hd @ fwd)
+        half = max(np.ptp(hor.real), np.ptp(hor.imag)) / 2
+        mid = (hor.real.max() + hor.real.min()) / 2 + 1j * (hor.imag.max() + hor.imag.min()) / 2
+        s = (img - mid) / half
+        return s.real.min(), s.real.max(), s.imag.min(), s.imag.max()
+    raise AssertionError(name)
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+@pytest.mark.parametrize("r", [0.3, 1.0, 2.5])
+def test_circle_at_the_centre_has_the_analytic_size(name, r):
+    s = models.screen(_circle(r, 20000), name)
+    got = (s.real.min(), s.real.max(), s.imag.min(), s.imag.max())
+    assert np.allclose(got, _analytic_extent(name, r), atol=1e-6)
+
+
+def test_conformal_models_scale_widths_by_the_derivative():
+    rng = np.random.default_rng(2)
+    w = rng.uniform(0, 0.95, 50) * np.exp(2j * np.pi * rng.uniform(size=50))
+    direction = np.exp(2j * np.pi * rng.uniform(size=50))
+    derivs = {"disc": np.ones(50), "half-plane": 1 / np.abs(1 - w) ** 2, "band": (4 / np.pi) / np.abs(1 - w * w)}
+    for name, d in derivs.items():
+        assert np.allclose(models.width_scale(w, name, direction), d, rtol=1e-5)
+        assert np.allclose(models.width_scale(w, name), d, rtol=1e-5)
+    # Klein across a line: the projective map keeps lines straight but not widths
+    k = models.width_scale(w, "klein", direction)
+    assert np.all(k > 0) and not np.allclose(k, k[0])
+
+
+def test_band_picture_is_mirror_symmetric(ctx):
+    tiles = standin_tiles(7, 3, 1 / 256)
+    style = Style(fill=False, outlines=False, edges=True, edge_width=2.0)
+    with Renderer((SIZE, SIZE), ctx=ctx) as r:
+        disc_img = r.frame([rose(7, 0.2)], tiles, style=style).astype(int)
+        band = r.frame([rose(7, 0.2)], tiles, style=style, model="band").astype(int)
+    def asym(img):
+        return float(np.mean(np.abs(img - img[::-1]).max(axis=-1) > 64))
+    assert asym(disc_img) < 0.01  # the tiling is symmetric under the real axis
+    assert asym(band) < 0.01
+    assert np.mean(np.abs(band - disc_img).max(axis=-1) > 64) > 0.05  # and the band is another picture
+
+
+def test_transition_moves_every_vertex_continuously(tiles73):
+    pts = _edge_points(tiles73, 50).ravel()
+    for a, b in [("disc", "band"), ("klein", "hyperboloid"), ("half-plane", "azimuthal"), ("hemisphere", "gans")]:
+        A, B = Model(a), Model(b)
+        ends = np.abs(models.screen(pts, B) - models.screen(pts, A))
+        frames = [models.screen(pts, A.blend(B, s)) for s in np.linspace(0, 1, 31)]
+        assert np.allclose(frames[0], models.screen(pts, A)) and np.allclose(frames[-1], models.screen(pts, B))
+        jumps = np.max([np.abs(f1 - f0) for f0, f1 in zip(frames, frames[1:])], axis=0)
+        assert np.all(jumps <= ends / 30 + 1e-12)
+
+
+def test_model_keyframes_blend_smoothly():
+    from tiler.animate.projection import model_path_from
+
+    path = model_path_from([{"at": 0.0, "name": "disc"}, {"at": 0.5, "name": "klein", "span": 0.2}])
+    assert path.at(0.3).name == "disc" and path.at(0.3).to is None
+    mid = path.at(0.6)
+    assert mid.name == "disc" and mid.to.name == "klein" and 0 < mid.mix < 1
+    assert path.at(0.75).name == "klein" and path.at(0.75).to is None
+    w = _circle(1.0, 64)
+    seq = [models.screen(w, path.at(u)) for u in np.linspace(0.45, 0.75, 61)]
+    assert max(np.abs(b - a).max() for a, b in zip(seq, seq[1:])) < 0.05
+    with pytest.raises(ValueError, match="unknown model"):
+        model_path_from([{"at": 0.0, "name": "nope"}])
+
+
+def test_scene_model_keys(tmp_path):
+    from tiler.animate.scene import load_scene
+
+    f = tmp_path / "s.toml"
+    f.write_text('model = "klein"\nzoom = 0.5\npan = [0.1, 0.0]\n')
+    scene = load_scene(f)
+    m = scene.model_path.at(0.0)
+    assert (m.name, m.zoom, m.pan) == ("klein", 0.5, 0.1 + 0j)
+    assert scene.to_dict()["model"] == "klein"
+    f.write_text('[[model]]\nat = 0.0\nname = "disc"\n[[model]]\nat = 0.5\nname = "bands"\n')
+    with pytest.raises(ValueError, match=r"s\.toml: unknown model 'bands'"):
+        load_scene(f)
+
+
+# ------------------------------------------------------------------------------------ the GPU
+def _ink_box(img: np.ndarray, background: np.ndarray) -> tuple[float, float, float, float]:
+    """Pixel-centre bounding box (x min, x max, y min, y max; y up about the centre) of the ink."""
+    ink = np.abs(img[..., :3].astype(int) - background).max(axis=-1) > 100
+    ys, xs = np.nonzero(ink)
+    c = SIZE / 2
+    return (xs.min() + 0.5 - c) / R, (xs.max() + 0.5 - c) / R, (c - ys.max() - 0.5) / R, (c - ys.min() - 0.5) / R
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_gpu_circle_matches_the_analytic_size(ctx, name):
+    r = 1.0
+    # the filled disc of radius r: its ink is the image itself (plus a 1 px anti-aliasing rim)
+    style = Style(fill=True, outlines=False, boundary=False, palette=("#000000",), disc_color="#ffffff",
+                  background="#ffffff", lod_px=1.0)
+    one = standin_tiles(7, 3, 10.0)  # the central tile alone
+    with Renderer((SIZE, SIZE), ctx=ctx) as rend:
+        img = rend.frame([_circle(r, 1024)], one, style=style, model=name)
+    want = np.array(_analytic_extent(name, r))
+    got = np.array(_ink_box(img, np.array([255, 255, 255])))
+    # the rim and a pixel of rasterization, in disc radii
+    assert np.allclose(got, want, atol=1.5 / R), (got, want)
+
+
+def test_model_path_draws_the_disc_like_the_disc_path(ctx):
+    tiles = standin_tiles(7, 3, 1 / 256)
+    with Renderer((SIZE, SIZE), ctx=ctx) as r:
+        plain = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True)).astype(int)
+        # a window a hair off the identity sends the disc through models.glsl
+        modelled = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True), model=Model("disc", zoom=1 + 1e-7)).astype(int)
+    diff = np.abs(plain - modelled).max(axis=-1)
+    assert np.mean(diff > 24) < 0.01
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_golden_per_model(ctx, regenerate_golden, name):
+    tiles = standin_tiles(7, 3, 1.0 / 256)
+    with Renderer((SIZE, SIZE), ctx=ctx) as r:
+        img = r.frame([rose(7, 0.25, n=512)], tiles, style=Style(edges=True), model=name)
+    _compare(f"model_{name}", img, regenerate_golden)
+
+
+@pytest.mark.parametrize("name", ["klein", "half-plane", "band", "hemisphere"])
+def test_svg_draws_the_models_picture(tiles73, name):
+    from tiler.render.svg import svg_frame
+
+    motif = [rose(7, 0.25, n=128)]
+    svg = svg_frame(motif, tiles73, size=(SIZE, SIZE), style=Style(edges=True), model=name)
+    plain = svg_frame(motif, tiles73, size=(SIZE, SIZE), style=Style(edges=True))
+    assert svg != plain
+    # every outline's first point is the model's image of that tile's first motif point
+    fills = re.search(r'<g id="fills".*?</g>', svg, re.S).group(0)
+    first = [complex(float(x), float(y)) for x, y in re.findall(r'<path d="M([-\d.]+) ([-\d.]+)', fills)]
+    pix = np.array(first)
+    z = ((pix.real - SIZE / 2) - 1j * (pix.imag - SIZE / 2)) / R  # back to screen units, y up
+    ta, tb = np.asarray(tiles73.a), np.asarray(tiles73.b)
+    cand = models.screen(mobius_rows(ta, tb, np.full(len(ta), motif[0][0])), name)
+    assert all(np.min(np.abs(cand - p)) < 0.02 / R for p in z)
