@@ -264,3 +264,51 @@ def test_svg_draws_the_models_picture(tiles73, name):
     ta, tb = np.asarray(tiles73.a), np.asarray(tiles73.b)
     cand = models.screen(mobius_rows(ta, tb, np.full(len(ta), motif[0][0])), name)
     assert all(np.min(np.abs(cand - p)) < 0.02 / R for p in z)
+
+
+MODEL_DRIVER = r"""
+import json
+import glfw
+from tiler.animate.scene import Scene
+from tiler.animate.window import _App, MODEL_TRANSITION
+
+app = _App(Scene(size=(96, 96)), strict=False, fixed_step=True, out=lambda m: None)
+app.open((96, 96), vsync=False)
+w = app.window
+out = {}
+app._on_key(w, glfw.KEY_M, 0, glfw.PRESS, 0)
+app.draw(); app.advance(0.0)
+mid = app.model()
+out["mid"] = [mid.name, mid.to.name if mid.to else None, mid.mix]
+for _ in range(int(MODEL_TRANSITION * 30) + 2):
+    app.draw(); app.advance(0.0)
+out["after_m"] = [app.model().name, app.model().to]
+app.zoom_by(2.0)  # the half-plane is unbounded: ctrl + scroll zooms it
+out["zoom"] = app.model().zoom
+app._on_key(w, glfw.KEY_M, 0, glfw.PRESS, glfw.MOD_SHIFT)
+for _ in range(int(MODEL_TRANSITION * 30) + 2):
+    app.draw(); app.advance(0.0)
+out["after_M"] = app.model().name
+app.zoom = 1.0
+app.zoom_by(2.0)  # the disc is bounded: no zoom
+out["disc_zoom"] = app.model().zoom
+app.close()
+print(json.dumps(out))
+"""
+
+
+@pytest.mark.skipif(__import__("shutil").which("xvfb-run") is None, reason="xvfb-run is not installed")
+def test_window_m_keys_cycle_models_with_a_transition(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 640x480x24", sys.executable, "-c", MODEL_DRIVER],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert out["mid"][0] == "disc" and out["mid"][1] == "half-plane" and 0 < out["mid"][2] < 1
+    assert out["after_m"] == ["half-plane", None]
+    assert out["zoom"] == pytest.approx(1.25 ** 2)
+    assert out["after_M"] == "disc"
+    assert out["disc_zoom"] == 1.0

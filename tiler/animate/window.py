@@ -35,6 +35,8 @@ CONTROLS = """\
 tiler window controls:
   drag            pan the plane (the point under the pointer follows it)
   scroll          scrub t (pauses)
+  ctrl + scroll   zoom (half-plane, band, gans, azimuthal)
+  m / M           next / previous projection model (a smooth transition)
   space           pause / resume
   left / right    step one frame back / forward (pauses)
   1 / 2           blend by angles (Algorithm 1) / by curvature (Algorithm 2)
@@ -45,6 +47,10 @@ tiler window controls:
   w               write the current scene to a .toml file
   h               show these controls
   esc             quit"""
+
+
+#: Seconds a change of model (m / M) takes.
+MODEL_TRANSITION = 0.6
 
 
 def screen_to_disc(x: float, y: float, center: tuple[float, float], radius: float) -> complex:
@@ -102,6 +108,10 @@ class _App:
         self.failures = 0
         self._title_at = 0.0
         self._last_ms = 0.0
+        self.model_name: str | None = None  # chosen with m / M (else the scene's model path)
+        self.zoom = 1.0  # ctrl + scroll, times the scene's zoom
+        self.model_from: Any = None  # the picture a model change started from
+        self.model_progress = 1.0  # of that transition, 0 -> 1 over MODEL_TRANSITION seconds
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -178,6 +188,32 @@ class _App:
             return self.camera
         return self.anim.view(self.clock, pan=self.pan)
 
+    def model(self) -> Any:
+        """The projection model now: the scene's (or the one chosen with m / M), mid-transition
+        after a change, with the window's zoom."""
+        from tiler.animate.projection import transition
+
+        base = self.anim.model(self.clock)
+        if self.model_name is not None:
+            base = replace(base, name=self.model_name, to=None, mix=0.0, tilt=None)
+        m = base.with_window(zoom=base.zoom * (self.zoom if base.unbounded else 1.0))
+        if m.to is not None:
+            m = replace(m, to=m.to.with_window(zoom=m.to.zoom * (self.zoom if m.to.unbounded else 1.0)))
+        if self.model_from is not None and self.model_progress < 1.0:
+            start = self.model_from if self.model_from.to is None else self.model_from.to
+            return transition(start, m if m.to is None else m.to, self.model_progress)
+        return m
+
+    def cycle_model(self, step: int) -> None:
+        """Switch to the next (1) or previous (-1) model, blending from the current picture."""
+        from tiler.render.models import cycle
+
+        current = self.model()
+        self.model_from = current
+        self.model_progress = 0.0
+        self.model_name = cycle(current, step).name
+        self.say(f"tiler: model {self.model_name}")
+
     def _geometry(self) -> tuple[float, tuple[float, float]]:
         """Disc radius and centre in window coordinates (the cursor's), not framebuffer pixels."""
         radius, center = self.renderer.geometry(self.anim.style)
@@ -191,7 +227,8 @@ class _App:
     def draw(self) -> None:
         view = self.view()
         tiles = self.anim.tiles(view)
-        self.renderer.draw(self.anim.motif(self.t), tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen)
+        self.renderer.draw(self.anim.motif(self.t), tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen,
+                           model=self.model())
         if self.recorder is not None:
             w, h = self.recorder.size
             self.recorder.write(self.read_screen()[:h, :w])
@@ -207,6 +244,9 @@ class _App:
         return np.frombuffer(data, np.uint8).reshape(h, w, 4)[::-1].copy()
 
     def advance(self, dt: float) -> None:
+        if self.model_progress < 1.0:
+            step = 1.0 / self.scene.timeline.fps if (self.fixed_step or self.recorder is not None) else dt
+            self.model_progress = min(1.0, self.model_progress + step / MODEL_TRANSITION)
         if self.paused:
             return
         tl = self.scene.timeline
@@ -256,6 +296,13 @@ class _App:
         x, y = self.glfw.get_cursor_pos(self.window)
         radius, center = self._geometry()
         z = screen_to_disc(x, y, center, radius)
+        model = self.model()
+        if not model.is_disc:
+            from tiler.render.models import to_disc
+
+            z = complex(to_disc(z, model))
+            if not np.isfinite(z):
+                return None
         return z if abs(z) < 0.995 else None
 
     def _on_cursor(self, window: Any, x: float, y: float) -> None:
@@ -275,9 +322,19 @@ class _App:
             self.pan = disc.renormalize(disc.compose(pan_transform(a, b), self.pan))
 
     def _on_scroll(self, window: Any, dx: float, dy: float) -> None:
+        glfw = self.glfw
+        ctrl = glfw.get_key(window, glfw.KEY_LEFT_CONTROL) == glfw.PRESS or glfw.get_key(window, glfw.KEY_RIGHT_CONTROL) == glfw.PRESS
+        if ctrl:
+            self.zoom_by(dy)
+            return
         self.paused = True
         self.clock += dy * 2.0 / self.scene.timeline.fps
         self.update_title(self._last_ms, force=True)
+
+    def zoom_by(self, clicks: float) -> None:
+        """Zoom the screen window of an unbounded model (1.25× per scroll click); others ignore it."""
+        if self.model().unbounded:
+            self.zoom = float(np.clip(self.zoom * 1.25 ** clicks, 1e-3, 1e3))
 
     def _on_key(self, window: Any, key: int, scancode: int, action: int, mods: int) -> None:
         glfw = self.glfw
@@ -313,6 +370,8 @@ class _App:
                 self._start_recording()
             else:
                 self._stop_recording()
+        elif key == glfw.KEY_M and action == glfw.PRESS:
+            self.cycle_model(-1 if mods & glfw.MOD_SHIFT else 1)
         elif key == glfw.KEY_W and action == glfw.PRESS:
             self.say(f"tiler: wrote {self.write_scene(Path(f'tiler-scene-{_stamp()}.toml'))}")
         self.update_title(self._last_ms, force=True)
@@ -344,7 +403,12 @@ class _App:
         """The scene as shown now: the current view becomes the only keyframe, t the still's t."""
         center, angle = view_parameters(self.view().matrix)
         view = ViewPath((Keyframe(0.0, center, angle),))
-        return replace(self.scene, t=round(self.t, 6), view=view)
+        scene = replace(self.scene, t=round(self.t, 6), view=view)
+        if self.model_name is not None or self.zoom != 1.0:
+            m = self.model()
+            m = m.to if (m.to is not None and m.mix >= 0.5) else m
+            scene = replace(scene, model=m.name, zoom=m.zoom, pan=(m.pan.real, m.pan.imag))
+        return scene
 
     def write_scene(self, path: Path) -> Path:
         return save_scene(self.current_scene(), path)

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = ["MODEL_NAMES", "ALIASES", "Model", "as_model", "model_plane", "screen", "jacobian",
-           "width_scale", "front", "hyperboloid_points", "boundary_runs", "region_polygon", "image_extent", "cycle"]
+           "width_scale", "front", "hyperboloid_points", "to_disc", "boundary_runs", "region_polygon", "image_extent", "cycle"]
 
 #: The models, in the order the window's ``m`` key cycles them.
 MODEL_NAMES: tuple[str, ...] = ("disc", "half-plane", "klein", "band", "hyperboloid", "hemisphere", "gans", "azimuthal")
@@ -379,3 +379,73 @@ def uniforms(model: Model) -> dict[str, Any]:
         out[f"u_camera_{slot}"] = extra
         out[f"u_fit_{slot}"] = (scale, centre.real, centre.imag, 0.0)
     return out
+
+
+def _plane_to_disc(m: NDArray[np.complex128], model: Model) -> NDArray[np.complex128]:
+    """Inverse of :func:`model_plane` for a plain model (points off the model's image: NaN)."""
+    m = np.asarray(m, dtype=np.complex128)
+    name = model.name
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if name == "disc":
+            w = m.copy()
+        elif name == "klein":
+            w = m / (1 + np.sqrt(1 - np.abs(m) ** 2))
+        elif name == "half-plane":
+            z = 2 * (m + 1j)
+            w = np.where(z.imag > 0, (z - 1j) / (z + 1j), np.nan)
+        elif name == "band":
+            w = np.where(np.abs(m.imag) < 1, np.tanh(np.pi * m / 4), np.nan)
+        elif name == "gans":
+            g = 2 * m
+            w = g / (1 + np.sqrt(1 + np.abs(g) ** 2))
+        elif name == "azimuthal":
+            t = np.abs(m)
+            w = np.where(t > 0, np.tanh(t) * m / np.maximum(t, 1e-300), 0j)
+        elif name == "hemisphere":
+            ct, st = math.cos(model.tilt), math.sin(model.tilt)
+            x, y = m.real, m.imag + 0.5 * (1 - ct)
+            u = np.sqrt(1 - x * x - y * y)  # depth towards the viewer: the visible side
+            sy, sz = y * ct - u * st, y * st + u * ct
+            k = x + 1j * sy
+            w = np.where(sz >= 0, k / (1 + np.sqrt(1 - np.abs(k) ** 2)), np.nan)
+        elif name == "hyperboloid":
+            pos, right, up, fwd, scale, centre = _camera(model.tilt, model.distance)
+            img = m / scale + centre
+            d = right[:, None] * img.real.ravel() + up[:, None] * img.imag.ravel() + fwd[:, None]
+            # |pos + λ d|² (Minkowski) = −1: a λ² + 2 b λ + c = 0, the nearer root in front
+            mink = np.array([1.0, 1.0, -1.0])
+            a = (mink[:, None] * d * d).sum(0)
+            b = (mink[:, None] * d * pos[:, None]).sum(0)
+            c = float((mink * pos * pos).sum()) + 1.0
+            disc = b * b - a * c
+            lam = np.where(np.abs(a) > 1e-12, (-b - np.sqrt(disc)) / a, -c / (2 * b))
+            lam = np.where(lam > 0, lam, (-b + np.sqrt(disc)) / a)
+            p = pos[:, None] + lam * d
+            w = ((p[0] + 1j * p[1]) / (1 + p[2])).reshape(m.shape)
+            w = np.where(p[2].reshape(m.shape) > 0, w, np.nan)
+        else:
+            raise AssertionError(name)
+    return w
+
+
+def to_disc(s: NDArray[np.complex128] | complex, model: Model | str | None) -> NDArray[np.complex128]:
+    """Screen points (disc radii about the image centre, y up) back to disc points: the inverse of
+    :func:`screen`, NaN off the model's image (Newton steps on a transition's blended map)."""
+    model = as_model(model)
+    s = np.asarray(s, dtype=np.complex128)
+    ends = model.ends()
+    first, _ = max(ends, key=lambda e: e[1])
+    w = _plane_to_disc(s / first.zoom + first.pan, first)
+    if len(ends) == 1:
+        return w
+    w = np.where(np.isfinite(w), w, 0j)
+    for _ in range(30):
+        f = screen(w, model) - s
+        dx, dy = jacobian(w, model)
+        det = dx.real * dy.imag - dx.imag * dy.real
+        step_x = (f.real * dy.imag - f.imag * dy.real) / det
+        step_y = (dx.real * f.imag - dx.imag * f.real) / det
+        w = w - (step_x + 1j * step_y)
+        big = np.abs(w) >= 1
+        w = np.where(big, w / np.abs(w) * 0.999, w)
+    return np.where(np.abs(screen(w, model) - s) < 1e-6, w, np.nan)
