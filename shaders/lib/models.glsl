@@ -55,11 +55,12 @@ vec2 model_screen(vec2 w) {
 }
 
 // How much wider than in the plain disc a line of constant hyperbolic width through w along the
-// disc direction t (unit) is drawn: |det J| / |J t|, J the screen map's Jacobian (differences).
-float model_width_scale(vec2 w, vec2 t) {
+// disc direction t (unit) is drawn: |det J| / |J t|, J the screen map's Jacobian (forward
+// differences from s = model_screen(w); their relative error ~1e-3 is invisible in a width).
+float model_width_scale(vec2 w, vec2 s, vec2 t) {
     float h = 1e-3 * max(1.0 - length(w), 1e-4);
-    vec2 dx = (model_screen(w + vec2(h, 0.0)) - model_screen(w - vec2(h, 0.0))) / (2.0 * h);
-    vec2 dy = (model_screen(w + vec2(0.0, h)) - model_screen(w - vec2(0.0, h))) / (2.0 * h);
+    vec2 dx = (model_screen(w + vec2(h, 0.0)) - s) / h;
+    vec2 dy = (model_screen(w + vec2(0.0, h)) - s) / h;
     float det = abs(dx.x * dy.y - dx.y * dy.x);
     return det / max(length(dx * t.x + dy * t.y), 1e-12);
 }

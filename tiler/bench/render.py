@@ -11,7 +11,8 @@ like-for-like picture of the edges-only style) and ``plot_tiling`` (straight edg
 for the hypertiling layer count whose polygon count is nearest ours.
 Targets (2-core llvmpipe, MSAA off, 1024²): outlines >= 30 fps, default >= 20 fps, >= 100× faster
 than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the figure asked of a
-GPU machine (target >= 300 fps there, read-back included).
+GPU machine (target >= 300 fps there, read-back included). ``models`` adds the default style in
+each projection model beside the disc, in the same run (target: every model >= half the disc's fps).
 """
 
 from __future__ import annotations
@@ -73,7 +74,7 @@ def _hypertiling_times(p: int, q: int, n_tiles: int, size: tuple[int, int]) -> d
     return out
 
 
-def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE) -> dict:
+def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE, models: tuple[str, ...] = ()) -> dict:
     if frames < 1:
         raise ValueError(f"frames must be >= 1, got {frames}")
     import numpy as np
@@ -109,6 +110,12 @@ def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZ
             counter = iter(range(10**9))
             row["new_motif_fps"], row["new_motif_best_fps"] = _median_fps(lambda: renderer.frame(variants[next(counter) % 2], tiles), frames)
             row["samples"] = renderer.samples(styles["msaa4"])
+            if models:
+                row["models"] = {}
+                for name in dict.fromkeys(("disc", *models)):
+                    fps, best = _median_fps(lambda: renderer.frame(motif, tiles, style=styles["default"], model=name), frames)
+                    row["models"][name] = {"fps": fps, "best_fps": best, "drawn": renderer.stats.drawn,
+                                           "segments": renderer.stats.segments}
             if baseline:
                 row.update(_hypertiling_times(p, q, len(tiles), size))
                 if "plot_geodesic_s" in row:
@@ -157,6 +164,16 @@ def _print_table(res: dict) -> None:
             print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {r['ht_layers']:>6} {r['ht_polygons']:>8} {r['plot_geodesic_s']:>12.2f} s {r['plot_tiling_s']:>10.3f} s "
                   f"{r['vs_geodesic']:>10.0f}x {r['vs_geodesic_edges']:>12.0f}x {r['vs_tiling']:>8.1f}x")
         print("  (x = how many of our default-style frames fit in one hypertiling plot; geod/edges: our edges-only style)")
+    with_models = [r for r in res["rows"] if "models" in r]
+    if with_models:
+        print("projection models, default style, fps median (best), tiles drawn, and the fraction of the disc's fps:")
+        for r in with_models:
+            disc = r["models"]["disc"]["fps"]
+            for name, m in r["models"].items():
+                print(f"{'{%d,%d}' % (r['p'], r['q']):>6} {name:>12} {m['fps']:>8.1f} ({m['best_fps']:.0f}) {m['drawn']:>6} tiles "
+                      f"{m['segments']:>8} segments {m['fps'] / disc:>6.2f}x")
+        worst = min(m["fps"] / r["models"]["disc"]["fps"] for r in with_models for m in r["models"].values())
+        print(f"target: every model >= 0.5x the disc: {'met' if worst >= 0.5 else 'NOT met'} (worst {worst:.2f}x)")
     t = res["targets"]
     rows = res["rows"]
     ok = lambda cond: "met" if cond else "NOT met"  # noqa: E731

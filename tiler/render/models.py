@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -188,6 +189,7 @@ def cycle(model: Model | str, step: int = 1) -> Model:
 # ----------------------------------------------------------------------------------- the maps
 
 
+@lru_cache(maxsize=64)
 def _camera(tilt: float, distance: float) -> tuple[NDArray, NDArray, NDArray, NDArray, float, complex]:
     """Hyperboloid camera: position, right, up and forward axes, and the fit (scale, centre) that
     puts the horizon's bounding box at [−1, 1] (for tilt 0: the unit circle, scale 1)."""

@@ -420,26 +420,34 @@ class Renderer:
         return max(self.size) / radius + 1.0
 
     def _draw_region(self, model: projection.Model, radius: float, center, flip: bool, style: Style, fb) -> None:
-        """The background, then the model's image of the disc in the disc's colour (a fan about the
-        image of the centre; the whole screen for models whose boundary lies at infinity)."""
+        """The disc's colour, then the background outside the model's image of the disc (nothing
+        for models whose boundary lies at infinity)."""
         ctx = self.ctx
-        poly = projection.region_polygon(model, self._reach(radius))
-        if poly is None:
-            fb.clear(*style.disc_color)
-            return
-        fb.clear(*style.background)
+        fb.clear(*style.disc_color)
         key = (model, self.size, radius, center, flip)
         if key != self._region_key:
-            pts = np.concatenate([projection.screen(np.zeros(1), model), poly, poly[:1]])
-            sy = -1.0 if flip else 1.0
-            data = np.column_stack([center[0] + radius * pts.real, center[1] + sy * radius * pts.imag])
-            write(self._region_vbo, data.astype(np.float32))
+            reach = self._reach(radius)
+            poly = projection.region_polygon(model, reach)
+            self._region_count = 0
+            if poly is not None:
+                # a strip from the image's outline out along rays from the image of the centre
+                # (every image is star-shaped about it) to beyond the screen: only the outside is drawn
+                c = complex(projection.screen(np.zeros(1), model)[0])
+                poly = np.append(poly, poly[0])
+                d = poly - c
+                outer = c + d / np.maximum(np.abs(d), 1e-12) * (3.0 * reach)
+                strip = np.empty(2 * len(poly), dtype=np.complex128)
+                strip[0::2], strip[1::2] = poly, outer
+                sy = -1.0 if flip else 1.0
+                data = np.column_stack([center[0] + radius * strip.real, center[1] + sy * radius * strip.imag])
+                write(self._region_vbo, data.astype(np.float32))
+                self._region_count = len(data)
             self._region_key = key
-            self._region_count = len(data)
-        self._uniforms(self._progs["disc"], u_radius=1e9)  # every pixel of the fan is "inside"
-        ctx.disable(ctx.BLEND)
-        self._region_vao.render(mode=ctx.TRIANGLE_FAN, vertices=self._region_count)
-        ctx.enable(ctx.BLEND)
+        if self._region_count:
+            self._uniforms(self._progs["disc"], u_radius=-1e9)  # every pixel of the strip is "outside"
+            ctx.disable(ctx.BLEND)
+            self._region_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._region_count)
+            ctx.enable(ctx.BLEND)
 
     def _draw_bounds(self, model: projection.Model, radius: float, style: Style, common: dict) -> int:
         """The image of the boundary (circle, line, two lines, horizon), constant width, clipped."""

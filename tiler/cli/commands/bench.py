@@ -31,11 +31,17 @@ def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], d
     parser.add_argument("--frames", type=int, default=30, metavar="N", help="frames timed per row; the median is reported (default: 30)")
     parser.add_argument("--no-baseline", action="store_true", help="skip hypertiling's matplotlib plots (they take ~10-30 s)")
     add_size_option(parser)
+    from tiler.render.models import MODEL_NAMES
+
+    parser.add_argument("--model", nargs="+", metavar="NAME", choices=(*MODEL_NAMES, "all"),
+                        help=f"also time the default style in these projection models beside the disc ({', '.join(MODEL_NAMES)}, or all)")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         out: dict[str, Any] = {"frames": args.frames, "baseline": not args.no_baseline}
         if args.size:
             out["size"] = tuple(args.size)
+        if args.model:
+            out["models"] = MODEL_NAMES if "all" in args.model else tuple(args.model)
         return out
 
     return kwargs
