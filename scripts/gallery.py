@@ -39,6 +39,17 @@ STILLS = {
     ),
 }
 
+#: One still per projection model (tiler.render.models), the same scene in each, at 320x320.
+MODELS = {
+    f"gallery-model-{name}.png": (
+        {"source": "bat", "target": "butterfly", "p": 7, "q": 3, "t": 0.5, "model": name, "style": {"edges": True},
+         **window},
+        f"the {name} model",
+    )
+    for name, window in (("disc", {}), ("half-plane", {"zoom": 0.5, "pan": [0.0, 1.0]}), ("klein", {}), ("band", {}),
+                         ("hyperboloid", {}), ("hemisphere", {}), ("gans", {"zoom": 0.35}), ("azimuthal", {"zoom": 0.5}))
+}
+
 #: The GIF: one ping-pong loop, small enough for a README.
 GIF = (
     "gallery-loop.gif",
@@ -52,12 +63,19 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--out-dir", default=str(ROOT / "docs"), help="where to write (default: docs/)")
     parser.add_argument("--size", default="640x640", help="size of the stills (default: 640x640)")
+    parser.add_argument("--models", action="store_true", help="only the projection models' pictures")
     args = parser.parse_args(argv)
 
     import tiler
 
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    for name, (data, caption) in MODELS.items():
+        start = time.perf_counter()
+        tiler.render_still(tiler.Scene.from_dict({**data, "size": "320x320"}), out / name)
+        print(f"wrote {out / name}  ({caption}; {time.perf_counter() - start:.1f} s)")
+    if args.models:
+        return 0
     for name, (data, caption) in STILLS.items():
         start = time.perf_counter()
         scene = tiler.Scene.from_dict({**data, "size": args.size})

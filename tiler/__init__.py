@@ -38,6 +38,8 @@ _LAZY = {
     "Style": "tiler.render.style",
     "create_context": "tiler.render.context",
     "write_svg": "tiler.render.svg",
+    "Model": "tiler.render.models",
+    "MODEL_NAMES": "tiler.render.models",
     # the animation
     "Scene": "tiler.animate.scene",
     "load_scene": "tiler.animate.scene",
