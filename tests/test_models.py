@@ -312,3 +312,44 @@ def test_window_m_keys_cycle_models_with_a_transition(tmp_path):
     assert out["zoom"] == pytest.approx(1.25 ** 2)
     assert out["after_M"] == "disc"
     assert out["disc_zoom"] == 1.0
+
+
+@pytest.mark.parametrize("name", MODEL_NAMES)
+def test_to_disc_inverts_the_screen_map(name):
+    rng = np.random.default_rng(3)
+    w = rng.uniform(0, 0.97, 300) * np.exp(2j * np.pi * rng.uniform(size=300))
+    m = Model(name, zoom=0.7, pan=0.1 + 0.05j)
+    back = models.to_disc(models.screen(w, m), m)
+    seen = models.front(w, m)
+    assert np.allclose(back[seen], w[seen], atol=1e-9)
+    # a transition: Newton steps find a disc point drawn under the pointer (the hemisphere's
+    # fold may make it another one than w)
+    m = Model(name).blend("band", 0.3)
+    s = models.screen(w, m)
+    back = models.to_disc(s, m)
+    assert np.mean(np.isfinite(back)) > 0.95
+    ok = np.isfinite(back)
+    assert np.allclose(models.screen(back[ok], m), s[ok], atol=1e-6)
+
+
+def test_scene_with_model_keyframes_round_trips(tmp_path):
+    from tiler.animate.scene import Scene, load_scene, save_scene
+
+    scene = Scene.from_dict({"model": [{"at": 0.0, "name": "disc"}, {"at": 0.5, "name": "band", "span": 0.25}],
+                             "zoom": 0.8, "pan": [0.0, 0.2]})
+    again = load_scene(save_scene(scene, tmp_path / "s.toml"))
+    assert again.model_path == scene.model_path
+    assert again.model_path.at(0.6).to.name == "band"
+
+
+def test_cli_model_flags(tmp_path, capsys):
+    from tiler.cli import main
+
+    out = tmp_path / "k.svg"
+    assert main(["still", "--model", "klein", "--size", "96x96", "--n", "64", "--out", str(out)]) == 0
+    assert out.read_text().count("<path") > 10
+    with pytest.raises(SystemExit) as exc:
+        main(["still", "--model", "mercator", "--out", str(tmp_path / "x.png")])
+    assert exc.value.code == 2
+    assert "unknown model 'mercator'" in capsys.readouterr().err
+    assert not (tmp_path / "x.png").exists()

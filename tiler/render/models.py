@@ -436,18 +436,22 @@ def to_disc(s: NDArray[np.complex128] | complex, model: Model | str | None) -> N
     model = as_model(model)
     s = np.asarray(s, dtype=np.complex128)
     ends = model.ends()
-    first, _ = max(ends, key=lambda e: e[1])
-    w = _plane_to_disc(s / first.zoom + first.pan, first)
     if len(ends) == 1:
-        return w
-    w = np.where(np.isfinite(w), w, 0j)
-    for _ in range(30):
-        f = screen(w, model) - s
-        dx, dy = jacobian(w, model)
-        det = dx.real * dy.imag - dx.imag * dy.real
-        step_x = (f.real * dy.imag - f.imag * dy.real) / det
-        step_y = (dx.real * f.imag - dx.imag * f.real) / det
-        w = w - (step_x + 1j * step_y)
-        big = np.abs(w) >= 1
-        w = np.where(big, w / np.abs(w) * 0.999, w)
+        m = ends[0][0]
+        return _plane_to_disc(s / m.zoom + m.pan, m)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        # start from whichever end's inverse lands nearer
+        guesses = [np.where(np.isfinite(g), g, 0j) for g in (_plane_to_disc(s / m.zoom + m.pan, m) for m, _ in ends)]
+        miss = [np.abs(screen(g, model) - s) for g in guesses]
+        w = np.where(miss[0] <= miss[1], guesses[0], guesses[1])
+        for _ in range(100):
+            f = screen(w, model) - s
+            dx, dy = jacobian(w, model)
+            det = dx.real * dy.imag - dx.imag * dy.real
+            step = ((f.real * dy.imag - f.imag * dy.real) + 1j * (dx.real * f.imag - dx.imag * f.real)) / det
+            step = np.where(np.isfinite(step), step, 0j)
+            # damped: never more than half the way to the rim
+            limit = 0.5 * (1 - np.abs(w))
+            size = np.abs(step)
+            w = w - np.where(size > limit, step * limit / np.maximum(size, 1e-300), step)
     return np.where(np.abs(screen(w, model) - s) < 1e-6, w, np.nan)
