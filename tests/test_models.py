@@ -257,7 +257,7 @@ def test_svg_draws_the_models_picture(tiles73, name):
     plain = svg_frame(motif, tiles73, size=(SIZE, SIZE), style=Style(edges=True))
     assert svg != plain
     # every outline's first point is the model's image of that tile's first motif point
-    fills = re.search(r'<g id="fills".*?</g>', svg, re.S).group(0)
+    fills = re.search(r'<g id="fills".*?</g>', svg, re.DOTALL).group(0)
     first = [complex(float(x), float(y)) for x, y in re.findall(r'<path d="M([-\d.]+) ([-\d.]+)', fills)]
     pix = np.array(first)
     z = ((pix.real - SIZE / 2) - 1j * (pix.imag - SIZE / 2)) / R  # back to screen units, y up
@@ -304,7 +304,7 @@ def test_window_m_keys_cycle_models_with_a_transition(tmp_path):
     import sys
 
     proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 640x480x24", sys.executable, "-c", MODEL_DRIVER],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=120)
+                          cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False)
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     assert out["mid"][0] == "disc" and out["mid"][1] == "half-plane" and 0 < out["mid"][2] < 1

@@ -28,7 +28,7 @@ from typing import Any
 
 from tiler.render.models import MODEL_NAMES, Model, as_model
 
-__all__ = ["ModelKey", "ModelPath", "DEFAULT_SPAN", "transition"]
+__all__ = ["DEFAULT_SPAN", "ModelKey", "ModelPath", "transition"]
 
 #: Default duration of a transition, as a fraction of the loop.
 DEFAULT_SPAN = 0.1
@@ -87,7 +87,7 @@ class ModelPath:
         object.__setattr__(self, "pan", complex(self.pan))
 
     @classmethod
-    def single(cls, name: str, zoom: float = 1.0, pan: complex = 0j) -> "ModelPath":
+    def single(cls, name: str, zoom: float = 1.0, pan: complex = 0j) -> ModelPath:
         return cls((ModelKey(0.0, name),), zoom=zoom, pan=pan)
 
     def _model(self, name: str) -> Model:

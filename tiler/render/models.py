@@ -39,8 +39,23 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["MODEL_NAMES", "ALIASES", "Model", "as_model", "model_plane", "screen", "jacobian",
-           "width_scale", "front", "hyperboloid_points", "to_disc", "boundary_runs", "region_polygon", "image_extent", "cycle"]
+__all__ = [
+    "ALIASES",
+    "MODEL_NAMES",
+    "Model",
+    "as_model",
+    "boundary_runs",
+    "cycle",
+    "front",
+    "hyperboloid_points",
+    "image_extent",
+    "jacobian",
+    "model_plane",
+    "region_polygon",
+    "screen",
+    "to_disc",
+    "width_scale",
+]
 
 #: The models, in the order the window's ``m`` key cycles them.
 MODEL_NAMES: tuple[str, ...] = ("disc", "half-plane", "klein", "band", "hyperboloid", "hemisphere", "gans", "azimuthal")
@@ -98,7 +113,7 @@ class Model:
     pan: complex = 0j
     tilt: float | None = None
     distance: float = _DEFAULT_DISTANCE
-    to: "Model | None" = None
+    to: Model | None = None
     mix: float = 0.0
 
     def __post_init__(self) -> None:
@@ -145,12 +160,12 @@ class Model:
         """Whether the model's image leaves every bounded window (so zoom and pan matter)."""
         return self.name in ("half-plane", "band", "gans", "azimuthal")
 
-    def blend(self, other: "Model | str", mix: float) -> "Model":
+    def blend(self, other: Model | str, mix: float) -> Model:
         """The transition from this model (its own window) towards ``other`` at ``mix``."""
         base = replace(self, to=None, mix=0.0)
         return replace(base, to=as_model(other), mix=mix)
 
-    def ends(self) -> list[tuple["Model", float]]:
+    def ends(self) -> list[tuple[Model, float]]:
         """(plain model, weight) pairs whose weighted sum of screen points is this model's."""
         if self.to is None or self.mix == 0.0:
             return [(replace(self, to=None, mix=0.0), 1.0)]
@@ -158,7 +173,7 @@ class Model:
             return [(self.to, 1.0)]
         return [(replace(self, to=None, mix=0.0), 1.0 - self.mix), (self.to, self.mix)]
 
-    def with_window(self, zoom: float | None = None, pan: complex | None = None) -> "Model":
+    def with_window(self, zoom: float | None = None, pan: complex | None = None) -> Model:
         """A copy with another screen window (a transition keeps its target's own window)."""
         return replace(self, zoom=self.zoom if zoom is None else zoom, pan=self.pan if pan is None else pan)
 
@@ -371,7 +386,7 @@ def uniforms(model: Model) -> dict[str, Any]:
     ends = model.ends()
     out: dict[str, Any] = {"u_model_mix": 0.0 if len(ends) == 1 else float(ends[1][1])}
     for slot, (m, _) in zip(("a", "b"), ends + ends[:1] * (2 - len(ends))):
-        pos, right, up, fwd, scale, centre = _camera(m.tilt, m.distance)
+        pos, _right, _up, _fwd, scale, centre = _camera(m.tilt, m.distance)
         if m.name == "hemisphere":
             extra = (math.cos(m.tilt), math.sin(m.tilt), 0.5 * (1 - math.cos(m.tilt)), 0.0)
         else:
