@@ -53,7 +53,10 @@ def test_names_and_aliases():
     with pytest.raises(ValueError, match="zoom"):
         Model("band", zoom=0)
     with pytest.raises(ValueError, match="tilt"):
-        Model("hyperboloid", tilt=1.2)
+        Model("hemisphere", tilt=2.0)
+    with pytest.raises(ValueError, match="light cone"):
+        Model("hyperboloid", tilt=0.6)  # at distance 2 the camera leaves the origin's past cone
+    assert Model("hyperboloid", tilt=0.6, distance=4.0).tilt == 0.6
 
 
 # ------------------------------------------------------------------------- independent geometry

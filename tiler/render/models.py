@@ -97,10 +97,12 @@ class Model:
     pan : complex
         Model-plane point shown at the image centre (in disc radii).
     tilt : float, optional
-        Camera tilt in radians (hyperboloid: in [0, 0.75], keeping the camera inside the light
-        cone; hemisphere: in [0, π/2]); default 0.35 and 0.6.
+        Camera tilt in radians, in [0, π/2] (the hyperboloid's camera must also stay inside the
+        origin's past light cone, see ``distance``); default 0.35 (hyperboloid) and 0.6 (hemisphere).
     distance : float
-        Hyperboloid camera's distance from the sheet's vertex (0, 0, 1), in (0, 2]: 2 and no tilt is
+        Hyperboloid camera's distance from the sheet's vertex (0, 0, 1), with
+        ``distance · (cos tilt − sin tilt) >= 1`` (every line of sight then meets the sheet once,
+        so the picture does not fold over itself): 2 and no tilt is
         the disc, 1 the Klein model.
     to : Model, optional
         A transition: the model being blended towards.
@@ -130,13 +132,17 @@ class Model:
             raise ValueError(f"model pan must be finite, got {self.pan!r}")
         object.__setattr__(self, "pan", pan)
         tilt = _DEFAULT_TILT.get(self.name, 0.0) if self.tilt is None else float(self.tilt)
-        limit = 0.75 if self.name == "hyperboloid" else math.pi / 2
+        limit = math.pi / 2
         if not 0.0 <= tilt <= limit:
             raise ValueError(f"{self.name} tilt must be in [0, {limit:.3g}] radians, got {self.tilt!r}")
         object.__setattr__(self, "tilt", tilt)
         distance = float(self.distance)
-        if not 0.0 < distance <= 2.0:
-            raise ValueError(f"hyperboloid camera distance must be in (0, 2], got {self.distance!r}")
+        if not (distance > 0.0 and math.isfinite(distance)):
+            raise ValueError(f"hyperboloid camera distance must be a finite number > 0, got {self.distance!r}")
+        if self.name == "hyperboloid" and distance * (math.cos(tilt) - math.sin(tilt)) < 1.0 - 1e-12:
+            raise ValueError(
+                f"hyperboloid camera at distance {distance:g} with tilt {tilt:g} leaves the light cone "
+                "(the sheet would fold over itself): need distance * (cos tilt - sin tilt) >= 1")
         object.__setattr__(self, "distance", distance)
         mix = float(self.mix)
         if not 0.0 <= mix <= 1.0:
