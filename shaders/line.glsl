@@ -68,12 +68,12 @@ void main() {
         p2 = u_center + u_radius * mobius(A, B, z2) * flip;
     } else {  // a projection model (models.glsl), its local scale across the line on the width
         vec2 w0 = mobius(A, B, z0), w2 = mobius(A, B, z2);
-        vec2 s1 = model_screen(w1);
-        if (u_hyperbolic == 1) width *= model_width_scale(w1, s1, unit(w2 - w0, vec2(1.0, 0.0)));
+        vec2 s0 = model_screen(w0), s1 = model_screen(w1), s2 = model_screen(w2);
+        if (u_hyperbolic == 1) width *= model_width_scale(w1, s1, w0, w2, s0, s2);
         v_front = model_front(w1);
-        p0 = u_center + u_radius * model_screen(w0) * flip;
+        p0 = u_center + u_radius * s0 * flip;
         p1 = u_center + u_radius * s1 * flip;
-        p2 = u_center + u_radius * model_screen(w2) * flip;
+        p2 = u_center + u_radius * s2 * flip;
     }
     // sub-pixel lines: drawn 1 px wide with their coverage as alpha, gone below ~1/4 px
     v_alpha = min(width, 1.0) * smoothstep(0.25, 0.5, width);

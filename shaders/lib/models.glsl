@@ -54,10 +54,40 @@ vec2 model_screen(vec2 w) {
     return s;
 }
 
+// |det J| of model id's plane map at w (the area factor), in closed form; < 0 where there is none
+// (the hyperboloid's perspective), so the caller differentiates instead.
+float model_area(int id, vec2 w, vec4 cam) {
+    float r2 = dot(w, w);
+    if (id == 0) return 1.0;
+    if (id == 1) { vec2 d = vec2(1.0, 0.0) - w; float q = dot(d, d); return 1.0 / (q * q); }
+    if (id == 2) { float u = 1.0 + r2; return 4.0 * (1.0 - r2) / (u * u * u); }
+    if (id == 3) { vec2 d = vec2(1.0, 0.0) - cmul(w, w); return 1.6211389382774044 / dot(d, d); }
+    if (id == 5) {
+        float u = 1.0 + r2;
+        return 4.0 / (u * u) * abs(-2.0 * w.y * cam.y + (1.0 - r2) * cam.x) / u;
+    }
+    if (id == 6) { float u = 1.0 - r2; return (1.0 + r2) / (u * u * u); }
+    if (id == 7) {
+        float t = sqrt(r2);
+        float f = t > 1e-4 ? 0.5 * log((1.0 + t) / (1.0 - t)) / t : 1.0 + r2 / 3.0;
+        return f / (1.0 - r2);
+    }
+    return -1.0;
+}
+
 // How much wider than in the plain disc a line of constant hyperbolic width through w along the
-// disc direction t (unit) is drawn: |det J| / |J t|, J the screen map's Jacobian (forward
-// differences from s = model_screen(w); their relative error ~1e-3 is invisible in a width).
-float model_width_scale(vec2 w, vec2 s, vec2 t) {
+// disc direction t (unit) is drawn: |det J| / |J t|, J the screen map's Jacobian. |J t| is the
+// chord |s2 - s0| / |w2 - w0| of the neighbouring points; det J is in closed form for a plain
+// model, else from forward differences at s = model_screen(w) (relative error ~1e-3, invisible).
+float model_width_scale(vec2 w, vec2 s, vec2 w0, vec2 w2, vec2 s0, vec2 s2) {
+    vec2 dw = w2 - w0;
+    float lw = length(dw);
+    vec2 t = lw > 1e-12 ? dw / lw : vec2(1.0, 0.0);
+    float area = u_model_mix > 0.0 ? -1.0 : model_area(u_model_a, w, u_camera_a);
+    if (area >= 0.0 && lw > 1e-12) {
+        float zoom = u_window_a.z;
+        return area * zoom * zoom / max(length(s2 - s0) / lw, 1e-12);
+    }
     float h = 1e-3 * max(1.0 - length(w), 1e-4);
     vec2 dx = (model_screen(w + vec2(h, 0.0)) - s) / h;
     vec2 dy = (model_screen(w + vec2(0.0, h)) - s) / h;

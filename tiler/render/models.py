@@ -315,9 +315,11 @@ def width_scale(w: NDArray[np.complex128], model: Model | str | None, direction:
 # ------------------------------------------------------------------------ boundary and region
 
 
-def boundary_runs(model: Model | str | None, reach: float, n: int = 4096) -> list[tuple[NDArray[np.complex128], bool]]:
+def boundary_runs(model: Model | str | None, reach: float, n: int = 4096,
+                  step: float | None = None) -> list[tuple[NDArray[np.complex128], bool]]:
     """The image of the disc's boundary on the screen (disc radii) as polylines within ``|x|, |y| <=
-    reach``: (points, closed) pairs. Empty for models whose boundary lies at infinity."""
+    reach``: (points, closed) pairs, thinned to segments about ``step`` long if given. Empty for
+    models whose boundary lies at infinity."""
     model = as_model(model)
     if any(m.name in _AT_INFINITY for m, _ in model.ends()):
         return []
@@ -325,7 +327,7 @@ def boundary_runs(model: Model | str | None, reach: float, n: int = 4096) -> lis
     pts = screen(ring, model)
     inside = (np.abs(pts.real) <= reach) & (np.abs(pts.imag) <= reach) & front(ring, model)
     if inside.all():
-        return [(pts, True)]
+        return [(_thin(pts, step), True)]
     # runs of consecutive inside points, the ring's start joined to its end
     start = int(np.flatnonzero(~inside)[0])
     order = np.roll(np.arange(n), -start)
@@ -338,7 +340,18 @@ def boundary_runs(model: Model | str | None, reach: float, n: int = 4096) -> lis
             cur = []
     if cur:
         runs.append(cur)
-    return [(pts[np.array(r)], False) for r in runs if len(r) >= 2]
+    return [(_thin(pts[np.array(r)], step), False) for r in runs if len(r) >= 2]
+
+
+def _thin(pts: NDArray[np.complex128], step: float | None) -> NDArray[np.complex128]:
+    """The first point of each stretch ``step`` long along the polyline, and its last point."""
+    if step is None or len(pts) < 3:
+        return pts
+    cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(pts)))])
+    bucket = np.floor(cum / step)
+    keep = np.flatnonzero(np.diff(bucket, prepend=-1.0) > 0)
+    keep = np.union1d(keep, [len(pts) - 1])
+    return pts[keep] if len(keep) >= 3 else pts[[0, len(pts) // 2, len(pts) - 1]]
 
 
 def region_polygon(model: Model | str | None, reach: float, n: int = 2048) -> NDArray[np.complex128] | None:

@@ -453,7 +453,8 @@ class Renderer:
         """The image of the boundary (circle, line, two lines, horizon), constant width, clipped."""
         key = (model, self.size, radius)
         if key != self._bounds_key:
-            runs = projection.boundary_runs(model, self._reach(radius))
+            # segments about 4 px long, as the disc's rim
+            runs = projection.boundary_runs(model, self._reach(radius), step=4.0 / radius)
             for layer, closed in zip(self._bounds, (True, False)):
                 curves = [pts for pts, c in runs if c == closed]
                 layer.counts = [(0, 0)] * max(layer.n_levels, 1)

@@ -150,7 +150,7 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         out.extend(_stroke_group("outlines", style.line_color, style.line_width, paths))
     if style.boundary and style.boundary_width > 0 and not model.is_disc:
         reach = max(w, h) / radius + 1.0
-        for pts, closed in projection.boundary_runs(model, reach):
+        for pts, closed in projection.boundary_runs(model, reach, step=1.0 / radius):
             d = _path_data(pts, radius, center, [0, len(pts)], closed)
             out.append(f'<path d="{d}" fill="none" {_paint("stroke", style.boundary_color)} '
                        f'stroke-width="{style.boundary_width:.3g}"/>')
