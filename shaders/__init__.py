@@ -5,7 +5,7 @@ Load them with :func:`source`, which reads through :mod:`importlib.resources` (s
 regular and an editable install find them) and caches the text. Code shared by several
 programs lives in ``shaders/lib/`` and is pulled in by a line ``#include "NAME.glsl"``, which
 :func:`stage_sources` expands between ``#line`` directives, so a driver's error messages keep
-pointing at the right line of the right file (source string 0 is the program, 1 the include).
+pointing at the right line of the right file (source string 0 is the program, k its k-th include).
 """
 
 from __future__ import annotations
@@ -56,12 +56,14 @@ def _expand(text: str) -> str:
     """Replace each ``#include "NAME"`` line of ``text`` (a program after its first line) by
     ``shaders/lib/NAME``, with ``#line`` directives that keep the line numbers right."""
     out = []
+    string = 0  # the k-th include is source string k (the program is 0)
     for number, line in enumerate(text.split("\n"), start=2):  # text starts at line 2, after #version
         match = _INCLUDE.match(line)
         if match is None:
             out.append(line)
             continue
-        out += ["#line 1 1", library(match.group(1)).rstrip("\n"), f"#line {number + 1} 0"]
+        string += 1
+        out += [f"#line 1 {string}", library(match.group(1)).rstrip("\n"), f"#line {number + 1} 0"]
     return "\n".join(out)
 
 

@@ -116,8 +116,8 @@ def test_includes_keep_driver_line_numbers() -> None:
         files = {0: (REPO / "shaders" / f"{name}.glsl").read_text(encoding="utf-8").split("\n")}
         text = files[0]
         included = [line.split('"')[1] for line in text if line.strip().startswith("#include")]
-        for inc in included:
-            files[1] = (REPO / "shaders" / "lib" / inc).read_text(encoding="utf-8").split("\n")
+        for k, inc in enumerate(included, start=1):  # the k-th include is source string k
+            files[k] = (REPO / "shaders" / "lib" / inc).read_text(encoding="utf-8").split("\n")
         for stage, src in shaders.stage_sources(name).items():
             string, number = 0, 1
             assert "#include" not in src
