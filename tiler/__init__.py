@@ -41,6 +41,8 @@ _LAZY = {
     "create_context": "tiler.render.context",
     "write_svg": "tiler.render.svg",
     "write_pdf": "tiler.render.pdf",
+    "Model": "tiler.render.models",
+    "MODEL_NAMES": "tiler.render.models",
     # the animation
     "Scene": "tiler.animate.scene",
     "load_scene": "tiler.animate.scene",

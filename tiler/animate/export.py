@@ -117,7 +117,7 @@ def render_video(
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)
-                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view.matrix, style=anim.style)
+                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view.matrix, style=anim.style, model=anim.model(seconds[k]))
                 video.write(frame)
                 bar.update(1)
         elapsed = time.perf_counter() - start
@@ -171,11 +171,12 @@ def render_still(
     if renderer is None:
         from tiler.render.tiled import render_large
 
-        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=supersample)
+        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=supersample,
+                             model=anim.model(0.0))
     else:
         if supersample != 1:
             raise ValueError("supersample needs the tiled renderer: leave renderer out")
-        image = renderer.frame(motif, tiles, view=view.matrix, style=style)
+        image = renderer.frame(motif, tiles, view=view.matrix, style=style, model=anim.model(0.0))
     return save_png(image, path)
 
 

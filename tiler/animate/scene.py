@@ -28,6 +28,10 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     center = [0.0, 0.0]       # the disc point shown at the image centre
     angle = 0.0               # rotation, radians
 
+    model = "disc"            # projection model, or [[model]] keyframes (tiler.animate.projection)
+    zoom = 1.0                # the model's screen window: scale and the point at the centre
+    pan = [0.0, 0.0]
+
 Version 2 (``version = 2`` at the top; files without a version are version 1 and load as
 before) adds sequences, blending to infinity and unequal networks
 (:mod:`tiler.animate.sequence`)::
@@ -64,11 +68,14 @@ from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
 from tiler.animate.camera import Keyframe, ViewPath
 from tiler.animate.clock import Timeline
+from tiler.animate.projection import ModelPath, model_path_from
 
 __all__ = ["Scene", "load_scene", "save_scene", "TOP_LEVEL_KEYS", "TIMELINE_FLAGS"]
 
 #: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
 TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t", "tiling", "motif_on")
+#: The projection model's keys (a name or [[model]] keyframes, and the screen window).
+MODEL_KEYS = ("model", "zoom", "pan")
 _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
 _VIEW_KEYS = ("at", "center", "angle")
 #: argparse destination -> timeline field, for the timeline flags.
@@ -109,6 +116,9 @@ class Scene:
     #: the kind of face carrying the motif ("" = its first kind)
     tiling: str = ""
     motif_on: str = ""
+    model: Any = "disc"
+    zoom: float = 1.0
+    pan: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
         _validate_top(self, where="")
@@ -125,6 +135,7 @@ class Scene:
             raise ValueError(f"{where}: version must be one of {', '.join(map(str, VERSIONS))}, got {version!r}")
         known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view", "version"}
         known |= {k for k, v in KEY_VERSIONS.items() if v <= version}
+        known |= set(MODEL_KEYS)
         for key in data:
             if key not in known:
                 if KEY_VERSIONS.get(key, 0) > version:
@@ -134,7 +145,7 @@ class Scene:
                     )
                 raise ValueError(f"{where}: unknown key {key!r}{_suggest(key, known)}")
         kwargs: dict[str, Any] = {}
-        for key in TOP_LEVEL_KEYS:
+        for key in TOP_LEVEL_KEYS + MODEL_KEYS:
             if key in data:
                 kwargs[key] = data[key]
         if "size" in kwargs:
@@ -169,7 +180,7 @@ class Scene:
 
         Keys that are neither (e.g. argparse's ``func``) are ignored.
         """
-        top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS}
+        top = {k: v for k, v in options.items() if k in TOP_LEVEL_KEYS + MODEL_KEYS}
         if "size" in top:
             top["size"] = _parse_size(top["size"], "size")
         if options.get("sequence") is not None:
@@ -205,6 +216,7 @@ class Scene:
         out["view"] = [
             {"at": k.at, "center": [k.center.real, k.center.imag], "angle": k.angle} for k in self.view.keyframes
         ]
+        out.update(self.model_path.to_toml())
         if self.version >= 2:
             from tiler.animate.sequence import motifs_to_list
 
@@ -212,6 +224,11 @@ class Scene:
             if self.motifs:
                 out["motif"] = motifs_to_list(self.motifs)
         return out
+
+    @property
+    def model_path(self) -> ModelPath:
+        """The projection model over the loop (:class:`tiler.animate.projection.ModelPath`)."""
+        return model_path_from(self.model, self.zoom, self.pan)
 
     def to_toml(self) -> str:
         import tomli_w
@@ -354,6 +371,7 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         from tiler.animate.sequence import validate_keys
 
         validate_keys(scene.motifs, scene.timeline.mode, where=f"{prefix}motif")
+    model_path_from(scene.model, scene.zoom, scene.pan, where=where or "scene")
 
 
 def _parse_size(value: Any, where: str) -> tuple[int, int]:

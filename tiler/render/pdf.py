@@ -39,10 +39,10 @@ def svg_to_pdf(svg: str) -> bytes:
 
 
 def write_pdf(path: str | os.PathLike, motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = None,
-              style: Style | None = None) -> Path:
-    """Write the frame :func:`tiler.render.svg.svg_frame` draws as a PDF, atomically (a
+              style: Style | None = None, model: Any = None) -> Path:
+    """Write the frame :func:`tiler.render.svg.svg_frame` draws (in ``model``, default the disc) as a PDF, atomically (a
     temporary file beside ``path``, renamed onto it only when complete)."""
-    data = svg_to_pdf(svg_frame(motifs, tiles, size=size, view=view, style=style))
+    data = svg_to_pdf(svg_frame(motifs, tiles, size=size, view=view, style=style, model=model))
     with atomic_path(path) as tmp:
         Path(tmp).write_bytes(data)
     return Path(path)

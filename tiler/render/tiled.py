@@ -64,6 +64,7 @@ def render_large(
     supersample: int = 1,
     window: int | None = None,
     ctx: Any = None,
+    model: Any = None,
 ) -> NDArray[np.uint8]:
     """Render a still of any size up to :data:`tiler.defaults.MAX_SIDE`, in windows, stitched.
 
@@ -80,6 +81,8 @@ def render_large(
         Side of the windows drawn (default: the GL's limit, at most :data:`WINDOW`); the result
         does not depend on it beyond float rounding.
     ctx : moderngl context, optional
+    model : projection model, optional
+        As :meth:`Renderer.frame` (default: the disc).
 
     Returns
     -------
@@ -107,7 +110,7 @@ def render_large(
         for y in range(0, big_h, th):
             for x in range(0, big_w, tw):
                 renderer.window = ((big_w, big_h), (x, y))
-                part = renderer.frame(motifs, tiles, view=view, style=drawn_style)
+                part = renderer.frame(motifs, tiles, view=view, style=drawn_style, model=model)
                 part = part[: big_h - y, : big_w - x]
                 if n > 1:
                     part = _box_average(part, n)

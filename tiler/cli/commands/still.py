@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
+from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
 
 EXAMPLES = """\
 examples:
@@ -45,6 +45,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_tiling_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
+    add_model_options(parser)
     parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg|FILE.pdf",
                         help="output image: .png (raster), .svg (vector paths, exact arcs) or .pdf (the SVG as a vector PDF page)")
     parser.add_argument("--supersample", type=int, default=1, metavar="N", help="PNG: draw at N times the size and average N x N pixels (default: 1)")
@@ -87,15 +88,16 @@ def run(args: argparse.Namespace) -> int:
     if kind == "svg":
         from tiler.render.svg import write_svg
 
-        write_svg(path, motif, tiles, size=size, view=view.matrix, style=style)
+        write_svg(path, motif, tiles, size=size, view=view.matrix, style=style, model=anim.model(0.0))
     elif kind == "pdf":
         from tiler.render.pdf import write_pdf
 
-        write_pdf(path, motif, tiles, size=size, view=view.matrix, style=style)
+        write_pdf(path, motif, tiles, size=size, view=view.matrix, style=style, model=anim.model(0.0))
     else:
         from tiler.render.tiled import render_large
 
-        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=args.supersample)
+        image = render_large(motif, tiles, size, view=view.matrix, style=style, supersample=args.supersample,
+                             model=anim.model(0.0))
         save_png(image, path)
     print(f"wrote {path} ({size[0]}x{size[1]}, {{{scene.p},{scene.q}}} {scene.symmetry}, {scene.source} -> {scene.target} at t = {scene.t:g}, {len(tiles)} tiles)")
     return 0
