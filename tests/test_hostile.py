@@ -141,7 +141,7 @@ def test_svg_lengths_do_not_call_svgelements_length(tmp_path, monkeypatch):
     from core.svg import load_svg
 
     def forbidden(self, *a, **k):
-        raise KeyboardInterrupt("svgelements length() called")
+        raise AssertionError("svgelements length() called")
 
     for cls in (se.CubicBezier, se.QuadraticBezier, se.Arc, se.Path):
         monkeypatch.setattr(cls, "length", forbidden)
