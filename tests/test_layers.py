@@ -19,7 +19,7 @@ REPO = Path(__file__).resolve().parents[1]
 #: Layers from the bottom up; each may import the ones before it.
 LAYERS = ("core", "tiler.shared", "tiler.group", "tiler.render", "tiler.animate", "tiler.bench", "tiler.cli")
 #: tiler's top-level modules below every layer (the facade and the entry point are not layers).
-SHARED = {"tiler.atomic", "tiler.defaults", "tiler.paths"}
+SHARED = {"tiler.atomic", "tiler.defaults", "tiler.paths", "tiler.collisions", "tiler.limits"}
 FACADE = {"tiler", "tiler.__main__"}
 #: Third-party modules core must never import: no GL, window, video or plotting in the maths.
 CORE_FORBIDDEN = ("moderngl", "glcontext", "glfw", "imageio", "imageio_ffmpeg", "av", "matplotlib")

@@ -84,7 +84,7 @@ def test_svg_paths_are_relative_to_the_scene_file(tmp_path):
         ("p = 4\nq = 4", r"\{4,4\} is not a hyperbolic tiling"),
         ('method = "spline"', "method must be 'angle' or 'curvature'"),
         ('size = "big"', 'size must look like "1280x720"'),
-        ("n = 3", "n must be an integer >= 8"),
+        ("n = 3", r"n must be an integer in 8\.\.65536"),
         ("[timeline]\nhold = 9.0", "timeline.hold must be >= 0 and less than half"),
         ("[timeline]\nspeed = 2", r"unknown key 'timeline.speed'"),
         ("[[view]]\ncenter = [1.5, 0.0]", r"view\[0\].center must lie inside the unit disc"),
