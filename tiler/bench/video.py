@@ -32,8 +32,27 @@ from tiler.bench.timing import time_calls
 TARGET_SECONDS = 10.0
 
 
-def _median_time(fn, repeat: int) -> float:
-    return time_calls(fn, repeat).median
+def _cpu_seconds() -> float:
+    """CPU seconds of this process and its waited-for children (the ffmpeg of the pipe)."""
+    import resource
+
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def _timed(fn, repeat: int) -> tuple[float, float]:
+    """Median wall and CPU seconds of ``repeat`` calls. On a shared, oversubscribed machine the
+    wall time mostly measures the others' load; the CPU time is the work done."""
+    walls, cpus = [], []
+    for _ in range(repeat):
+        cpu0 = _cpu_seconds()
+        walls.append(time_calls(fn, 1).median)
+        cpus.append(_cpu_seconds() - cpu0)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def _median_time(fn, repeat: int) -> tuple[float, float]:
+    return _timed(fn, repeat)
 
 
 def measure(
@@ -95,20 +114,21 @@ def measure(
         rows += [(f"encode {suffix}", _median_time(encode_only(suffix), repeat)) for suffix in formats]
         rows.append(("solve + draw", _median_time(solve_draw, repeat)))
         # Alternate the two full renders so that load drifting over the run hits both alike.
-        pipe_times, av_times = [], []
-        for _ in range(repeat):
-            pipe_times.append(time_calls(full("pipe"), 1).median)
-            av_times.append(time_calls(full("av"), 1).median)
-        rows.append(("render mp4 pipe", statistics.median(pipe_times)))
-        rows.append(("tiler render", statistics.median(av_times)))
+        timed: dict[str, list[tuple[float, float]]] = {"pipe": [], "av": []}
+        for k in range(repeat):
+            for backend in ("pipe", "av") if k % 2 == 0 else ("av", "pipe"):
+                timed[backend].append(_timed(full(backend), 1))
+        for name, backend in (("render mp4 pipe", "pipe"), ("tiler render", "av")):
+            rows.append((name, (statistics.median(t[0] for t in timed[backend]), statistics.median(t[1] for t in timed[backend]))))
         results["rows"] = [
-            {"name": name, "seconds": s, "frames_per_s": n / s} for name, s in rows
+            {"name": name, "seconds": s, "cpu_seconds": c, "frames_per_s": n / s} for name, (s, c) in rows
         ]
-        results["render_seconds"] = rows[-1][1]
-        results["pipe_render_seconds"] = rows[-2][1]
-        results["av_over_pipe"] = rows[-1][1] / rows[-2][1]
+        results["render_seconds"] = rows[-1][1][0]
+        results["pipe_render_seconds"] = rows[-2][1][0]
+        results["av_over_pipe"] = rows[-1][1][0] / rows[-2][1][0]
+        results["av_over_pipe_cpu"] = rows[-1][1][1] / rows[-2][1][1]
         results["target_seconds"] = TARGET_SECONDS
-        results["meets_target"] = rows[-1][1] <= TARGET_SECONDS
+        results["meets_target"] = rows[-1][1][0] <= TARGET_SECONDS
         results["window"] = _window_frame_time(window_frames, tmp) if window else {"measured": False, "reason": "--no-window"}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -157,14 +177,15 @@ def _print_table(results: dict) -> None:
         f"tiler bench video: {results['frames']} frames, {results['size']}, {results['fps']:g} fps "
         f"(median of {results['repeat']})"
     )
-    print(f"{'step':<18}{'seconds':>10}{'frames/s':>12}")
+    print(f"{'step':<18}{'seconds':>10}{'cpu s':>10}{'frames/s':>12}")
     for row in results["rows"]:
-        print(f"{row['name']:<18}{row['seconds']:>10.2f}{row['frames_per_s']:>12.1f}")
+        print(f"{row['name']:<18}{row['seconds']:>10.2f}{row.get('cpu_seconds', float('nan')):>10.2f}{row['frames_per_s']:>12.1f}")
     verdict = "meets" if results["meets_target"] else "MISSES"
     print(f"target: tiler render <= {TARGET_SECONDS:g} s (>= {results['frames'] / TARGET_SECONDS:g} frames/s): {verdict}")
     if "av_over_pipe" in results:
         ratio = results["av_over_pipe"]
-        print(f"PyAV render / ffmpeg pipe render: {ratio:.2f} ({'within' if ratio <= 1.1 else 'OUTSIDE'} 10 %)")
+        print(f"PyAV render / ffmpeg pipe render: {ratio:.2f} wall ({'within' if ratio <= 1.1 else 'OUTSIDE'} 10 %), "
+              f"{results['av_over_pipe_cpu']:.2f} CPU")
     win = results["window"]
     if win["measured"]:
         fw, fh = win["framebuffer_size"]
