@@ -97,3 +97,20 @@ def test_memory_refusal_names_a_size_that_fits():
     assert still_memory((w, h)) > 0.8 * available  # and is not needlessly small
     with pytest.raises(ValueError, match=f"1..{MAX_SIDE}"):
         check_still_memory((MAX_SIDE + 1, 16))
+
+
+def test_cli_still_supersample_transparent(tmp_path):
+    import subprocess
+
+    import imageio.v3 as iio
+
+    proc = subprocess.run(
+        ["tiler", "still", "--size", "96x64", "--n", "64", "--supersample", "2", "--transparent", "--out", "a.png"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=180,
+    )
+    assert proc.returncode == 0, proc.stderr
+    image = iio.imread(tmp_path / "a.png")
+    assert image.shape == (64, 96, 4)
+    assert image[0, 0, 3] == 0 and image[32, 48, 3] == 255
+    proc = subprocess.run(["tiler", "still", "--supersample", "2", "--out", "a.svg"], cwd=tmp_path, capture_output=True, text=True, timeout=180)
+    assert proc.returncode == 2 and proc.stderr.strip() == "tiler: error: --supersample and --transparent apply to .png stills"
