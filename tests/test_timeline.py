@@ -246,3 +246,27 @@ def test_cli_holds_warns_and_counts_or_stops_with_strict(flaky, tmp_path, capsys
     assert err == [err[0]] and err[0].startswith("tiler: error: the in-between motif at t = 0.3 cannot be closed")
     assert not (tmp_path / "b.gif").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_a_fold_is_told_once_naming_its_t(monkeypatch):
+    # a pair whose blend has a branch switch (core.Blender.folds) warns once, on the first frame
+    import core
+
+    class _Folding(_FlakyBlender):
+        folds = (0.4022,)
+
+    monkeypatch.setattr(core, "Blender", lambda s, t, method="angle": _Folding(s, t, method))
+    src = [np.array([0.1, 0.1j, -0.1])]
+    tgt = [np.array([0.3, 0.3j, -0.3])]
+    messages: list[str] = []
+    track = BlendTrack(src, tgt, warn=messages.append)
+    assert track.folds == [(0, 0.4022)]
+    for t in np.linspace(0, 1, 7):
+        track.at(t)
+    assert len(messages) == 1 and "jumps at t = 0.4022" in messages[0] and "--method curvature" in messages[0]
+    # a pair without folds says nothing
+    monkeypatch.setattr(core, "Blender", lambda s, t, method="angle": _FlakyBlender(s, t, method))
+    quiet: list[str] = []
+    track = BlendTrack(src, tgt, warn=quiet.append)
+    track.at(0.5)
+    assert quiet == [] and track.folds == []

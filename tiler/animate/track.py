@@ -71,10 +71,32 @@ class BlendTrack:
         self._last: list[np.ndarray] | None = None
         #: t of every frame that could not be closed (and showed the last closed motif instead).
         self.failures: list[float] = []
+        self._folds_told = False
+
+    @property
+    def folds(self) -> list[tuple[int, float]]:
+        """``(curve, t)`` of every branch switch of the motif's blends (:attr:`core.Blender.folds`).
+
+        At such a t no continuous family of smallest corrections joins the two ends, so the
+        in-between jumps there (docs/solver.md §7); everywhere else it is continuous in t.
+        """
+        return [(k, float(f)) for k, b in enumerate(self._blenders) for f in getattr(b, "folds", ())]
+
+    def _tell_folds(self) -> None:
+        # once per track, on the first frame: a jump the user sees should never be a surprise
+        self._folds_told = True
+        folds = self.folds
+        if folds:
+            where = ", ".join(f"t = {f:.4g}" + (f" (curve {k})" if len(self._blenders) > 1 else "") for k, f in folds)
+            other = "curvature" if self.method == "angle" else "angle"
+            self._warn(f"the blend jumps at {where}: no continuous family of smallest corrections joins the two "
+                       f"motifs there (a fold); try --method {other} or another --n")
 
     def at(self, t: float) -> list[np.ndarray]:
         """Vertices (complex arrays) of every curve of the motif at ``t``."""
         t = float(t)
+        if not self._folds_told:
+            self._tell_folds()
         key = round(t, 12)
         cached = self._cache.get(key)
         if cached is not None:
