@@ -576,3 +576,19 @@ def test_edge_owners_agree_near_and_far_from_the_origin():
         assert all(i[e] in tree[7 * j : 7 * j + 7] for e, j in zip(np.flatnonzero(found), tree[found]))
         if depth == 0.0:
             assert np.array_equal(neighbours(c, pred, 7, 3, method="grid"), tree)
+
+
+def test_a_renderer_draws_the_same_after_another_was_created():
+    # each renderer's standalone context is made current for its own frames: creating a second
+    # renderer (or a notebook widget) must not redirect the first one's drawing
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.renderer import Renderer
+
+    motif = [0.3 * np.exp(2j * np.pi * np.arange(64) / 64) * (1 + 0.2 * np.cos(5 * 2 * np.pi * np.arange(64) / 64))]
+    tiles = make_tiles(7, 3, min_size=1 / 64)
+    with Renderer((128, 128)) as first:
+        before = first.frame(motif, tiles)
+        with Renderer((96, 96)) as second:
+            second.frame([0.5 * c for c in motif], tiles)
+            assert np.array_equal(first.frame(motif, tiles), before)
+        assert np.array_equal(first.frame(motif, tiles), before)

@@ -28,6 +28,7 @@ SVG output use float64 throughout.
 
 from __future__ import annotations
 
+import functools
 import warnings
 from dataclasses import dataclass, field
 from typing import Any
@@ -50,6 +51,24 @@ __all__ = ["Renderer", "Style", "as_curves"]
 #: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
 _FOLD_VIEW = 2.0
 
+
+
+def _made_current(method: Any) -> Any:
+    """Run a renderer method with the renderer's own context current (and the previous one back after).
+
+    A standalone context is current only from its creation until another one is made, so a
+    renderer used after a second renderer (or a notebook widget) was created would otherwise draw
+    into that one's context. A context handed in (a window's) is the caller's to make current.
+    """
+
+    @functools.wraps(method)
+    def wrapper(self: "Renderer", *args: Any, **kwargs: Any) -> Any:
+        if not self._own_ctx:
+            return method(self, *args, **kwargs)
+        with self.ctx:
+            return method(self, *args, **kwargs)
+
+    return wrapper
 
 @dataclass
 class FrameStats:
@@ -172,6 +191,7 @@ class Renderer:
             self._fbos[key] = (drawn, plain)
         return self._fbos[key]
 
+    @_made_current
     def resize(self, size: tuple[int, int]) -> None:
         """Change the framebuffer size (offscreen buffers are rebuilt lazily)."""
         w, h = (int(v) for v in size)
@@ -224,6 +244,7 @@ class Renderer:
         return self.size if self.window is None else tuple(self.window[0])
 
     # ----------------------------------------------------------------- drawing
+    @_made_current
     def frame(self, motifs: Any, tiles: Any, view: Any = None, style: Style | None = None, *,
               model: Any = None) -> NDArray[np.uint8]:
         """Render offscreen and read back.
@@ -262,6 +283,7 @@ class Renderer:
         plain.read_into(out, components=4, alignment=1)
         return np.ascontiguousarray(out[::-1])
 
+    @_made_current
     def draw(
         self,
         motifs: Any,
@@ -515,6 +537,12 @@ class Renderer:
 
     def release(self) -> None:
         """Free the GPU objects (and the context, if the renderer made it)."""
+        self._release_objects()
+        if self._own_ctx:
+            self.ctx.release()
+
+    @_made_current
+    def _release_objects(self) -> None:
         for layer in (self._motif, self._edges, self._ring, *self._bounds):
             layer.release()
         self._region_vao.release()
@@ -524,8 +552,6 @@ class Renderer:
         self._disc_vbo.release()
         for prog in self._progs.values():
             prog.release()
-        if self._own_ctx:
-            self.ctx.release()
 
     def __enter__(self) -> "Renderer":
         return self
