@@ -99,32 +99,43 @@ def _walk_invariants(z):
         r = abs(z[k])
         h[k] = (1.0 - r) * (1.0 + r)
     zero = -1
+    big = 0.0
     for k in range(n):
         j = (k + 1) % n
-        d[k] = 2.0 * np.arcsinh(abs(z[k] - z[j]) / np.sqrt(h[k] * h[j]))
+        e = abs(z[k] - z[j])
+        if e > big:
+            big = e
+        d[k] = 2.0 * np.arcsinh(e / np.sqrt(h[k] * h[j]))
         if zero < 0 and d[k] == 0.0:
             zero = k
+    # edges scaled by a power of two to the longest one, so that the products below cannot
+    # underflow for curves of Euclidean size 1e−300 (exact: only the exponent changes)
+    scale = 1.0
+    if big > 0.0:
+        scale = 2.0 ** (-np.floor(np.log2(big)))
     for k in range(n):
         p = z[k]
         nxt = z[(k + 1) % n]
         prv = z[k - 1]
         # only directions matter: multiply by the conjugate denominators instead of dividing
-        o = (nxt - p) * np.conj(h[k] + np.conj(p) * (p - nxt))
-        i = (p - prv) * np.conj(h[k] + np.conj(p) * (p - prv))
-        # unit length, so that the products below cannot underflow for curves of size 1e−300
-        ao = abs(o)
-        ai = abs(i)
-        outs[k] = o / ao if ao > 0.0 else o
-        incs[k] = i / ai if ai > 0.0 else i
+        outs[k] = ((nxt - p) * scale) * np.conj(h[k] + np.conj(p) * (p - nxt))
+        incs[k] = ((p - prv) * scale) * np.conj(h[k] + np.conj(p) * (p - prv))
         v = outs[k] * np.conj(incs[k])
         delta[k] = np.arctan2(v.imag, v.real)
     _resolve_hairpins(delta)
     # Euclidean turning of the circular arc z_k → z_{k+1} (|β_k| < π): with the exterior angles
-    # (conformal, so the same in both pictures) it makes up the tangent's total turn, 2π m
+    # (conformal, so the same in both pictures) it makes up the tangent's total turn, 2π m.
+    # Only the sum's multiple of 2π is used, so small β (short arcs) take a series for atan.
     total = 0.0
     for k in range(n):
         v = incs[(k + 1) % n] * np.conj(outs[k])
-        total += delta[k] + np.arctan2(v.imag, v.real)
+        if v.real > 0.0 and abs(v.imag) <= 0.2 * v.real:
+            x = v.imag / v.real
+            x2 = x * x
+            beta = x * (1.0 - x2 * (1.0 / 3.0 - x2 * (0.2 - x2 / 7.0)))  # |error| < x⁹/9 < 6e−8
+        else:
+            beta = np.arctan2(v.imag, v.real)
+        total += delta[k] + beta
     m = int(np.round(total / (2.0 * np.pi)))
     for k in range(n):
         dsum = d[k - 1] + d[k]
@@ -147,6 +158,13 @@ def _resolve_hairpins(delta):
     and the result is the same under perturbations far smaller than HAIRPIN.
     """
     n = delta.size
+    any_hairpin = False
+    for k in range(n):
+        if np.pi - abs(delta[k]) < HAIRPIN:
+            any_hairpin = True
+            break
+    if not any_hairpin:
+        return
     raw = delta.copy()
     for k in range(n):
         if np.pi - abs(raw[k]) < HAIRPIN:
