@@ -245,6 +245,8 @@ class _Pair:
         self.d1 = inv1.lengths * self.scale
         if self.method == "angle":
             self.x0, self.x1 = inv0.angles, inv1.angles
+        elif self.scale == 1.0:
+            self.x0, self.x1 = inv0.curvatures, inv1.curvatures
         else:
             self.x0 = 2.0 * inv0.angles / (np.roll(self.d0, 1) + self.d0)
             self.x1 = 2.0 * inv1.angles / (np.roll(self.d1, 1) + self.d1)
