@@ -337,3 +337,24 @@ def test_first_run_announces_the_compile_once(monkeypatch, capsys):
     core.blend(z0, z1, 0.5)
     assert capsys.readouterr().err == ""
     assert blend_module._cache_is_empty() is False  # this test run has compiled the kernels
+
+
+@pytest.mark.slow
+def test_branch_stops_at_its_fold_instead_of_returning_a_saddle():
+    """A held-out pair (the robustness benchmark's seed 0, star → deep non-convex, n = 145, Alg. 2)
+    on which the branch once ran past its fold onto saddles (objective 868 at t = 0.35 where
+    another closed solution has 800): every returned correction is now a strict local minimum
+    by a dense reduced-Hessian check, and no worse than an independent SQP from ε = 0."""
+    from tiler.bench import robust
+
+    rng = np.random.default_rng(0)
+    drawn = {label: (a, b) for label, a, b in (robust._pair(rng, 2000) for _ in range(40))}
+    z0, z1 = drawn["star->nonconvex n=145"]
+    blender = Blender(z0, z1, method="curvature")
+    for t in (0.35, 0.5, 0.65):
+        b = blender.at(t)
+        d, delta, w = robust._problem(z0, z1, "curvature", t)
+        assert robust._reduced_hessian_min(d, delta, w, b.correction) > 1e-9
+        closed, eps = robust._sqp_from_zero(d, delta, w)
+        if closed:
+            assert b.objective <= 1.001 * float(np.sum(w * eps**2))
