@@ -59,6 +59,9 @@ _SADDLE = 2  # converged, but not to a local minimum (the reduced Hessian has a 
 #: refuse converged points whose KKT inertia says saddle (see :func:`_step`)
 _CHECK_SADDLE = True
 
+#: ... where ``max_k |P_k|²`` is below this (larger curves: the sign is not reliable)
+_SADDLE_CMAX = 1e4
+
 
 @njit(cache=True)
 def _problem(d0, d1, x0, x1, method, tau, d, delta, w):
@@ -426,7 +429,7 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
 
 
 @njit(cache=True)
-def _newton(d, delta, w, eps, lam, maxit, loose):
+def _newton(d, delta, w, eps, lam, maxit, loose, check=True):
     """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
     A corrector for path following: it must contract (each correction above a micro-radian at
@@ -470,7 +473,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose):
         if it >= maxit:
             return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it, rf
         ok, new_step, c = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
-        curv = c
+        # the sign is trusted where the walk is well conditioned; on curves of large hyperbolic
+        # size (max |P_k|² ≳ 1e4, radius ≳ 4) rounding decides it and it would end good branches
+        curv = c if (check and cmax < _SADDLE_CMAX) else 1.0
         it += 1
         moved += new_step
         # contraction is only asked of macroscopic corrections: steps of a micro-radian cannot
@@ -507,7 +512,7 @@ _RHO0 = 1.0
 
 
 @njit(cache=True)
-def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight, e_before, l_before, h_before):
+def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight, e_before, l_before, h_before, check=True):
     """Close the polygon at time ``t`` by following the solution from ``tau0`` (where ``(eps, lam)``
     solves the problem) to ``t``: adaptive steps in τ, a secant predictor and a contracting Newton
     corrector. From an end (``ε = 0`` solves ``t = 0`` and ``t = 1`` exactly) this defines the
@@ -548,7 +553,7 @@ def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight, e_before, l_
         for i in range(3):
             lam[i] = l_cur[i] + r * (l_cur[i] - l_prev[i])
         _problem(d0, d1, x0, x1, method, tau_new, d, delta, w)
-        status, iters, rf = _newton(d, delta, w, eps, lam, maxit, not (last and tight))
+        status, iters, rf = _newton(d, delta, w, eps, lam, maxit, not (last and tight), check)
         total += iters
         if status == _OK:
             if last:
@@ -641,7 +646,7 @@ class Path:
     #: 2 gives the fewest iterations on the star → heart pair; 1 and 3 cost 5–20 % more)
     NODE_REACH = 2.0
 
-    def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10) -> None:
+    def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True) -> None:
         self.args = (
             np.ascontiguousarray(d0, dtype=np.float64),
             np.ascontiguousarray(d1, dtype=np.float64),
@@ -650,6 +655,9 @@ class Path:
             int(method),
         )
         self.maxit = int(maxit)
+        #: refuse saddles (docs/solver.md §7); False only for the last-resort path of :meth:`solve`
+        self.check_saddle = bool(check_saddle)
+        self._free: Path | None = None
         n = self.args[0].size
         rf = _uncorrected_residual(*self.args, 0.5)
         k = int(min(self.MAX_NODES, max(1.0, np.ceil(rf / self.NODE_REACH)))) if np.isfinite(rf) else self.MAX_NODES
@@ -678,7 +686,8 @@ class Path:
             e, l = known[i - 1][0].copy(), known[i - 1][1].copy()
             eb, lb, hb = self._before(end, i - 1)
             # nodes are only waypoints: solved to the intermediate tolerance
-            status, iters, _ = _solve(*self.args, self._tau(end, i), e, l, self._tau(end, i - 1), self.maxit, False, eb, lb, hb)
+            status, iters, _ = _solve(*self.args, self._tau(end, i), e, l, self._tau(end, i - 1), self.maxit, False, eb, lb, hb,
+                                      self.check_saddle)
             self.work += int(iters)
             known[i] = (e, l) if status == _OK else None
             if known[i] is None:
@@ -704,13 +713,15 @@ class Path:
             return False, np.zeros(n), np.zeros(3), float("nan")
         eps, lam = node[0].copy(), node[1].copy()
         eb, lb, hb = self._before(end, j)
-        status, iters, rf = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True, eb, lb, hb)
+        status, iters, rf = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True, eb, lb, hb,
+                                   self.check_saddle)
         self.work += int(iters)
         return status == _OK, eps, lam, float(rf)
 
     def solve(self, t: float) -> ClosureResult:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
-        else (neither reaches t) an SQP started at ε = 0 (:func:`_from_zero`)."""
+        else (neither reaches t) an SQP started at ε = 0 (:func:`_from_zero`), else the
+        branches followed past their folds without the saddle test (``branch`` NaN for both)."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
@@ -719,6 +730,15 @@ class Path:
                 return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end)
         ok, eps, lam, rf, iters = _from_zero(*self.args, float(t), self.maxit)
         self.work += iters
+        if not ok and self.check_saddle:
+            # last resort: the branches followed without the saddle test (past their folds)
+            if self._free is None:
+                self._free = Path(*self.args, maxit=self.maxit, check_saddle=False)
+            before = self._free.work
+            res = self._free.solve(t)
+            self.work += self._free.work - before
+            if res.converged:
+                return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
         return ClosureResult(eps, lam, d, delta, ok, self.work - work, rf)
 
     def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
@@ -753,7 +773,8 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
 
     Least-norm Gauss–Newton steps ``ε⁺ = −W⁻¹ Jᵀ μ``, ``(J W⁻¹ Jᵀ) μ = F − J ε`` (the rows of
     ``Re s2, Im s2`` divided by the size σ), halved until the closure residual decreases, then a
-    Newton polish on the KKT system with the exact Hessian. Returns
+    Newton polish on the KKT system with the exact Hessian (which may end in a saddle: no
+    second-order test here, this is the last resort). Returns
     ``(ok, eps, lam, residual, iterations)``; the residual is never NaN (``inf`` if nothing finite
     was reached).
     """
@@ -803,7 +824,9 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
         eps, f, jac, cmax, r = e_try, f_try, jac_try, cmax_try, r_try
     e2, l2 = eps.copy(), lam.copy()
     status, iters, rf = _newton(d, delta, w, e2, l2, max(maxit, 20), False)
-    if status == _OK:
+    # a closed saddle is still returned here (the last resort; Blend.branch is NaN): where no
+    # branch of minima reaches t, a closed polygon beats a BlendError
+    if status == _OK or status == _SADDLE:
         return True, e2, l2, float(rf), it + int(iters)
     tol = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
     residual = r if np.isfinite(r) else float("inf")
