@@ -195,10 +195,6 @@ def invariants_and_direction(z: Complex) -> tuple[Invariants, float]:
     return inv, alpha
 
 
-#: the old private name, kept for callers outside core.polygon
-_invariants_and_direction = invariants_and_direction
-
-
 def turning_number(z: ArrayLike) -> int:
     """Rotation index of the closed geodesic polygon: its tangent's total turn over 2π.
 
