@@ -61,10 +61,12 @@ def signed_area(curve: ArrayLike) -> float:
     """Euclidean signed area of the closed polygon in the disc (shoelace); > 0 for counterclockwise.
 
     The disc model is conformal and orientation-preserving, so the sign is the curve's hyperbolic
-    orientation for a simple curve.
+    orientation for a simple curve. The sum is taken about the first vertex: the area does not
+    change, but near the rim raw products ``conj(z_k) z_{k+1}`` are ~1 and cancel to noise.
     """
     z = np.asarray(curve, dtype=np.complex128)
-    return 0.5 * float(np.sum(np.imag(np.conj(z) * np.roll(z, -1))))
+    w = z - z[0]
+    return 0.5 * float(np.sum(np.imag(np.conj(w) * np.roll(w, -1))))
 
 
 def counterclockwise(curve: ArrayLike) -> Complex:
