@@ -137,12 +137,12 @@ def test_bad_input_named():
 
 
 def test_orientation_is_right_for_a_tiny_curve_at_the_rim():
-    # a counterclockwise circle of Euclidean radius 1e-10 about 1 - 1e-9: the shoelace about the
+    # a counterclockwise circle of Euclidean radius 1e-10 near the rim, off the axes: the shoelace about the
     # origin cancels to rounding noise there; about the first vertex it is exact
     from core.correspond import counterclockwise, signed_area
 
     k = np.arange(200)
-    z = (1 - 1e-9 - 2e-10) + 1e-10 * np.exp(2j * np.pi * k / 200)
+    z = (1 - 1e-9 - 2e-10) * np.exp(0.25j * np.pi) + 1e-10 * np.exp(2j * np.pi * k / 200)
     area = np.pi * 1e-20
     assert signed_area(z) == pytest.approx(area, rel=1e-3)
     assert signed_area(z[::-1]) == pytest.approx(-area, rel=1e-3)
