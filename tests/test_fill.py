@@ -303,3 +303,18 @@ def test_one_triangulation_per_level_drawn_shared_by_all_copies(renderer, monkey
     calls.clear()
     renderer.frame(motif, t, style=STYLE)  # same motif: nothing to redo
     assert calls == []
+
+
+def test_contact_sweep_finds_crossings_and_touches_only():
+    def contact(curves):
+        z = np.concatenate(curves)
+        ends = np.cumsum([len(c) for c in curves])
+        return fill._any_contact(np.column_stack([z.real, z.imag]), ends - [len(c) for c in curves], ends)
+
+    assert not contact([rose(5, 0.6)])
+    assert not contact(CASES["network_with_hole"]())
+    assert not contact([circle(0.2, centre=-0.4), circle(0.2, centre=0.4)])
+    assert contact(CASES["figure_eight"]()) and contact(CASES["pentagram"]())
+    assert contact(CASES["overlapping_network"]()) and contact([spiral_star_inbetween()])
+    assert contact([circle(0.5), circle(0.3, centre=0.2)])  # touch at a shared vertex
+    assert contact([np.array([0.0, 0.5, 0.25 + 0.0j])])  # folds back along itself

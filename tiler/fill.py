@@ -8,13 +8,14 @@ a hole, and every point of every curve lies on the boundary between inside and o
 outline, or an anti-aliasing rim drawn along the curves, always follows the fill's edge). The
 SVG writer (:mod:`tiler.svgout`) uses ``fill-rule="evenodd"``, so both outputs agree.
 
-How: the curves are first resolved into simple, non-crossing rings by Clipper (pyclipper, an
-even–odd union on an integer grid of 2⁻²⁹, far below a pixel), which also handles touching and
-overlapping edges; then the rings' edges are the constraints of a constrained Delaunay
-triangulation of their vertices (Shewchuk's Triangle, divide and conquer, O(n log n)), and the
-triangles are kept by parity, flooding the triangulation from its hull and toggling across every
-constrained edge. Both steps cost about n log n in the vertex count (ear clipping, used before,
-grew like n² on finely sampled curves). The same triangles are drawn for every tile, mirrored
+How (details in :func:`triangulate`): curves that cross or touch are resolved into simple,
+non-crossing rings by Clipper (pyclipper, an even–odd union on an integer grid of 2⁻²⁹, far
+below a pixel), which also handles touching and overlapping edges. Small motifs are then
+ear-clipped (mapbox-earcut, exact on simple rings and fastest at that size, but growing like n²
+on finely sampled curves). Large ones become a constrained Delaunay triangulation of the edges
+(Shewchuk's Triangle, divide and conquer, O(n log n)) whose triangles are kept by parity,
+flooding the triangulation from its hull and toggling across every constrained edge; Triangle
+itself splits edges that cross properly, so there Clipper is needed only for degenerate contacts. The same triangles are drawn for every tile, mirrored
 copies included (fill triangles are drawn without face culling, so a copy's orientation does
 not matter); a Möbius map keeps which side of each vertex triple is which except for
 near-degenerate slivers, whose error stays far below a pixel.
@@ -216,19 +217,100 @@ def _earcut(tree) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     return np.concatenate(pts), np.concatenate(tris).reshape(-1, 3)
 
 
+@njit(cache=True)
+def _any_contact(xy: NDArray[np.float64], starts: NDArray[np.int64], ends: NDArray[np.int64]) -> bool:
+    """Whether any two edges of the closed rings ``xy[starts[r]:ends[r]]`` meet other than at the
+    vertex two consecutive edges share (or nearly: within 1e-12, so the answer errs towards True).
+
+    Edges are swept in order of their smallest x; each is compared with those starting within its
+    x-range, so this costs O(n log n + n c), c the edges a vertical line meets.
+    """
+    n = xy.shape[0]
+    nxt = np.empty(n, np.int64)
+    prv = np.empty(n, np.int64)
+    for r in range(len(starts)):
+        s, e = starts[r], ends[r]
+        for k in range(s, e):
+            nxt[k] = k + 1 if k + 1 < e else s
+            prv[k] = k - 1 if k > s else e - 1
+    ax, ay = xy[:, 0], xy[:, 1]
+    bx, by = ax[nxt], ay[nxt]
+    lox, hix = np.minimum(ax, bx), np.maximum(ax, bx)
+    loy, hiy = np.minimum(ay, by), np.maximum(ay, by)
+    order = np.argsort(lox)
+    eps = 1e-12
+    for p in range(n):
+        i = order[p]
+        ux, uy = bx[i] - ax[i], by[i] - ay[i]
+        if ux == 0.0 and uy == 0.0:
+            return True  # a repeated vertex
+        for q in range(p + 1, n):
+            j = order[q]
+            if lox[j] > hix[i] + eps:
+                break
+            if loy[j] > hiy[i] + eps or loy[i] > hiy[j] + eps:
+                continue
+            vx, vy = bx[j] - ax[j], by[j] - ay[j]
+            if j == nxt[i] or j == prv[i]:
+                # consecutive edges meet at their shared vertex; they overlap only folding back
+                if nxt[j] == i and prv[j] == i:
+                    return True  # a two-vertex ring
+                if abs(ux * vy - uy * vx) <= eps and ux * vx + uy * vy < 0.0:
+                    return True
+                continue
+            d1 = vx * (ay[i] - ay[j]) - vy * (ax[i] - ax[j])
+            d2 = vx * (by[i] - ay[j]) - vy * (bx[i] - ax[j])
+            if (d1 > eps and d2 > eps) or (d1 < -eps and d2 < -eps):
+                continue
+            d3 = ux * (ay[j] - ay[i]) - uy * (ax[j] - ax[i])
+            d4 = ux * (by[j] - ay[i]) - uy * (bx[j] - ax[i])
+            if (d3 > eps and d4 > eps) or (d3 < -eps and d4 < -eps):
+                continue
+            return True
+    return False
+
+
+def _earcut_nested(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """Ear clipping of curves that neither cross nor touch: a curve inside an odd number of others
+    is a hole of the curve directly around it (even–odd for such curves)."""
+    import mapbox_earcut
+
+    k = len(curves)
+    inside = np.zeros((k, k), bool)  # inside[i, j]: curve j lies inside curve i
+    for j in range(k):
+        for i in range(k):
+            if i != j:
+                inside[i, j] = contains(curves[i], curves[j][:1])[0]
+    depth = inside.sum(axis=0)
+    offsets = np.cumsum([0] + [len(c) for c in curves])
+    points = np.concatenate(curves)
+    tris = []
+    for i in np.flatnonzero(depth % 2 == 0):
+        rings = [i] + [j for j in range(k) if inside[i, j] and depth[j] == depth[i] + 1]
+        verts = np.concatenate([curves[r] for r in rings])
+        ends = np.cumsum([len(curves[r]) for r in rings]).astype(np.uint32)
+        local = mapbox_earcut.triangulate_float64(np.column_stack([verts.real, verts.imag]), ends).astype(np.int64)
+        glob = np.concatenate([np.arange(offsets[r], offsets[r + 1]) for r in rings])
+        tris.append(glob[local])
+    tri = np.concatenate(tris).reshape(-1, 3) if tris else np.zeros((0, 3), np.int64)
+    return np.column_stack([points.real, points.imag]), tri
+
+
 #: Up to this many vertices in all, the rings Clipper resolves are ear-clipped (fast for small
 #: polygons, but quadratic in the worst case); above it the constrained Delaunay path is used.
-EARCUT_MAX = 2048
+EARCUT_MAX = 4096
 
 
 def triangulate(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float64], NDArray[np.uint32]]:
     """Triangles covering the even–odd interior of ``curves`` (module docstring).
 
-    Up to :data:`EARCUT_MAX` vertices, Clipper resolves the curves into simple rings and earcut
-    triangulates each outer ring with its holes. Above it, Triangle's constrained Delaunay
-    triangulation of the curves' edges is kept by parity directly when the curves only cross
-    properly (Triangle adds the crossing points), and of Clipper's rings otherwise (touching or
-    overlapping edges, a curve through another's vertex).
+    Curves that neither cross nor touch (checked by a sweep, :func:`_any_contact`) need no
+    resolving: up to :data:`EARCUT_MAX` vertices they are ear-clipped as they are, each outer
+    curve with its holes. Otherwise, up to :data:`EARCUT_MAX` vertices, Clipper resolves them into
+    simple rings and earcut triangulates each outer ring with its holes. Above it, Triangle's
+    constrained Delaunay triangulation of the curves' edges is kept by parity directly when the
+    curves only cross properly (Triangle adds the crossing points), and of Clipper's rings
+    otherwise (touching or overlapping edges, a curve through another's vertex).
 
     Parameters
     ----------
@@ -250,16 +332,23 @@ def triangulate(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float6
         For non-finite vertices or vertices outside the closed unit disc.
     """
     curves = [c for c in _check(curves) if len(c) >= 3]
+    if not curves:
+        return np.zeros((0, 2), np.float64), np.zeros(0, np.uint32)
     total = sum(len(c) for c in curves)
+    z = np.concatenate(curves)
+    xy = np.column_stack([z.real, z.imag])
+    ends = np.cumsum([len(c) for c in curves])
+    simple = not _any_contact(xy, ends - np.array([len(c) for c in curves]), ends)
     out = None
-    if total <= EARCUT_MAX:
+    if simple and total <= EARCUT_MAX:
+        out = _earcut_nested(curves)  # the common case: no crossings, nothing to resolve
+    elif total <= EARCUT_MAX:
         tree = _clipper(curves, tree=True)
         if tree is not None:
             pts, tri = _earcut(tree)
             out = pts / SCALE, tri
     else:
-        z = np.concatenate(curves)
-        points, segments, repeated = _segments(np.column_stack([z.real, z.imag]), [len(c) for c in curves])
+        points, segments, repeated = _segments(xy, [len(c) for c in curves])
         if not repeated:
             out = _cdt(points, segments, strict=False)
         if out is None:
