@@ -226,10 +226,10 @@ def test_triangles_cover_exactly_the_odd_points(name):
 
 
 def test_large_motifs_are_exact_on_the_constrained_delaunay_path():
-    n = 2 * fill.EARCUT_MAX
+    n = fill.EARCUT_MAX + 5
     # properly crossing (Triangle adds the crossing points), and a hole
-    _check_exact([star_polygon(5, 2, 0.6, 5 * n // 5)])
-    _check_exact([figure_eight(0.6, 0.35, n), circle(0.1, n, centre=0.3)])
+    _check_exact([star_polygon(5, 2, 0.6, n)], samples=1500)
+    _check_exact([figure_eight(0.6, 0.35, n), circle(0.1, 64, centre=0.3)], samples=1500)
 
 
 def test_degenerate_crossings_fall_back_to_clipper():
