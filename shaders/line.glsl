@@ -22,7 +22,6 @@ uniform int u_color_mode;    // 0: u_color; 1: u_palette[colour index]
 uniform vec4 u_color;
 uniform vec4 u_palette[16];
 uniform int u_palette_size;
-uniform float u_inset;       // pulls the coverage ramp in by this many pixels (0: the line's own edge)
 
 #if defined VERTEX_SHADER
 
@@ -100,7 +99,7 @@ out vec4 f_color;
 void main() {
     vec2 p = gl_FragCoord.xy - v_seg.xy, d = v_seg.zw - v_seg.xy;
     float h = clamp(dot(p, d) / max(dot(d, d), 1e-12), 0.0, 1.0);
-    float coverage = clamp(v_half + 0.5 - u_inset - length(p - d * h), 0.0, 1.0);
+    float coverage = clamp(v_half + 0.5 - length(p - d * h), 0.0, 1.0);
     f_color = vec4(v_color.rgb, v_color.a * v_alpha * coverage);
 }
 

@@ -87,7 +87,6 @@ class Layer:
         self.n_levels = 0
         self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
         self.rim_counts: list[int] = []  # per level: instances that get an anti-aliasing rim
-        self.thin_counts: list[int] = []  # per level: instances that get the outer half-pixel ramp
         self.plan: lod.Plan | None = None
 
     def _level(self, k: int) -> dict:
@@ -103,13 +102,12 @@ class Layer:
                 self.line_prog, [(lv["line_vbo"], *_LINE), inst], index_buffer=lv["line_ibo"]
             )
             if self.fill_prog is not None:
-                for rim in ("rim", "thin"):
-                    lv[f"{rim}_inst"] = ctx.buffer(reserve=16)
-                    lv[f"{rim}_fine_vao"] = ctx.vertex_array(
-                        self.line_prog,
-                        [(lv["line_vbo"], *_LINE), (lv[f"{rim}_inst"], *_INSTANCE)],
-                        index_buffer=lv["line_ibo"],
-                    )
+                lv["rim_inst"] = ctx.buffer(reserve=16)
+                lv["rim_fine_vao"] = ctx.vertex_array(
+                    self.line_prog,
+                    [(lv["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)],
+                    index_buffer=lv["line_ibo"],
+                )
                 lv["fill_vbo"] = ctx.buffer(reserve=16)
                 lv["fill_ibo"] = ctx.buffer(reserve=16)
                 lv["fill_vao"] = ctx.vertex_array(
@@ -156,15 +154,14 @@ class Layer:
                         index_buffer=src["fill_ibo"],
                     )
                     # rims trace the edge of the coarse fill they anti-alias
-                    for rim in ("rim", "thin"):
-                        if f"{rim}_vao" in lv:
-                            lv[f"{rim}_vao"].release()
-                        lv[f"{rim}_vao"] = self.ctx.vertex_array(
-                            self.line_prog,
-                            [(src["line_vbo"], *_LINE),
-                             (lv[f"{rim}_inst"], *_INSTANCE)],
-                            index_buffer=src["line_ibo"],
-                        )
+                    if "rim_vao" in lv:
+                        lv["rim_vao"].release()
+                    lv["rim_vao"] = self.ctx.vertex_array(
+                        self.line_prog,
+                        [(src["line_vbo"], *_LINE),
+                         (lv["rim_inst"], *_INSTANCE)],
+                        index_buffer=src["line_ibo"],
+                    )
                     lv["coarse_of"] = j
         self.key = key
         self.instance_key = None  # level structure changed: re-plan instances
@@ -192,7 +189,6 @@ class Layer:
         data[:, 5] = colors
         counts = []
         rims = []
-        thins = []
         for k in range(self.n_levels):
             # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
             # need an anti-aliasing rim are copied to their own buffer (instanced draws here
@@ -203,16 +199,12 @@ class Layer:
             n_lines = int(np.count_nonzero(lin))
             write(self.levels[k]["inst"], data[sel])
             rim = sel[~pl.covered[sel]]
-            thin = sel[pl.thin[sel]]
             if "rim_inst" in self.levels[k]:
                 write(self.levels[k]["rim_inst"], data[rim])
-                write(self.levels[k]["thin_inst"], data[thin])
             rims.append(len(rim))
-            thins.append(len(thin))
             counts.append((len(sel), n_lines))
         self.counts = counts
         self.rim_counts = rims
-        self.thin_counts = thins
         self.plan = pl
         self.instance_key = key
         return True
@@ -243,21 +235,19 @@ class Layer:
                 tris += n * count // 3
         return tris
 
-    def draw_rims(self, coarser: bool, thin: bool = False) -> int:
+    def draw_rims(self, coarser: bool) -> int:
         """1 px rims in the fill colour for the tiles whose outline does not cover the fill's edge
-        (``coarser``: along the next level's polygon, as :meth:`draw_fill` with ``coarser``);
-        ``thin``: for the tiles under 2.5 px instead (drawn with the ramp pulled in half a pixel)."""
+        (``coarser``: along the next level's polygon, as :meth:`draw_fill` with ``coarser``)."""
         segs = 0
-        name = "thin" if thin else "rim"
-        for k, n in enumerate(self.thin_counts if thin else self.rim_counts):
+        for k, n in enumerate(self.rim_counts):
             if n:
                 lv = self.levels[k]
                 if coarser:
                     count = self.levels[lv["coarse_of"]]["segments"]
-                    lv[f"{name}_vao"].render(vertices=6 * count, instances=n)
+                    lv["rim_vao"].render(vertices=6 * count, instances=n)
                 else:
                     count = lv["segments"]
-                    lv[f"{name}_fine_vao"].render(vertices=6 * count, instances=n)
+                    lv["rim_fine_vao"].render(vertices=6 * count, instances=n)
                 segs += n * count
         return segs
 

@@ -96,16 +96,14 @@ def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: flo
 
 @dataclass
 class Plan:
-    """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible),
-    ``covered[i]`` (no 1 px anti-aliasing rim: an opaque outline >= 1.2 px wide hides the fill's
-    aliased edge, or the tile is under 2.5 px in radius, where that rim would fatten it visibly)
-    and ``thin[i]`` (the tiles of the latter kind: their rim is the outer half-pixel ramp only)."""
+    """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible) and
+    ``covered[i]`` (no anti-aliasing rim needed: an opaque outline >= 1.2 px wide hides the fill's
+    aliased edge, or the tile is under 2.5 px in radius, where a rim would fatten it visibly)."""
 
     level: NDArray[np.int64]
     lines: NDArray[np.bool_]
     radius_px: NDArray[np.float64]
     covered: NDArray[np.bool_]
-    thin: NDArray[np.bool_]
 
     @property
     def visible(self) -> NDArray[np.bool_]:
@@ -167,7 +165,5 @@ def plan(
     r0 = np.abs(z0)
     width0 = line_width * (1.0 - r0) * (1.0 + r0)
     lines = visible & (width0 >= 0.2)
-    hidden = width0 >= 1.2
-    covered = visible & (hidden | (radius_px < 2.5))
-    thin = visible & ~hidden & (radius_px < 2.5)
-    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered, thin=thin)
+    covered = visible & ((width0 >= 1.2) | (radius_px < 2.5))
+    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered)

@@ -408,13 +408,8 @@ class Renderer:
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
-                           u_palette=palette, u_palette_size=len(style.palette), u_inset=0.0)
+                           u_palette=palette, u_palette_size=len(style.palette))
             stats.segments += self._motif.draw_rims(coarser=coarser)
-            # tiles under 2.5 px, where that rim would fatten them: only the ramp outside the
-            # edge (coverage 1/2 at the curve, 0 half a pixel out; inside, the fill is opaque)
-            self._uniforms(line, u_inset=0.5)
-            stats.segments += self._motif.draw_rims(coarser=coarser, thin=True)
-            self._uniforms(line, u_inset=0.0)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
