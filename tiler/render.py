@@ -3,8 +3,8 @@
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
 motif's filled interiors (even–odd, one triangulation per frame shared by every copy,
 :mod:`tiler.fill`) with anti-aliasing rims in the fill colour where no outline hides their
-aliased edge (1 px; for tiles under 2.5 px only the ramp outside the edge, which fattens them
-by 1/8 px instead of 1/2), the tiling's edges, the motif's outlines and
+aliased edge (1 px; none for tiles under 2.5 px, which it would fatten visibly), the tiling's
+edges, the motif's outlines and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
 ``b`` as a vec4), a reflection flag and a colour index; the vertex shader applies the tile map
