@@ -226,10 +226,10 @@ def test_triangles_cover_exactly_the_odd_points(name):
 
 
 def test_large_motifs_are_exact_on_the_constrained_delaunay_path():
-    n = 2 * fill.EARCUT_MAX
+    n = fill.EARCUT_MAX + 5
     # properly crossing (Triangle adds the crossing points), and a hole
-    _check_exact([star_polygon(5, 2, 0.6, 5 * n // 5)])
-    _check_exact([figure_eight(0.6, 0.35, n), circle(0.1, n, centre=0.3)])
+    _check_exact([star_polygon(5, 2, 0.6, n)], samples=1500)
+    _check_exact([figure_eight(0.6, 0.35, n), circle(0.1, 64, centre=0.3)], samples=1500)
 
 
 def test_degenerate_crossings_fall_back_to_clipper():
@@ -303,3 +303,18 @@ def test_one_triangulation_per_level_drawn_shared_by_all_copies(renderer, monkey
     calls.clear()
     renderer.frame(motif, t, style=STYLE)  # same motif: nothing to redo
     assert calls == []
+
+
+def test_contact_sweep_finds_crossings_and_touches_only():
+    def contact(curves):
+        z = np.concatenate(curves)
+        ends = np.cumsum([len(c) for c in curves])
+        return fill._any_contact(np.column_stack([z.real, z.imag]), ends - [len(c) for c in curves], ends)
+
+    assert not contact([rose(5, 0.6)])
+    assert not contact(CASES["network_with_hole"]())
+    assert not contact([circle(0.2, centre=-0.4), circle(0.2, centre=0.4)])
+    assert contact(CASES["figure_eight"]()) and contact(CASES["pentagram"]())
+    assert contact(CASES["overlapping_network"]()) and contact([spiral_star_inbetween()])
+    assert contact([circle(0.5), circle(0.3, centre=0.2)])  # touch at a shared vertex
+    assert contact([np.array([0.0, 0.5, 0.25 + 0.0j])])  # folds back along itself

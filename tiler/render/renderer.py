@@ -3,8 +3,8 @@
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
 motif's filled interiors (even–odd, one triangulation per frame shared by every copy,
 :mod:`tiler.render.fill`) with anti-aliasing rims in the fill colour where no outline hides their
-aliased edge (1 px; for tiles under 2.5 px only the ramp outside the edge, which fattens them
-by 1/8 px instead of 1/2), the tiling's edges, the motif's outlines and
+aliased edge (1 px; none for tiles under 2.5 px, which it would fatten visibly), the tiling's
+edges, the motif's outlines and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
 ``b`` as a vec4), a reflection flag and a colour index; the vertex shader applies the tile map
@@ -391,13 +391,8 @@ class Renderer:
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
-                           u_palette=palette, u_palette_size=len(style.palette), u_inset=0.0)
+                           u_palette=palette, u_palette_size=len(style.palette))
             stats.segments += self._motif.draw_rims(coarser=coarser)
-            # tiles under 2.5 px, where that rim would fatten them: only the ramp outside the
-            # edge (coverage 1/2 at the curve, 0 half a pixel out; inside, the fill is opaque)
-            self._uniforms(line, u_inset=0.5)
-            stats.segments += self._motif.draw_rims(coarser=coarser, thin=True)
-            self._uniforms(line, u_inset=0.0)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
