@@ -35,7 +35,9 @@ def gl_context():
 
 @pytest.fixture()
 def ctx(gl_context):
-    """The session context, with ``ctx.error`` checked clean before and after each test."""
-    assert gl_context.error == "GL_NO_ERROR"
-    yield gl_context
-    assert gl_context.error == "GL_NO_ERROR"
+    """The session context, made current for the test (a renderer made and released by an earlier
+    test leaves no context current), with ``ctx.error`` checked clean before and after it."""
+    with gl_context:
+        assert gl_context.error == "GL_NO_ERROR"
+        yield gl_context
+        assert gl_context.error == "GL_NO_ERROR"
