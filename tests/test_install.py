@@ -71,6 +71,9 @@ def test_wheel_installs_and_runs_from_outside_the_tree(tmp_path: Path) -> None:
     image = iio.imread(work / "s.png")
     assert image.shape[:2] == (256, 256)
     assert len(np.unique(image.reshape(-1, image.shape[-1]), axis=0)) > 3  # a picture, not a blank
+    tiler("demo", "--out-dir", "d")  # the README's main job, from the wheel
+    assert sorted(p.name for p in (work / "d").iterdir()) == ["bat-butterfly.mp4", "bat-butterfly.png"]
+    assert (work / "d" / "bat-butterfly.mp4").stat().st_size > 10_000
     out = subprocess.run([str(python), "-c", PROBE], check=True, cwd=work, env=env, capture_output=True, text=True, timeout=60)
     info = json.loads(out.stdout)
     # imported from the venv, not from a checkout
