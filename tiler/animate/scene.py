@@ -56,7 +56,6 @@ the file (:meth:`Scene.with_overrides`). Every problem is a ValueError naming th
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 import os
 import tomllib
@@ -66,6 +65,7 @@ from typing import Any, Mapping
 
 from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
+from tiler.animate.tables import keyframe_tables, suggest
 from tiler.animate.camera import Keyframe, ViewPath
 from tiler.animate.clock import Timeline
 from tiler.animate.projection import ModelPath, model_path_from
@@ -143,7 +143,7 @@ class Scene:
                         f"{where}: key {key!r} needs version = {KEY_VERSIONS[key]} at the top of the file "
                         f"(this file is version {version})"
                     )
-                raise ValueError(f"{where}: unknown key {key!r}{_suggest(key, known)}")
+                raise ValueError(f"{where}: unknown key {key!r}{suggest(key, known)}")
         kwargs: dict[str, Any] = {}
         for key in TOP_LEVEL_KEYS + MODEL_KEYS:
             if key in data:
@@ -290,12 +290,6 @@ def save_scene(scene: Scene, path: str | os.PathLike) -> Path:
 # -- validation helpers ---------------------------------------------------------------------------
 
 
-def _suggest(key: str, known: set[str] | tuple[str, ...]) -> str:
-    close = difflib.get_close_matches(key, sorted(known), n=1)
-    hint = f"; did you mean {close[0]!r}?" if close else ""
-    return f"{hint} (known keys: {', '.join(sorted(known))})"
-
-
 def _is_int(v: Any) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 
@@ -403,7 +397,7 @@ def _timeline_from(data: Any, where: str) -> Timeline:
         raise ValueError(f"{where}: [timeline] must be a table, got {data!r}")
     for key in data:
         if key not in _TIMELINE_KEYS:
-            raise ValueError(f"{where}: unknown key 'timeline.{key}'{_suggest(key, _TIMELINE_KEYS)}")
+            raise ValueError(f"{where}: unknown key 'timeline.{key}'{suggest(key, _TIMELINE_KEYS)}")
     try:
         return Timeline(**data)
     except ValueError as exc:
@@ -421,7 +415,7 @@ def _style_from(data: Any, where: str) -> dict[str, Any]:
         names = {f.name for f in dataclasses.fields(Style)}
         for key in data:
             if key not in names:
-                raise ValueError(f"{where}: unknown key 'style.{key}'{_suggest(key, names)}")
+                raise ValueError(f"{where}: unknown key 'style.{key}'{suggest(key, names)}")
         try:
             Style(**data)
         except (TypeError, ValueError) as exc:
@@ -430,18 +424,10 @@ def _style_from(data: Any, where: str) -> dict[str, Any]:
 
 
 def _view_from(data: Any, where: str) -> ViewPath:
+    keys = []
     if isinstance(data, Mapping):
         data = [data]
-    if not isinstance(data, list) or not data:
-        raise ValueError(f"{where}: view must be one or more [[view]] tables")
-    keys = []
-    for i, item in enumerate(data):
-        name = f"view[{i}]"
-        if not isinstance(item, Mapping):
-            raise ValueError(f"{where}: {name} must be a table, got {item!r}")
-        for key in item:
-            if key not in _VIEW_KEYS:
-                raise ValueError(f"{where}: unknown key '{name}.{key}'{_suggest(key, _VIEW_KEYS)}")
+    for i, name, item in keyframe_tables(data, where, "view", _VIEW_KEYS):
         at = item.get("at", 0.0 if len(data) == 1 else i / (len(data) - 1))
         center = item.get("center", [0.0, 0.0])
         angle = item.get("angle", 0.0)

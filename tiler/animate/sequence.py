@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Sequence as Seq
+from typing import Any, Callable, Sequence as Seq
 
 import numpy as np
 
@@ -118,20 +118,10 @@ def validate_keys(keys: Seq[MotifKey], loop: str, *, where: str = "motif") -> No
 
 def motifs_from(data: Any, where: str, resolve: Callable[[str], str] = lambda s: s) -> tuple[MotifKey, ...]:
     """The ``[[motif]]`` tables of a scene file as keyframes (``resolve`` maps SVG paths)."""
-    if isinstance(data, Mapping):
-        data = [data]
-    if not isinstance(data, list) or not data:
-        raise ValueError(f"{where}: motif must be two or more [[motif]] tables")
-    keys = []
-    for i, item in enumerate(data):
-        name = f"motif[{i}]"
-        if not isinstance(item, Mapping):
-            raise ValueError(f"{where}: {name} must be a table, got {item!r}")
-        for key in item:
-            if key not in _KEY_FIELDS:
-                from tiler.animate.scene import _suggest
+    from tiler.animate.tables import keyframe_tables
 
-                raise ValueError(f"{where}: unknown key '{name}.{key}'{_suggest(key, _KEY_FIELDS)}")
+    keys = []
+    for i, name, item in keyframe_tables(data, where, "motif", _KEY_FIELDS, at_least="two"):
         if "shape" not in item:
             raise ValueError(f"{where}: {name} needs a shape (a built-in name, an SVG file or \"infinity\")")
         shape = item["shape"]
