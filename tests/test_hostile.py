@@ -96,6 +96,15 @@ def test_still_refuses_its_scene_and_source(tmp_path, capsys, monkeypatch):
     assert Path("my.svg").read_bytes() == BAT.read_bytes()
 
 
+def test_still_refuses_an_svg_keyframe_of_its_sequence(tmp_path, capsys, monkeypatch):
+    # a sequence's keyframes are inputs too: --sequence my.svg,... --out my.svg would overwrite it
+    monkeypatch.chdir(tmp_path)
+    shutil.copy(BAT, "my.svg")
+    code, err = run_cli(capsys, "still", "--sequence", "my.svg,butterfly", "--out", "my.svg", "--size", "32x32")
+    assert code == 2 and len(err) == 1 and "destroy the input" in err[0], err
+    assert Path("my.svg").read_bytes() == BAT.read_bytes()
+
+
 def test_blend_refuses_out_and_plot_the_same_file(tmp_path, capsys, monkeypatch):
     monkeypatch.chdir(tmp_path)
     code, err = run_cli(capsys, "blend", "--frames", "2", "--out", "same.png", "--plot", "./same.png")

@@ -20,6 +20,15 @@ def size_type(text: str) -> tuple[int, int]:
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
+def scene_inputs(args: argparse.Namespace, scene: Any) -> list[tuple[str, Any]]:
+    """Every file a command's scene reads, with the option or key naming it, for
+    :func:`tiler.collisions.check_distinct`: the scene file, source, target and each
+    ``[[motif]]``/``--sequence`` keyframe (built-in names are not files and are skipped there)."""
+    inputs = [("--source", scene.source), ("--target", scene.target), ("--scene", getattr(args, "scene", None))]
+    inputs += [(f"motif {k} ({key.shape})", key.shape) for k, key in enumerate(getattr(scene, "motifs", ()))]
+    return inputs
+
+
 def scene_from_args(args: argparse.Namespace) -> Any:
     """The scene of a command line: ``--scene FILE`` (if given) with every flag given overriding it."""
     from tiler.animate.scene import Scene, load_scene

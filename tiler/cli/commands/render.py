@@ -14,6 +14,7 @@ from tiler.cli.options import (
     add_tiling_options,
     add_timeline_options,
     scene_from_args,
+    scene_inputs,
 )
 
 EXAMPLES = """\
@@ -58,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     from tiler.collisions import check_distinct
 
-    check_distinct([("--out", args.out)], [("--source", scene.source), ("--target", scene.target), ("--scene", args.scene)])
+    check_distinct([("--out", args.out)], scene_inputs(args, scene))
     from tiler.defaults import VIDEO_SIZE
     from tiler.limits import check_video_size
 

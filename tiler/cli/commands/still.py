@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args
+from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
 
 EXAMPLES = """\
 examples:
@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     scene = scene_from_args(args)
     from tiler.collisions import check_distinct, check_replaceable
 
-    check_distinct([("--out", args.out)], [("--source", scene.source), ("--target", scene.target), ("--scene", args.scene)])
+    check_distinct([("--out", args.out)], scene_inputs(args, scene))
     check_replaceable(args.out, what="--out")
     size = tuple(scene.size or STILL_SIZE)
     if kind in ("svg", "pdf") and (args.supersample != 1 or args.transparent):
