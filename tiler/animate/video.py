@@ -317,8 +317,8 @@ class VideoWriter:
         """
         if self._closed:
             return self.target
-        self._closed = True
         try:
+            self._closed = True  # inside the try: an interrupt landing here still discards
             while self._thread.is_alive():  # an encoder that died leaves a full queue behind
                 try:
                     self._queue.put(None, timeout=0.2)
