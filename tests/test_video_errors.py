@@ -119,11 +119,12 @@ def test_sigint_while_the_encoder_finishes(tmp_path, delay):
         from tiler.animate.video import VideoWriter
         rng = np.random.default_rng(0)
         frames = [rng.integers(0, 256, (480, 640, 4), dtype=np.uint8) for _ in range(4)]
-        video = VideoWriter(sys.argv[1], (640, 480), fps=30, queue_size=60)
-        for k in range(60):
-            video.write(frames[k % 4])
-        print("closing", flush=True)
-        video.__exit__(None, None, None)
+        # as the renderer uses it: a with block, so an interrupt landing between the last statement
+        # and __exit__ still reaches the writer (a bare __exit__ call could be pre-empted)
+        with VideoWriter(sys.argv[1], (640, 480), fps=30, queue_size=60) as video:
+            for k in range(60):
+                video.write(frames[k % 4])
+            print("closing", flush=True)
         print("closed", flush=True)
         """
     )
