@@ -17,6 +17,7 @@ from importlib import resources
 __all__ = ["source", "stage_sources", "available", "library"]
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([A-Za-z0-9_.-]+)"\s*$')
+_MACRO = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 def available() -> list[str]:
@@ -68,15 +69,36 @@ def _expand(text: str) -> str:
 
 
 @lru_cache(maxsize=None)
-def stage_sources(name: str, stages: tuple[str, ...] = ("VERTEX_SHADER", "FRAGMENT_SHADER")) -> dict[str, str]:
+def stage_sources(
+    name: str,
+    stages: tuple[str, ...] = ("VERTEX_SHADER", "FRAGMENT_SHADER"),
+    defines: tuple[str, ...] = (),
+) -> dict[str, str]:
     """Split a one-file program into per-stage sources by inserting ``#define <STAGE>`` after ``#version``.
 
-    Returns a mapping from stage name (e.g. ``"VERTEX_SHADER"``) to its complete source, with
-    includes expanded and a ``#line 2`` after the define, so line numbers are the file's.
+    Parameters
+    ----------
+    name : str
+        The program (``shaders/<name>.glsl``).
+    stages : tuple of str
+        The stages to make, each a macro the file tests with ``#if defined``.
+    defines : tuple of str
+        Further macros defined (to 1) in every stage, for a program's variants (``("MODELS",)``:
+        the projection-model code, which the plain disc's variant does not carry).
+
+    Returns
+    -------
+    dict
+        Stage name (e.g. ``"VERTEX_SHADER"``) to its complete source, with includes expanded
+        and a ``#line 2 0`` after the defines, so line numbers are the file's.
     """
+    for macro in (*stages, *defines):
+        if not _MACRO.match(macro):
+            raise ValueError(f"not a GLSL macro name: {macro!r}")
     text = source(name)
     head, sep, rest = text.partition("\n")
     if not head.lstrip().startswith("#version"):
         raise ValueError(f"shader {name!r} must start with a #version line")
     rest = _expand(rest)
-    return {stage: f"{head}\n#define {stage} 1\n#line 2 0\n{rest}" for stage in stages}
+    extra = "".join(f"#define {macro} 1\n" for macro in defines)
+    return {stage: f"{head}\n#define {stage} 1\n{extra}#line 2 0\n{rest}" for stage in stages}

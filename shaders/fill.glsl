@@ -18,10 +18,12 @@ in vec4 in_ab;       // per instance: tile map a (xy), b (zw)
 in vec2 in_flags;    // per instance: x = 1 for a reflected copy, y = colour index
 
 flat out vec4 v_color;
-out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 
 #include "complex.glsl"
+#if defined MODELS  // a projection model: the program variant compiled with MODELS defined
+out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 #include "models.glsl"
+#endif
 
 void main() {
     vec2 a = in_ab.xy, b = in_ab.zw;
@@ -29,8 +31,10 @@ void main() {
     vec2 B = cmul(u_view.xy, b) + cmul(u_view.zw, cconj(a));
     vec2 z = in_flags.x > 0.5 ? cconj(in_pos) : in_pos;
     vec2 w = mobius(A, B, z);
-    v_front = u_model_on == 1 ? model_front(w) : 1.0;
-    if (u_model_on == 1) w = model_screen(w);  // a projection model (models.glsl)
+#if defined MODELS
+    v_front = model_front(w);
+    w = model_screen(w);
+#endif
     vec2 p = u_center + u_radius * w * vec2(1.0, u_flip);
     v_color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
     gl_Position = vec4(p / u_viewport * 2.0 - 1.0, 0.0, 1.0);
@@ -39,11 +43,15 @@ void main() {
 #elif defined FRAGMENT_SHADER
 
 flat in vec4 v_color;
+#if defined MODELS
 in float v_front;
+#endif
 out vec4 f_color;
 
 void main() {
+#if defined MODELS
     if (v_front < 0.0) discard;
+#endif
     f_color = v_color;
 }
 

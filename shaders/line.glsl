@@ -35,10 +35,12 @@ flat out vec4 v_seg;  // the segment ending at this point: previous and this poi
 out float v_half;     // half the drawn width, pixels
 out float v_alpha;    // fade of sub-pixel widths
 flat out vec4 v_color;
-out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 
 #include "complex.glsl"
+#if defined MODELS  // a projection model: the program variant compiled with MODELS defined
+out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 #include "models.glsl"
+#endif
 
 vec2 unit(vec2 v, vec2 fallback) {
     float len = length(v);
@@ -60,21 +62,20 @@ void main() {
         width *= (1.0 - r) * (1.0 + r);
     }
     vec2 flip = vec2(1.0, u_flip);
-    vec2 p0, p1, p2;
-    v_front = 1.0;
-    if (u_model_on == 0) {
-        p0 = u_center + u_radius * mobius(A, B, z0) * flip;
-        p1 = u_center + u_radius * w1 * flip;
-        p2 = u_center + u_radius * mobius(A, B, z2) * flip;
-    } else {  // a projection model (models.glsl), its local scale across the line on the width
-        vec2 w0 = mobius(A, B, z0), w2 = mobius(A, B, z2);
-        vec2 s0 = model_screen(w0), s1 = model_screen(w1), s2 = model_screen(w2);
-        if (u_hyperbolic == 1) width *= model_width_scale(w1, s1, w0, w2, s0, s2);
-        v_front = model_front(w1);
-        p0 = u_center + u_radius * s0 * flip;
-        p1 = u_center + u_radius * s1 * flip;
-        p2 = u_center + u_radius * s2 * flip;
-    }
+#if defined MODELS
+    // the model's local scale across the line goes on the width (models.glsl)
+    vec2 w0 = mobius(A, B, z0), w2 = mobius(A, B, z2);
+    vec2 s0 = model_screen(w0), s1 = model_screen(w1), s2 = model_screen(w2);
+    if (u_hyperbolic == 1) width *= model_width_scale(w1, s1, w0, w2, s0, s2);
+    v_front = model_front(w1);
+    vec2 p0 = u_center + u_radius * s0 * flip;
+    vec2 p1 = u_center + u_radius * s1 * flip;
+    vec2 p2 = u_center + u_radius * s2 * flip;
+#else
+    vec2 p0 = u_center + u_radius * mobius(A, B, z0) * flip;
+    vec2 p1 = u_center + u_radius * w1 * flip;
+    vec2 p2 = u_center + u_radius * mobius(A, B, z2) * flip;
+#endif
     // sub-pixel lines: drawn 1 px wide with their coverage as alpha, gone below ~1/4 px
     v_alpha = min(width, 1.0) * smoothstep(0.25, 0.5, width);
     v_half = 0.5 * max(width, 1.0);
@@ -105,11 +106,15 @@ flat in vec4 v_seg;
 in float v_half;
 in float v_alpha;
 flat in vec4 v_color;
+#if defined MODELS
 in float v_front;
+#endif
 out vec4 f_color;
 
 void main() {
+#if defined MODELS
     if (v_front < 0.0) discard;
+#endif
     vec2 p = gl_FragCoord.xy - v_seg.xy, d = v_seg.zw - v_seg.xy;
     float h = clamp(dot(p, d) / max(dot(d, d), 1e-12), 0.0, 1.0);
     float coverage = clamp(v_half + 0.5 - length(p - d * h), 0.0, 1.0);

@@ -121,17 +121,21 @@ def test_includes_keep_driver_line_numbers() -> None:
         included = [line.split('"')[1] for line in text if line.strip().startswith("#include")]
         for k, inc in enumerate(included, start=1):  # the k-th include is source string k
             files[k] = (REPO / "shaders" / "lib" / inc).read_text(encoding="utf-8").split("\n")
-        for stage, src in shaders.stage_sources(name).items():
-            string, number = 0, 1
-            assert "#include" not in src
-            for line in src.split("\n"):
-                if line.startswith("#line"):
-                    _, n, s = line.split()
-                    string, number = int(s), int(n)
-                    continue
-                if not line.startswith(f"#define {stage}"):
-                    assert files[string][number - 1] == line, (name, stage, string, number)
-                number += 1
+        for defines in ((), ("MODELS",)):  # the plain program and its projection-model variant
+            for stage, src in shaders.stage_sources(name, defines=defines).items():
+                string, number = 0, 1
+                assert "#include" not in src
+                head = src.split("\n")[: 2 + len(defines)]
+                assert head[1:] == [f"#define {m} 1" for m in (stage, *defines)]
+                for line in src.split("\n")[2 + len(defines):]:
+                    if line.startswith("#line"):
+                        _, n, s = line.split()
+                        string, number = int(s), int(n)
+                        continue
+                    assert files[string][number - 1] == line, (name, stage, defines, string, number)
+                    number += 1
     assert "cmul" in shaders.library("complex.glsl")
+    with pytest.raises(ValueError, match="not a GLSL macro name"):
+        shaders.stage_sources("line", defines=("MODELS 1\n#define X",))
     with pytest.raises(FileNotFoundError, match="no shader include"):
         shaders.library("missing.glsl")

@@ -237,8 +237,14 @@ def test_model_path_draws_the_disc_like_the_disc_path(ctx):
     tiles = standin_tiles(7, 3, 1 / 256)
     with Renderer((SIZE, SIZE), ctx=ctx) as r:
         plain = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True)).astype(int)
-        # a window a hair off the identity sends the disc through models.glsl
+        # the plain disc's programs carry no model code (it costs llvmpipe time per vertex and pixel)
+        assert not r._model_progs
+        assert all("u_model_a" not in r._progs[name] for name in ("line", "fill"))
+        # a window a hair off the identity sends the disc through models.glsl (the MODELS variant)
         modelled = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True), model=Model("disc", zoom=1 + 1e-7)).astype(int)
+        assert all("u_model_a" in r._model_progs[name] for name in ("line", "fill"))
+        again = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True)).astype(int)
+    assert np.array_equal(again, plain)  # back on the plain programs, with the same vertex arrays' data
     diff = np.abs(plain - modelled).max(axis=-1)
     assert np.mean(diff > 24) < 0.01
 

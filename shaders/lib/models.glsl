@@ -1,9 +1,8 @@
-// Projection models (needs complex.glsl): disc points w (|w| < 1) to the screen, in disc radii
+// Projection models (needs complex.glsl; included only by the MODELS variant of a program): disc points w (|w| < 1) to the screen, in disc radii
 // about the image centre, y up. The float64 twin with the formulas' table is tiler/render/models.py;
 // ids are its MODEL_NAMES order. A transition blends two models: mix(A(w), B(w), u_model_mix),
 // each through its own window (m - pan) * zoom.
 
-uniform int u_model_on;      // 0: the plain disc, drawn by the caller's original expressions
 uniform int u_model_a;       // model ids
 uniform int u_model_b;
 uniform float u_model_mix;   // 0: model a only

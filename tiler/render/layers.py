@@ -89,6 +89,13 @@ class Layer:
         self.rim_counts: list[int] = []  # per level: instances that get an anti-aliasing rim
         self.plan: lod.Plan | None = None
 
+    def use(self, line_prog: Any, fill_prog: Any | None = None) -> None:
+        """Draw with these programs from now on (variants of the ones given at construction, with
+        the same inputs: the renderer's plain-disc and projection-model programs)."""
+        self.line_prog = line_prog
+        if self.fill_prog is not None and fill_prog is not None:
+            self.fill_prog = fill_prog
+
     def _level(self, k: int) -> dict:
         while len(self.levels) <= k:
             ctx = self.ctx
@@ -96,25 +103,36 @@ class Layer:
                 "line_vbo": ctx.buffer(reserve=16),
                 "line_ibo": ctx.buffer(reserve=16),
                 "inst": ctx.buffer(reserve=16),
+                "bindings": {},  # vertex array name -> (program kind, content, index buffer)
+                "vaos": {},      # (name, program) -> vertex array, built when first drawn
             }
             inst = (lv["inst"], *_INSTANCE)
-            lv["line_vao"] = ctx.vertex_array(
-                self.line_prog, [(lv["line_vbo"], *_LINE), inst], index_buffer=lv["line_ibo"]
-            )
+            lv["bindings"]["line"] = ("line", [(lv["line_vbo"], *_LINE), inst], lv["line_ibo"])
             if self.fill_prog is not None:
                 lv["rim_inst"] = ctx.buffer(reserve=16)
-                lv["rim_fine_vao"] = ctx.vertex_array(
-                    self.line_prog,
-                    [(lv["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)],
-                    index_buffer=lv["line_ibo"],
-                )
+                lv["bindings"]["rim_fine"] = (
+                    "line", [(lv["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)], lv["line_ibo"])
                 lv["fill_vbo"] = ctx.buffer(reserve=16)
                 lv["fill_ibo"] = ctx.buffer(reserve=16)
-                lv["fill_vao"] = ctx.vertex_array(
-                    self.fill_prog, [(lv["fill_vbo"], "2f", "in_pos"), inst], index_buffer=lv["fill_ibo"]
-                )
+                lv["bindings"]["fill"] = ("fill", [(lv["fill_vbo"], "2f", "in_pos"), inst], lv["fill_ibo"])
             self.levels.append(lv)
         return self.levels[k]
+
+    def _vao(self, lv: dict, name: str) -> Any:
+        """Level ``lv``'s vertex array ``name`` for the current program of its kind."""
+        kind, content, index = lv["bindings"][name]
+        prog = self.line_prog if kind == "line" else self.fill_prog
+        key = (name, prog.glo)
+        vao = lv["vaos"].get(key)
+        if vao is None:
+            vao = lv["vaos"][key] = self.ctx.vertex_array(prog, content, index_buffer=index)
+        return vao
+
+    def _bind(self, lv: dict, name: str, binding: tuple) -> None:
+        """Set (or change) level ``lv``'s vertex array ``name``, releasing what was built for the old one."""
+        for key in [key for key in lv["vaos"] if key[0] == name]:
+            lv["vaos"].pop(key).release()
+        lv["bindings"][name] = binding
 
     def set_curves(self, curves: list[NDArray[np.complex128]], key: Any) -> bool:
         """Upload the curves' LOD levels unless ``key`` is unchanged; True if uploaded."""
@@ -145,23 +163,12 @@ class Layer:
                 j = min(k + 1, self.n_levels - 1)
                 lv = self.levels[k]
                 if lv.get("coarse_of") != j:
-                    if "coarse_vao" in lv:
-                        lv["coarse_vao"].release()
                     src = self.levels[j]
-                    lv["coarse_vao"] = self.ctx.vertex_array(
-                        self.fill_prog,
-                        [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], *_INSTANCE)],
-                        index_buffer=src["fill_ibo"],
-                    )
+                    self._bind(lv, "coarse", (
+                        "fill", [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], *_INSTANCE)], src["fill_ibo"]))
                     # rims trace the edge of the coarse fill they anti-alias
-                    if "rim_vao" in lv:
-                        lv["rim_vao"].release()
-                    lv["rim_vao"] = self.ctx.vertex_array(
-                        self.line_prog,
-                        [(src["line_vbo"], *_LINE),
-                         (lv["rim_inst"], *_INSTANCE)],
-                        index_buffer=src["line_ibo"],
-                    )
+                    self._bind(lv, "rim", (
+                        "line", [(src["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)], src["line_ibo"]))
                     lv["coarse_of"] = j
         self.key = key
         self.instance_key = None  # level structure changed: re-plan instances
@@ -228,10 +235,10 @@ class Layer:
                 lv = self.levels[k]
                 if coarser:
                     count = self._fill_level(lv["coarse_of"])
-                    lv["coarse_vao"].render(vertices=count, instances=n)
+                    self._vao(lv, "coarse").render(vertices=count, instances=n)
                 else:
                     count = self._fill_level(k)
-                    lv["fill_vao"].render(vertices=count, instances=n)
+                    self._vao(lv, "fill").render(vertices=count, instances=n)
                 tris += n * count // 3
         return tris
 
@@ -244,10 +251,10 @@ class Layer:
                 lv = self.levels[k]
                 if coarser:
                     count = self.levels[lv["coarse_of"]]["segments"]
-                    lv["rim_vao"].render(vertices=6 * count, instances=n)
+                    self._vao(lv, "rim").render(vertices=6 * count, instances=n)
                 else:
                     count = lv["segments"]
-                    lv["rim_fine_vao"].render(vertices=6 * count, instances=n)
+                    self._vao(lv, "rim_fine").render(vertices=6 * count, instances=n)
                 segs += n * count
         return segs
 
@@ -258,13 +265,15 @@ class Layer:
             count = n_lines if outlined_only else n
             if count:
                 lv = self.levels[k]
-                lv["line_vao"].render(vertices=6 * lv["segments"], instances=count)
+                self._vao(lv, "line").render(vertices=6 * lv["segments"], instances=count)
                 segs += count * lv["segments"]
         return segs
 
     def release(self) -> None:
         """Free every buffer and vertex array of every level."""
         for lv in self.levels:
+            for vao in lv.pop("vaos").values():
+                vao.release()
             for obj in lv.values():
                 if hasattr(obj, "release"):
                     obj.release()

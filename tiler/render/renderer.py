@@ -141,6 +141,10 @@ class Renderer:
         self.target = framebuffer
         self.stats = FrameStats()
         self._progs = {name: self._program(name) for name in ("line", "fill", "disc")}
+        # the line and fill programs with the projection models compiled in (MODELS defined),
+        # built when a model other than the disc is first drawn: the disc's programs carry none
+        # of that code (its branches and the hemisphere's discard cost llvmpipe ~14% of a frame)
+        self._model_progs: dict[str, Any] = {}
         self._disc_vbo = ctx.buffer(reserve=16)
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
@@ -165,9 +169,18 @@ class Renderer:
         self.window: tuple[tuple[int, int], tuple[int, int]] | None = None
 
     # ----------------------------------------------------------------- set-up
-    def _program(self, name: str) -> Any:
-        src = shaders.stage_sources(name)
+    def _program(self, name: str, defines: tuple[str, ...] = ()) -> Any:
+        src = shaders.stage_sources(name, defines=defines)
         return self.ctx.program(vertex_shader=src["VERTEX_SHADER"], fragment_shader=src["FRAGMENT_SHADER"])
+
+    def _programs(self, model: projection.Model) -> tuple[Any, Any]:
+        """The line and fill programs that draw ``model``: the plain ones for the disc, else
+        their MODELS variants (compiled on first use)."""
+        if model.is_disc:
+            return self._progs["line"], self._progs["fill"]
+        if not self._model_progs:
+            self._model_progs = {name: self._program(name, ("MODELS",)) for name in ("line", "fill")}
+        return self._model_progs["line"], self._model_progs["fill"]
 
     def samples(self, style: Style | None = None) -> int:
         """The MSAA sample count actually used: ``style.msaa`` clamped to ``ctx.max_samples`` (0 = off)."""
@@ -350,12 +363,14 @@ class Renderer:
             "u_radius": radius,
             "u_viewport": (float(w), float(h)),
             "u_flip": -1.0 if flip else 1.0,
-            "u_model_on": 0,
         }
         if not model.is_disc:
-            common.update(projection.uniforms(model), u_model_on=1)
+            common.update(projection.uniforms(model))
         palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
-        line, fill, disc_p = self._progs["line"], self._progs["fill"], self._progs["disc"]
+        line, fill = self._programs(model)
+        disc_p = self._progs["disc"]
+        self._motif.use(line, fill)
+        self._edges.use(line)
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
         if model.is_disc:
@@ -425,7 +440,7 @@ class Renderer:
             n = len(ea)
             self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom,
                                       (key, ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items()))))
-            self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
+            self._uniforms(self._edges.line_prog, **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
             return self._edges.draw_lines(outlined_only=True)
         self._edges.set_curves([edge_arc.edge_arc(p, q)], (p, q))
         egeom = dict(geom, line_width=style.edge_width)
@@ -445,7 +460,7 @@ class Renderer:
             ea, eb = adjacency.edge_maps(ta, tb, self._owned, p, q)
             n = len(ea)
             self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom, ekey)
-        self._uniforms(self._progs["line"], **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
+        self._uniforms(self._edges.line_prog, **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
         return self._edges.draw_lines(outlined_only=True)
 
     def _draw_ring(self, radius: float, style: Style, common: dict) -> int:
@@ -516,8 +531,9 @@ class Renderer:
                 write(layer.levels[0]["inst"], data)
                 layer.counts = [(1, 1)] + [(0, 0)] * (layer.n_levels - 1)
             self._bounds_key = key
-        flat = dict(common, u_view=(1.0, 0.0, 0.0, 0.0), u_model_on=0)  # the points are on the screen already
-        self._uniforms(self._progs["line"], **flat, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0)
+        flat = dict(common, u_view=(1.0, 0.0, 0.0, 0.0))  # the points are on the screen already: the plain program
+        self._uniforms(self._progs["line"], **flat, u_width=style.boundary_width, u_hyperbolic=0, u_color_mode=0,
+                       u_color=style.boundary_color)
         return sum(layer.draw_lines() for layer in self._bounds)
 
     @staticmethod
@@ -545,7 +561,7 @@ class Renderer:
         self.resize((1, 1))
         self._disc_vao.release()
         self._disc_vbo.release()
-        for prog in self._progs.values():
+        for prog in (*self._progs.values(), *self._model_progs.values()):
             prog.release()
 
     def __enter__(self) -> "Renderer":
