@@ -84,10 +84,70 @@ class Animation:
             self.source_curves, self.target_curves = source, target
             self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)
         self._tiles_cache: dict[Any, Any] = {}
+        from tiler.animate.ripple import as_ripple
+
+        #: the scene's ripple (tiler.animate.ripple.Ripple), or None: every tile at the same t
+        self.ripple = as_ripple(scene.ripple, scene.ripple_wavelength, scene.ripple_arms, scene.ripple_steps or None)
+        self._loop: Any = None
+        self._lags: dict[Any, Any] = {}
 
     @property
     def timeline(self):
         return self.scene.timeline
+
+    @property
+    def steps(self) -> int:
+        """Distinct phases of the ripple's loop: ``ripple_steps``, else the timeline's frames per loop."""
+        return (self.ripple.steps if self.ripple is not None and self.ripple.steps else None) or self.timeline.n_frames
+
+    def loop(self) -> Any:
+        """The ripple's :class:`tiler.render.loop_layer.MotifLoop`: the motif at each of :attr:`steps`
+        evenly spaced times of one loop, solved once (in timeline order, warm-started)."""
+        if self._loop is None:
+            from tiler.render.loop_layer import MotifLoop
+
+            tl = self.timeline
+            seconds = np.arange(self.steps) * (tl.duration / self.steps)
+            self._loop = MotifLoop([self.motif(t) for t in tl.t_at(seconds)])
+        return self._loop
+
+    def step(self, seconds: float) -> int:
+        """The loop step shown at a time (the nearest; frame k of a video is step k when steps = frames)."""
+        return int(round(float(seconds) * self.steps / self.timeline.duration)) % self.steps
+
+    def lags(self, tiles: Any, view: Any = None) -> np.ndarray:
+        """Each tile's lag in loop steps under ``view`` (computed once per tiles and view)."""
+        from tiler.animate.ripple import phases, tile_lags
+
+        matrix = None if view is None else np.asarray(getattr(view, "matrix", view))
+        key = (id(tiles), None if matrix is None else matrix.tobytes())
+        hit = self._lags.get(key)
+        if hit is None or hit[0] is not tiles:
+            if len(self._lags) > 64:
+                self._lags.clear()
+            hit = self._lags[key] = (tiles, tile_lags(phases(self.ripple, tiles, matrix), self.steps))
+        return hit[1]
+
+    def picture(self, seconds: float, tiles: Any, view: Any = None) -> Any:
+        """What the renderer draws at a time of the loop: the motif at that t, or with a ripple the
+        loop at its step, each tile lagging by its phase (a :class:`tiler.render.loop_layer.LoopFrame`)."""
+        if self.ripple is None:
+            return self.motif(float(self.timeline.t_at(seconds)))
+        return self.loop().at(self.step(seconds), self.lags(tiles, view))
+
+    def still(self, t: float, tiles: Any, view: Any = None) -> Any:
+        """What a still at ``t`` draws: the motif at t, or with a ripple the loop where the
+        view-centre tile shows t (:meth:`still_seconds`), the other tiles at their phases."""
+        if self.ripple is None:
+            return self.motif(t)
+        return self.picture(self.still_seconds(t), tiles, view)
+
+    def still_seconds(self, t: float) -> float:
+        """A time of the loop at which the view-centre tile shows ``t`` (a ripple's still):
+        the first loop step whose t is nearest."""
+        tl = self.timeline
+        ts = tl.t_at(np.arange(self.steps) * (tl.duration / self.steps))
+        return float(np.argmin(np.abs(ts - t)) * tl.duration / self.steps)
 
     def motif(self, t: float) -> list[np.ndarray]:
         """The closed in-between motif at t (or the last closed one, see :class:`BlendTrack`)."""

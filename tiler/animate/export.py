@@ -117,7 +117,8 @@ def render_video(
             for k in range(n):
                 view = view0 if static else anim.view(seconds[k])
                 tiles = tiles0 if static else anim.tiles(view)
-                frame = renderer.frame(anim.motif(ts[k]), tiles, view=view.matrix, style=anim.style, model=anim.model(seconds[k]))
+                motif = anim.motif(ts[k]) if anim.ripple is None else anim.picture(seconds[k], tiles, view.matrix)
+                frame = renderer.frame(motif, tiles, view=view.matrix, style=anim.style, model=anim.model(seconds[k]))
                 video.write(frame)
                 bar.update(1)
         elapsed = time.perf_counter() - start
@@ -167,7 +168,8 @@ def render_still(
 
         style = transparent_style(style or Style())
     view = anim.view(0.0)
-    motif, tiles = anim.motif(scene.t if t is None else t), anim.tiles(view)
+    tiles = anim.tiles(view)
+    motif = anim.still(scene.t if t is None else t, tiles, view.matrix)
     if renderer is None:
         from tiler.render.tiled import render_large
 

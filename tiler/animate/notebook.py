@@ -77,7 +77,8 @@ def still(
     size = tuple(size or scene.size or STILL_SIZE)
     anim = Animation(scene, size, strict=True)
     view = anim.view(0.0)
-    return draw(size, anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style)
+    tiles = anim.tiles(view)
+    return draw(size, anim.still(scene.t if t is None else t, tiles, view.matrix), tiles, view=view.matrix, style=anim.style)
 
 
 def tile_polygon(p: int, q: int, per_side: int = 16) -> NDArray[np.complex128]:

@@ -47,6 +47,11 @@ before) adds sequences, blending to infinity and unequal networks
     method = "curvature"      # optional: method of the blend leaving this motif
     hold = 0.1                # optional: length of t the motif is held
 
+    ripple = "distance"       # or "ring", "angle", "spiral", "none": t varies across the tiling
+    ripple_wavelength = 4.0   # rings / hyperbolic distance per loop of phase (negative: inward)
+    ripple_arms = 1           # waves around the view centre ("angle", "spiral")
+    ripple_steps = 0          # distinct phases per loop (0: the timeline's frames per loop)
+
 A key of a later version in an earlier file is an error naming the version that knows it.
 
 Files are read with :mod:`tomllib` and written with ``tomli_w``. Command-line flags override
@@ -82,7 +87,10 @@ _VIEW_KEYS = ("at", "center", "angle")
 TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
 #: Scene file versions this tiler reads, and the version each later key first appeared in.
 VERSIONS = (1, 2)
-KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2}
+KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2,
+                "ripple": 2, "ripple_wavelength": 2, "ripple_arms": 2, "ripple_steps": 2}
+#: The ripple's keys (tiler.animate.ripple), version 2.
+RIPPLE_KEYS = ("ripple", "ripple_wavelength", "ripple_arms", "ripple_steps")
 ALIGNS = ("shift", "features")
 
 
@@ -112,6 +120,11 @@ class Scene:
     direction: float = 0.0
     pairing: str = "order"
     align: str = "shift"
+    #: a phase per tile (tiler.animate.ripple): a name, or in Python a function f(z, ring)
+    ripple: Any = "none"
+    ripple_wavelength: float = 4.0
+    ripple_arms: int = 1
+    ripple_steps: int = 0
     #: a uniform tiling by name (``"rr{7,3}"``, see ``tiler tilings``; "" = the regular {p,q}) and
     #: the kind of face carrying the motif ("" = its first kind)
     tiling: str = ""
@@ -160,7 +173,7 @@ class Scene:
         if "view" in data:
             kwargs["view"] = _view_from(data["view"], where)
         kwargs["version"] = version
-        for key in ("direction", "pairing", "align"):
+        for key in ("direction", "pairing", "align", *RIPPLE_KEYS):
             if key in data:
                 kwargs[key] = data[key]
         if "motif" in data:
@@ -196,6 +209,9 @@ class Scene:
             top.update(pairing=options["pairing"], version=2)
         if options.get("align") is not None:
             top.update(align=options["align"], version=2)
+        for key in RIPPLE_KEYS:
+            if options.get(key) is not None:
+                top.update({key: options[key], "version": 2})
         timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
         if timeline:
             top["timeline"] = replace(self.timeline, **timeline)
@@ -221,6 +237,10 @@ class Scene:
             from tiler.animate.sequence import motifs_to_list
 
             out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing, "align": self.align}
+            if callable(self.ripple):
+                raise ValueError("scene: a ripple function (Python) cannot be written to a scene file; "
+                                 "use ripple = 'ring', 'distance', 'angle' or 'spiral'")
+            out.update({key: getattr(self, key) for key in RIPPLE_KEYS})
             if self.motifs:
                 out["motif"] = motifs_to_list(self.motifs)
         return out
@@ -361,6 +381,14 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         raise bad("pairing", " or ".join(repr(s) for s in PAIRINGS))
     if scene.align not in ALIGNS:
         raise bad("align", " or ".join(repr(s) for s in ALIGNS))
+    from tiler.animate.ripple import check as check_ripple
+
+    steps = scene.ripple_steps
+    check_ripple(scene.ripple, scene.ripple_wavelength, scene.ripple_arms,
+                 None if (steps == 0 and not isinstance(steps, bool)) else steps, prefix=prefix)
+    if (callable(scene.ripple) or scene.ripple != "none") and scene.timeline.mode == "once":
+        raise ValueError(f"{prefix}ripple needs a looping timeline (loop = 'pingpong' or 'cycle'): under 'once' "
+                         "tiles that lag would not finish")
     if scene.motifs:
         from tiler.animate.sequence import validate_keys
 

@@ -229,7 +229,8 @@ class _App:
     def draw(self) -> None:
         view = self.view()
         tiles = self.anim.tiles(view)
-        self.renderer.draw(self.anim.motif(self.t), tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen,
+        motif = self.anim.motif(self.t) if self.anim.ripple is None else self.anim.picture(self.clock, tiles, view.matrix)
+        self.renderer.draw(motif, tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen,
                            model=self.model())
         if self.recorder is not None:
             w, h = self.recorder.size

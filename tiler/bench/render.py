@@ -14,6 +14,12 @@ Targets (2-core llvmpipe, MSAA off, 1024²): outlines >= 30 fps, default >= 20 f
 than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the figure asked of a
 GPU machine (target >= 300 fps there, read-back included). ``models`` adds the default style in
 each projection model beside the disc, in the same run (target: every model >= half the disc's fps).
+``--ripple``: only a ripple over {7,3} at 1024² (``tiler.animate.ripple``): a loop of 32 in-between
+motifs (512 vertices per curve) uploaded once, each tile at its own frame on a one-armed spiral
+(angle and hyperbolic distance from the centre), so that all 32 phases are on screen, the step advancing every
+frame; alternating frame by frame with the plain default-style frame (one motif, unchanged) and
+the plain animated frame (a new motif every frame), so the ratios hold on a loaded machine
+(target: ripple >= 30 fps).
 """
 
 from __future__ import annotations
@@ -150,12 +156,95 @@ def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZ
     }
 
 
+#: The ripple row: {p,q}, loop steps (distinct phases), and the fps target.
+RIPPLE_TILING = (7, 3)
+RIPPLE_STEPS = 32
+
+
+def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = RIPPLE_STEPS) -> dict:
+    """The ripple row (module docstring): frames per second of the ripple and, interleaved, of the plain paths."""
+    import time
+
+    import numpy as np
+
+    import core
+    from tiler.animate.motifs import motif_pair
+    from tiler.animate.ripple import Ripple, phases, tile_lags
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.loop_layer import MotifLoop
+    from tiler.render.renderer import Renderer
+
+    if frames < 1:
+        raise ValueError(f"frames must be >= 1, got {frames}")
+    p, q = RIPPLE_TILING
+    src, tgt = motif_pair("bat", "butterfly", n=N_VERTICES, p=p, q=q, symmetry="tile")
+    ts = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(steps) / steps)  # a seamless loop of t
+    loop = MotifLoop([[core.blend(s, t, x).vertices for s, t in zip(src, tgt)] for x in ts])
+    plain = loop.frames[steps // 2]
+    wobble = [[c * (1 - 1e-9 * k) for c in plain] for k in range(2)]
+    with Renderer(size) as renderer:
+        radius, _ = renderer.geometry()
+        tiles = make_tiles(p, q, min_size=1.0 / radius)
+        # a spiral (one arm) whose wavelength is the drawn tiles' largest distance: the angle
+        # spreads every ring's tiles over the whole loop, so every phase is on screen
+        renderer.frame(plain, tiles)
+        drawn = renderer._motif.plan.visible
+        dist = phases(Ripple("distance", wavelength=1.0), tiles)
+        wavelength = float(dist[drawn].max())
+        lag = tile_lags(phases(Ripple("spiral", wavelength=wavelength), tiles), steps)
+        counter = iter(range(10**9))
+        calls = {
+            "ripple": lambda: renderer.frame(loop.at(next(counter), lag), tiles),
+            "plain": lambda: renderer.frame(plain, tiles),
+            "new_motif": lambda: renderer.frame(wobble[next(counter) % 2], tiles),
+        }
+        for fn in calls.values():
+            fn()  # warm-up: compile, upload, triangulate the loop's levels
+        for _ in range(steps):
+            calls["ripple"]()
+        seen = len(np.unique(lag[renderer._loop.plan.visible]))
+        times: dict[str, list[float]] = {name: [] for name in calls}
+        for _ in range(frames):
+            for name, fn in calls.items():
+                start = time.perf_counter()
+                fn()
+                times[name].append(time.perf_counter() - start)
+        stats = renderer.stats
+        info = {"renderer": renderer.ctx.info.get("GL_RENDERER", "?")}
+    med = {name: float(np.median(v)) for name, v in times.items()}
+    return {
+        "size": list(size), "frames": frames, "info": info, "p": p, "q": q, "tiles": len(tiles),
+        "drawn": stats.drawn, "steps": steps, "phases_on_screen": seen, "wavelength": wavelength,
+        **{f"{name}_fps": 1.0 / v for name, v in med.items()},
+        **{f"{name}_best_fps": 1.0 / min(times[name]) for name in times},
+        "vs_plain": med["plain"] / med["ripple"], "vs_new_motif": med["new_motif"] / med["ripple"],
+        "targets": {"ripple_fps": 30},
+    }
+
+
+def report_ripple(res: dict) -> str:
+    """The ripple row as text."""
+    lines = [
+        f"ripple: {{{res['p']},{res['q']}}} at {res['size'][0]}x{res['size'][1]} on {res['info']['renderer']}, "
+        f"{res['tiles']} tiles ({res['drawn']} drawn), a loop of {res['steps']} motifs, {res['phases_on_screen']} "
+        f"distinct phases on screen (spiral, wavelength {res['wavelength']:.2f}); fps incl. read-back, "
+        f"median (best) of {res['frames']} frames, the three interleaved frame by frame:",
+        f"  ripple           {res['ripple_fps']:8.1f} ({res['ripple_best_fps']:.0f})",
+        f"  plain, one motif {res['plain_fps']:8.1f} ({res['plain_best_fps']:.0f})   ripple / plain: {res['vs_plain']:.2f}x",
+        f"  plain, new motif {res['new_motif_fps']:8.1f} ({res['new_motif_best_fps']:.0f})   ripple / new motif: {res['vs_new_motif']:.2f}x",
+        f"target: ripple >= {res['targets']['ripple_fps']} fps: {'met' if res['ripple_fps'] >= res['targets']['ripple_fps'] else 'NOT met'}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
 def _cell(row: dict, name: str) -> str:
     return f"{row[name + '_fps']:.1f} ({row[name + '_best_fps']:.0f})"
 
 
 def report(res: dict) -> str:
-    """The table of a :func:`measure` result, as text."""
+    """The table of a :func:`measure` (or :func:`measure_ripple`) result, as text."""
+    if "phases_on_screen" in res:
+        return report_ripple(res)
     return printed(_print_table, res)
 
 

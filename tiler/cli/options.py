@@ -131,3 +131,24 @@ def add_sequence_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--to-infinity", type=float, metavar="DEGREES", dest="to_infinity", help="blend the source to infinity: it travels along the geodesic from its centroid in this direction (degrees) until |z| = 1 - 1e-9 (target = \"infinity\")")
     g.add_argument("--pairing", choices=("order", "nearest"), help="how the curves of two networks pair up: by document order or by nearest centroid; extra curves grow from a point (default: order)")
     g.add_argument("--align", choices=("shift", "features"), help="correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners, dynamic programming over the turning profiles) (default: shift)")
+
+
+def _wavelength_type(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"wavelength must be a nonzero number, got {text!r}") from None
+    if value == 0 or value != value or abs(value) == float("inf"):
+        raise argparse.ArgumentTypeError(f"wavelength must be a finite nonzero number (negative: inward), got {text!r}")
+    return value
+
+
+def add_ripple_options(parser: argparse.ArgumentParser) -> None:
+    """--ripple, --ripple-wavelength, --ripple-arms, --ripple-steps: t varying across the tiling (scene version 2)."""
+    from tiler.animate.ripple import RIPPLES
+
+    g = parser.add_argument_group("ripple (each tile at its own phase of the loop)")
+    g.add_argument("--ripple", choices=RIPPLES, help="make the morph travel through the tiling: ring (by the tile's ring), distance (by hyperbolic distance from the view centre), angle (round the view centre), spiral (angle + distance); none: every tile at the same t (default: none)")
+    g.add_argument("--ripple-wavelength", type=_wavelength_type, metavar="W", dest="ripple_wavelength", help="rings (ring) or hyperbolic distance (distance, spiral) between wave fronts, one loop of phase; negative: waves run inward (default: 4)")
+    g.add_argument("--ripple-arms", type=int, metavar="N", dest="ripple_arms", help="waves round the view centre for angle and spiral, a whole number >= 1 (default: 1)")
+    g.add_argument("--ripple-steps", type=int, metavar="K", dest="ripple_steps", help="distinct phases: motifs solved once per loop (default: the loop's frame count, so every frame is exact)")

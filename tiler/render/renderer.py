@@ -44,6 +44,7 @@ from tiler.render import lod
 from tiler.render import models as projection
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, write
+from tiler.render.loop_layer import REQUIRED_GL, LoopFrame, LoopLayer
 from tiler.render.style import Style
 
 __all__ = ["Renderer", "Style", "as_curves"]
@@ -149,6 +150,7 @@ class Renderer:
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
         self._motif = Layer(ctx, self._progs["line"], self._progs["fill"])
+        self._loop: LoopLayer | None = None  # the motif of a MotifLoop (ripples), made on first use
         self._edges = Layer(ctx, self._progs["line"], None, closed=False)
         self._owned_key: Any = None
         self._owned: adjacency.OwnedEdges | None = None
@@ -181,6 +183,18 @@ class Renderer:
         if not self._model_progs:
             self._model_progs = {name: self._program(name, ("MODELS",)) for name in ("line", "fill")}
         return self._model_progs["line"], self._model_progs["fill"]
+
+    def _loop_layer(self) -> LoopLayer:
+        """The layer that draws a :class:`~tiler.render.loop_layer.MotifLoop` (its indirect draws need GL 4.3)."""
+        if self._loop is None:
+            have = int(self.ctx.version_code)
+            if have < REQUIRED_GL:
+                raise RuntimeError(
+                    f"a ripple (each tile at its own frame of a motif loop) needs OpenGL {REQUIRED_GL // 100}.{REQUIRED_GL % 100 // 10} "
+                    f"(indirect draws with baseInstance); this context is {have // 100}.{have % 100 // 10}"
+                )
+            self._loop = LoopLayer(self.ctx, self._progs["line"], self._progs["fill"])
+        return self._loop
 
     def samples(self, style: Style | None = None) -> int:
         """The MSAA sample count actually used: ``style.msaa`` clamped to ``ctx.max_samples`` (0 = off)."""
@@ -325,7 +339,8 @@ class Renderer:
         view = as_view(view, tiles)
         if view.shape != (2, 2):
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
-        curves = as_curves(motifs)
+        loop = motifs if isinstance(motifs, LoopFrame) else None
+        curves = as_curves(motifs) if loop is None else None
         ta, tb, reflected, colors = tile_fields(tiles)
         self._edge_view = view  # (edges given by the tiles themselves are composed with it when folded)
         raw = (ta, tb)  # the tiles' own maps (edge ownership is a property of the tiles alone)
@@ -369,7 +384,8 @@ class Renderer:
         palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
         line, fill = self._programs(model)
         disc_p = self._progs["disc"]
-        self._motif.use(line, fill)
+        layer = self._motif if loop is None else self._loop_layer()
+        layer.use(line, fill)
         self._edges.use(line)
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
@@ -383,17 +399,27 @@ class Renderer:
 
         stats = FrameStats(tiles=len(ta))
         # ---- motif: upload curves when they change, instances when tiles/view/size change
-        key = tuple(c.tobytes() for c in curves)
-        if self._motif.set_curves(curves, key):
-            self._motif_uploads += 1
         geom = plan_options(self._image_size(), style)
         if not model.is_disc:
             geom["model"] = model
         tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
-        if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
-            self._instance_uploads += 1
-        stats.drawn = int(sum(n for n, _ in self._motif.counts))
-        stats.levels = [n for n, _ in self._motif.counts]
+        if loop is None:
+            key = tuple(c.tobytes() for c in curves)
+            if layer.set_curves(curves, key):
+                self._motif_uploads += 1
+            if layer.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
+                self._instance_uploads += 1
+        else:
+            # a loop of motifs, each tile at its own frame (tiler.render.loop_layer)
+            if layer.set_loop(loop.loop):
+                self._motif_uploads += 1
+            if len(loop.lag) != len(ta):
+                raise ValueError(f"the loop's lag has {len(loop.lag)} entries for {len(ta)} tiles (one per tile)")
+            if layer.set_instances(ta, tb, reflected, colors, view, geom, (tiles_key, loop.lag.tobytes()), lag=loop.lag):
+                self._instance_uploads += 1
+            layer.set_step(loop.step, coarser=style.outlines and style.line_width >= 1.0, fill=style.fill)
+        stats.drawn = int(sum(n for n, _ in layer.counts))
+        stats.levels = [n for n, _ in layer.counts]
 
         if style.fill:
             self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
@@ -401,13 +427,13 @@ class Renderer:
             if opaque_fill:
                 ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
             coarser = style.outlines and style.line_width >= 1.0
-            stats.triangles += self._motif.draw_fill(coarser=coarser)
+            stats.triangles += layer.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
                            u_palette=palette, u_palette_size=len(style.palette))
-            stats.segments += self._motif.draw_rims(coarser=coarser)
+            stats.segments += layer.draw_rims(coarser=coarser)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
@@ -415,7 +441,7 @@ class Renderer:
             stats.edges = int(sum(n for _, n in self._edges.counts))
         if style.outlines and style.line_width > 0:
             self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0, u_color=style.line_color)
-            stats.segments += self._motif.draw_lines(outlined_only=True)
+            stats.segments += layer.draw_lines(outlined_only=True)
         if style.boundary and style.boundary_width > 0:
             self._uniforms(line, u_color=style.boundary_color)
             if model.is_disc:
@@ -554,7 +580,7 @@ class Renderer:
 
     @_made_current
     def _release_objects(self) -> None:
-        for layer in (self._motif, self._edges, self._ring, *self._bounds):
+        for layer in (self._motif, self._edges, self._ring, *self._bounds, *([self._loop] if self._loop else [])):
             layer.release()
         self._region_vao.release()
         self._region_vbo.release()

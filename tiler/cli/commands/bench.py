@@ -50,8 +50,12 @@ def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], d
 
     parser.add_argument("--model", nargs="+", metavar="NAME", choices=(*MODEL_NAMES, "all"),
                         help=f"also time the default style in these projection models beside the disc ({', '.join(MODEL_NAMES)}, or all)")
+    parser.add_argument("--ripple", action="store_true",
+                        help="instead: a ripple over {7,3} (32 distinct phases on screen), interleaved with the plain frame (target >= 30 fps at 1024^2)")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
+        if args.ripple:
+            return {"function": "measure_ripple", "frames": args.frames, **({"size": tuple(args.size)} if args.size else {})}
         out: dict[str, Any] = {"frames": args.frames, "baseline": not args.no_baseline}
         if args.size:
             out["size"] = tuple(args.size)
@@ -87,7 +91,7 @@ BENCHMARKS: dict[str, tuple[str, str, Callable[[argparse.ArgumentParser], Callab
     "tiles": ("{p,q} tile generation speed, side by side with hypertiling",
               "tiler bench tiles\n  tiler bench tiles --json --repeat 3", _tiles),
     "render": ("renderer frames per second at 1024², side by side with hypertiling's matplotlib plots",
-               "tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --size 1920x1080 --no-baseline   (the GPU figure)",
+               "tiler bench render\n  tiler bench render --json --frames 60\n  tiler bench render --size 1920x1080 --no-baseline   (the GPU figure)\n  tiler bench render --ripple",
                _render),
     "video": ("the default 4 s / 30 fps / 1280x720 render and the window's frame time",
               "tiler bench video\n  tiler bench video --json --repeat 1", _video),
@@ -128,7 +132,7 @@ def _runner(module: str, kwargs: Callable[[argparse.Namespace], dict[str, Any]])
     def run(args: argparse.Namespace) -> int:
         options = kwargs(args)
         bench = importlib.import_module(options.pop("module", module))
-        result = bench.measure(**options)
+        result = getattr(bench, options.pop("function", "measure"))(**options)
         print(json.dumps(result, indent=2) if args.json else bench.report(result), end="" if not args.json else "\n")
         return 0
 

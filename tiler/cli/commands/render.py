@@ -8,6 +8,7 @@ import sys
 from tiler.cli.options import (
     add_model_options,
     add_motif_options,
+    add_ripple_options,
     add_sequence_options,
     add_scene_option,
     add_size_option,
@@ -23,6 +24,7 @@ examples:
   tiler render --source heart --target star --p 5 --q 4 --duration 6 --out heart-star.mp4
   tiler render --method curvature --size 640x640 --fps 25 --out loop.gif
   tiler render --scene my-scene.toml --out frames/        (numbered PNGs)
+  tiler render --ripple distance --ripple-wavelength 3 --out wave.mp4   (the morph travels outward)
 
 The video loops seamlessly: t goes 0 -> 1 -> 0 (--loop once for 0 -> 1). The file appears
 only when complete; an interrupted render leaves nothing under the asked name.
@@ -39,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_motif_options(parser)
     add_sequence_options(parser)
+    add_ripple_options(parser)
     add_tiling_options(parser)
     add_timeline_options(parser)
     add_size_option(parser, default="1280x720")

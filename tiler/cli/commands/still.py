@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
+from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_ripple_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
 
 EXAMPLES = """\
 examples:
@@ -41,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_motif_options(parser)
     add_sequence_options(parser)
+    add_ripple_options(parser)
     parser.add_argument("--t", type=_unit_interval, metavar="T", help=f"blend time in [0, 1]: 0 = source, 1 = target (default: {DEFAULTS['t']})")
     add_tiling_options(parser)
     add_size_option(parser)
@@ -76,6 +77,8 @@ def run(args: argparse.Namespace) -> int:
         from tiler.defaults import check_still_memory
 
         check_still_memory(size, supersample=args.supersample)  # before any solving
+    if (callable(scene.ripple) or scene.ripple != "none") and kind != "png":
+        raise ValueError(f"a ripple is drawn by the GPU renderer: write the still as .png, not .{kind}")
     anim = Animation(scene, size, strict=True)
     style = anim.style or Style()
     if args.transparent:
@@ -84,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
         style = transparent_style(style)
     view = anim.view(0.0)
     tiles = anim.tiles(view)
-    motif = anim.motif(scene.t)
+    motif = anim.still(scene.t, tiles, view.matrix)
     if kind == "svg":
         from tiler.render.svg import write_svg
 

@@ -7,6 +7,7 @@ import argparse
 from tiler.cli.options import (
     add_model_options,
     add_motif_options,
+    add_ripple_options,
     add_sequence_options,
     add_scene_option,
     add_size_option,
@@ -39,6 +40,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_motif_options(parser)
     add_sequence_options(parser)
+    add_ripple_options(parser)
     add_tiling_options(parser)
     add_timeline_options(parser)
     add_size_option(parser)

@@ -1,0 +1,271 @@
+"""A loop of K motifs on the GPU, each tile showing its own frame of it: ripples through the tiling.
+
+A :class:`MotifLoop` is the motif at K evenly spaced steps of one loop of an animation (frame k
+at step k, and step K is step 0 again). Drawing it at step ``s`` with a per-tile ``lag``
+(:meth:`MotifLoop.at`) shows tile i the frame ``(s − lag[i]) mod K``: a tile lagging m steps
+shows now what an unlagged tile showed m steps ago, so a lag that grows outward makes the morph
+travel outward as a wave, and the picture is periodic in ``s`` with period K (a seamless loop).
+
+How it is drawn (:class:`LoopLayer`): every level of detail holds the K frames' strips (and,
+when first drawn, their fill triangles: one triangulation per frame and level, kept for the
+loop) one after another in one vertex and one index buffer. The instances of a level are sorted
+once by lag when the tiles change, so the tiles of one lag are a contiguous range of the
+instance buffer. Each frame then writes one small buffer of indirect draw commands, one per lag
+present at that level (its frame's index range, its instance range as ``baseInstance``), and
+draws each level's K lags with one ``glMultiDrawElementsIndirect``
+(``VertexArray.render_indirect``, OpenGL 4.3). Nothing is done per tile on the CPU per frame,
+and the shaders are the plain ones: ``baseInstance`` selects the instances, the index range the frame.
+
+The level of detail is planned once for the whole loop, with the largest bounding radius and
+perimeter of the K frames (never culling a tile that some frame needs) and, per level, the
+smallest vertex count.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from tiler.render import lod
+from tiler.render.fill import triangulate
+from tiler.render.inputs import as_curves
+from tiler.render.layers import _INSTANCE, _LINE, Layer, line_arrays, write
+
+__all__ = ["LoopFrame", "LoopLayer", "MotifLoop", "REQUIRED_GL"]
+
+#: The OpenGL version the loop's indirect draws need (``glMultiDrawElementsIndirect``, baseInstance).
+REQUIRED_GL = 430
+
+_COMMAND = 5  # count, instanceCount, firstIndex, baseVertex, baseInstance (uint32 each)
+
+
+class MotifLoop:
+    """The motif at K evenly spaced steps of one loop (module docstring).
+
+    Parameters
+    ----------
+    frames : sequence of motifs
+        Frame k: the motif (one curve, a list of curves, or objects with ``vertices``; as
+        :meth:`tiler.render.renderer.Renderer.frame` takes them) at step k of the loop. Frames
+        may differ in their number of curves and vertices.
+    """
+
+    def __init__(self, frames: Any) -> None:
+        self.frames = [as_curves(f) for f in frames]
+        if not self.frames:
+            raise ValueError("a motif loop needs at least one frame")
+        h = hashlib.blake2b(digest_size=16)
+        for f in self.frames:
+            h.update(np.int64(len(f)).tobytes())
+            for c in f:
+                h.update(np.int64(len(c)).tobytes())
+                h.update(c.tobytes())
+        #: identifies the frames (the GPU buffers are rebuilt only when it changes)
+        self.key = h.digest()
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    def at(self, step: int, lag: Any) -> "LoopFrame":
+        """What to draw at ``step``: tile i shows frame ``(step − lag[i]) mod K``."""
+        lag = np.asarray(lag)
+        if lag.ndim != 1 or not np.issubdtype(lag.dtype, np.integer):
+            raise ValueError(f"lag must be a 1-D integer array (one lag per tile, in steps), got {lag.dtype} {lag.shape}")
+        return LoopFrame(self, int(step), np.mod(lag, len(self)).astype(np.int64))
+
+
+@dataclass(frozen=True, eq=False)
+class LoopFrame:
+    """One picture of a :class:`MotifLoop`: its step and each tile's lag (pass it as the renderer's motif)."""
+
+    loop: MotifLoop
+    step: int
+    lag: NDArray[np.int64]
+
+    def frame_of(self) -> NDArray[np.int64]:
+        """The frame each tile shows, ``(step − lag) mod K``."""
+        return np.mod(self.step - self.lag, len(self.loop))
+
+
+class LoopLayer(Layer):
+    """The motif's :class:`~tiler.render.layers.Layer` for a :class:`MotifLoop` (module docstring)."""
+
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any) -> None:
+        super().__init__(ctx, line_prog, fill_prog)
+        self.indirect = ctx.buffer(reserve=4 * _COMMAND)
+        self.n_frames = 0
+        self._line_cmd: list[NDArray[np.int64]] = []  # per level: (K, 2) index count, first index of each frame
+        self._fill_cmd: list[NDArray[np.int64] | None] = []
+        self._frame_curves: list[list[list[NDArray[np.complex128]]]] = []  # per level, per frame
+        self._buckets: list[dict] = []  # per level: instance ranges of each lag
+        self._draws: dict[str, list[tuple[int, int, int]]] = {}  # kind -> (level, first, count) commands
+        self._step_key: Any = None
+
+    def set_loop(self, loop: MotifLoop) -> bool:
+        """Upload every frame's strips at every level unless the loop is unchanged; True if uploaded."""
+        if loop.key == self.key:
+            return False
+        motifs = [lod.Motif.from_curves(f) for f in loop.frames]
+        k = len(motifs)
+        n_levels = max(len(m.levels) for m in motifs)
+        self._frame_curves = [[m.levels[min(lv, len(m.levels) - 1)] for m in motifs] for lv in range(n_levels)]
+        self.vertex_counts = [min(m.vertex_counts[min(lv, len(m.levels) - 1)] for m in motifs) for lv in range(n_levels)]
+        self.rho = max(m.rho for m in motifs)
+        self.perimeter = max(m.perimeter for m in motifs)
+        self._line_cmd = []
+        for lv_index, frames in enumerate(self._frame_curves):
+            lv = self._level(lv_index)
+            verts, idx = [], []
+            cmd = np.empty((k, 2), np.int64)
+            base = first = 0
+            for f, curves in enumerate(frames):
+                v, i = line_arrays(curves)
+                verts.append(v)
+                idx.append(i + np.uint32(base))  # global indices: baseVertex stays 0
+                cmd[f] = (len(i), first)
+                base += len(v)
+                first += len(i)
+            write(lv["line_vbo"], np.concatenate(verts))
+            write(lv["line_ibo"], np.concatenate(idx))
+            lv["segments"] = int(cmd[:, 0].max()) // 6
+            self._line_cmd.append(cmd)
+        self._fill_cmd = [None] * n_levels
+        self.n_levels = n_levels
+        self.n_frames = k
+        for lv_index in range(n_levels):
+            j = min(lv_index + 1, n_levels - 1)
+            lv = self.levels[lv_index]
+            if lv.get("coarse_of") != j:
+                src = self.levels[j]
+                self._bind(lv, "coarse", ("fill", [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], *_INSTANCE)], src["fill_ibo"]))
+                self._bind(lv, "rim", ("line", [(src["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)], src["line_ibo"]))
+                lv["coarse_of"] = j
+        self.key = loop.key
+        self.instance_key = None
+        self._step_key = None
+        return True
+
+    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any, *, lag: NDArray[np.int64]) -> bool:
+        """Cull, choose levels and upload each level's instances sorted by lag, unless ``key`` is unchanged."""
+        if key == self.instance_key:
+            return False
+        if len(lag) != len(a):
+            raise ValueError(f"the loop's lag has {len(lag)} entries for {len(a)} tiles (one per tile)")
+        pl = lod.plan(a, b, view, rho=self.rho, perimeter=self.perimeter, vertices=self.vertex_counts, **geometry)
+        data = np.empty((len(a), 6), dtype=np.float32)
+        data[:, 0], data[:, 1] = a.real, a.imag
+        data[:, 2], data[:, 3] = b.real, b.imag
+        data[:, 4], data[:, 5] = reflected, colors
+        k = self.n_frames
+        lanes = np.arange(k)
+        counts, rims, buckets = [], [], []
+        for lv_index in range(self.n_levels):
+            sel = np.flatnonzero(pl.level == lv_index)
+            # by lag, and within a lag the outlined tiles first (outlines are drawn for a prefix)
+            sel = sel[np.lexsort((~pl.lines[sel], lag[sel]))]
+            lv = self.levels[lv_index]
+            write(lv["inst"], data[sel])
+            m = lag[sel]
+            rim = sel[~pl.covered[sel]]
+            write(lv["rim_inst"], data[rim])
+            rm = lag[rim]
+            buckets.append({
+                "start": np.searchsorted(m, lanes),
+                "count": np.bincount(m, minlength=k),
+                "lines": np.bincount(m[pl.lines[sel]], minlength=k),
+                "rim_start": np.searchsorted(rm, lanes),
+                "rim_count": np.bincount(rm, minlength=k),
+            })
+            counts.append((len(sel), int(np.count_nonzero(pl.lines[sel]))))
+            rims.append(len(rim))
+        self._buckets = buckets
+        self.counts = counts
+        self.rim_counts = rims
+        self.plan = pl
+        self.instance_key = key
+        self._step_key = None
+        return True
+
+    def _fill_commands(self, lv_index: int) -> NDArray[np.int64]:
+        """(K, 2) index count and first index of each frame's fill triangles at a level (triangulated on first use)."""
+        cmd = self._fill_cmd[lv_index]
+        if cmd is None:
+            pts, tris = [], []
+            cmd = np.empty((self.n_frames, 2), np.int64)
+            base = first = 0
+            for f, curves in enumerate(self._frame_curves[lv_index]):
+                p, t = triangulate(curves)
+                pts.append(p.astype(np.float32))
+                tris.append(t + np.uint32(base))
+                cmd[f] = (len(t), first)
+                base += len(p)
+                first += len(t)
+            lv = self.levels[lv_index]
+            write(lv["fill_vbo"], np.concatenate(pts))
+            write(lv["fill_ibo"], np.concatenate(tris))
+            self._fill_cmd[lv_index] = cmd
+        return cmd
+
+    def set_step(self, step: int, coarser: bool, fill: bool) -> None:
+        """Write the indirect commands of every draw of the picture at ``step`` (one buffer write)."""
+        key = (int(step) % max(self.n_frames, 1), coarser, fill)
+        if key == self._step_key:
+            return
+        k = self.n_frames
+        frame = np.mod(key[0] - np.arange(k), k)  # the frame each lag shows
+        blocks: list[NDArray[np.int64]] = []
+        draws: dict[str, list[tuple[int, int, int]]] = {"fill": [], "rim": [], "line": []}
+        used = 0
+
+        def add(kind: str, lv_index: int, geom: NDArray[np.int64], counts, starts) -> None:
+            nonlocal used
+            live = np.flatnonzero(counts)
+            if not len(live):
+                return
+            g = geom[frame[live]]
+            block = np.zeros((len(live), _COMMAND), np.int64)
+            block[:, 0], block[:, 1], block[:, 2], block[:, 4] = g[:, 0], counts[live], g[:, 1], starts[live]
+            blocks.append(block)
+            draws[kind].append((lv_index, used, len(live)))
+            used += len(live)
+
+        for lv_index, bk in enumerate(self._buckets):
+            if not self.counts[lv_index][0]:
+                continue
+            src = self.levels[lv_index]["coarse_of"] if coarser else lv_index
+            if fill:
+                add("fill", lv_index, self._fill_commands(src), bk["count"], bk["start"])
+                add("rim", lv_index, self._line_cmd[src], bk["rim_count"], bk["rim_start"])
+            add("line", lv_index, self._line_cmd[lv_index], bk["lines"], bk["start"])
+        data = np.concatenate(blocks).astype(np.uint32) if blocks else np.zeros((0, _COMMAND), np.uint32)
+        write(self.indirect, data)
+        self._commands = data
+        self._draws = draws
+        self._coarser = coarser
+        self._step_key = key
+
+    def _render(self, kind: str, vao_name: str) -> int:
+        """Issue the ``kind`` commands of :meth:`set_step`; returns the primitives' vertex count times instances."""
+        total = 0
+        for lv_index, first, count in self._draws.get(kind, ()):
+            self._vao(self.levels[lv_index], vao_name).render_indirect(self.indirect, count=count, first=first)
+            cmds = self._commands[first:first + count].astype(np.int64)
+            total += int(np.sum(cmds[:, 0] * cmds[:, 1]))
+        return total
+
+    def draw_fill(self, coarser: bool = False) -> int:
+        return self._render("fill", "coarse" if self._coarser else "fill") // 3
+
+    def draw_rims(self, coarser: bool) -> int:
+        return self._render("rim", "rim" if self._coarser else "rim_fine") // 6
+
+    def draw_lines(self, outlined_only: bool = True) -> int:
+        return self._render("line", "line") // 6
+
+    def release(self) -> None:
+        super().release()
+        self.indirect.release()
