@@ -14,7 +14,8 @@ its anti-aliased rim is blended once. Lines are miter-joined strips anti-aliased
 distance in the fragment shader (``shaders/line.glsl``). Per frame only what changed is uploaded: the motif's
 buffers when the curves change, the instance buffers when the tiles, the view or the image
 size change (culling and level of detail are decided per tile on the CPU, one instanced draw
-per level, see :mod:`tiler.render.lod`).
+per level, see :mod:`tiler.render.lod`). A loop of motifs with a lag per tile (ripples) is
+drawn by :mod:`tiler.render.loop_layer` with the same programs, by indirect draws.
 
 Precision: the shaders work in float32. A tile drawn at all covers at least ``min_tile_px``
 pixels, which bounds ``|a|²`` by about ``ρ·R/min_tile_px`` (ρ the motif's radius, R the disc
@@ -278,8 +279,10 @@ class Renderer:
 
         Parameters
         ----------
-        motifs : complex array, list of complex arrays, or object with ``vertices``
-            The motif's closed curve(s) in the central tile's coordinates.
+        motifs : complex array, list of complex arrays, object with ``vertices``, or LoopFrame
+            The motif's closed curve(s) in the central tile's coordinates; or a
+            :class:`tiler.render.loop_layer.LoopFrame` (``MotifLoop(frames).at(step, lag)``): each
+            tile at its own frame of a loop of motifs (ripples; needs OpenGL 4.3).
         tiles : Tiles
             From the group generator (:func:`tiler.tiles`): the first rows ``a``, ``b`` of the
             SU(1,1) maps (or ``matrices``, (N, 2, 2)), optionally ``reflected`` (the copy is
