@@ -273,3 +273,15 @@ def test_window_draws_the_ripple(tmp_path):
         want = r.frame(anim.picture(seconds, tiles, view.matrix), tiles, view=view.matrix, style=anim.style)
     got = iio.imread(shot)
     assert np.array_equal(got[..., :3], want[..., :3])
+
+
+def test_bench_ripple_puts_every_phase_on_screen():
+    import json
+
+    from tiler.bench.render import measure_ripple, report
+
+    res = measure_ripple(frames=1, size=(192, 192), steps=12, n=64)
+    assert res["phases_on_screen"] == 12
+    assert res["ripple_fps"] > 0 and res["vs_plain"] > 0
+    json.dumps(res)
+    assert "ripple / plain" in report(res)

@@ -161,7 +161,7 @@ RIPPLE_TILING = (7, 3)
 RIPPLE_STEPS = 32
 
 
-def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = RIPPLE_STEPS) -> dict:
+def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = RIPPLE_STEPS, n: int = N_VERTICES) -> dict:
     """The ripple row (module docstring): frames per second of the ripple and, interleaved, of the plain paths."""
     import time
 
@@ -177,7 +177,7 @@ def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = 
     if frames < 1:
         raise ValueError(f"frames must be >= 1, got {frames}")
     p, q = RIPPLE_TILING
-    src, tgt = motif_pair("bat", "butterfly", n=N_VERTICES, p=p, q=q, symmetry="tile")
+    src, tgt = motif_pair("bat", "butterfly", n=n, p=p, q=q, symmetry="tile")
     ts = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(steps) / steps)  # a seamless loop of t
     loop = MotifLoop([[core.blend(s, t, x).vertices for s, t in zip(src, tgt)] for x in ts])
     plain = loop.frames[steps // 2]
