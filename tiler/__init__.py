@@ -43,6 +43,7 @@ _LAZY = {
     "write_pdf": "tiler.render.pdf",
     "Model": "tiler.render.models",
     "MODEL_NAMES": "tiler.render.models",
+    "MotifLoop": "tiler.render.loop_layer",
     # the animation
     "Scene": "tiler.animate.scene",
     "load_scene": "tiler.animate.scene",
@@ -56,6 +57,7 @@ _LAZY = {
     "RenderReport": "tiler.animate.export",
     "run_window": "tiler.animate.window",
     "motif_pair": "tiler.animate.motifs",
+    "Ripple": "tiler.animate.ripple",
     # notebooks
     "show": "tiler.animate.notebook",
     "widget": "tiler.animate.widget",
