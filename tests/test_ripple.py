@@ -285,3 +285,20 @@ def test_bench_ripple_puts_every_phase_on_screen():
     assert res["ripple_fps"] > 0 and res["vs_plain"] > 0
     json.dumps(res)
     assert "ripple / plain" in report(res)
+
+
+def test_notebook_still_and_live_widget_show_the_ripple():
+    from tiler.animate.notebook import still
+    from tiler.animate.widget import LiveView
+    from tiler.render.renderer import Renderer
+
+    s = scene(ripple="angle", t=0.5)
+    anim = Animation(s, SIZE)
+    view = anim.view(0.0)
+    tiles = anim.tiles(view)
+    with Renderer(SIZE, style=anim.style) as r:
+        want = r.frame(anim.still(0.5, tiles, view.matrix), tiles, view=view.matrix, style=anim.style)
+        plain = r.frame(anim.motif(0.5), tiles, view=view.matrix, style=anim.style)
+    assert not np.array_equal(want, plain)
+    assert np.array_equal(still(s), want)
+    assert np.array_equal(LiveView(s).frame(), want)

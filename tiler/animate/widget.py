@@ -61,7 +61,8 @@ class LiveView:
 
         self.frames += 1
         tiles = self.anim.tiles(self.camera)
-        return draw(self.size, self.anim.motif(self.t), tiles, view=self.camera.matrix, style=self.anim.style)
+        return draw(self.size, self.anim.still(self.t, tiles, self.camera.matrix), tiles, view=self.camera.matrix,
+                    style=self.anim.style)
 
     def _disc_point(self, x: float, y: float) -> complex | None:
         from tiler.render.lod import disc_geometry
