@@ -302,3 +302,25 @@ def test_notebook_still_and_live_widget_show_the_ripple():
     assert not np.array_equal(want, plain)
     assert np.array_equal(still(s), want)
     assert np.array_equal(LiveView(s).frame(), want)
+
+
+def test_frames_with_different_numbers_of_curves(ctx):
+    """A loop's frames may differ in curves (networks that grow a curve): each is drawn as its
+    own plain picture (here with every tile at the finest level, so the plans agree exactly)."""
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.renderer import Renderer
+    from tiler.render.style import Style
+    from core.shapes import get
+
+    c = np.asarray(get("star", n=64), complex)
+    c = 0.25 * c / np.max(np.abs(c))
+    frames = [[c], [c, 0.4 * c[::-1]], [c, 0.4 * c, 0.2 * c + 0.1]]
+    tiles = make_tiles(7, 3, min_size=1 / 80)
+    style = Style(lod_px=1e-3)
+    lag = np.arange(len(tiles)) % 3
+    loop = MotifLoop(frames)
+    with Renderer(SIZE, ctx=ctx, style=style) as r:
+        for step in range(3):
+            assert np.array_equal(r.frame(loop.at(step, 0 * lag), tiles), r.frame(frames[step], tiles))
+        mixed = r.frame(loop.at(1, lag), tiles)
+        assert not any(np.array_equal(mixed, r.frame(f, tiles)) for f in frames)
