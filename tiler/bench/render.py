@@ -183,6 +183,7 @@ def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = 
     plain = loop.frames[steps // 2]
     wobble = [[c * (1 - 1e-9 * k) for c in plain] for k in range(2)]
     with Renderer(size) as renderer:
+        info = {"renderer": renderer.ctx.info.get("GL_RENDERER", "?")}  # (current only until the first frame)
         radius, _ = renderer.geometry()
         tiles = make_tiles(p, q, min_size=1.0 / radius)
         # a spiral (one arm) whose wavelength is the drawn tiles' largest distance: the angle
@@ -210,7 +211,6 @@ def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = 
                 fn()
                 times[name].append(time.perf_counter() - start)
         stats = renderer.stats
-        info = {"renderer": renderer.ctx.info.get("GL_RENDERER", "?")}
     med = {name: float(np.median(v)) for name, v in times.items()}
     return {
         "size": list(size), "frames": frames, "info": info, "p": p, "q": q, "tiles": len(tiles),

@@ -103,6 +103,8 @@ class LoopLayer(Layer):
         self._frame_curves: list[list[list[NDArray[np.complex128]]]] = []  # per level, per frame
         self._buckets: list[dict] = []  # per level: instance ranges of each lag
         self._draws: dict[str, list[tuple[int, int, int]]] = {}  # kind -> (level, first, count) commands
+        self._commands = np.zeros((0, _COMMAND), np.uint32)  # what the indirect buffer holds
+        self._coarser = False
         self._step_key: Any = None
 
     def set_loop(self, loop: MotifLoop) -> bool:
@@ -257,15 +259,21 @@ class LoopLayer(Layer):
             total += int(np.sum(cmds[:, 0] * cmds[:, 1]))
         return total
 
+    # The draws of Layer's interface; ``coarser`` was fixed by :meth:`set_step`, and outlines are
+    # always those of the outlined tiles.
     def draw_fill(self, coarser: bool = False) -> int:
+        """Fill every visible tile with its frame's triangles; returns triangles drawn."""
         return self._render("fill", "coarse" if self._coarser else "fill") // 3
 
-    def draw_rims(self, coarser: bool) -> int:
+    def draw_rims(self, coarser: bool = False) -> int:
+        """The anti-aliasing rims of the tiles that need one; returns segments drawn."""
         return self._render("rim", "rim" if self._coarser else "rim_fine") // 6
 
     def draw_lines(self, outlined_only: bool = True) -> int:
+        """Outlines of the tiles whose outline is visible; returns segments drawn."""
         return self._render("line", "line") // 6
 
     def release(self) -> None:
+        """Free every buffer and vertex array, and the indirect command buffer."""
         super().release()
         self.indirect.release()
