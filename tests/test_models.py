@@ -195,6 +195,36 @@ def test_model_keyframes_blend_smoothly():
         model_path_from([{"at": 0.0, "name": "nope"}])
 
 
+def test_model_keyframes_loop_seamlessly_across_the_wrap():
+    from tiler.animate.projection import model_path_from
+
+    # disc from 0.1, band from 0.6: across the wrap the band turns back into the disc
+    path = model_path_from([{"at": 0.1, "name": "disc", "span": 0.2}, {"at": 0.6, "name": "band", "span": 0.2}])
+    w = _circle(0.9, 64)
+    us = np.linspace(0.0, 1.0, 401)
+    seq = [models.screen(w, path.at(u, wrap=True)) for u in us]
+    # the loop's end is its start, and no step in between jumps (the band is wide: 0.2 per 1/400)
+    assert np.abs(seq[-1] - seq[0]).max() < 1e-9
+    jump = np.abs(models.screen(w, path.at(0.5)) - models.screen(w, path.at(0.99))).max()  # disc vs band
+    assert max(np.abs(b - a).max() for a, b in zip(seq, seq[1:])) < jump / 10  # a transition: 80 steps
+    # across the wrap it is a transition from the band that ends in the disc at 0.1 + 0.2
+    assert path.at(0.05, wrap=True).name == "band" and path.at(0.2, wrap=True).to.name == "disc"
+    assert path.at(0.35, wrap=True).name == "disc" and path.at(0.35, wrap=True).to is None
+    # played once, the first keyframe's model is shown from the start, and the end stays the band
+    assert path.at(0.0).name == "disc" and path.at(0.2).to is None and path.at(1.0).name == "band"
+    assert np.abs(models.screen(w, path.at(1.0)) - models.screen(w, path.at(0.0))).max() == pytest.approx(jump)
+
+
+def test_animation_wraps_model_keyframes_unless_played_once():
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
+
+    keys = [{"at": 0.0, "name": "disc"}, {"at": 0.5, "name": "klein"}]
+    for loop, want in (("pingpong", "klein"), ("once", "disc")):
+        anim = Animation(Scene.from_dict({"n": 64, "model": keys, "timeline": {"mode": loop}}), (64, 64))
+        assert anim.model(0.0).name == want, loop
+
+
 def test_scene_model_keys(tmp_path):
     from tiler.animate.scene import load_scene
 
@@ -292,6 +322,26 @@ out["mid"] = [mid.name, mid.to.name if mid.to else None, mid.mix]
 for _ in range(int(MODEL_TRANSITION * 30) + 2):
     app.draw(); app.advance(0.0)
 out["after_m"] = [app.model().name, app.model().to]
+# a drag in the half-plane: the tiling's point under the pointer stays under it
+import numpy as np
+from core import disc
+from tiler.render.models import screen
+pos = [(30.0, 52.0)]
+glfw.get_cursor_pos = lambda win: pos[0]
+v0 = app.view().matrix.copy()
+point = complex(disc.mobius(disc.inverse(v0), app._pointer()))  # in the tiling's own coordinates
+app._on_button(w, glfw.MOUSE_BUTTON_LEFT, glfw.PRESS, 0)
+drawn = []
+for x, y in ((33.0, 50.0), (36.0, 48.5), (39.0, 47.0)):  # (short of a recentring of the view)
+    pos[0] = (x, y)
+    app._on_cursor(w, x, y)
+    s = complex(screen(np.array([disc.mobius(app.view().matrix, point)]), app.model())[0])
+    radius, center = app._geometry()
+    drawn.append([center[0] + radius * s.real - x, center[1] - radius * s.imag - y])
+app._on_button(w, glfw.MOUSE_BUTTON_LEFT, glfw.RELEASE, 0)
+out["drag_px"] = float(np.abs(np.array(drawn)).max())
+out["drag_moved"] = float(abs(disc.mobius(app.view().matrix, point) - disc.mobius(v0, point)))
+out["recentrings"] = app.view().recentrings
 app.zoom_by(2.0)  # the half-plane is unbounded: ctrl + scroll zooms it
 out["zoom"] = app.model().zoom
 app._on_key(w, glfw.KEY_M, 0, glfw.PRESS, glfw.MOD_SHIFT)
@@ -318,6 +368,8 @@ def test_window_m_keys_cycle_models_with_a_transition(tmp_path):
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     assert out["mid"][0] == "disc" and out["mid"][1] == "half-plane" and 0 < out["mid"][2] < 1
     assert out["after_m"] == ["half-plane", None]
+    # drag in the half-plane: the point under the pointer follows it, to a millionth of a pixel
+    assert out["recentrings"] == 0 and out["drag_px"] < 1e-6 and out["drag_moved"] > 0.05, out
     assert out["zoom"] == pytest.approx(1.25 ** 2)
     assert out["after_M"] == "disc"
     assert out["disc_zoom"] == 1.0

@@ -113,7 +113,7 @@ class Animation:
 
     def model(self, seconds: float = 0.0) -> Any:
         """The projection model (:class:`tiler.render.models.Model`) at a time of the loop."""
-        return self.model_path.at(float(self.timeline.phase(seconds)))
+        return self.model_path.at(float(self.timeline.phase(seconds)), wrap=self.timeline.mode != "once")
 
     @property
     def model_path(self) -> Any:

@@ -17,7 +17,9 @@ A scene names its model with ``model = "klein"`` or with keyframes::
 At a loop fraction ``u`` the model is that of the last keyframe with ``at <= u``; during the
 ``span`` after it (default 0.1, at most the gap since the previous keyframe) the picture is the
 transition from the previous keyframe's model (:meth:`tiler.render.models.Model.blend`) with a
-smoothstep weight, so no vertex jumps.
+smoothstep weight, so no vertex jumps. In a repeating loop (ping-pong, cycle) the first keyframe
+is reached in the same way from the last one across the wrap, so the loop is seamless; with
+``--loop once`` the first keyframe's model is shown from the start.
 """
 
 from __future__ import annotations
@@ -93,19 +95,34 @@ class ModelPath:
     def _model(self, name: str) -> Model:
         return Model(name, zoom=self.zoom, pan=self.pan)
 
-    def at(self, phase: float) -> Model:
-        """The model (or transition) at a loop fraction in [0, 1]."""
+    def at(self, phase: float, wrap: bool = False) -> Model:
+        """The model (or transition) at a loop fraction in [0, 1].
+
+        ``wrap``: the loop repeats (ping-pong and cycle), so the first keyframe is reached from
+        the last one across the wrap, with the first keyframe's ``span``, and the picture at the
+        loop's end is the one at its start (no jump when it starts over). Without it (``once``)
+        the first keyframe's model is shown from the start.
+        """
         keys = self.keys
-        k = 0
-        while k + 1 < len(keys) and keys[k + 1].at <= phase:
-            k += 1
+        n = len(keys)
+        k = n - 1
+        while k >= 0 and keys[k].at > phase:
+            k -= 1
+        if k < 0:  # before the first keyframe
+            if not wrap or n == 1:
+                return self._model(keys[0].name)
+            k, since, prev, gap = n - 1, phase + 1.0 - keys[-1].at, keys[-2], keys[-1].at - keys[-2].at
+        elif k == 0:
+            if not wrap or n == 1:
+                return self._model(keys[0].name)
+            since, prev, gap = phase - keys[0].at, keys[-1], keys[0].at + 1.0 - keys[-1].at
+        else:
+            since, prev, gap = phase - keys[k].at, keys[k - 1], keys[k].at - keys[k - 1].at
         cur = self._model(keys[k].name)
-        if k == 0 or phase < keys[0].at:
+        span = min(keys[k].span, gap)
+        if span <= 0.0 or prev.name == keys[k].name:
             return cur
-        span = min(keys[k].span, keys[k].at - keys[k - 1].at)
-        if span <= 0.0:
-            return cur
-        return transition(self._model(keys[k - 1].name), cur, (phase - keys[k].at) / span)
+        return transition(self._model(prev.name), cur, since / span)
 
     @property
     def name(self) -> str:
