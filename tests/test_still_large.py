@@ -48,6 +48,46 @@ def test_windows_stitch_without_seams(scene_parts):
     assert close_enough(whole, direct) >= 0.999
 
 
+def test_print_size_8192_in_four_windows_equals_the_whole():
+    """The issue's own case: an 8192² still in 4 windows of 4096² against one 8192² frame (both fit
+    llvmpipe's 16384 limit), at the tiling's full detail for that size."""
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
+
+    size = 8192
+    anim = Animation(Scene(size=(64, 64), n=128, t=0.4), (size, size), strict=True)
+    view = anim.view(0.0)
+    motif, tiles = anim.motif(0.4), anim.tiles(view)
+    style = Style(edges=True)
+    whole = render_large(motif, tiles, (size, size), view=view.matrix, style=style, window=size)
+    parts = render_large(motif, tiles, (size, size), view=view.matrix, style=style, window=size // 2)
+    assert whole.shape == parts.shape == (size, size, 4)
+    within, seam = 0, []
+    for row in range(0, size, 1024):  # in bands: the int difference of the whole would be 2 GB
+        diff = np.abs(whole[row:row + 1024].astype(np.int16) - parts[row:row + 1024].astype(np.int16)).max(axis=2)
+        within += int(np.count_nonzero(diff <= 1))
+        seam.append(diff[:, size // 2 - 4:size // 2 + 4])
+    assert within / size**2 >= 0.999
+    assert np.mean(np.concatenate(seam) <= 1) >= 0.995  # along the vertical seam in particular
+    assert close_enough(whole[size // 2 - 4:size // 2 + 4], parts[size // 2 - 4:size // 2 + 4]) >= 0.995
+    # not a blank picture drawn the same twice: the tiling's ink covers much of the disc
+    assert np.ptp(whole[::64, ::64, :3]) > 100
+
+
+@pytest.mark.parametrize("model", ["klein", "half-plane", "hemisphere"])
+def test_windows_stitch_in_other_models(scene_parts, model):
+    motif, tiles, view = scene_parts
+    size = (600, 420)
+    whole = render_large(motif, tiles, size, view=view, style=Style(edges=True), window=1024, model=model)
+    parts = render_large(motif, tiles, size, view=view, style=Style(edges=True), window=256, model=model)
+    assert close_enough(whole, parts) >= 0.999
+    with tiler.Renderer(size, style=Style(edges=True)) as renderer:
+        direct = renderer.frame(motif, tiles, view=view, model=model)
+        disc = renderer.frame(motif, tiles, view=view)
+    assert close_enough(whole, direct) >= 0.999
+    assert close_enough(whole, disc) < 0.9  # the model's picture, not the disc's
+
+
 def test_supersampled_equals_downsampled_double_render(scene_parts):
     motif, tiles, view = scene_parts
     size = (320, 256)

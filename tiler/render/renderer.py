@@ -482,7 +482,7 @@ class Renderer:
 
     def _reach(self, radius: float) -> float:
         """Half the screen's larger side in disc radii, doubled: what boundary images are clipped to."""
-        return max(self.size) / radius + 1.0
+        return max(self._image_size()) / radius + 1.0  # (of the whole image, in a window)
 
     def _draw_region(self, model: projection.Model, radius: float, center, flip: bool, style: Style, fb) -> None:
         """The disc's colour, then the background outside the model's image of the disc (nothing
