@@ -127,6 +127,35 @@ def test_transparent_png_alpha(tmp_path):
     assert (iio.imread(opaque)[..., 3] == 255).all()
 
 
+def test_transparent_disc_leaves_only_the_ink_opaque(tmp_path):
+    import imageio.v3 as iio
+
+    scene = tiler.Scene(size=(200, 160), n=96, style={"edges": False})
+    opaque, clear = tmp_path / "o.png", tmp_path / "a.png"
+    tiler.render_still(scene, opaque)
+    tiler.render_still(scene, clear, transparent="all")
+    rgb, image = iio.imread(opaque), iio.imread(clear)
+    alpha = image[..., 3]
+    disc_rgb = np.array(Style().disc_color[:3]) * 255
+    # where the opaque still shows the bare disc colour, the transparent one has nothing at all
+    bare = np.abs(rgb[..., :3].astype(float) - disc_rgb).max(axis=2) < 1
+    assert bare.mean() > 0.05
+    assert (alpha[bare] == 0).all()
+    # and the ink (filled motifs, away from their anti-aliased edges) is opaque, in its own colour
+    yy, xx = np.mgrid[:160, :200]
+    inside = np.hypot(xx + 0.5 - 100, yy + 0.5 - 80) < 80 - Style().margin_px - 3
+    ink = inside & (np.abs(rgb[..., :3].astype(float) - disc_rgb).max(axis=2) > 60)
+    core_ink = ink.copy()  # ink whose 8 neighbours are ink too: away from anti-aliased edges
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            core_ink &= np.roll(np.roll(ink, dy, axis=0), dx, axis=1)
+    solid = core_ink & (alpha == 255)
+    assert solid.sum() > 0.95 * core_ink.sum() > 0
+    assert np.abs(image[solid][:, :3].astype(int) - rgb[solid][:, :3].astype(int)).max() <= 1
+    with pytest.raises(ValueError, match="transparent must be"):
+        tiler.render_still(scene, tmp_path / "x.png", transparent="disc")
+
+
 def test_memory_refusal_names_a_size_that_fits():
     available = 3 * 10**9
     with pytest.raises(ValueError, match=r"a 65536x65536 still needs 34\.\d GB .* 3\.0 GB is available: (\d+)x(\d+) would fit") as info:
@@ -154,3 +183,10 @@ def test_cli_still_supersample_transparent(tmp_path):
     assert image[0, 0, 3] == 0 and image[32, 48, 3] == 255
     proc = subprocess.run(["tiler", "still", "--supersample", "2", "--out", "a.svg"], cwd=tmp_path, capture_output=True, text=True, timeout=180)
     assert proc.returncode == 2 and proc.stderr.strip() == "tiler: error: --supersample and --transparent apply to .png stills"
+    proc = subprocess.run(["tiler", "still", "--size", "96x64", "--n", "64", "--transparent", "all", "--out", "b.png"],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=180)
+    assert proc.returncode == 0, proc.stderr
+    inside = iio.imread(tmp_path / "b.png")[24:40, 40:56, 3]  # around the centre: motif and bare disc
+    assert (inside == 0).any() and (inside == 255).any()
+    proc = subprocess.run(["tiler", "still", "--transparent", "disc", "--out", "c.png"], cwd=tmp_path, capture_output=True, text=True, timeout=180)
+    assert proc.returncode == 2 and "--transparent" in proc.stderr and "'disc'" in proc.stderr and len(proc.stderr.strip().splitlines()) == 1

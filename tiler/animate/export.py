@@ -143,14 +143,15 @@ def render_still(
     t: float | None = None,
     renderer: Any = None,
     supersample: int = 1,
-    transparent: bool = False,
+    transparent: bool | str = False,
 ) -> Path:
     """Render the motif at ``t`` (default: the scene's ``t``) over the tiling into a PNG file.
 
     Without a ``renderer``, any size up to :data:`tiler.defaults.MAX_SIDE` that fits in memory
     is drawn (in windows beyond the GL's framebuffer, :mod:`tiler.render.tiled`);
-    ``supersample`` = N draws at N× and averages; ``transparent`` leaves the outside of the disc
-    transparent (alpha 0).
+    ``supersample`` = N draws at N× and averages; ``transparent`` (True or ``"outside"``) leaves
+    the outside of the disc transparent (alpha 0), ``"all"`` the disc's own colour too, so that
+    only the motifs, edges and rim are opaque.
     """
     from tiler.defaults import check_still_memory
 
@@ -163,9 +164,11 @@ def render_still(
     style = anim.style
     if transparent:
         from tiler.render.style import Style
-        from tiler.render.tiled import transparent_style
+        from tiler.render.tiled import TRANSPARENCY, transparent_style
 
-        style = transparent_style(style or Style())
+        if transparent is not True and transparent not in TRANSPARENCY:
+            raise ValueError(f"transparent must be True, False or one of {', '.join(TRANSPARENCY)}, got {transparent!r}")
+        style = transparent_style(style or Style(), disc=transparent == "all")
     view = anim.view(0.0)
     motif, tiles = anim.motif(scene.t if t is None else t), anim.tiles(view)
     if renderer is None:

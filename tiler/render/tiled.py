@@ -21,7 +21,10 @@ from numpy.typing import NDArray
 from tiler.defaults import check_still_memory
 from tiler.render.style import Style
 
-__all__ = ["render_large", "supersampled_style", "transparent_style", "max_window"]
+__all__ = ["TRANSPARENCY", "render_large", "supersampled_style", "transparent_style", "max_window"]
+
+#: What a transparent still leaves out: the outside of the disc, or also the disc's own colour.
+TRANSPARENCY = ("outside", "all")
 
 #: Side of the windows a large still is drawn in (smaller where the GL allows less).
 WINDOW = 4096

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
+from tiler.render.tiled import TRANSPARENCY
 
 EXAMPLES = """\
 examples:
@@ -49,7 +50,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg|FILE.pdf",
                         help="output image: .png (raster), .svg (vector paths, exact arcs) or .pdf (the SVG as a vector PDF page)")
     parser.add_argument("--supersample", type=int, default=1, metavar="N", help="PNG: draw at N times the size and average N x N pixels (default: 1)")
-    parser.add_argument("--transparent", action="store_true", help="PNG: transparent (alpha 0) outside the disc")
+    parser.add_argument("--transparent", nargs="?", const="outside", choices=TRANSPARENCY, metavar="outside|all",
+                        help="PNG: transparent (alpha 0) outside the disc; 'all': the disc's own colour too, "
+                             "so only the tiling's ink is opaque (default with no value: outside)")
     parser.set_defaults(func=run)
 
 
@@ -81,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     if args.transparent:
         from tiler.render.tiled import transparent_style
 
-        style = transparent_style(style)
+        style = transparent_style(style, disc=args.transparent == "all")
     view = anim.view(0.0)
     tiles = anim.tiles(view)
     motif = anim.motif(scene.t)
