@@ -161,11 +161,13 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
     t_slider.observe(on_t, names="value")
     play.observe(on_frame, names="value")
     message = ipw.Label("")
+    # labels as wide as their text, boxes as wide as their values (a fixed width hid p's and q's value)
+    fit = {"style": {"description_width": "initial"}, "layout": {"width": "max-content"}}
     choices = {
-        "p": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.p, description="p", layout={"width": "110px"}),
-        "q": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.q, description="q", layout={"width": "110px"}),
-        "symmetry": ipw.Dropdown(options=list(SYMMETRIES), value=live.scene.symmetry, description="symmetry"),
-        "method": ipw.Dropdown(options=list(METHODS), value=live.scene.method, description="method"),
+        "p": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.p, description="p", **fit),
+        "q": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.q, description="q", **fit),
+        "symmetry": ipw.Dropdown(options=list(SYMMETRIES), value=live.scene.symmetry, description="symmetry", **fit),
+        "method": ipw.Dropdown(options=list(METHODS), value=live.scene.method, description="method", **fit),
     }
 
     def on_choice(change: dict) -> None:
@@ -183,6 +185,6 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
 
     for w in choices.values():
         w.observe(on_choice, names="value")
-    box = ipw.VBox([canvas, ipw.HBox([play, t_slider]), ipw.HBox(list(choices.values())), message])
+    box = ipw.VBox([canvas, ipw.HBox([play, t_slider]), ipw.HBox(list(choices.values()), layout={"flex_flow": "row wrap"}), message])
     box.canvas, box.live, box.t_slider, box.play, box.choices, box.message = canvas, live, t_slider, play, choices, message
     return box
