@@ -154,6 +154,44 @@ def test_widget_tiling_choices_rebuild_and_refusals_change_nothing() -> None:
     assert np.array_equal(box.canvas.get_frame(), f1)
 
 
+@pytest.mark.gl
+def test_widget_model_and_uniform_tiling_choices(tmp_path) -> None:
+    pytest.importorskip("jupyter_rfb")
+    import imageio.v3 as iio
+
+    from tiler.render.models import screen
+
+    base = dict(n=64, size=(128, 128), t=0.5)
+    box = tiler.widget(tiler.Scene(**base))
+    assert "klein" in box.choices["model"].options and box.choices["model"].value == "disc"
+    box.choices["model"].value = "klein"
+    # the frame is the scene's own still in that model
+    tiler.render_still(tiler.Scene(**base, model="klein"), tmp_path / "k.png")
+    assert np.array_equal(box.canvas.get_frame(), iio.imread(tmp_path / "k.png")[:, :, :3])
+    # a drag in the Klein model keeps the plane point under the pointer
+    live = box.live
+    before = live.camera.matrix.copy()
+    za = live._disc_point(64, 64)
+    plane_point = disc.mobius(disc.inverse(before), za)
+    for kind, x, y in (("pointer_down", 64, 64), ("pointer_move", 76, 58), ("pointer_up", 76, 58)):
+        live.handle_event({"type": kind, "x": x, "y": y})
+    s = complex(screen(np.array([disc.mobius(live.camera.matrix, plane_point)]), live.anim.model(0.0))[0])
+    from tiler.render.lod import disc_geometry
+    from tiler.render.style import Style
+
+    radius, center = disc_geometry(live.size, Style().margin_px)
+    assert abs(center[0] + radius * s.real - 76) < 1e-6 and abs(center[1] - radius * s.imag - 58) < 1e-6
+    # uniform tilings of the {p,q} shown; p and q keep the Wythoff form
+    box.choices["model"].value = "disc"
+    names = [v for _, v in box.choices["tiling"].options]
+    assert names[0] == "" and "t{7,3}" in names and "dual rr{7,3}" in names
+    box.choices["tiling"].value = "t{7,3}"
+    assert box.message.value == "" and box.live.scene.tiling == "t{7,3}"
+    box.choices["p"].value = 8
+    assert box.message.value == "" and box.live.scene.tiling == "t{8,3}" and box.live.camera.p == 8
+    assert "rr{8,3}" in [v for _, v in box.choices["tiling"].options]
+
+
 def test_curves_svg_keeps_curves_near_the_rim_and_refuses_bad_ones() -> None:
     from core.display import curves_svg
 

@@ -46,12 +46,13 @@ def _renderer(size: tuple[int, int]) -> Any:
     return r
 
 
-def draw(size: tuple[int, int], motifs: Any, tiles: Any, view: Any = None, style: Any = None) -> NDArray[np.uint8]:
+def draw(size: tuple[int, int], motifs: Any, tiles: Any, view: Any = None, style: Any = None,
+         model: Any = None) -> NDArray[np.uint8]:
     """:meth:`tiler.Renderer.frame` on the kernel's renderer, its context made current first (a
     still written meanwhile by another renderer leaves its own context current)."""
     r = _renderer(size)
     with r.ctx:
-        return r.frame(motifs, tiles, view=view, style=style)
+        return r.frame(motifs, tiles, view=view, style=style, model=model)
 
 
 def png_bytes(image: NDArray[np.uint8]) -> bytes:

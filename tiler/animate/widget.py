@@ -8,8 +8,9 @@ in the ipywidgets controls. The packages come with ``pip install 'hyperblend-til
 
 Controls: the ``t`` slider sets the blend parameter; the play button runs the scene's timeline
 (its loop mode, easing and frame rate) by setting that slider; dragging pans the plane so that
-the point under the pointer follows it, as in the window; dropdowns choose ``p``, ``q``, the
-symmetry and the method (Algorithm 1 or 2).
+the point under the pointer follows it, as in the window (in every projection model);
+dropdowns choose ``p``, ``q``, the uniform tiling of that {p,q} (Wythoff's forms and their
+duals), the symmetry, the method (Algorithm 1 or 2) and the projection model.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from tiler.animate.animation import Animation, as_scene
 from tiler.animate.scene import Scene
 from tiler.animate.window import pan_transform, screen_to_disc
 from tiler.defaults import METHODS, SYMMETRIES
+from tiler.render.models import MODEL_NAMES
 
 __all__ = ["WIDGET_SIZE", "LiveView", "widget"]
 
@@ -51,7 +53,7 @@ class LiveView:
         self.size = tuple(int(v) for v in (size or self.scene.size or WIDGET_SIZE))
         self.t = float(self.scene.t)
         self.anim = Animation(self.scene, self.size)
-        self.camera = View(self.scene.p, self.scene.q, self.scene.view.at(0.0))
+        self.camera = View(self.anim.p, self.anim.q, self.scene.view.at(0.0))
         self._drag_from: complex | None = None
         self.frames = 0
 
@@ -61,7 +63,8 @@ class LiveView:
 
         self.frames += 1
         tiles = self.anim.tiles(self.camera)
-        return draw(self.size, self.anim.motif(self.t), tiles, view=self.camera.matrix, style=self.anim.style)
+        return draw(self.size, self.anim.motif(self.t), tiles, view=self.camera.matrix, style=self.anim.style,
+                    model=self.anim.model(0.0))
 
     def _disc_point(self, x: float, y: float) -> complex | None:
         from tiler.render.lod import disc_geometry
@@ -69,18 +72,35 @@ class LiveView:
 
         radius, center = disc_geometry(self.size, (self.anim.style or Style()).margin_px)
         z = screen_to_disc(x, y, center, radius)
+        model = self.anim.model(0.0)
+        if not model.is_disc:
+            from tiler.render.models import to_disc
+
+            z = complex(to_disc(z, model))
+            if not np.isfinite(z):
+                return None
         return z if abs(z) < 0.995 else None
 
     def change(self, **options: Any) -> None:
-        """Change scene keys (``p``, ``q``, ``symmetry``, ``method``, ``source``, ...): a new motif
-        pair and blend track; a new {p,q} starts from the scene's own view. A value the scene
-        refuses (e.g. a {p,q} that is not hyperbolic) raises ValueError and changes nothing."""
+        """Change scene keys (``p``, ``q``, ``tiling``, ``model``, ``symmetry``, ``method``,
+        ``source``, ...): a new motif pair and blend track; a new {p,q} starts from the scene's
+        own view. Under a uniform tiling a new ``p`` or ``q`` keeps its Wythoff form (``t{7,3}``
+        with p = 5 is ``t{5,3}``). A value the scene refuses (e.g. a {p,q} that is not
+        hyperbolic) raises ValueError and changes nothing."""
         from tiler.group.view import View
 
+        tiling = options.get("tiling", self.scene.tiling)
+        if tiling and ("p" in options or "q" in options):
+            from tiler.group.wythoff import parse_tiling
+
+            form, p, q, dual = parse_tiling(tiling)
+            if (p, q) == (self.scene.p, self.scene.q) or (q, p) == (self.scene.p, self.scene.q):
+                p, q = options.get("p", self.scene.p), options.get("q", self.scene.q)
+                options["tiling"] = ("dual " if dual else "") + f"{form}{{{p},{q}}}"
         scene = self.scene.with_overrides(**options)
         anim = Animation(scene, self.size)
-        if (scene.p, scene.q) != (self.scene.p, self.scene.q):
-            self.camera = View(scene.p, scene.q, scene.view.at(0.0))
+        if (anim.p, anim.q) != (self.anim.p, self.anim.q):
+            self.camera = View(anim.p, anim.q, scene.view.at(0.0))
         self.scene, self.anim = scene, anim
 
     def pan_by(self, a: complex, b: complex) -> None:
@@ -166,8 +186,10 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
     choices = {
         "p": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.p, description="p", **fit),
         "q": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.q, description="q", **fit),
+        "tiling": ipw.Dropdown(options=_tiling_options(live), value=live.scene.tiling, description="tiling", **fit),
         "symmetry": ipw.Dropdown(options=list(SYMMETRIES), value=live.scene.symmetry, description="symmetry", **fit),
         "method": ipw.Dropdown(options=list(METHODS), value=live.scene.method, description="method", **fit),
+        "model": ipw.Dropdown(options=list(MODEL_NAMES), value=live.anim.model(0.0).name, description="model", **fit),
     }
 
     def on_choice(change: dict) -> None:
@@ -181,6 +203,11 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
             change["owner"].value = change["old"]  # undo: the scene keeps its value
             return
         message.value = ""
+        if key in ("p", "q", "tiling"):  # the tilings offered are those of the {p,q} now shown
+            tiling = choices["tiling"]
+            tiling.unobserve(on_choice, names="value")
+            tiling.options, tiling.value = _tiling_options(live), live.scene.tiling
+            tiling.observe(on_choice, names="value")
         canvas.request_draw()
 
     for w in choices.values():
@@ -188,3 +215,16 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
     box = ipw.VBox([canvas, ipw.HBox([play, t_slider]), ipw.HBox(list(choices.values()), layout={"flex_flow": "row wrap"}), message])
     box.canvas, box.live, box.t_slider, box.play, box.choices, box.message = canvas, live, t_slider, play, choices, message
     return box
+
+
+def _tiling_options(live: LiveView) -> list[tuple[str, str]]:
+    """The tiling dropdown's (label, scene value) pairs: the regular {p,q} of the frame, then
+    every uniform tiling of that {p,q} and their duals."""
+    from tiler.group.wythoff import tiling_names
+
+    p, q = live.anim.p, live.anim.q
+    options = [(f"{{{p},{q}}} (regular)", "")]
+    options += [(name, name) for name, _ in tiling_names(p, q) if name != f"{{{p},{q}}}"]
+    if live.scene.tiling and live.scene.tiling not in [v for _, v in options]:
+        options.append((live.scene.tiling, live.scene.tiling))  # as the scene spells it
+    return options
