@@ -324,3 +324,22 @@ def test_frames_with_different_numbers_of_curves(ctx):
             assert np.array_equal(r.frame(loop.at(step, 0 * lag), tiles), r.frame(frames[step], tiles))
         mixed = r.frame(loop.at(1, lag), tiles)
         assert not any(np.array_equal(mixed, r.frame(f, tiles)) for f in frames)
+
+
+def test_without_indirect_draws_the_picture_is_the_same(ctx):
+    """Contexts older than OpenGL 4.3 (macOS: 4.1) issue the commands one by one."""
+    from tiler.render.loop_layer import LoopLayer
+    from tiler.render.renderer import Renderer
+
+    anim = Animation(scene(ripple="spiral"), SIZE)
+    view = anim.view(0.0)
+    tiles = anim.tiles(view)
+    pictures = []
+    for indirect in (True, False):
+        with Renderer(SIZE, ctx=ctx, style=anim.style) as r:
+            r._loop = LoopLayer(ctx, r._progs["line"], r._progs["fill"], indirect=indirect)
+            pictures.append([r.frame(anim.picture(s, tiles, view.matrix), tiles, view=view.matrix, style=anim.style)
+                             for s in (0.0, 0.5)])
+    for a, b in zip(*pictures):
+        assert np.array_equal(a, b)
+    assert not np.array_equal(*pictures[0])

@@ -15,6 +15,8 @@ present at that level (its frame's index range, its instance range as ``baseInst
 draws each level's K lags with one ``glMultiDrawElementsIndirect``
 (``VertexArray.render_indirect``, OpenGL 4.3). Nothing is done per tile on the CPU per frame,
 and the shaders are the plain ones: ``baseInstance`` selects the instances, the index range the frame.
+Contexts older than 4.3 (macOS has 4.1) get the same commands issued one by one, each with the
+instance attributes re-bound at its first instance (the same picture, one draw call per command).
 
 The level of detail is planned once for the whole loop, with the largest bounding radius and
 perimeter of the K frames (never culling a tile that some frame needs) and, per level, the
@@ -37,7 +39,8 @@ from tiler.render.layers import _INSTANCE, _LINE, Layer, line_arrays, write
 
 __all__ = ["LoopFrame", "LoopLayer", "MotifLoop", "REQUIRED_GL"]
 
-#: The OpenGL version the loop's indirect draws need (``glMultiDrawElementsIndirect``, baseInstance).
+#: The OpenGL version the loop's indirect draws need (``glMultiDrawElementsIndirect``, baseInstance);
+#: below it the commands are issued one by one.
 REQUIRED_GL = 430
 
 _COMMAND = 5  # count, instanceCount, firstIndex, baseVertex, baseInstance (uint32 each)
@@ -94,8 +97,10 @@ class LoopFrame:
 class LoopLayer(Layer):
     """The motif's :class:`~tiler.render.layers.Layer` for a :class:`MotifLoop` (module docstring)."""
 
-    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any) -> None:
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any, *, indirect: bool | None = None) -> None:
         super().__init__(ctx, line_prog, fill_prog)
+        #: one glMultiDrawElementsIndirect per level and kind (else one draw per command)
+        self.use_indirect = int(ctx.version_code) >= REQUIRED_GL if indirect is None else bool(indirect)
         self.indirect = ctx.buffer(reserve=4 * _COMMAND)
         self.n_frames = 0
         self._line_cmd: list[NDArray[np.int64]] = []  # per level: (K, 2) index count, first index of each frame
@@ -254,10 +259,26 @@ class LoopLayer(Layer):
         """Issue the ``kind`` commands of :meth:`set_step`; returns the primitives' vertex count times instances."""
         total = 0
         for lv_index, first, count in self._draws.get(kind, ()):
-            self._vao(self.levels[lv_index], vao_name).render_indirect(self.indirect, count=count, first=first)
+            lv = self.levels[lv_index]
+            vao = self._vao(lv, vao_name)
             cmds = self._commands[first:first + count].astype(np.int64)
+            if self.use_indirect:
+                vao.render_indirect(self.indirect, count=count, first=first)
+            else:
+                self._render_each(vao, lv["rim_inst"] if vao_name.startswith("rim") else lv["inst"],
+                                  self.line_prog if kind != "fill" else self.fill_prog, cmds)
             total += int(np.sum(cmds[:, 0] * cmds[:, 1]))
         return total
+
+    @staticmethod
+    def _render_each(vao: Any, inst: Any, prog: Any, cmds: NDArray[np.int64]) -> None:
+        """The commands one by one, without baseInstance: the instance attributes re-bound at each
+        command's first instance (rows of 6 floats: ``in_ab``, then ``in_flags``)."""
+        ab, flags = prog["in_ab"].location, prog["in_flags"].location
+        for count, instances, first_index, _, base in cmds.tolist():
+            vao.bind(ab, "f", inst, "4f", offset=24 * base, stride=24, divisor=1)
+            vao.bind(flags, "f", inst, "2f", offset=24 * base + 16, stride=24, divisor=1)
+            vao.render(vertices=count, first=first_index, instances=instances)
 
     # The draws of Layer's interface; ``coarser`` was fixed by :meth:`set_step`, and outlines are
     # always those of the outlined tiles.

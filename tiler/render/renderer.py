@@ -45,7 +45,7 @@ from tiler.render import lod
 from tiler.render import models as projection
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, write
-from tiler.render.loop_layer import REQUIRED_GL, LoopFrame, LoopLayer
+from tiler.render.loop_layer import LoopFrame, LoopLayer
 from tiler.render.style import Style
 
 __all__ = ["Renderer", "Style", "as_curves"]
@@ -186,14 +186,8 @@ class Renderer:
         return self._model_progs["line"], self._model_progs["fill"]
 
     def _loop_layer(self) -> LoopLayer:
-        """The layer that draws a :class:`~tiler.render.loop_layer.MotifLoop` (its indirect draws need GL 4.3)."""
+        """The layer that draws a :class:`~tiler.render.loop_layer.MotifLoop` (indirect draws from GL 4.3)."""
         if self._loop is None:
-            have = int(self.ctx.version_code)
-            if have < REQUIRED_GL:
-                raise RuntimeError(
-                    f"a ripple (each tile at its own frame of a motif loop) needs OpenGL {REQUIRED_GL // 100}.{REQUIRED_GL % 100 // 10} "
-                    f"(indirect draws with baseInstance); this context is {have // 100}.{have % 100 // 10}"
-                )
             self._loop = LoopLayer(self.ctx, self._progs["line"], self._progs["fill"])
         return self._loop
 
@@ -282,7 +276,7 @@ class Renderer:
         motifs : complex array, list of complex arrays, object with ``vertices``, or LoopFrame
             The motif's closed curve(s) in the central tile's coordinates; or a
             :class:`tiler.render.loop_layer.LoopFrame` (``MotifLoop(frames).at(step, lag)``): each
-            tile at its own frame of a loop of motifs (ripples; needs OpenGL 4.3).
+            tile at its own frame of a loop of motifs (ripples).
         tiles : Tiles
             From the group generator (:func:`tiler.tiles`): the first rows ``a``, ``b`` of the
             SU(1,1) maps (or ``matrices``, (N, 2, 2)), optionally ``reflected`` (the copy is
