@@ -343,3 +343,16 @@ def test_without_indirect_draws_the_picture_is_the_same(ctx):
     for a, b in zip(*pictures):
         assert np.array_equal(a, b)
     assert not np.array_equal(*pictures[0])
+
+
+def test_a_loop_too_large_for_the_gpu_is_one_clear_error(capsys, tmp_path, monkeypatch):
+    import tiler.limits
+    from tiler.cli import main
+
+    monkeypatch.setattr(tiler.limits, "MAX_LOOP_VERTICES", 64 * 50)  # (4,000,000: n = 2048 at 1953 steps)
+    rc = main(["still", "--ripple", "ring", "--n", "64", "--ripple-steps", "100", "--size", "64x64",
+               "--out", str(tmp_path / "r.png")])
+    assert rc == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "MAX_LOOP_VERTICES" in err[0] and "--ripple-steps 50 " in err[0]
+    assert not (tmp_path / "r.png").exists()

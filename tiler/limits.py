@@ -18,6 +18,9 @@ MAX_N = 65_536
 #: Frames × curves × vertices of one ``tiler blend`` at most: every frame is kept and written as
 #: text (~100 bytes per vertex in JSON), so this bounds its memory to about half a gigabyte.
 MAX_BLEND_VERTICES = 5_000_000
+#: Steps × vertices of a ripple's loop at most (every motif of the loop is kept on the GPU at
+#: every level of detail, ~110 bytes per vertex: about 450 MB).
+MAX_LOOP_VERTICES = 4_000_000
 #: ffmpeg refuses frames with (width + 128) · (height + 128) ≥ 2³¹ / 8 (``av_image_check_size``),
 #: and libx264 frames wider or taller than 16384.
 _FFMPEG_AREA = (1 << 31) // 8
@@ -55,4 +58,16 @@ def check_video_size(path: str | os.PathLike, size: tuple[int, int], *, what: st
             f"{what} {w}x{h} is too large for an MP4: ffmpeg's H.264 encoder takes sides up to "
             f"{MAX_H264_SIDE} and (width + 128) x (height + 128) below {_FFMPEG_AREA:,} pixels "
             "(e.g. 16384x8192); render numbered PNGs (--out DIR/) or a smaller size"
+        )
+
+
+def check_loop_work(steps: int, vertices: int) -> None:
+    """Refuse a ripple loop whose steps × vertices per motif exceeds :data:`MAX_LOOP_VERTICES`."""
+    total = steps * vertices
+    if total > MAX_LOOP_VERTICES:
+        most = max(1, MAX_LOOP_VERTICES // max(1, vertices))
+        raise ValueError(
+            f"a ripple loop of {steps:,} steps x {vertices:,} vertices = {total:,} vertices is more than the "
+            f"{MAX_LOOP_VERTICES:,} kept on the GPU (tiler.limits.MAX_LOOP_VERTICES); use --ripple-steps {most:,} "
+            "or fewer, or a smaller --n"
         )

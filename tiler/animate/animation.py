@@ -106,8 +106,11 @@ class Animation:
         if self._loop is None:
             from tiler.render.loop_layer import MotifLoop
 
+            from tiler.limits import check_loop_work
+
             tl = self.timeline
             seconds = np.arange(self.steps) * (tl.duration / self.steps)
+            check_loop_work(self.steps, sum(len(c) for c in self.source_curves))  # before any solving
             self._loop = MotifLoop([self.motif(t) for t in tl.t_at(seconds)])
         return self._loop
 
