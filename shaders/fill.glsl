@@ -1,15 +1,13 @@
 #version 330
 // Filled motif interiors, instanced over tiles: the motif's triangles (central-tile
 // coordinates) mapped by each tile's map [[a, b], [conj b, conj a]] (of conj z for a reflected
-// copy) and then the view map; each tile takes u_palette[colour index].
+// copy) and then the view map; each tile takes its colour index's palette colour (lib/palette.glsl).
 
 uniform vec4 u_view;
 uniform vec2 u_center;
 uniform float u_radius;
 uniform vec2 u_viewport;
 uniform float u_flip;
-uniform vec4 u_palette[16];
-uniform int u_palette_size;
 
 #if defined VERTEX_SHADER
 
@@ -20,6 +18,7 @@ in vec2 in_flags;    // per instance: x = 1 for a reflected copy, y = colour ind
 flat out vec4 v_color;
 
 #include "complex.glsl"
+#include "palette.glsl"
 #if defined MODELS  // a projection model: the program variant compiled with MODELS defined
 out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 #include "models.glsl"
@@ -36,7 +35,7 @@ void main() {
     w = model_screen(w);
 #endif
     vec2 p = u_center + u_radius * w * vec2(1.0, u_flip);
-    v_color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
+    v_color = palette_color(in_flags.y);
     gl_Position = vec4(p / u_viewport * 2.0 - 1.0, 0.0, 1.0);
 }
 

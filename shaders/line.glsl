@@ -18,10 +18,8 @@ uniform vec2 u_viewport;     // framebuffer size, pixels
 uniform float u_flip;        // -1: first image row = top (read-back); +1: window orientation
 uniform float u_width;       // line width at the disc centre, pixels
 uniform int u_hyperbolic;    // 1: width scaled by (1 - |z|^2), the conformal factor relative to 0
-uniform int u_color_mode;    // 0: u_color; 1: u_palette[colour index]
+uniform int u_color_mode;    // 0: u_color; 1: the palette colour of the colour index
 uniform vec4 u_color;
-uniform vec4 u_palette[16];
-uniform int u_palette_size;
 
 #if defined VERTEX_SHADER
 
@@ -37,6 +35,7 @@ out float v_alpha;    // fade of sub-pixel widths
 flat out vec4 v_color;
 
 #include "complex.glsl"
+#include "palette.glsl"
 #if defined MODELS  // a projection model: the program variant compiled with MODELS defined
 out float v_front;    // < 0: hidden by the model (the hemisphere's far side)
 #include "models.glsl"
@@ -95,7 +94,7 @@ void main() {
     v_seg = vec4(p0, p1);
 
     vec4 color = u_color;
-    if (u_color_mode == 1) color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
+    if (u_color_mode == 1) color = palette_color(in_flags.y);
     v_color = color;
     gl_Position = vec4(pos / u_viewport * 2.0 - 1.0, 0.0, 1.0);
 }

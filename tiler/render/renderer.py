@@ -42,6 +42,7 @@ from tiler.group import adjacency
 from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
+from tiler.render import palettes
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, write
 from tiler.render.style import Style
@@ -161,6 +162,9 @@ class Renderer:
         self._bounds = (Layer(ctx, self._progs["line"], None), Layer(ctx, self._progs["line"], None, closed=False))
         self._bounds_key: Any = None
         self._warned_palette = False
+        self._palette_tex: Any = None
+        self._palette_key: Any = None
+        self._palette_info = (1, True)
         self._motif_uploads = 0
         self._instance_uploads = 0
         #: ``((W, H), (x, y))``: draw the window of a larger W×H image whose top-left pixel is
@@ -339,8 +343,10 @@ class Renderer:
             ta, tb = compose_rows(va, vb, ta, tb)
             view = IDENTITY
         n_colors = int(getattr(tiles, "n_colors", 0) or 0)
-        # (a one-colour palette is a deliberate choice; a short one is probably not)
-        if style.fill and n_colors > len(style.palette) > 1 and not self._warned_palette:
+        # (a one-colour palette is a deliberate choice; a short one is probably not; a colormap
+        # is sampled at n_colors)
+        if (style.fill and not isinstance(style.palette, str) and n_colors > len(style.palette) > 1
+                and not self._warned_palette):
             warnings.warn(
                 f"the tiling uses {n_colors} colours but the palette has {len(style.palette)}: "
                 "some neighbouring tiles will share a fill colour",
@@ -366,7 +372,7 @@ class Renderer:
         }
         if not model.is_disc:
             common.update(projection.uniforms(model))
-        palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
+        palette_size, opaque_fill = self._palette(style.palette, n_colors) if style.fill else (1, True)
         line, fill = self._programs(model)
         disc_p = self._progs["disc"]
         self._motif.use(line, fill)
@@ -396,8 +402,7 @@ class Renderer:
         stats.levels = [n for n, _ in self._motif.counts]
 
         if style.fill:
-            self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
-            opaque_fill = all(c[3] >= 1.0 for c in style.palette)
+            self._uniforms(fill, **common, u_palette=0, u_palette_size=palette_size)
             if opaque_fill:
                 ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
             coarser = style.outlines and style.line_width >= 1.0
@@ -406,7 +411,7 @@ class Renderer:
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
-                           u_palette=palette, u_palette_size=len(style.palette))
+                           u_palette=0, u_palette_size=palette_size)
             stats.segments += self._motif.draw_rims(coarser=coarser)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
@@ -541,10 +546,28 @@ class Renderer:
         for name, value in values.items():
             if name not in prog:
                 continue
-            if name == "u_palette":
-                prog[name].write(np.asarray(value, dtype=np.float32).tobytes())
-            else:
-                prog[name].value = value
+            prog[name].value = value
+
+    def _palette(self, palette: Any, n_colors: int) -> tuple[int, bool]:
+        """Bind the palette's colour table (uploaded when it changes) to texture unit 0; its
+        length, and whether every colour is opaque."""
+        key = (palette, n_colors if isinstance(palette, str) else 0)
+        if key != self._palette_key:
+            table = palettes.palette_colors(palette, n_colors)
+            m = len(table)
+            width, rows = min(m, 1024), -(-m // 1024)
+            data = np.zeros((rows * width, 4), np.float32)
+            data[:m] = table
+            if self._palette_tex is None or self._palette_tex.size != (width, rows):
+                if self._palette_tex is not None:
+                    self._palette_tex.release()
+                self._palette_tex = self.ctx.texture((width, rows), 4, dtype="f4")
+                self._palette_tex.filter = (self.ctx.NEAREST, self.ctx.NEAREST)
+            self._palette_tex.write(data.tobytes())
+            self._palette_info = (m, bool(np.all(table[:, 3] >= 1.0)))
+            self._palette_key = key
+        self._palette_tex.use(location=0)
+        return self._palette_info
 
     def release(self) -> None:
         """Free the GPU objects (and the context, if the renderer made it)."""
@@ -563,6 +586,9 @@ class Renderer:
         self._disc_vbo.release()
         for prog in (*self._progs.values(), *self._model_progs.values()):
             prog.release()
+        if self._palette_tex is not None:
+            self._palette_tex.release()
+            self._palette_tex = None
 
     def __enter__(self) -> "Renderer":
         return self

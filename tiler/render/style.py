@@ -9,7 +9,9 @@ constant hyperbolic width does.
 Tile colouring: tile ``i`` is filled with ``palette[tiles.colors[i] % len(palette)]``; the group
 generator assigns ``colors`` so that neighbouring tiles differ (for {p,q} a proper colouring of
 the tile adjacency graph), so any palette with at least as many entries as colours used keeps
-neighbours distinct.
+neighbours distinct. Other colourings (by ring, face kind, copy, mirror parity, or per-face
+values) are :mod:`tiler.group.colorings`; a palette may also be a name, a fixed palette or a
+colormap sampled at the colouring's number of colours (:mod:`tiler.render.palettes`).
 """
 
 from __future__ import annotations
@@ -71,8 +73,10 @@ class Style:
         Outside the disc.
     disc_color : colour
         Inside the disc, behind the tiles.
-    palette : sequence of colours
-        Tile fill colours, indexed by ``tiles.colors % len(palette)``.
+    palette : sequence of colours, or a name
+        Tile fill colours, indexed by ``tiles.colors % len(palette)`` (up to
+        :data:`tiler.render.palettes.MAX_COLORS`); or a palette or colormap name such as
+        ``"tab10"`` or ``"viridis"`` (:mod:`tiler.render.palettes`).
     fill : bool
         Fill the motif's interior in each tile.
     outlines : bool
@@ -103,7 +107,7 @@ class Style:
 
     background: Color = "#1d1f24"
     disc_color: Color = "#fbf8f1"
-    palette: Sequence[Color] = DEFAULT_PALETTE
+    palette: Union[str, Sequence[Color]] = DEFAULT_PALETTE
     fill: bool = True
     outlines: bool = True
     line_color: Color = "#1b1b1f"
@@ -122,9 +126,15 @@ class Style:
     def __post_init__(self) -> None:
         for name in ("background", "disc_color", "line_color", "edge_color", "boundary_color"):
             object.__setattr__(self, name, rgba(getattr(self, name)))
-        palette = tuple(rgba(c) for c in self.palette)
-        if not 1 <= len(palette) <= 16:
-            raise ValueError(f"palette needs 1 to 16 colours, got {len(palette)}")
+        from tiler.render.palettes import MAX_COLORS, check_palette
+
+        if isinstance(self.palette, str):
+            check_palette(self.palette)
+            palette: Any = self.palette.strip()
+        else:
+            palette = tuple(rgba(c) for c in self.palette)
+            if not 1 <= len(palette) <= MAX_COLORS:
+                raise ValueError(f"palette needs 1 to {MAX_COLORS} colours, got {len(palette)}")
         object.__setattr__(self, "palette", palette)
         for name in ("line_width", "edge_width", "boundary_width", "margin_px"):
             value = float(getattr(self, name))

@@ -31,6 +31,7 @@ from tiler.render import lod
 from tiler.render import models as projection
 from tiler.atomic import write_text
 from tiler.render.inputs import as_curves, as_view, plan_options, tile_fields
+from tiler.render.palettes import palette_colors
 from tiler.render.style import Style
 
 __all__ = ["svg_frame", "write_svg"]
@@ -140,8 +141,9 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         out[-1] = _model_region(model, radius, center, (w, h), style)
     if style.fill:
         out.append('<g id="fills" fill-rule="evenodd" stroke="none">')
+        table = palette_colors(style.palette, int(getattr(tiles, "n_colors", 0) or 0))
         for i, d, *_ in paths:
-            color = style.palette[int(colors[i]) % len(style.palette)]
+            color = tuple(float(c) for c in table[int(colors[i]) % len(table)])
             out.append(f'<path d="{d}" {_paint("fill", color)}/>')
         out.append("</g>")
     if style.edges and style.edge_width > 0:
