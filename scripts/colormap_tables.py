@@ -1,4 +1,4 @@
-"""Write tiler/render/colormap_tables.py: matplotlib's perceptual colormaps as 256-entry tables.
+"""Write tiler/render/colormap_tables.py: matplotlib's perceptual colormaps as their own tables (256 entries; twilight 510).
 
 The base install ships these few so that ``--palette viridis`` works without matplotlib (the
 ``[plot]`` extra); any other matplotlib colormap is looked up at run time where it is installed.
@@ -17,17 +17,18 @@ NAMES = ("viridis", "magma", "plasma", "inferno", "cividis", "twilight")
 
 def main() -> None:
     lines = [
-        '"""256-entry RGB tables of a few matplotlib colormaps (written by scripts/colormap_tables.py; do not edit).',
+        '"""RGB tables of a few matplotlib colormaps (written by scripts/colormap_tables.py; do not edit).',
         "",
-        "Each value is 256 colours as 6 hex digits each, concatenated; matplotlib's colormaps are",
-        "256-entry tables too, looked up as ``table[min(int(x * 256), 255)]``.",
+        "Each value is the colormap's N colours as 6 hex digits each, concatenated; matplotlib reads",
+        "its N-entry table as ``table[min(int(x * N), N - 1)]``, and so does tiler.render.palettes.",
         '"""',
         "",
         "TABLES = {",
     ]
     for name in NAMES:
         cm = matplotlib.colormaps[name]
-        rgb = np.round(255 * np.asarray(cm(np.arange(256) / 255.0))[:, :3]).astype(int)
+        # entry i of matplotlib's N-entry table, read at the middle of its interval
+        rgb = np.round(255 * np.asarray(cm((np.arange(cm.N) + 0.5) / cm.N))[:, :3]).astype(int)
         hexes = "".join(f"{r:02x}{g:02x}{b:02x}" for r, g, b in rgb)
         chunks = [hexes[i : i + 96] for i in range(0, len(hexes), 96)]
         lines.append(f'    "{name}": (')

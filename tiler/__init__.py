@@ -34,6 +34,8 @@ _LAZY = {
     "Edges": "tiler.group.edges",
     "tiling": "tiler.group.wythoff",
     "Tiling": "tiler.group.wythoff",
+    "colored": "tiler.group.colorings",
+    "COLORINGS": "tiler.group.colorings",
     # the renderer
     "Renderer": "tiler.render.renderer",
     "FrameStats": "tiler.render.renderer",

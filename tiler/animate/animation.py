@@ -141,7 +141,7 @@ class Animation:
                 from tiler.render.uniform import face_instances
 
                 t = tiling(self.scene.tiling, min_size=tile_min_size(self.size), view=view)
-                tiles = face_instances(t, self.face_kind.name)
+                tiles = face_instances(t, self.face_kind.name, colors=self.scene.coloring)
                 self._tiles_cache[key] = tiles
                 return tiles
             from tiler.group.rings import MAX_GENERATED, TooManyTiles
@@ -162,8 +162,18 @@ class Animation:
                     f"{MAX_GENERATED:,} drawn at most (tiles are drawn down to one pixel); "
                     "choose a smaller image size (--size, scene key size) or other p and q"
                 ) from exc
+            from tiler.group.colorings import colored
+
+            tiles = colored(tiles, self.scene.coloring)
             self._tiles_cache[key] = tiles
         return tiles
+
+    def recolor(self, scene: Scene) -> None:
+        """Take ``scene``'s colouring and style (the same scene otherwise): tiles are coloured anew,
+        the motif and its blend track are kept."""
+        self.scene = scene
+        self.style = scene.make_style()
+        self._tiles_cache.clear()
 
 
 def tile_min_size(size: tuple[int, int]) -> float:

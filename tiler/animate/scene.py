@@ -73,7 +73,8 @@ from tiler.animate.projection import ModelPath, model_path_from
 __all__ = ["Scene", "load_scene", "save_scene", "TOP_LEVEL_KEYS", "TIMELINE_FLAGS"]
 
 #: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
-TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t", "tiling", "motif_on")
+TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t", "tiling", "motif_on",
+                  "coloring")
 #: The projection model's keys (a name or [[model]] keyframes, and the screen window).
 MODEL_KEYS = ("model", "zoom", "pan")
 _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
@@ -116,6 +117,8 @@ class Scene:
     #: the kind of face carrying the motif ("" = its first kind)
     tiling: str = ""
     motif_on: str = ""
+    #: the tiles' colouring (tiler.group.colorings: proper, kind, ring, copy, mirror)
+    coloring: str = "proper"
     model: Any = "disc"
     zoom: float = 1.0
     pan: tuple[float, float] = (0.0, 0.0)
@@ -196,6 +199,8 @@ class Scene:
             top.update(pairing=options["pairing"], version=2)
         if options.get("align") is not None:
             top.update(align=options["align"], version=2)
+        if options.get("palette") is not None:
+            top["style"] = {**self.style, "palette": options["palette"]}
         timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
         if timeline:
             top["timeline"] = replace(self.timeline, **timeline)
@@ -209,6 +214,8 @@ class Scene:
         for k in ("tiling", "motif_on"):  # written only when set
             if not out[k]:
                 del out[k]
+        if out["coloring"] == "proper":
+            del out["coloring"]
         if self.size is not None:
             out["size"] = f"{self.size[0]}x{self.size[1]}"
         out["timeline"] = {k: v for k, v in dataclasses.asdict(self.timeline).items() if v is not None}
@@ -236,13 +243,19 @@ class Scene:
         return "# tiler scene: tiler render --scene THIS.toml --out video.mp4\n" + tomli_w.dumps(self.to_dict())
 
     def make_style(self) -> Any:
-        """The renderer's :class:`tiler.render.style.Style` for this scene (None if the scene sets no style)."""
-        if not self.style:
+        """The renderer's :class:`tiler.render.style.Style` for this scene (None if the scene sets no style).
+
+        The ring colouring takes the colormap ``viridis`` unless the style names a palette.
+        """
+        style = dict(self.style)
+        if self.coloring == "ring" and "palette" not in style:
+            style["palette"] = "viridis"
+        if not style:
             return None
         from tiler.render.style import Style
 
         try:
-            return Style(**self.style)
+            return Style(**style)
         except TypeError as exc:
             raise ValueError(f"scene: [style]: {exc}") from None
 
@@ -335,6 +348,12 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         if scene.symmetry != "tile":
             raise ValueError(f"{prefix}symmetry {scene.symmetry!r} is for the regular {{p,q}}; a uniform tiling "
                              "takes symmetry 'tile'")
+    from tiler.group.colorings import check_coloring
+
+    try:
+        check_coloring(scene.coloring, scene.symmetry, uniform=bool(scene.tiling))
+    except ValueError as exc:
+        raise ValueError(f"{prefix}{exc}") from None
     if scene.size is not None:
         ok = (
             isinstance(scene.size, tuple)

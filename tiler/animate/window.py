@@ -42,6 +42,7 @@ tiler window controls:
   1 / 2           blend by angles (Algorithm 1) / by curvature (Algorithm 2)
   [ / ]           p - 1 / p + 1
   - / =           q - 1 / q + 1
+  c               next colouring (proper, kind, ring, copy, mirror: those the symmetry mode has)
   s               save a screenshot (PNG)
   r               start / stop recording an MP4 (one frame per 1/fps of the timeline)
   w               write the current scene to a .toml file
@@ -374,9 +375,26 @@ class _App:
                 self._stop_recording()
         elif key == glfw.KEY_M and action == glfw.PRESS:
             self.cycle_model(-1 if mods & glfw.MOD_SHIFT else 1)
+        elif key == glfw.KEY_C and action == glfw.PRESS:
+            self.cycle_coloring()
         elif key == glfw.KEY_W and action == glfw.PRESS:
             self.say(f"tiler: wrote {self.write_scene(Path(f'tiler-scene-{_stamp()}.toml'))}")
         self.update_title(self._last_ms, force=True)
+
+    def cycle_coloring(self) -> None:
+        """Switch to the next colouring the scene's symmetry mode (or uniform tiling) has; the motif,
+        its blend and the camera stay."""
+        from tiler.group.colorings import colorings_for
+
+        names = colorings_for(self.scene.symmetry, uniform=bool(self.scene.tiling))
+        current = self.scene.coloring
+        name = names[(names.index(current) + 1) % len(names)] if current in names else names[0]
+        self.scene = replace(self.scene, coloring=name)
+        self.anim.recolor(self.scene)
+        from tiler.render.style import Style
+
+        self.renderer.style = self.anim.style or Style()  # (ring's colormap must not outlive it)
+        self.say(f"tiler: coloring {name}")
 
     def change(self, **options: Any) -> None:
         """Switch p, q or the method; a change that would not make a hyperbolic tiling is refused."""

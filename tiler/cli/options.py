@@ -131,3 +131,30 @@ def add_sequence_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--to-infinity", type=float, metavar="DEGREES", dest="to_infinity", help="blend the source to infinity: it travels along the geodesic from its centroid in this direction (degrees) until |z| = 1 - 1e-9 (target = \"infinity\")")
     g.add_argument("--pairing", choices=("order", "nearest"), help="how the curves of two networks pair up: by document order or by nearest centroid; extra curves grow from a point (default: order)")
     g.add_argument("--align", choices=("shift", "features"), help="correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners, dynamic programming over the turning profiles) (default: shift)")
+
+
+def _palette_type(text: str) -> Any:
+    """argparse ``type=`` for --palette: a palette or colormap name, or colours separated by commas."""
+    from tiler.render.palettes import check_palette
+
+    value: Any = tuple(c.strip() for c in text.split(",")) if "," in text or text.startswith("#") else text
+    try:
+        check_palette(value)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return value
+
+
+def add_coloring_options(parser: argparse.ArgumentParser) -> None:
+    """--coloring, --palette: how the tiles are coloured (scene key coloring, [style] palette)."""
+    from tiler.group.colorings import COLORINGS
+    from tiler.render.palettes import palette_names
+
+    g = parser.add_argument_group("colouring")
+    g.add_argument("--coloring", choices=COLORINGS,
+                   help="proper: neighbours differ; kind: by face kind; ring: by distance from the centre (colormap); "
+                        "copy: by rotation copy (--symmetry rotation); mirror: mirrored copies one colour "
+                        "(--symmetry kaleidoscope) (default: proper)")
+    g.add_argument("--palette", type=_palette_type, metavar="NAME",
+                   help=f"fill colours: {', '.join(palette_names())}, any matplotlib colormap (with the [plot] "
+                        "extra), or #rrggbb colours separated by commas (default: default; viridis for --coloring ring)")

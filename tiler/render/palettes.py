@@ -40,7 +40,7 @@ PALETTES: dict[str, tuple[str, ...]] = {
               "#bcbd22", "#17becf"),
     "pastel": ("#fbb4ae", "#b3cde3", "#ccebc5", "#decbe4", "#fed9a6", "#ffffcc", "#e5d8bd", "#fddaec"),
     # light and dark, for the mirror colouring (Escher's Circle Limit I)
-    "two-tone": ("#efe6d2", "#4a5670"),
+    "two-tone": ("#e8c468", "#3b4a6b"),
 }
 
 #: Colormaps shipped with the base install.

@@ -16,6 +16,7 @@ from tiler.cli.options import (
     scene_from_args,
     scene_inputs,
 )
+from tiler.cli.options import add_coloring_options
 
 EXAMPLES = """\
 examples:
@@ -40,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_motif_options(parser)
     add_sequence_options(parser)
     add_tiling_options(parser)
+    add_coloring_options(parser)
     add_timeline_options(parser)
     add_size_option(parser, default="1280x720")
     add_scene_option(parser)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
+from tiler.cli.options import add_coloring_options
 
 EXAMPLES = """\
 examples:
@@ -43,6 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_sequence_options(parser)
     parser.add_argument("--t", type=_unit_interval, metavar="T", help=f"blend time in [0, 1]: 0 = source, 1 = target (default: {DEFAULTS['t']})")
     add_tiling_options(parser)
+    add_coloring_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
     add_model_options(parser)
