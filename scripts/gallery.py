@@ -59,6 +59,26 @@ UNIFORM = {
     ),
 }
 
+#: Three colourings (tiler.group.colorings), at 320x320: by ring with a colormap, by rotation copy,
+#: by mirror parity (the mirrored copies one colour, as in Escher's Circle Limit I).
+COLORINGS = {
+    "gallery-coloring-ring.png": (
+        {"source": "bat", "target": "butterfly", "p": 7, "q": 3, "t": 0.5, "coloring": "ring",
+         "style": {"palette": "viridis"}},
+        "bat → butterfly on {7,3}, coloured by ring (viridis)",
+    ),
+    "gallery-coloring-copy.png": (
+        {"source": "heart", "target": "star", "p": 5, "q": 4, "symmetry": "rotation", "t": 0.5, "coloring": "copy",
+         "style": {"palette": "twilight"}},
+        "heart → star on {5,4}, rotation symmetry, coloured by copy (twilight)",
+    ),
+    "gallery-coloring-mirror.png": (
+        {"source": "fish", "target": "bird", "p": 4, "q": 5, "symmetry": "kaleidoscope", "t": 0.4, "coloring": "mirror",
+         "style": {"palette": "two-tone"}},
+        "fish → bird on {4,5}, kaleidoscope, coloured by mirror parity (two-tone)",
+    ),
+}
+
 #: One still per projection model (tiler.render.models), the same scene in each, at 320x320.
 MODELS = {
     f"gallery-model-{name}.png": (
@@ -85,12 +105,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--size", default="640x640", help="size of the stills (default: 640x640)")
     parser.add_argument("--uniform-only", action="store_true", help="only the uniform tilings' stills")
     parser.add_argument("--models", action="store_true", help="only the projection models' pictures")
+    parser.add_argument("--colorings", action="store_true", help="only the colourings' pictures")
     args = parser.parse_args(argv)
 
     import tiler
 
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    if not args.uniform_only and not args.models:
+        for name, (data, caption) in COLORINGS.items():
+            start = time.perf_counter()
+            tiler.render_still(tiler.Scene.from_dict({**data, "size": "320x320"}), out / name)
+            print(f"wrote {out / name}  ({caption}; {time.perf_counter() - start:.1f} s)")
+    if args.colorings:
+        return 0
     if not args.uniform_only:
         for name, (data, caption) in MODELS.items():
             start = time.perf_counter()

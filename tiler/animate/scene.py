@@ -11,6 +11,7 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     p = 7
     q = 3
     symmetry = "tile"         # or "rotation", "kaleidoscope"
+    coloring = "proper"       # or "kind", "ring", "copy", "mirror" (tiler.group.colorings)
     size = "1280x720"
     t = 0.5                   # the still's blend parameter
 
@@ -21,7 +22,7 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     easing = "smoothstep"     # or "linear"
     hold = 0.5                # seconds held at each end (default: 0.5, at most duration/8)
 
-    [style]                   # passed to tiler.Style
+    [style]                   # passed to tiler.Style (palette = "viridis": a named palette or colormap)
 
     [[view]]                  # camera keyframes over the loop
     at = 0.0                  # fraction of the loop

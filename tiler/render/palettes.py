@@ -6,7 +6,8 @@ name. Names are of two sorts:
 - *palettes*, fixed lists of distinct colours (:data:`PALETTES`: ``default``, ``okabe-ito``,
   ``tab10``, ``pastel``, ``two-tone``), used as a sequence;
 - *colormaps*, continuous ramps sampled at as many colours as the colouring uses (``n``): colour
-  ``i`` of ``n`` is the map at ``i / (n − 1)``. A few ship with the base install
+  ``i`` of ``n`` is the map at ``i / (n − 1)`` (at ``i / n`` for the cyclic ones, :data:`CYCLIC`,
+  whose ends meet). A few ship with the base install
   (:data:`COLORMAPS`: viridis, magma, plasma, inferno, cividis, twilight, as matplotlib's 256-entry
   tables); every other matplotlib colormap name works where matplotlib (the ``[plot]`` extra) is
   installed. A matplotlib colormap of at most 32 colours (``tab20``, ``Set3``, ...) is a palette.
@@ -45,6 +46,10 @@ PALETTES: dict[str, tuple[str, ...]] = {
 
 #: Colormaps shipped with the base install.
 COLORMAPS: tuple[str, ...] = tuple(TABLES)
+
+#: Colormaps whose two ends are one colour: n colours are sampled at i / n, so the first and the
+#: last differ (the copy colouring's p rotations around a tile stay p colours).
+CYCLIC = frozenset({"twilight", "twilight_shifted", "hsv"})
 
 
 def palette_names() -> list[str]:
@@ -107,7 +112,10 @@ def palette_colors(palette: str | Sequence[Any], n: int = 0) -> NDArray[np.float
         if name in PALETTES:
             return _rgba_table(PALETTES[name])
         n = int(min(max(n, 1), MAX_COLORS))
-        x = np.linspace(0.0, 1.0, n) if n > 1 else np.zeros(1)
+        if name in CYCLIC:
+            x = np.arange(n) / n
+        else:
+            x = np.linspace(0.0, 1.0, n) if n > 1 else np.zeros(1)
         if name in TABLES:
             table = _table(name)
             return table[np.minimum((x * len(table)).astype(int), len(table) - 1)]
