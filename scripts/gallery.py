@@ -3,6 +3,7 @@
 
     python3 scripts/gallery.py            # writes docs/gallery-*.png and docs/gallery-loop.gif
     python3 scripts/gallery.py --out-dir /tmp/gallery
+    python3 scripts/gallery.py --colorings  # only docs/gallery-coloring-*.png
 
 Each picture is a scene (the same keys as a ``--scene`` file), rendered through the public API
 (:func:`tiler.render_still`, :func:`tiler.render_video`), so the gallery shows exactly what the

@@ -19,7 +19,7 @@ import pytest
 import tiler
 from core import disc, regular
 from tiler.group.colorings import colored, colorings_for
-from tiler.render.palettes import COLORMAPS, palette_colors
+from tiler.render.palettes import COLORMAPS, CYCLIC, palette_colors
 from tiler.render.style import Style, rgba
 
 SIZE = 256
@@ -85,12 +85,13 @@ def test_ring_colouring_is_matplotlibs_colormap_of_each_ring(renderer):
     assert np.abs(got[big] - want[big]).max() <= 1
 
 
-def test_shipped_colormaps_are_matplotlibs(monkeypatch):
+def test_shipped_colormaps_are_matplotlibs():
     mpl = pytest.importorskip("matplotlib")
     for name in COLORMAPS:
         for n in (2, 7, 300):
             ours = palette_colors(name, n)[:, :3]
-            theirs = np.asarray(mpl.colormaps[name](np.linspace(0, 1, n)))[:, :3]
+            x = np.arange(n) / n if name in CYCLIC else np.linspace(0, 1, n)
+            theirs = np.asarray(mpl.colormaps[name](x))[:, :3]
             assert np.abs(ours - theirs).max() <= 0.5 / 255 + 1e-6, name
 
 
@@ -227,6 +228,9 @@ def test_uniform_tiling_rings_and_kinds_through_the_scene():
 def test_palette_names_and_errors(monkeypatch):
     assert len(palette_colors("tab10")) == 10
     assert len(palette_colors("viridis", 40)) == 40
+    ends = palette_colors("twilight", 5)  # cyclic: sampled at i / n, so copy 0 and copy p - 1 differ
+    assert np.abs(ends[0] - ends[-1]).max() > 0.1
+    assert np.abs(palette_colors("viridis", 5)[-1] - palette_colors("viridis", 2)[-1]).max() == 0  # both ends
     with pytest.raises(ValueError, match="unknown palette 'nonesuch'"):
         Style(palette="nonesuch")
     with pytest.raises(ValueError, match="palette needs 1 to 65536 colours"):
