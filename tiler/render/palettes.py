@@ -27,7 +27,7 @@ from numpy.typing import NDArray
 
 from tiler.render.colormap_tables import TABLES
 
-__all__ = ["PALETTES", "COLORMAPS", "MAX_COLORS", "palette_colors", "check_palette", "is_colormap", "palette_names"]
+__all__ = ["PALETTES", "COLORMAPS", "CYCLIC", "MAX_COLORS", "palette_colors", "cached_colors", "check_palette", "is_colormap", "palette_names"]
 
 #: Largest colour table (a texture of 1024 × 64 texels).
 MAX_COLORS = 1 << 16
@@ -124,6 +124,15 @@ def palette_colors(palette: str | Sequence[Any], n: int = 0) -> NDArray[np.float
             return _rgba_table(tuple(tuple(c) for c in cmap.colors))
         return np.asarray(cmap(x), dtype=np.float32).reshape(-1, 4)
     return _rgba_table(tuple(palette))
+
+
+@lru_cache(maxsize=32)
+def cached_colors(palette: str | tuple, n: int = 0) -> NDArray[np.float32]:
+    """:func:`palette_colors` for a hashable palette (a name or a :class:`Style`'s tuple), remembered:
+    frames alternating between palettes of thousands of colours convert each once. Read-only."""
+    table = palette_colors(palette, n)
+    table.flags.writeable = False
+    return table
 
 
 def _rgba_table(colors: tuple) -> NDArray[np.float32]:

@@ -553,7 +553,7 @@ class Renderer:
         length, and whether every colour is opaque."""
         key = (palette, n_colors if isinstance(palette, str) else 0)
         if key != self._palette_key:
-            table = palettes.palette_colors(palette, n_colors)
+            table = palettes.cached_colors(palette, n_colors)
             m = len(table)
             width, rows = min(m, 1024), -(-m // 1024)
             data = np.zeros((rows * width, 4), np.float32)
