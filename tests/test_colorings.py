@@ -69,6 +69,7 @@ def expected(colors) -> np.ndarray:
 
 
 # ------------------------------------------------------------------------------------- colourings
+@pytest.mark.gl
 def test_ring_colouring_is_matplotlibs_colormap_of_each_ring(renderer):
     mpl = pytest.importorskip("matplotlib")
     tiles = colored(tiler.tiles(7, 3, min_size=1 / 64), "ring")
@@ -95,6 +96,7 @@ def test_shipped_colormaps_are_matplotlibs():
             assert np.abs(ours - theirs).max() <= 0.5 / 255 + 1e-6, name
 
 
+@pytest.mark.gl
 def test_mirror_colouring_colours_mirrored_copies_apart(renderer):
     from tiler.animate.motifs import placement
 
@@ -112,6 +114,7 @@ def test_mirror_colouring_colours_mirrored_copies_apart(renderer):
     assert not np.array_equal(two[0], two[1])
 
 
+@pytest.mark.gl
 def test_copy_colouring_gives_p_distinct_colours_around_the_centre(renderer):
     from tiler.animate.motifs import placement
 
@@ -132,6 +135,7 @@ def test_copy_colouring_gives_p_distinct_colours_around_the_centre(renderer):
     assert np.array_equal(read(img, px[big]), tab10[np.asarray(tiles.copy)[big] % 10])
 
 
+@pytest.mark.gl
 @pytest.mark.parametrize("pq", [(7, 3), (5, 4)])
 def test_proper_colouring_differs_across_every_edge_also_after_recentring(renderer, pq):
     from tiler.group.view import View
@@ -154,6 +158,7 @@ def test_proper_colouring_differs_across_every_edge_also_after_recentring(render
         assert np.all(np.any(got[idx[i]] != got[idx[j]], axis=1))
 
 
+@pytest.mark.gl
 def test_per_face_arrays_functions_and_values(renderer):
     mpl = pytest.importorskip("matplotlib")
     base = tiler.tiles(7, 3, min_size=1 / 64)
@@ -297,6 +302,8 @@ WINDOW_DRIVER = textwrap.dedent(r"""
 """)
 
 
+@pytest.mark.gl
+@pytest.mark.window
 def test_window_c_cycles_the_colourings(tmp_path):
     import json
     import shutil
@@ -317,3 +324,18 @@ def test_window_c_cycles_the_colourings(tmp_path):
 
         want = offscreen(scene, out["t"], Animation(scene, scene.size).view(0.0))
         assert np.array_equal(np.load(tmp_path / f"{name}.npy"), want), name
+
+
+@pytest.mark.gl
+def test_widget_coloring_choice_recolours_and_refusals_change_nothing():
+    pytest.importorskip("jupyter_rfb")
+    box = tiler.widget(tiler.Scene(n=64, size=(128, 128)))
+    f0 = box.canvas.get_frame()
+    box.choices["coloring"].value = "ring"
+    assert box.live.scene.coloring == "ring" and box.message.value == ""
+    f1 = box.canvas.get_frame()
+    assert (f1 != f0).any(axis=2).mean() > 0.01
+    box.choices["coloring"].value = "mirror"  # symmetry 'tile' has no mirrored copies: refused, undone
+    assert box.live.scene.coloring == "ring" and box.choices["coloring"].value == "ring"
+    assert "kaleidoscope" in box.message.value
+    assert np.array_equal(box.canvas.get_frame(), f1)

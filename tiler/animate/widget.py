@@ -26,6 +26,7 @@ from tiler.animate.animation import Animation, as_scene
 from tiler.animate.scene import Scene
 from tiler.animate.window import pan_transform, screen_to_disc
 from tiler.defaults import METHODS, SYMMETRIES
+from tiler.group.colorings import COLORINGS
 
 __all__ = ["WIDGET_SIZE", "LiveView", "widget"]
 
@@ -166,6 +167,7 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
         "q": ipw.Dropdown(options=list(range(3, 13)), value=live.scene.q, description="q", layout={"width": "110px"}),
         "symmetry": ipw.Dropdown(options=list(SYMMETRIES), value=live.scene.symmetry, description="symmetry"),
         "method": ipw.Dropdown(options=list(METHODS), value=live.scene.method, description="method"),
+        "coloring": ipw.Dropdown(options=list(COLORINGS), value=live.scene.coloring, description="coloring"),
     }
 
     def on_choice(change: dict) -> None:

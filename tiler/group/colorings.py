@@ -70,6 +70,12 @@ class Colored:
     def __len__(self) -> int:
         return len(self._base)
 
+    def _repr_png_(self) -> bytes:
+        """PNG of the tiles in these colours, for Jupyter (as :class:`tiler.Tiles`)."""
+        from tiler.group import display
+
+        return display.png(self)
+
 
 def _from_values(values: Any, n: int) -> tuple[np.ndarray, int]:
     arr = np.asarray(values)
