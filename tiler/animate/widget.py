@@ -28,6 +28,7 @@ from tiler.animate.scene import Scene
 from tiler.animate.window import pan_transform, screen_to_disc
 from tiler.defaults import METHODS, SYMMETRIES
 from tiler.render.models import MODEL_NAMES
+from tiler.group.colorings import COLORINGS
 
 __all__ = ["WIDGET_SIZE", "LiveView", "widget"]
 
@@ -190,6 +191,7 @@ def widget(scene: Scene | str | os.PathLike | Mapping[str, Any] | None = None, *
         "symmetry": ipw.Dropdown(options=list(SYMMETRIES), value=live.scene.symmetry, description="symmetry", **fit),
         "method": ipw.Dropdown(options=list(METHODS), value=live.scene.method, description="method", **fit),
         "model": ipw.Dropdown(options=list(MODEL_NAMES), value=live.anim.model(0.0).name, description="model", **fit),
+        "coloring": ipw.Dropdown(options=list(COLORINGS), value=live.scene.coloring, description="coloring", **fit),
     }
 
     def on_choice(change: dict) -> None:
