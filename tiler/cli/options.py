@@ -152,3 +152,30 @@ def add_ripple_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--ripple-wavelength", type=_wavelength_type, metavar="W", dest="ripple_wavelength", help="rings (ring) or hyperbolic distance (distance, spiral) between wave fronts, one loop of phase; negative: waves run inward (default: 4)")
     g.add_argument("--ripple-arms", type=int, metavar="N", dest="ripple_arms", help="waves round the view centre for angle and spiral, a whole number >= 1 (default: 1)")
     g.add_argument("--ripple-steps", type=int, metavar="K", dest="ripple_steps", help="distinct phases: motifs solved once per loop (default: the loop's frame count, so every frame is exact)")
+
+
+def _palette_type(text: str) -> Any:
+    """argparse ``type=`` for --palette: a palette or colormap name, or colours separated by commas."""
+    from tiler.render.palettes import check_palette
+
+    value: Any = tuple(c.strip() for c in text.split(",")) if "," in text or text.startswith("#") else text
+    try:
+        check_palette(value)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return value
+
+
+def add_coloring_options(parser: argparse.ArgumentParser) -> None:
+    """--coloring, --palette: how the tiles are coloured (scene key coloring, [style] palette)."""
+    from tiler.group.colorings import COLORINGS
+    from tiler.render.palettes import palette_names
+
+    g = parser.add_argument_group("colouring")
+    g.add_argument("--coloring", choices=COLORINGS,
+                   help="proper: neighbours differ; kind: by face kind; ring: by distance from the centre (colormap); "
+                        "copy: by rotation copy (--symmetry rotation); mirror: mirrored copies one colour "
+                        "(--symmetry kaleidoscope) (default: proper)")
+    g.add_argument("--palette", type=_palette_type, metavar="NAME",
+                   help=f"fill colours: {', '.join(palette_names())}, any matplotlib colormap (with the [plot] "
+                        "extra), or #rrggbb colours separated by commas (default: default; viridis for --coloring ring)")

@@ -15,6 +15,7 @@ from tiler.cli.options import (
     add_timeline_options,
     scene_from_args,
 )
+from tiler.cli.options import add_coloring_options
 
 EXAMPLES = """\
 examples:
@@ -42,6 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_sequence_options(parser)
     add_ripple_options(parser)
     add_tiling_options(parser)
+    add_coloring_options(parser)
     add_timeline_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
