@@ -25,12 +25,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["RIPPLES", "Ripple", "phases", "tile_lags"]
+__all__ = ["RIPPLES", "Ripple", "as_ripple", "check", "phases", "tile_lags"]
 
 #: Built-in phase functions (module docstring); "none" is no ripple.
 RIPPLES = ("none", "ring", "distance", "angle", "spiral")
@@ -129,6 +129,3 @@ def as_ripple(value: Any, wavelength: float = 4.0, arms: int = 1, steps: int | N
     if value is None or (isinstance(value, str) and value == "none"):
         return None
     return Ripple(value, wavelength, arms, steps)
-
-
-PhaseFunction = Callable[[NDArray[np.complex128], Any], NDArray[np.float64]]

@@ -163,8 +163,6 @@ RIPPLE_STEPS = 32
 
 def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = RIPPLE_STEPS, n: int = N_VERTICES) -> dict:
     """The ripple row (module docstring): frames per second of the ripple and, interleaved, of the plain paths."""
-    import time
-
     import numpy as np
 
     import core
