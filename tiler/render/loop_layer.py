@@ -162,6 +162,8 @@ class LoopLayer(Layer):
             return False
         if len(lag) != len(a):
             raise ValueError(f"the loop's lag has {len(lag)} entries for {len(a)} tiles (one per tile)")
+        if len(lag) and (lag.min() < 0 or lag.max() >= self.n_frames):
+            raise ValueError(f"lags must lie in 0..{self.n_frames - 1} (steps of the loop); MotifLoop.at reduces them")
         pl = lod.plan(a, b, view, rho=self.rho, perimeter=self.perimeter, vertices=self.vertex_counts, **geometry)
         data = np.empty((len(a), 6), dtype=np.float32)
         data[:, 0], data[:, 1] = a.real, a.imag
