@@ -122,6 +122,8 @@ class LoopLayer(Layer):
         self._frame_curves = [[m.levels[min(lv, len(m.levels) - 1)] for m in motifs] for lv in range(n_levels)]
         self.vertex_counts = [min(m.vertex_counts[min(lv, len(m.levels) - 1)] for m in motifs) for lv in range(n_levels)]
         self.rho = max(m.rho for m in motifs)
+        # the longest frame's perimeter: no frame is drawn coarser than its plain picture (on
+        # bat -> butterfly this draws ~25% more segments than the loop's mean perimeter would)
         self.perimeter = max(m.perimeter for m in motifs)
         self._line_cmd = []
         for lv_index, frames in enumerate(self._frame_curves):
