@@ -143,6 +143,28 @@ def test_the_loop_is_seamless(ctx):
         assert np.max(np.abs(first - last)) <= per_step + 1e-12
 
 
+@pytest.mark.parametrize("style", [{}, {"fill": False}, {"outlines": False}, {"line_width": 0.8, "edges": True}],
+                         ids=["default", "outlines", "fills-with-rims", "thin-outlines-and-edges"])
+def test_zero_phase_draws_the_plain_picture_in_every_style(ctx, style):
+    """Fills (coarse under outlines, fine without), rims and outlines each pick the right frame."""
+    from tiler.animate.motifs import motif_pair
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.renderer import Renderer
+    from tiler.render.style import Style
+
+    import core
+
+    src, tgt = motif_pair("bat", "butterfly", n=64, p=7, q=3, symmetry="tile")
+    motif = [core.blend(s, t, 0.7).vertices for s, t in zip(src, tgt)]
+    frames = [[c * np.exp(2j * np.pi * f / 21) for c in motif] for f in range(3)]
+    tiles = make_tiles(7, 3, min_size=1 / 80)
+    loop = MotifLoop(frames)
+    lag = np.zeros(len(tiles), np.int64)
+    with Renderer(SIZE, ctx=ctx, style=Style(**style)) as r:
+        for step in range(3):
+            assert np.array_equal(r.frame(loop.at(step, lag), tiles), r.frame(frames[step], tiles))
+
+
 def test_zero_phase_draws_the_plain_picture(ctx):
     """Exact where the loop's frames share their extent (rotations of one motif: the loop plans its
     level of detail with the largest frame, so this equals each frame's own plan); for a blend's
