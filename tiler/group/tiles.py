@@ -301,6 +301,42 @@ def _color_source(p: int, q: int, prog, offset, steps, layout, keep, tile_idx) -
     return colors
 
 
+def _recentre(g, prog, V: np.ndarray) -> tuple[complex, complex, list[int], complex]:
+    """The tile G containing the view centre (first row, walk steps) and the view centre in G's frame."""
+    centre = complex(-V[0, 1] / V[0, 0])
+    if abs(centre) < prog.inner:
+        return 1 + 0j, 0j, [], centre
+    Ga, Gb, steps = _walk(g.p, g.q, centre)
+    return Ga, Gb, steps, complex(mobius_rows(np.conj(Ga), -Gb, centre))
+
+
+def _select_rings(g, prog, c: complex, limit: float | None, max_tiles: int | None):
+    """Sector-0 matrices of rings 0..n (about G) by the stopping rule of :func:`tiles`, and the
+    (p, m) mask of the last ring's tiles kept when only ``max_tiles`` cuts it (else None)."""
+    sec = [(prog.rings[0].a, prog.rings[0].b)]
+    r = 0
+    reach = g.half - g.rho  # a tile outside the boundary has its centre ≥ (min vertex dist − reach) away
+    while True:
+        if max_tiles is not None and prog.totals[r] >= max_tiles:
+            break
+        if limit is not None:
+            ring = prog.rings[r]
+            pa, pb = sec[r]
+            ta, tb = pa[ring.btile], pb[ring.btile]
+            v = g.vertices[ring.bvert]
+            vz = mobius_rows(ta, tb, v)
+            if _beyond(c, g.rot2, vz, reach + limit):
+                break
+        r += 1
+        ring = prog.ring(r)
+        sec.append((ring.a, ring.b))
+    cut = None
+    if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
+        # only max_tiles cuts the last ring
+        cut = _nearest_in_ring(g, prog, r, c, max_tiles - prog.totals[r - 1])
+    return sec, cut
+
+
 # --------------------------------------------------------------------------------------------
 # public entry point
 
@@ -396,42 +432,15 @@ def tiles(
     V, offset = _as_view(view)
 
     prog = program(p, q)
-    # recentre: the tile G containing the view centre, and the view centre in G's frame
-    centre = complex(-V[0, 1] / V[0, 0])
-    if abs(centre) < prog.inner:
-        Ga, Gb, steps, c = 1 + 0j, 0j, [], centre
-    else:
-        Ga, Gb, steps = _walk(p, q, centre)
-        c = complex(mobius_rows(np.conj(Ga), -Gb, centre))
-
+    Ga, Gb, steps, c = _recentre(g, prog, V)
     cut = keep = layout = None  # (p, m) mask of the last ring's tiles kept / mask of the radius selection
     if (limit is not None and limit < 0) or max_tiles == 0:
         n_rings = 0
         a = b = np.zeros(0, complex)
         dep = np.zeros(0, np.int32)
     else:
-        # sector-0 matrices ring by ring until the stopping rule
-        sec = [(prog.rings[0].a, prog.rings[0].b)]
-        r = 0
-        reach = g.half - g.rho  # a tile outside the boundary has its centre ≥ (min vertex dist − reach) away
-        while True:
-            if max_tiles is not None and prog.totals[r] >= max_tiles:
-                break
-            if limit is not None:
-                ring = prog.rings[r]
-                pa, pb = sec[r]
-                ta, tb = pa[ring.btile], pb[ring.btile]
-                v = g.vertices[ring.bvert]
-                vz = mobius_rows(ta, tb, v)
-                if _beyond(c, g.rot2, vz, reach + limit):
-                    break
-            r += 1
-            ring = prog.ring(r)
-            sec.append((ring.a, ring.b))
-        n_rings = r + 1
-        if limit is None and max_tiles is not None and prog.totals[r] > max_tiles:
-            # only max_tiles cuts the last ring
-            cut = _nearest_in_ring(g, prog, r, c, max_tiles - prog.totals[r - 1])
+        sec, cut = _select_rings(g, prog, c, limit, max_tiles)
+        n_rings = len(sec)
         a, b, dep, layout = _assemble(g, prog, sec, cut)
         if limit is not None:
             # the radius (and then max_tiles: whole rings first, the last one cut to the nearest)

@@ -21,8 +21,8 @@ sr{p,q}    inside (snub)        p-gons, q-gons, snub triangles
 ``t{q,p}`` (= ``2t{p,q}``) and ``{q,p}`` are the same forms read in the (2, q, p) frame.  Every
 face is centred at a P, Q or E point of the triangle group (the snub's triangles at the images of
 one point under the rotation group), so the faces come from three kinds of *anchors*, all from
-the vectorized {p,q} machinery: the {p,q} tiles (P), the {q,p} tiles moved onto the {p,q}
-vertices (Q), and the {p,q} edges, each once (E, :func:`tiler.group.adjacency.owned_edges`).  A
+the vectorized {p,q} machinery: the {p,q} tiles (P), and the {p,q} vertices (Q) and edges (E),
+each once, from the cached sector program of :mod:`tiler.group.anchors`.  A
 face's map is its anchor's map times a fixed local placement; its polygon is a fixed polygon of
 its kind in that local frame.  The dual of a uniform tiling (its Laves tiling) has one face per
 vertex, around it, with the centres of the faces meeting there as its vertices, and one edge per
@@ -44,10 +44,18 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from core.disc import compose_rows, mobius_rows
-from core.regular import circumradius, edge_midpoint, inradius, validate_pq
-from tiler.group.adjacency import edge_maps, owned_edges
+from core.regular import circumradius, edge_midpoint, validate_pq
+from tiler.group.adjacency import neighbours
+from tiler.group.anchors import anchor_program, assemble, assemble_into, layout
 from tiler.group.coloring import quotient
-from tiler.group.tiles import _as_view, _dist_to, _min_size_radius
+from tiler.group.rings import generators, program
+from tiler.group.tiles import (
+    _as_view,
+    _dist_to,
+    _min_size_radius,
+    _recentre,
+    _select_rings,
+)
 from tiler.group.tiles import tiles as _tiles
 
 __all__ = ["COLORINGS", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "tiling", "tiling_names"]
@@ -521,36 +529,145 @@ def _vertex_config(tri: _Triangle, spec: _Spec, w: complex) -> str:
 def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, max_tiles: int | None):
     """Anchor maps (first rows, in the tiling frame), ring and colour source per anchor kind.
 
-    ``need``: the radius each anchor kind is needed within (inf: no radius); ``max_tiles``: at
-    most that many {p,q} tiles (and the {q,p} tiles of the same area, p/q as many)."""
+    ``need``: the radius each anchor kind is needed within (inf: no radius); ``max_tiles``: the
+    ``max_tiles`` {p,q} tiles nearest the view centre (whole rings, as :func:`tiles`), and the
+    vertices and edges those tiles own (:mod:`tiler.group.anchors`)."""
     p, q = spec.p, spec.q
     out = {}
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
-    rp = max(need.get("P", -1.0), need["E"] + inradius(p, q) if "E" in need else -1.0)
+    rp = need.get("P", -1.0)
     if rp >= 0:
         tp = _tiles(p, q, radius=None if math.isinf(rp) else rp, max_tiles=max_tiles, view=view)
         out["P"] = (tp.a, tp.b, tp.depth, (lambda tp=tp: tp.colors), (lambda: quotient(p, q).n_colors), tp.centers)
-        if "E" in need:
-            owned = owned_edges(tp, tp.a, tp.b)
-            ea, eb = edge_maps(tp.a, tp.b, owned, p, q)
-            ea, eb = compose_rows(ea, eb, *_rows_rotation(math.pi / p))
-            out["E"] = (ea, eb, tp.depth[owned.tile], None, lambda: 1, None)
-    if "Q" in need and need["Q"] >= 0:
-        M = tri.frames["Q"]
-        Mm = np.array([[M[0], M[1]], [np.conj(M[1]), np.conj(M[0])]])
-        mq = None if max_tiles is None else math.ceil(max_tiles * p / q)
-        unbounded = math.isinf(need["Q"])
-        # max_tiles alone with no view: the {q,p} tiles nearest Q (the nearest {p,q} vertex), whose
-        # selection needs no distances (tiles() sorts rings about a tile centre for free)
-        W = None if unbounded and np.allclose(V, np.eye(2)) else V @ Mm
-        tq = _tiles(q, p, radius=None if unbounded else need["Q"], max_tiles=mq, view=W)
-        qa, qb = compose_rows(M[0], M[1], tq.a, tq.b)
-        out["Q"] = (qa, qb, tq.depth, (lambda tq=tq: tq.colors), (lambda: quotient(q, p).n_colors), None)
+    todo = [k for k in ("E", "Q") if need.get(k, -1.0) >= 0]
+    if todo:
+        g = generators(p, q)
+        prog = program(p, q)
+        Ga, Gb, _, c = _recentre(g, prog, V)
+    for kind in todo:
+        lim = need[kind]
+        # a tile holding the anchor has its centre within the anchor's distance + this
+        reach = g.rho if kind == "E" else g.R
+        sec, cut = _select_rings(g, prog, c, None if math.isinf(lim) else lim + reach, max_tiles)
+        a, b, cen, dep = assemble(anchor_program(kind, p, q, tri.frames[kind]), len(sec), cut)
+        if not math.isinf(lim):
+            keep = _dist_to(c, cen) <= lim
+            a, b, cen, dep = a[keep], b[keep], cen[keep], dep[keep]
+        if not (Ga == 1 and Gb == 0):
+            a, b = compose_rows(Ga, Gb, a, b)
+            cen = b / np.conj(a)
+        if kind == "E":
+            out["E"] = (a, b, dep, None, lambda: 1, cen)
+        else:
+            out["Q"] = (a, b, dep, (lambda cen=cen: _vertex_colors(tri, V, cen)),
+                        (lambda: quotient(q, p).n_colors), cen)
+    return out
+
+
+def _vertex_colors(tri: _Triangle, V: np.ndarray, cen: np.ndarray) -> np.ndarray:
+    """The {q,p} proper colouring's colour of the {q,p} tiles centred at the {p,q} vertices ``cen``."""
+    if len(cen) == 0:
+        return np.zeros(0, np.int32)
+    p, q = tri.p, tri.q
+    M = tri.frames["Q"]
+    Mm = np.array([[M[0], M[1]], [np.conj(M[1]), np.conj(M[0])]])
+    vc = complex(-V[0, 1] / V[0, 0])
+    reach = float(np.max(_dist_to(vc, cen))) + 0.05
+    tq = _tiles(q, p, radius=reach, view=V @ Mm)
+    qa, qb = compose_rows(M[0], M[1], tq.a, tq.b)
+    j = neighbours(qb / np.conj(qa), cen, q, p)
+    if np.any(j < 0):  # pragma: no cover - every vertex within reach has its {q,p} tile
+        raise RuntimeError("a vertex of the tiling has no {q,p} tile")
+    return tq.colors[j]
+
+
+def _face_buffers(n: int) -> dict[str, np.ndarray]:
+    """The face arrays as views of one allocation: numpy backs allocations of 4 MB and more with
+    huge pages, so ~10^5 faces cost a few page faults on first touch instead of ~1500 (which
+    took more time than the arithmetic on a loaded machine)."""
+    buf = np.empty(max(1, n) * 64, np.uint8)
+    a = buf[: 16 * n].view(complex)
+    b = buf[16 * n: 32 * n].view(complex)
+    c = buf[32 * n: 48 * n].view(complex)
+    kind = buf[48 * n: 52 * n].view(np.int32)
+    ring = buf[52 * n: 56 * n].view(np.int32)
+    refl = buf[56 * n: 57 * n].view(bool)
+    return {"a": a, "b": b, "centers": c, "kind": kind, "ring": ring, "reflected": refl}
+
+
+def _generate_rings(spec: _Spec, tri: _Triangle, view, max_tiles: int) -> dict:
+    """:func:`_generate` for ``max_tiles`` alone: every face of the anchors of the nearest
+    ``max_tiles`` tiles, written straight from the cached sector programs into one buffer."""
+    p, q = spec.p, spec.q
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    g = generators(p, q)
+    prog = program(p, q)
+    Ga, Gb, _, c = _recentre(g, prog, V)
+    sec, cut = _select_rings(g, prog, c, None, max_tiles)
+    plans = {}
+    for kd in spec.kinds:
+        if kd.anchor not in plans:
+            ap = anchor_program(kd.anchor, p, q, tri.frames[kd.anchor])
+            plans[kd.anchor] = (ap, layout(ap, len(sec), cut))
+    counts = [sum(plans[kd.anchor][1][2]) * len(pl.a) for kd, pl in zip(spec.kinds, spec.place)]
+    out = _face_buffers(sum(counts))
+    moved = not (Ga == 1 and Gb == 0)
+    anchors: dict = {}
+    raw: list = []
+    off = 0
+    for ki, (kd, pl, n) in enumerate(zip(spec.kinds, spec.place, counts)):
+        ap, plan = plans[kd.anchor]
+        m = len(pl.a)
+        sl = slice(off, off + n)
+        off += n
+        if m == 1 and pl.a[0] == 1 and pl.b[0] == 0 and kd.anchor not in anchors:
+            a, b, cen, dep = out["a"][sl], out["b"][sl], out["centers"][sl], out["ring"][sl]
+            assemble_into(ap, plan, a, b, cen, dep)
+            if moved:
+                a[:], b[:] = compose_rows(Ga, Gb, a, b)
+                np.divide(b, np.conj(a), out=cen)
+        else:
+            if kd.anchor not in anchors:
+                fa, fb, fc, fd = assemble(ap, len(sec), cut)
+                if moved:
+                    fa, fb = compose_rows(Ga, Gb, fa, fb)
+                    fc = fb / np.conj(fa)
+            else:
+                fa, fb, fd, _, _, fc = anchors[kd.anchor]
+            if m == 1 and pl.a[0] == 1 and pl.b[0] == 0:
+                out["a"][sl], out["b"][sl], out["centers"][sl] = fa, fb, fc
+            else:
+                a, b = compose_rows(fa[:, None], fb[:, None], pl.a[None, :], pl.b[None, :])
+                out["a"][sl], out["b"][sl] = a.ravel(), b.ravel()
+                np.divide(out["b"][sl], np.conj(out["a"][sl]), out=out["centers"][sl])
+            out["ring"][sl] = np.repeat(fd, m) if m > 1 else fd
+            a, b, cen, dep = fa, fb, fc, fd
+        out["kind"][sl] = ki
+        out["reflected"][sl] = np.tile(pl.reflected, n // m) if pl.reflected.any() else False
+        raw.append((n, m))
+        if kd.anchor not in anchors:
+            if kd.anchor == "P":
+                colors = (lambda: _tiles(p, q, max_tiles=max_tiles, view=view).colors)
+                anchors["P"] = (a, b, dep, colors, (lambda: quotient(p, q).n_colors), cen)
+            elif kd.anchor == "Q":
+                anchors["Q"] = (a, b, dep, (lambda cen=cen: _vertex_colors(tri, V, cen)),
+                                (lambda: quotient(q, p).n_colors), cen)
+            else:
+                anchors["E"] = (a, b, dep, None, lambda: 1, cen)
+
+    def anchor_index() -> np.ndarray:
+        idx = [np.arange(n) // m for n, m in raw]
+        return np.concatenate(idx) if idx else np.zeros(0, np.int64)
+
+    out["anchor_index"] = anchor_index
+    out["anchors"] = anchors
     return out
 
 
 def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, max_tiles: int | None) -> dict:
     """Faces of every kind whose centre lies within its limit of the view centre."""
+    if max_tiles is not None and all(math.isinf(lim) for lim in limits):
+        return _generate_rings(spec, tri, view, max_tiles)
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
     c = complex(-V[0, 1] / V[0, 0])
     need: dict[str, float] = {}
@@ -666,8 +783,8 @@ class Tiling:
     centers : complex ndarray (N,)
         ``g(0)``: the face's centre (for a dual face, the vertex of the uniform tiling it surrounds).
     kind, ring : int32 ndarray (N,)
-        Face kind, and the ring (:func:`tiler.group.tiles.tiles`' depth) of the {p,q} tile, {q,p}
-        tile or {p,q} edge the face is attached to.
+        Face kind, and the ring (:func:`tiler.group.tiles.tiles`' depth) in which the {p,q} tile,
+        vertex or edge the face is attached to first appears.
     colors : int32 ndarray (N,)
         (On first access.)  Colours ``0 .. n_colors − 1``: each kind its own range; within a kind,
         the {p,q} (or {q,p}) proper colouring of the anchor tiles where faces of one kind share
@@ -751,8 +868,9 @@ def tiling(
         Keep the faces whose Euclidean circumradius after the view is at least ``min_size``.
     max_tiles : int, optional
         Bound the work: the faces attached to the ``max_tiles`` {p,q} tiles nearest the view
-        centre (whole rings, as :func:`tiler.group.tiles.tiles`) and to the ``max_tiles·p/q``
-        nearest {q,p} tiles; with a radius or min_size as well, both apply.
+        centre (whole rings, as :func:`tiler.group.tiles.tiles`) and to the vertices and edges
+        they own (:mod:`tiler.group.anchors`); with a radius or min_size as well, both apply.
+        Alone, it is the fast path: the faces are written from cached sector programs.
     view : (2, 2) complex or View, optional
         As for :func:`tiler.group.tiles.tiles` (a View of the {p,q} keeps the {p,q} colours).
 
