@@ -248,3 +248,61 @@ def test_screenshot_needs_frames_and_png(tmp_path):
         proc = subprocess.run(["tiler", "window", *args], cwd=tmp_path, capture_output=True, text=True, timeout=60)
         assert proc.returncode == 2, proc.stderr
         assert match in proc.stderr and proc.stderr.count("\n") == 1, proc.stderr
+
+
+TILING_DRIVER = r"""
+import json
+import glfw
+import numpy as np
+from tiler.animate.scene import Scene
+from tiler.animate.window import _App
+
+messages = []
+app = _App(Scene(size=(SIZE, SIZE), symmetry="rotation"), strict=False, fixed_step=True, out=messages.append)
+app.open((SIZE, SIZE), vsync=False)
+w = app.window
+key = lambda k, mods=0: app._on_key(w, k, 0, glfw.PRESS, mods)
+out = {"cycle": [], "symmetry": []}
+for _ in range(8):
+    key(glfw.KEY_T)
+    out["cycle"].append(app.scene.tiling)
+    out["symmetry"].append(app.scene.symmetry)
+key(glfw.KEY_T, glfw.MOD_SHIFT); out["back"] = app.scene.tiling
+key(glfw.KEY_T); key(glfw.KEY_T)  # {7,3} -> t{7,3}
+app.draw()
+np.save("drawn.npy", app.read_screen())
+out["t"] = app.t
+key(glfw.KEY_RIGHT_BRACKET); out["p_up"] = [app.scene.p, app.scene.tiling]
+app.close()
+# a window opened on t{7,3} itself
+fresh = _App(Scene(size=(SIZE, SIZE), tiling="t{7,3}"), strict=False, fixed_step=True, out=messages.append)
+fresh.open((SIZE, SIZE), vsync=False)
+fresh.draw()
+np.save("fresh.npy", fresh.read_screen())
+fresh.close()
+print(json.dumps(out))
+"""
+
+
+@needs_xvfb
+def test_window_t_cycles_the_wythoff_forms_of_the_same_pq(tmp_path):
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
+
+    proc = xvfb([sys.executable, "-c", TILING_DRIVER.replace("SIZE", str(SIZE))], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    # regular -> truncated -> rectified -> bitruncated (t{q,p}) -> dual regular -> rr -> tr -> snub -> regular
+    assert out["cycle"] == ["t{7,3}", "r{7,3}", "t{3,7}", "{3,7}", "rr{7,3}", "tr{7,3}", "sr{7,3}", ""]
+    # a uniform tiling draws one motif per face; back at the regular tiling the symmetry mode returns
+    assert out["symmetry"] == ["tile"] * 7 + ["rotation"]
+    assert out["back"] == "sr{7,3}"
+    assert out["p_up"] == [8, "t{8,3}"]
+    # the window shows t{7,3} exactly as a window opened on it, and as the offscreen renderer draws
+    # it (up to a pixel's rounding: GLX and EGL differ there in one anti-aliased pixel of this tiling)
+    drawn = np.load(tmp_path / "drawn.npy")
+    assert_same_image(drawn, np.load(tmp_path / "fresh.npy"))
+    scene = Scene(size=(SIZE, SIZE), tiling="t{7,3}")
+    view = Animation(scene, scene.size).view(0.0)
+    d = np.abs(drawn.astype(int) - offscreen(scene, out["t"], view).astype(int)).max(axis=2)
+    assert (d > 0).mean() < 1e-4 and d.max() <= 1

@@ -59,14 +59,19 @@ class Animation:
         self.size = size
         self.style = scene.make_style()
         self.p, self.q = scene.p, scene.q
-        self.face_kind = None  # uniform tilings: the FaceKind carrying the motif
+        self.face_kind = None  # uniform tilings: the FaceKind carrying the motif (the first, for 'all')
+        self.face_kinds: list = []  # ... and every kind carrying one
         if scene.tiling:
             from tiler.group.wythoff import parse_tiling, tiling
             from tiler.render.uniform import select_kind
 
             _, self.p, self.q, _ = parse_tiling(scene.tiling)
             probe = tiling(scene.tiling, radius=0)
-            self.face_kind = probe.kinds[select_kind(probe, scene.motif_on or 0)]
+            if scene.motif_on == "all":
+                self.face_kinds = list(probe.kinds)
+            else:
+                self.face_kinds = [probe.kinds[select_kind(probe, scene.motif_on or 0)]]
+            self.face_kind = self.face_kinds[0]
         if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity" or scene.align != "shift":
             if scene.tiling:
                 raise ValueError("scene: a sequence of motifs, a cycle, blending to infinity or align = 'features' "
@@ -83,6 +88,16 @@ class Animation:
             )
             self.source_curves, self.target_curves = source, target
             self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)
+        # a motif pair of its own for the face kinds named in the scene's [faces.KIND] tables
+        self.kind_tracks: dict[str, BlendTrack] = {}
+        for kd in self.face_kinds:
+            pair = scene.faces.get(kd.name)
+            if pair:
+                src, tgt = motif_pair(
+                    pair.get("source", scene.source), pair.get("target", scene.target), n=scene.n, p=self.p,
+                    q=self.q, symmetry=scene.symmetry, pairing=scene.pairing,
+                )
+                self.kind_tracks[kd.name] = BlendTrack(src, tgt, scene.method, strict=strict, warn=warn)
         self._tiles_cache: dict[Any, Any] = {}
 
     @property
@@ -92,9 +107,12 @@ class Animation:
     def motif(self, t: float) -> list[np.ndarray]:
         """The closed in-between motif at t (or the last closed one, see :class:`BlendTrack`)."""
         if self.face_kind is not None:
-            from tiler.render.uniform import fit_motif
+            from tiler.render.uniform import MotifGroups, fit_motif
 
-            return fit_motif(self.track.at(t), self.p, self.q, self.face_kind)
+            fitted = [fit_motif(self.kind_tracks.get(kd.name, self.track).at(t), self.p, self.q, kd)
+                      for kd in self.face_kinds]
+            # several kinds: one motif per face group (tiler.render.uniform.FaceGroups)
+            return fitted[0] if len(fitted) == 1 else MotifGroups(tuple(fitted))
         return self.track.at(t)
 
     def view(self, seconds: float, pan: np.ndarray | None = None) -> Any:
@@ -138,10 +156,11 @@ class Animation:
                 self._tiles_cache.clear()
             if self.face_kind is not None:
                 from tiler.group.wythoff import tiling
-                from tiler.render.uniform import face_instances
+                from tiler.render.uniform import face_groups, face_instances
 
                 t = tiling(self.scene.tiling, min_size=tile_min_size(self.size), view=view)
-                tiles = face_instances(t, self.face_kind.name)
+                names = [kd.name for kd in self.face_kinds]
+                tiles = face_instances(t, names[0]) if len(names) == 1 else face_groups(t, names)
                 self._tiles_cache[key] = tiles
                 return tiles
             from tiler.group.rings import MAX_GENERATED, TooManyTiles

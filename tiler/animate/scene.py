@@ -116,6 +116,9 @@ class Scene:
     #: the kind of face carrying the motif ("" = its first kind)
     tiling: str = ""
     motif_on: str = ""
+    #: a motif pair per face kind of the tiling ([faces.square] source = ..., target = ...):
+    #: kind name -> {"source": ..., "target": ...}; kinds not named take source and target
+    faces: Mapping[str, Mapping[str, str]] = field(default_factory=dict)
     model: Any = "disc"
     zoom: float = 1.0
     pan: tuple[float, float] = (0.0, 0.0)
@@ -133,7 +136,7 @@ class Scene:
         version = data.get("version", 1)
         if not _is_int(version) or version not in VERSIONS:
             raise ValueError(f"{where}: version must be one of {', '.join(map(str, VERSIONS))}, got {version!r}")
-        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view", "version"}
+        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view", "version", "faces"}
         known |= {k for k, v in KEY_VERSIONS.items() if v <= version}
         known |= set(MODEL_KEYS)
         for key in data:
@@ -153,6 +156,8 @@ class Scene:
         for key in ("source", "target"):
             if key in kwargs and isinstance(kwargs[key], str):
                 kwargs[key] = _resolve_curve(kwargs[key], base_dir)
+        if "faces" in data:
+            kwargs["faces"] = _faces_from(data["faces"], where, base_dir)
         if "timeline" in data:
             kwargs["timeline"] = _timeline_from(data["timeline"], where)
         if "style" in data:
@@ -209,6 +214,8 @@ class Scene:
         for k in ("tiling", "motif_on"):  # written only when set
             if not out[k]:
                 del out[k]
+        if self.faces:
+            out["faces"] = {k: dict(v) for k, v in self.faces.items()}
         if self.size is not None:
             out["size"] = f"{self.size[0]}x{self.size[1]}"
         out["timeline"] = {k: v for k, v in dataclasses.asdict(self.timeline).items() if v is not None}
@@ -335,6 +342,18 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         if scene.symmetry != "tile":
             raise ValueError(f"{prefix}symmetry {scene.symmetry!r} is for the regular {{p,q}}; a uniform tiling "
                              "takes symmetry 'tile'")
+        from tiler.group.wythoff import tiling
+
+        kinds = [k.name for k in tiling(scene.tiling, radius=0).kinds]
+        if scene.motif_on and scene.motif_on != "all" and scene.motif_on not in kinds:
+            raise ValueError(f"{prefix}motif_on: {scene.tiling} has no face kind {scene.motif_on!r}; "
+                             f"its kinds: {', '.join(kinds)}, or 'all'")
+        for name in scene.faces:
+            if name not in kinds:
+                raise ValueError(f"{prefix}[faces.{name}]: {scene.tiling} has no face kind {name!r}; "
+                                 f"its kinds: {', '.join(kinds)}")
+    elif scene.faces:
+        raise ValueError(f"{prefix}[faces] needs a uniform tiling (key tiling)")
     if scene.size is not None:
         ok = (
             isinstance(scene.size, tuple)
@@ -383,6 +402,23 @@ def _parse_size(value: Any, where: str) -> tuple[int, int]:
     if not (_is_int(w) and _is_int(h) and 0 < w <= MAX_SIDE and 0 < h <= MAX_SIDE):
         raise ValueError(f"{where}: width and height must be integers in 1..{MAX_SIDE}, got {value!r}")
     return (w, h)
+
+
+def _faces_from(data: Any, where: str, base_dir: Path | None) -> dict[str, dict[str, str]]:
+    """``[faces.KIND]`` tables: a motif pair (source, target; each defaulting to the scene's) per face kind."""
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where}: [faces] must be a table of [faces.KIND] tables, got {type(data).__name__}")  # noqa: TRY004 (the CLI reports ValueError)
+    out = {}
+    for name, pair in data.items():
+        if not isinstance(pair, Mapping):
+            raise ValueError(f"{where}: faces.{name} must be a table with source and/or target")  # noqa: TRY004
+        for key, value in pair.items():
+            if key not in ("source", "target"):
+                raise ValueError(f"{where}: [faces.{name}]: unknown key {key!r} (source, target)")
+            if not isinstance(value, str) or not value:
+                raise ValueError(f"{where}: [faces.{name}]: {key} must be a shape name or an SVG file path, got {value!r}")
+        out[str(name)] = {k: _resolve_curve(v, base_dir) for k, v in pair.items()}
+    return out
 
 
 def _resolve_curve(value: str, base_dir: Path | None) -> str:

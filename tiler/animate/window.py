@@ -42,6 +42,7 @@ tiler window controls:
   1 / 2           blend by angles (Algorithm 1) / by curvature (Algorithm 2)
   [ / ]           p - 1 / p + 1
   - / =           q - 1 / q + 1
+  t / T           next / previous uniform tiling of the {p,q}: {p,q}, t, r, 2t, {q,p}, rr, tr, sr
   s               save a screenshot (PNG)
   r               start / stop recording an MP4 (one frame per 1/fps of the timeline)
   w               write the current scene to a .toml file
@@ -114,6 +115,7 @@ class _App:
         self.zoom = 1.0  # ctrl + scroll, times the scene's zoom
         self.model_from: Any = None  # the picture a model change started from
         self.model_progress = 1.0  # of that transition, 0 -> 1 over MODEL_TRANSITION seconds
+        self._regular_symmetry: str | None = None  # the regular {p,q}'s symmetry mode, while t shows another form
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -374,12 +376,50 @@ class _App:
                 self._stop_recording()
         elif key == glfw.KEY_M and action == glfw.PRESS:
             self.cycle_model(-1 if mods & glfw.MOD_SHIFT else 1)
+        elif key == glfw.KEY_T and action == glfw.PRESS:
+            self.cycle_tiling(-1 if mods & glfw.MOD_SHIFT else 1)
         elif key == glfw.KEY_W and action == glfw.PRESS:
             self.say(f"tiler: wrote {self.write_scene(Path(f'tiler-scene-{_stamp()}.toml'))}")
         self.update_title(self._last_ms, force=True)
 
+    def cycle_tiling(self, step: int) -> None:
+        """Step the tiling's Wythoff form (:data:`tiler.group.wythoff.CYCLE`) with the same {p,q}.
+
+        The motif stays on every kind if it was ('all'), else moves to the new tiling's first kind;
+        [faces.KIND] pairs are kept for the kinds the new tiling has; the regular {p,q} gets its
+        symmetry mode back (a uniform tiling draws one motif per face)."""
+        from tiler.group.wythoff import parse_tiling, step_form, tiling
+
+        s = self.scene
+        name = step_form(s.tiling, s.p, s.q, step)
+        regular = parse_tiling(name) == ("", s.p, s.q, False)
+        options: dict[str, Any] = {"tiling": "" if regular else name}
+        kinds = [] if regular else [k.name for k in tiling(name, radius=0).kinds]
+        if s.motif_on != "all":
+            options["motif_on"] = ""
+        options["faces"] = {k: v for k, v in s.faces.items() if k in kinds}
+        if regular:
+            options["symmetry"] = self._regular_symmetry or s.symmetry
+        elif not s.tiling:
+            self._regular_symmetry = s.symmetry
+            options["symmetry"] = "tile"
+        self.change(**options)
+        self.say(f"tiler: tiling {name}")
+
     def change(self, **options: Any) -> None:
-        """Switch p, q or the method; a change that would not make a hyperbolic tiling is refused."""
+        """Switch p, q or the method; a change that would not make a hyperbolic tiling is refused.
+
+        With a uniform tiling shown, p and q change its {p,q} and keep its form."""
+        if ("p" in options or "q" in options) and self.scene.tiling and "tiling" not in options:
+            from tiler.group.wythoff import _canonical, parse_tiling
+
+            form, pp, qq, dual = parse_tiling(self.scene.tiling)
+            p, q = options.get("p", self.scene.p), options.get("q", self.scene.q)
+            swapped = (pp, qq) != (self.scene.p, self.scene.q)  # t{q,p} or {q,p}: the (2, q, p) frame
+            options["tiling"] = _canonical(form, q, p, dual) if swapped else _canonical(form, p, q, dual)
+            if self.scene.motif_on != "all":
+                options["motif_on"] = ""
+            options["faces"] = {}
         try:
             scene = replace(self.scene, **options)
         except ValueError as exc:

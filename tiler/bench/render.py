@@ -14,6 +14,9 @@ Targets (2-core llvmpipe, MSAA off, 1024²): outlines >= 30 fps, default >= 20 f
 than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the figure asked of a
 GPU machine (target >= 300 fps there, read-back included). ``models`` adds the default style in
 each projection model beside the disc, in the same run (target: every model >= half the disc's fps).
+``tilings`` (``--tiling 'rr{7,3}:heptagon'``) adds uniform tilings with the motif on one face kind
+(or ``all``), default style, timed frame by frame alternately with {7,3} (each on its own renderer
+of one context, so neither re-uploads): target >= 0.6x the {7,3} fps.
 """
 
 from __future__ import annotations
@@ -87,8 +90,48 @@ def _new_motif_fps(renderer, motif: list, tiles, frames: int) -> tuple[float, fl
     return _median_fps(lambda: renderer.frame(wobble[next(counter) % 2], tiles), frames)
 
 
+def _uniform_rows(renderer, tilings: tuple[str, ...], frames: int, size: tuple[int, int]) -> list[dict]:
+    """Default-style fps of uniform tilings (``NAME`` or ``NAME:KIND``) against {7,3}, alternating frame by frame."""
+    import time as _time
+
+    import numpy as np
+
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.group.wythoff import tiling
+    from tiler.render.renderer import Renderer
+    from tiler.render.uniform import face_instances, fit_motif, select_kind
+
+    radius, _ = renderer.geometry()
+    base_motif = _motif(7, 3)
+    base = make_tiles(7, 3, min_size=1.0 / radius)
+    rows = []
+    with Renderer(size, ctx=renderer.ctx) as other:
+        for spec in tilings:
+            name, _, kind = spec.partition(":")
+            t = tiling(name, min_size=1.0 / radius)
+            fi = face_instances(t, kind or 0)
+            p, q = t.p, t.q
+            motif = _motif(p, q)
+            curves = fi.fit(motif) if hasattr(fi, "fit") else fit_motif(motif, p, q, t.kinds[select_kind(t, kind or 0)])
+            renderer.frame(base_motif, base)
+            other.frame(curves, fi)
+            a, b = [], []
+            for _ in range(frames):
+                start = _time.perf_counter()
+                renderer.frame(base_motif, base)
+                a.append(_time.perf_counter() - start)
+                start = _time.perf_counter()
+                other.frame(curves, fi)
+                b.append(_time.perf_counter() - start)
+            base_fps, fps = 1 / float(np.median(a)), 1 / float(np.median(b))
+            rows.append({"tiling": t.name, "kind": kind or t.kinds[0].name, "faces": len(fi), "drawn": other.stats.drawn,
+                         "edges": other.stats.edges, "fps": fps, "base_fps": base_fps, "ratio": fps / base_fps})
+    return rows
+
+
 def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE,
-            large: tuple[int, ...] = LARGE, large_frames: int | None = None, models: tuple[str, ...] = ()) -> dict:
+            large: tuple[int, ...] = LARGE, large_frames: int | None = None, models: tuple[str, ...] = (),
+            tilings: tuple[str, ...] = ()) -> dict:
     """Run the benchmark (module docstring) and return its figures as a dict.
 
     ``large``: vertex counts per curve of the extra "new motif/frame" rows, each timed over
@@ -141,11 +184,13 @@ def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZ
                     row["vs_geodesic_edges"] = row["plot_geodesic_s"] * row["edges_fps"]
                     row["vs_tiling"] = row["plot_tiling_s"] * row["default_fps"]
             rows.append(row)
+        uniform = _uniform_rows(renderer, tuple(tilings), frames, size) if tilings else []
     return {
         "size": list(size),
         "frames": frames,
         "info": info,
         "rows": rows,
+        "uniform": uniform,
         "targets": {"outlines_fps": 30, "default_fps": 20, "vs_geodesic": 100, "vs_tiling": 1},
     }
 
@@ -191,6 +236,13 @@ def _print_table(res: dict) -> None:
                       f"{m['segments']:>8} segments {m['fps'] / disc:>6.2f}x")
         worst = min(m["fps"] / r["models"]["disc"]["fps"] for r in with_models for m in r["models"].values())
         print(f"target: every model >= 0.5x the disc: {'met' if worst >= 0.5 else 'NOT met'} (worst {worst:.2f}x)")
+    if res.get("uniform"):
+        print("uniform tilings, default style, the motif on one face kind (or all), alternating frame by frame with {7,3}:")
+        print(f"{'tiling':>10} {'kind':>10} {'faces':>6} {'drawn':>6} {'fps':>8} {'{7,3} fps':>10} {'ratio':>6}")
+        for u in res["uniform"]:
+            print(f"{u['tiling']:>10} {u['kind']:>10} {u['faces']:>6} {u['drawn']:>6} {u['fps']:>8.1f} {u['base_fps']:>10.1f} {u['ratio']:>5.2f}x")
+        worst = min(u["ratio"] for u in res["uniform"])
+        print(f"target: >= 0.6x the {{7,3}} fps: {'met' if worst >= 0.6 else 'NOT met'} (worst {worst:.2f}x)")
     t = res["targets"]
     rows = res["rows"]
     ok = lambda cond: "met" if cond else "NOT met"  # noqa: E731

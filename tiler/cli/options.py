@@ -26,6 +26,7 @@ def scene_inputs(args: argparse.Namespace, scene: Any) -> list[tuple[str, Any]]:
     ``[[motif]]``/``--sequence`` keyframe (built-in names are not files and are skipped there)."""
     inputs = [("--source", scene.source), ("--target", scene.target), ("--scene", getattr(args, "scene", None))]
     inputs += [(f"motif {k} ({key.shape})", key.shape) for k, key in enumerate(getattr(scene, "motifs", ()))]
+    inputs += [(f"faces.{kind}.{key}", v) for kind, pair in getattr(scene, "faces", {}).items() for key, v in pair.items()]
     return inputs
 
 
@@ -54,7 +55,7 @@ def add_tiling_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--q", type=int, metavar="Q", help=f"tiles meeting at each vertex; (p-2)(q-2) > 4 (default: {DEFAULTS['q']})")
     g.add_argument("--symmetry", choices=SYMMETRIES, help="tile: one copy per tile; rotation: p copies per tile; kaleidoscope: 2p copies with mirrored ones (default: tile)")
     g.add_argument("--tiling", metavar="NAME", help="a uniform tiling instead of {p,q}: t{7,3}, r{5,4}, rr{7,3}, sr{7,3}, ... (see 'tiler tilings')")
-    g.add_argument("--motif-on", metavar="KIND", help="the kind of face of --tiling carrying the motif, e.g. heptagon (default: its first kind)")
+    g.add_argument("--motif-on", metavar="KIND", help="the kind of face of --tiling carrying the motif, e.g. heptagon, or 'all': every kind, each fitted to its own face (default: its first kind)")
 
 
 def add_size_option(parser: argparse.ArgumentParser, default: str = "1024x1024") -> None:

@@ -58,7 +58,8 @@ from tiler.group.tiles import (
 )
 from tiler.group.tiles import tiles as _tiles
 
-__all__ = ["COLORINGS", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "tiling", "tiling_names"]
+__all__ = ["COLORINGS", "CYCLE", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "step_form", "tiling",
+           "tiling_names"]
 
 #: Colourings of a tiling's faces by name (:func:`coloring`).
 COLORINGS = ("proper", "kind", "ring")
@@ -110,6 +111,27 @@ def parse_tiling(name: str) -> tuple[str, int, int, bool]:
         form, p, q = form[1:], q, p
     p, q = validate_pq(p, q)
     return form, p, q, dual
+
+
+#: The order the window's ``t`` key steps through the uniform tilings of one {p,q} ("2t" is
+#: t{q,p}, "2" the regular {q,p}).
+CYCLE = ("", "t", "r", "2t", "2", "rr", "tr", "sr")
+
+
+def step_form(name: str, p: int, q: int, step: int = 1) -> str:
+    """The tiling ``step`` places after ``name`` in :data:`CYCLE` among the forms of {p,q}
+    (``name`` "" is the regular {p,q}; a dual steps through the duals).  A tiling that is no
+    form of {p,q} steps from the regular one."""
+    p, q = validate_pq(p, q)
+    cur = parse_tiling(name) if name else ("", p, q, False)
+    dual = cur[3]
+    names = []
+    for form in CYCLE:
+        f, pp, qq = (form[1:], q, p) if form.startswith("2") else (form, p, q)
+        names.append(_canonical(f, pp, qq, dual))
+    keys = [parse_tiling(n) for n in names]
+    i = keys.index(cur) if cur in keys else 0
+    return names[(i + step) % len(names)]
 
 
 def _canonical(form: str, p: int, q: int, dual: bool) -> str:
@@ -719,7 +741,7 @@ def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, max_tiles:
     return cat
 
 
-def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndarray, np.ndarray]:
+def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Endpoints (tiling frame) of every edge whose midpoint lies within ``limit`` of the view centre."""
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
     c = complex(-V[0, 1] / V[0, 0])
@@ -728,8 +750,8 @@ def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndar
         reach = float(np.max(np.maximum(_hd(0j, ul), _hd(0j, vl))))
         need[anchor] = max(need.get(anchor, -1.0), limit + reach)
     anchors = _anchors(tri, spec, need, view, None)
-    us, vs = [], []
-    for anchor, ul, vl in spec.edges:
+    us, vs, gs = [], [], []
+    for (anchor, ul, vl), grp in zip(spec.edges, _edge_classes(spec)):
         fa, fb = anchors[anchor][:2]
         u = mobius_rows(fa[:, None], fb[:, None], ul[None, :]).ravel()
         v = mobius_rows(fa[:, None], fb[:, None], vl[None, :]).ravel()
@@ -737,7 +759,23 @@ def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndar
         keep = _dist_to(c, mid) <= limit
         us.append(u[keep])
         vs.append(v[keep])
-    return np.concatenate(us), np.concatenate(vs)
+        gs.append(np.full(int(np.count_nonzero(keep)), grp, np.int32))
+    return np.concatenate(us), np.concatenate(vs), np.concatenate(gs)
+
+
+def _edge_classes(spec: _Spec) -> list[int]:
+    """Per prototype edge orbit, the index of its length among the tiling's distinct edge lengths
+    (one for a uniform tiling; up to three for a dual)."""
+    lengths: list[float] = []
+    out = []
+    for _, ul, vl in spec.edges:
+        L = float(_hd(ul[0], vl[0]))
+        k = next((i for i, x in enumerate(lengths) if abs(x - L) < 1e-9), None)
+        if k is None:
+            lengths.append(L)
+            k = len(lengths) - 1
+        out.append(k)
+    return out
 
 
 def _geodesic_mid(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -755,10 +793,17 @@ def _geodesic_mid(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class TilingEdges:
-    """Each edge of a tiling once, as its two endpoints (tiling frame, without the view)."""
+    """Each edge of a tiling once, as its two endpoints (tiling frame, without the view), and
+    ``group``: the index of its length among the tiling's distinct edge lengths (all 0 for a
+    uniform tiling, whose edges are all alike; a dual's edges come in up to three lengths)."""
 
     u: np.ndarray
     v: np.ndarray
+    group: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.group is None:
+            object.__setattr__(self, "group", np.zeros(len(self.u), np.int32))
 
     def __len__(self) -> int:
         return len(self.u)
@@ -928,14 +973,13 @@ def tiling(
     def edge_source() -> TilingEdges:
         if reach < 0 or len(kind) == 0:
             z = np.zeros(0, complex)
-            return TilingEdges(z, z)
+            return TilingEdges(z, z, np.zeros(0, np.int32))
         if math.isinf(reach):  # max_tiles alone: the edges of the faces' own radius
             reach_f = float(np.max(_dist_to(complex(-V[0, 1] / V[0, 0]), t["centers"])))
         else:
             reach_f = reach
         lim = reach_f + max(k.circumradius for k in spec.kinds)
-        u, v = _edge_rows(spec, tri, lim, view_arg)
-        return TilingEdges(u, v)
+        return TilingEdges(*_edge_rows(spec, tri, lim, view_arg))
 
     return Tiling(
         name=spec.name, p=p, q=q, kinds=spec.kinds, a=t["a"], b=t["b"], reflected=refl,

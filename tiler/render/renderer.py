@@ -150,6 +150,10 @@ class Renderer:
         self._disc_key: Any = None
         self._motif = Layer(ctx, self._progs["line"], self._progs["fill"])
         self._edges = Layer(ctx, self._progs["line"], None, closed=False)
+        # uniform tilings (tiler.render.uniform): a motif layer per further face group, an edge
+        # layer per further edge length
+        self._more_motifs: list[Layer] = []
+        self._more_edges: list[Layer] = []
         self._owned_key: Any = None
         self._owned: adjacency.OwnedEdges | None = None
         self._ring = Layer(ctx, self._progs["line"], None)
@@ -325,19 +329,19 @@ class Renderer:
         view = as_view(view, tiles)
         if view.shape != (2, 2):
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
-        curves = as_curves(motifs)
-        ta, tb, reflected, colors = tile_fields(tiles)
+        parts = self._motif_parts(motifs, tiles)
         self._edge_view = view  # (edges given by the tiles themselves are composed with it when folded)
-        raw = (ta, tb)  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        raw = parts[0][2:4]  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if abs(view[0, 0]) > _FOLD_VIEW:
             # The shader composes view·tile in float32. A view far from the identity and the
             # tiles selected for it are both large while their product (bounded for every tile
             # drawn) is not: float32 would cancel whole pixels away. Compose in float64 here.
             va, vb = view[0, 0], view[0, 1]
-            ta, tb = compose_rows(va, vb, ta, tb)
+            parts = [(layer, curves, *compose_rows(va, vb, ta, tb), refl, cols) for layer, curves, ta, tb, refl, cols in parts]
             view = IDENTITY
+        ta, tb = parts[0][2:4]
         n_colors = int(getattr(tiles, "n_colors", 0) or 0)
         # (a one-colour palette is a deliberate choice; a short one is probably not)
         if style.fill and n_colors > len(style.palette) > 1 and not self._warned_palette:
@@ -369,8 +373,8 @@ class Renderer:
         palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
         line, fill = self._programs(model)
         disc_p = self._progs["disc"]
-        self._motif.use(line, fill)
-        self._edges.use(line)
+        for layer in (self._edges, *self._more_edges):
+            layer.use(line)
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
         if model.is_disc:
@@ -381,19 +385,24 @@ class Renderer:
         else:
             self._draw_region(model, radius, center, flip, style, fb)
 
-        stats = FrameStats(tiles=len(ta))
+        stats = FrameStats(tiles=sum(len(part[2]) for part in parts))
         # ---- motif: upload curves when they change, instances when tiles/view/size change
-        key = tuple(c.tobytes() for c in curves)
-        if self._motif.set_curves(curves, key):
-            self._motif_uploads += 1
         geom = plan_options(self._image_size(), style)
         if not model.is_disc:
             geom["model"] = model
-        tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
-        if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
-            self._instance_uploads += 1
-        stats.drawn = int(sum(n for n, _ in self._motif.counts))
-        stats.levels = [n for n, _ in self._motif.counts]
+        layers = []
+        for layer, curves, ta_k, tb_k, refl_k, cols_k in parts:
+            layer.use(line, fill)
+            key = tuple(c.tobytes() for c in curves)
+            if layer.set_curves(curves, key):
+                self._motif_uploads += 1
+            tiles_key = (ta_k.tobytes(), tb_k.tobytes(), refl_k.tobytes(), cols_k.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
+            if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, tiles_key):
+                self._instance_uploads += 1
+            layers.append(layer)
+        counts = [layer.counts for layer in layers]
+        stats.drawn = int(sum(n for c in counts for n, _ in c))
+        stats.levels = [sum(c[k][0] for c in counts if k < len(c)) for k in range(max(len(c) for c in counts))]
 
         if style.fill:
             self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
@@ -401,21 +410,25 @@ class Renderer:
             if opaque_fill:
                 ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
             coarser = style.outlines and style.line_width >= 1.0
-            stats.triangles += self._motif.draw_fill(coarser=coarser)
+            for layer in layers:
+                stats.triangles += layer.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
                            u_palette=palette, u_palette_size=len(style.palette))
-            stats.segments += self._motif.draw_rims(coarser=coarser)
+            for layer in layers:
+                stats.segments += layer.draw_rims(coarser=coarser)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
             stats.segments += self._draw_edges(tiles, raw, ta, tb, view, style, common, geom)
-            stats.edges = int(sum(n for _, n in self._edges.counts))
+            stats.edges = int(sum(n for layer in (self._edges, *self._more_edges) if layer.instance_key is not None
+                                  for _, n in layer.counts))
         if style.outlines and style.line_width > 0:
             self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0, u_color=style.line_color)
-            stats.segments += self._motif.draw_lines(outlined_only=True)
+            for layer in layers:
+                stats.segments += layer.draw_lines(outlined_only=True)
         if style.boundary and style.boundary_width > 0:
             self._uniforms(line, u_color=style.boundary_color)
             if model.is_disc:
@@ -427,21 +440,51 @@ class Renderer:
         self.stats = stats
         return stats
 
+    def _motif_parts(self, motifs: Any, tiles: Any) -> list[tuple]:
+        """``(layer, curves, a, b, reflected, colors)`` per motif drawn: one, or one per face group
+        of a uniform tiling's :class:`tiler.render.uniform.FaceGroups` (``motifs`` then a
+        :class:`tiler.render.uniform.MotifGroups`, one motif per group)."""
+        groups = getattr(tiles, "groups", None)
+        if groups is None:
+            return [(self._motif, as_curves(motifs), *tile_fields(tiles))]
+        per = getattr(motifs, "groups", None)
+        if per is None or len(per) != len(groups):
+            raise ValueError(f"tiles in {len(groups)} face groups need one motif per group "
+                             "(a tiler.render.uniform.MotifGroups)")
+        while len(self._more_motifs) < len(groups) - 1:
+            self._more_motifs.append(Layer(self.ctx, self._progs["line"], self._progs["fill"]))
+        layers = (self._motif, *self._more_motifs)
+        return [(layer, as_curves(m), *tile_fields(g)) for layer, m, g in zip(layers, per, groups)]
+
     def _draw_edges(self, tiles, raw, ta, tb, view, style, common, geom) -> int:
         """Each edge once: the base arc instanced by ``T · R(2πk/p) · E`` for the edges k each tile owns."""
         p, q = int(tiles.p), int(tiles.q)
-        own_edges = getattr(tiles, "edge_instances", None)  # uniform tilings: tiler.render.uniform
-        if own_edges is not None:
-            key, arc, ea, eb = own_edges()
-            self._edges.set_curves([arc], key)
-            if ta is not raw[0]:  # the view was folded into the tiles' maps: fold it into the edges'
-                ea, eb = compose_rows(self._edge_view[0, 0], self._edge_view[0, 1], ea, eb)
-            egeom = dict(geom, line_width=style.edge_width)
-            n = len(ea)
-            self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom,
-                                      (key, ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items()))))
-            self._uniforms(self._edges.line_prog, **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
-            return self._edges.draw_lines(outlined_only=True)
+        own_groups = getattr(tiles, "edge_groups", None)  # uniform tilings: tiler.render.uniform
+        if own_groups is None and getattr(tiles, "edge_instances", None) is not None:
+            def own_groups() -> list:
+                return [tiles.edge_instances()]
+        if own_groups is not None:
+            segments = 0
+            groups = own_groups()
+            while len(self._more_edges) < len(groups) - 1:
+                self._more_edges.append(Layer(self.ctx, self._edges.line_prog, None, closed=False))
+            for layer in self._more_edges[len(groups) - 1:]:
+                layer.counts = []  # (layers beyond this tiling's edge lengths draw nothing)
+                layer.instance_key = None
+            for layer, (key, arc, ea, eb) in zip((self._edges, *self._more_edges), groups):
+                layer.set_curves([arc], key)
+                if ta is not raw[0]:  # the view was folded into the tiles' maps: fold it into the edges'
+                    ea, eb = compose_rows(self._edge_view[0, 0], self._edge_view[0, 1], ea, eb)
+                egeom = dict(geom, line_width=style.edge_width)
+                n = len(ea)
+                layer.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom,
+                                    (key, ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items()))))
+                self._uniforms(layer.line_prog, **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
+                segments += layer.draw_lines(outlined_only=True)
+            return segments
+        for layer in self._more_edges:
+            layer.counts = []
+            layer.instance_key = None
         self._edges.set_curves([edge_arc.edge_arc(p, q)], (p, q))
         egeom = dict(geom, line_width=style.edge_width)
         ekey = (p, q, ta.tobytes(), tb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
@@ -554,7 +597,7 @@ class Renderer:
 
     @_made_current
     def _release_objects(self) -> None:
-        for layer in (self._motif, self._edges, self._ring, *self._bounds):
+        for layer in (self._motif, self._edges, self._ring, *self._bounds, *self._more_motifs, *self._more_edges):
             layer.release()
         self._region_vao.release()
         self._region_vbo.release()

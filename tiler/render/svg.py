@@ -117,8 +117,15 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
     style = style or Style()
     model = projection.as_model(model)
     arcs = arcs and model.is_disc  # only the disc keeps the geodesics' circles as circles
-    curves = as_curves(motifs)
-    ta, tb, refl, colors = tile_fields(tiles)
+    groups = getattr(tiles, "groups", None)  # motifs on several face kinds (tiler.render.uniform)
+    if groups is None:
+        parts = [(as_curves(motifs), tiles)]
+    else:
+        per = getattr(motifs, "groups", None)
+        if per is None or len(per) != len(groups):
+            raise ValueError(f"tiles in {len(groups)} face groups need one motif per group "
+                             "(a tiler.render.uniform.MotifGroups)")
+        parts = [(as_curves(m), g) for m, g in zip(per, groups)]
     view = as_view(view, tiles)
     if view.shape != (2, 2):
         raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
@@ -127,8 +134,12 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
     options = plan_options((w, h), style)
     if not model.is_disc:
         options["model"] = model
-    motif = lod.Motif.from_curves(curves)
-    paths = _layer_paths(motif, ta, tb, refl, view, options, radius, center)
+    paths, colors = [], []
+    for curves, part in parts:
+        ta, tb, refl, cols = tile_fields(part)
+        for i, *rest in _layer_paths(lod.Motif.from_curves(curves), ta, tb, refl, view, options, radius, center):
+            paths.append((len(colors), *rest))
+            colors.append(cols[i])
 
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -148,13 +159,21 @@ def svg_frame(motifs: Any, tiles: Any, *, size: tuple[int, int], view: Any = Non
         if getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None:
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
         p, q = int(tiles.p), int(tiles.q)
-        ea, eb = adjacency.edge_maps(ta, tb, adjacency.owned_edges(tiles, ta, tb), p, q)
         eopts = dict(options, line_width=style.edge_width)
-        if arcs:
-            epaths = svg_arcs.edge_arc_paths(p, q, ea, eb, view, eopts, radius, center)
+        own = getattr(tiles, "edge_groups", None)  # uniform tilings: their own edges, per length
+        if own is not None:
+            epaths = []
+            for _, arc, ea, eb in own():
+                epaths += _layer_paths(lod.Motif.from_curves([arc], closed=False), ea, eb, np.zeros(len(ea), bool),
+                                       view, eopts, radius, center, closed=False)
         else:
-            epaths = _layer_paths(edge_arc.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius,
-                                  center, closed=False)
+            ta, tb, _, _ = tile_fields(tiles)
+            ea, eb = adjacency.edge_maps(ta, tb, adjacency.owned_edges(tiles, ta, tb), p, q)
+            if arcs:
+                epaths = svg_arcs.edge_arc_paths(p, q, ea, eb, view, eopts, radius, center)
+            else:
+                epaths = _layer_paths(edge_arc.edge_motif(p, q), ea, eb, np.zeros(len(ea), bool), view, eopts, radius,
+                                      center, closed=False)
         out.extend(_stroke_group("edges", style.edge_color, style.edge_width, epaths))
     if style.outlines and style.line_width > 0:
         out.extend(_stroke_group("outlines", style.line_color, style.line_width, paths))

@@ -50,9 +50,14 @@ def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], d
 
     parser.add_argument("--model", nargs="+", metavar="NAME", choices=(*MODEL_NAMES, "all"),
                         help=f"also time the default style in these projection models beside the disc ({', '.join(MODEL_NAMES)}, or all)")
+    parser.add_argument("--tiling", action="append", metavar="NAME[:KIND]",
+                        help="also time a uniform tiling with the motif on one face kind (or all), alternating with {7,3}, "
+                             "e.g. 'rr{7,3}:heptagon' (repeatable)")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         out: dict[str, Any] = {"frames": args.frames, "baseline": not args.no_baseline}
+        if args.tiling:
+            out["tilings"] = tuple(args.tiling)
         if args.size:
             out["size"] = tuple(args.size)
         if args.model:
