@@ -57,6 +57,11 @@ UNIFORM = {
         {"source": "wolf", "target": "flower", "tiling": "tr{5,4}", "motif_on": "decagon", "t": 0.6, "style": {"edges": True}},
         "wolf → flower on the decagons of tr{5,4} (4.8.10)",
     ),
+    "gallery-rr73-all.png": (
+        {"source": "fish", "target": "bird", "tiling": "rr{7,3}", "motif_on": "all", "t": 0.3, "style": {"edges": True},
+         "faces": {"square": {"source": "heart", "target": "star"}}, "size": "480x480"},
+        "fish → bird on the heptagons and triangles, heart → star on the squares of rr{7,3}, each fitted to its face",
+    ),
 }
 
 #: One still per projection model (tiler.render.models), the same scene in each, at 320x320.
@@ -85,12 +90,20 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--size", default="640x640", help="size of the stills (default: 640x640)")
     parser.add_argument("--uniform-only", action="store_true", help="only the uniform tilings' stills")
     parser.add_argument("--models", action="store_true", help="only the projection models' pictures")
+    parser.add_argument("--only", action="append", metavar="FILE", help="only this still (e.g. gallery-rr73-all.png; repeatable)")
     args = parser.parse_args(argv)
 
     import tiler
 
     out = Path(args.out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    if args.only:
+        stills = {k: v for k, v in {**STILLS, **UNIFORM}.items() if k in args.only}
+        if len(stills) != len(set(args.only)):
+            parser.error(f"--only: unknown still(s) {sorted(set(args.only) - set(stills))}")
+        args.uniform_only, uniform = True, stills
+    else:
+        uniform = UNIFORM
     if not args.uniform_only:
         for name, (data, caption) in MODELS.items():
             start = time.perf_counter()
@@ -98,10 +111,10 @@ def main(argv: list[str] | None = None) -> int:
             print(f"wrote {out / name}  ({caption}; {time.perf_counter() - start:.1f} s)")
     if args.models:
         return 0
-    stills = UNIFORM if args.uniform_only else {**STILLS, **UNIFORM}
+    stills = uniform if args.uniform_only else {**STILLS, **UNIFORM}
     for name, (data, caption) in stills.items():
         start = time.perf_counter()
-        scene = tiler.Scene.from_dict({**data, "size": args.size})
+        scene = tiler.Scene.from_dict({"size": args.size, **data})  # (a still may name its own size)
         tiler.render_still(scene, out / name)
         print(f"wrote {out / name}  ({caption}; {time.perf_counter() - start:.1f} s)")
     if args.uniform_only:

@@ -15,8 +15,8 @@ than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the f
 GPU machine (target >= 300 fps there, read-back included). ``models`` adds the default style in
 each projection model beside the disc, in the same run (target: every model >= half the disc's fps).
 ``tilings`` (``--tiling 'rr{7,3}:heptagon'``) adds uniform tilings with the motif on one face kind
-(or ``all``), default style, timed frame by frame alternately with {7,3} (each on its own renderer
-of one context, so neither re-uploads): target >= 0.6x the {7,3} fps.
+(or ``all``), default style, timed frame by frame alternately with {7,3} (each on its own renderer,
+so neither re-uploads its instances): target >= 0.6x the {7,3} fps.
 """
 
 from __future__ import annotations
@@ -105,7 +105,7 @@ def _uniform_rows(renderer, tilings: tuple[str, ...], frames: int, size: tuple[i
     base_motif = _motif(7, 3)
     base = make_tiles(7, 3, min_size=1.0 / radius)
     rows = []
-    with Renderer(size, ctx=renderer.ctx) as other:
+    with Renderer(size) as other:  # its own (standalone) context: each renderer keeps its instances
         for spec in tilings:
             name, _, kind = spec.partition(":")
             t = tiling(name, min_size=1.0 / radius)
