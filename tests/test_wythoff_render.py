@@ -236,3 +236,15 @@ def test_scene_faces_give_a_motif_pair_per_kind(tmp_path):
         Scene.from_dict({"faces": {"square": {"source": "circle"}}})
     with pytest.raises(ValueError, match="or 'all'"):
         Scene.from_dict({"tiling": "rr{7,3}", "motif_on": "dodo"})
+
+
+def test_render_bench_rows_for_uniform_tilings(renderer):
+    from tiler.bench.render import _uniform_rows
+
+    rows = _uniform_rows(renderer, ("rr{7,3}:heptagon", "dual rr{7,3}"), 1, renderer.size)
+    radius, _ = renderer.geometry()
+    t = tiler.tiling("rr{7,3}", min_size=1.0 / radius)
+    assert rows[0]["tiling"] == "rr{7,3}" and rows[0]["kind"] == "heptagon"
+    assert rows[0]["faces"] == np.count_nonzero(t.kind == [k.name for k in t.kinds].index("heptagon"))
+    assert rows[1]["faces"] == len(tiler.tiling("dual rr{7,3}", min_size=1.0 / radius))  # its one kind
+    assert all(r["fps"] > 0 and r["base_fps"] > 0 and r["ratio"] == pytest.approx(r["fps"] / r["base_fps"]) for r in rows)
