@@ -70,16 +70,19 @@ def test_a_cut_ring_keeps_the_anchors_of_the_kept_tiles_only():
 
 
 def test_first_copies_keeps_the_first_of_each_point_near_the_rim():
-    rng = np.random.default_rng(3)
-    # well-separated points far out (|z| near 1), each repeated with rounding-size noise
-    d = rng.uniform(0, 6, 300)
-    ang = rng.uniform(0, 2 * np.pi, 300)
-    z = np.tanh(d / 2) * np.exp(1j * ang)
-    z = z[first_copies(z, 1e-3)]  # (random points: keep a well-separated subset)
-    from core.disc import dist
+    from core.disc import dist, translation
 
-    dd = dist(z[:, None], z[None, :]) + np.eye(len(z)) * 9
-    z = z[dd.min(axis=1) > 0.1]
-    reps = np.concatenate([z, z * np.exp(1e-13j), z * (1 - 1e-14)])
-    keep = first_copies(reps, 0.1)
+    rng = np.random.default_rng(3)
+    # well-separated points out to distance 14 (|z| within 1e-6 of the rim), as maps g = T(z)
+    d = rng.uniform(0, 14, 400)
+    z = np.tanh(d / 2) * np.exp(1j * rng.uniform(0, 2 * np.pi, 400))
+    dd = dist(z[:, None], z[None, :]) + np.eye(len(z)) * 99
+    z = z[np.triu(dd < 0.2).sum(axis=0) == 0]  # keep a subset at least 0.2 apart
+    g = np.array([translation(w) for w in z])
+    a, b = g[:, 0, 0], g[:, 0, 1]
+    # the same points from other maps: rotated about themselves (g · R(θ)), and with rounding noise
+    th = np.exp(0.5j * rng.uniform(0, 2 * np.pi, len(z)))
+    reps_a = np.concatenate([a, a * th, a * (1 + 1e-15)])
+    reps_b = np.concatenate([b, b * np.conj(th), b])
+    keep = first_copies(2 * reps_a * reps_b, 0.2)
     assert np.array_equal(np.flatnonzero(keep), np.arange(len(z)))

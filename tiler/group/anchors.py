@@ -31,10 +31,6 @@ from tiler.group.rings import Program, program
 
 __all__ = ["AnchorProgram", "AnchorRing", "anchor_program", "first_copies"]
 
-#: Candidates within this fraction of the smallest anchor spacing are one point.
-_SAME = 1e-4
-
-
 @dataclass(frozen=True)
 class AnchorRing:
     """Anchors born in one ring: sector 0 (ring 0: all of them).
@@ -55,28 +51,27 @@ class AnchorRing:
         return len(self.a)
 
 
-def first_copies(z: np.ndarray, spacing: float) -> np.ndarray:
-    """Mask of the first copy of each point of ``z`` (in order), copies being within
-    ``_SAME · spacing`` (hyperbolic) of each other and distinct points at least ``spacing`` apart.
+def first_copies(X: np.ndarray, spacing: float) -> np.ndarray:
+    """Mask of the first copy of each point (in order), given in the hyperboloid's horizontal
+    coordinates ``X`` (``2z / (1 − |z|²)``, or ``2ab`` for the point ``g(0)`` of the map with
+    first row ``(a, b)``, which keeps full precision near the rim), distinct points being at least
+    ``spacing`` apart (hyperbolic) and copies within ``spacing / 8``.
 
-    Works in the hyperboloid's horizontal coordinates ``X = 2z / (1 − |z|²)`` (Euclidean
-    distances there are never shorter than hyperbolic ones) on four grids of cell ``spacing / 2``
-    shifted by half a cell in x, y or both: two copies share a cell of at least one grid, and a
-    cell holds one point's copies only; a point is a first copy if no earlier index shares any of
-    its cells.
+    Euclidean distances in ``X`` are never shorter than hyperbolic ones.  Four grids of cell
+    ``spacing / 2``, shifted by half a cell in x, y or both: two copies share a cell of at least
+    one grid, and a cell holds one point's copies only; a point is a first copy if no earlier
+    index shares any of its cells.
     """
-    n = len(z)
+    n = len(X)
     keep = np.ones(n, bool)
     if n < 2:
         return keep
-    r = np.abs(z)
-    X = 2.0 * z / ((1.0 - r) * (1.0 + r))
     h = 0.5 * spacing
     idx = np.arange(n)
     for sx, sy in ((0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5)):
         ix = np.floor(X.real / h + sx).astype(np.int64)
         iy = np.floor(X.imag / h + sy).astype(np.int64)
-        key = ix * np.int64(1 << 31) + iy
+        key = ix * np.int64(1 << 31) + iy  # |X| / h stays far below 2**30 for any tiling MAX_GENERATED allows
         order = np.lexsort((idx, key))
         sk = key[order]
         first = np.ones(n, bool)
@@ -152,8 +147,8 @@ class AnchorProgram:
         a, b, c = a * e, b * e, c * e * e
         shift = (-j) % p  # the anchor in sector s is made by the tile's copy in sector s − j
         prev = self.rings[k - 1]
-        z = np.concatenate([prev.c, c])
-        keep = first_copies(z, self.spacing)[len(prev.c):]
+        X = np.concatenate([2 * prev.a * prev.b, 2 * a * b])
+        keep = first_copies(X, self.spacing)[len(prev.c):]
         self._add(AnchorRing(a[keep], b[keep], c[keep], owner[keep], shift[keep]))
 
 
