@@ -86,3 +86,16 @@ def test_first_copies_keeps_the_first_of_each_point_near_the_rim():
     reps_b = np.concatenate([b, b * np.conj(th), b])
     keep = first_copies(2 * reps_a * reps_b, 0.2)
     assert np.array_equal(np.flatnonzero(keep), np.arange(len(z)))
+
+
+@pytest.mark.parametrize("p,q,n_rings", [(7, 3, 9), (5, 4, 6), (3, 7, 11), (8, 8, 3)])
+def test_deep_rings_satisfy_euler(p, q, n_rings):
+    # whole rings of tiles form a topological disc: V - E + F = 1 (an invariant no de-duplication
+    # error survives: a vertex or edge kept twice, or lost, breaks it), and every edge has 2 vertices
+    prog = tiler.group.rings.program(p, q)
+    prog.ring(n_rings - 1)
+    F = prog.totals[n_rings - 1]
+    tri = _tri(p, q)
+    V = len(assemble(anchor_program("Q", p, q, tri.frames["Q"]), n_rings)[0])
+    E = len(assemble(anchor_program("E", p, q, tri.frames["E"]), n_rings)[0])
+    assert V - E + F == 1, (V, E, F)
