@@ -14,6 +14,7 @@ import tiler
 from core.disc import mobius_rows
 from core.regular import edge_midpoint, vertex
 from tiler.group.anchors import anchor_program, assemble, first_copies
+from tiler.group.rings import program
 from tiler.group.wythoff import _tri
 
 
@@ -38,7 +39,7 @@ def _same_set(a, b, tol=1e-7):
 @pytest.mark.parametrize("p,q", [(7, 3), (5, 4), (4, 5), (3, 7)])
 @pytest.mark.parametrize("kind", ["Q", "E"])
 def test_vertices_and_edges_of_whole_rings_each_once(p, q, kind):
-    prog = tiler.group.rings.program(p, q)
+    prog = program(p, q)
     ap = anchor_program(kind, p, q, _tri(p, q).frames[kind])
     n_rings = 4
     prog.ring(n_rings - 1)
@@ -92,7 +93,7 @@ def test_first_copies_keeps_the_first_of_each_point_near_the_rim():
 def test_deep_rings_satisfy_euler(p, q, n_rings):
     # whole rings of tiles form a topological disc: V - E + F = 1 (an invariant no de-duplication
     # error survives: a vertex or edge kept twice, or lost, breaks it), and every edge has 2 vertices
-    prog = tiler.group.rings.program(p, q)
+    prog = program(p, q)
     prog.ring(n_rings - 1)
     F = prog.totals[n_rings - 1]
     tri = _tri(p, q)
