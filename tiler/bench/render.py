@@ -14,9 +14,10 @@ Targets (2-core llvmpipe, MSAA off, 1024²): outlines >= 30 fps, default >= 20 f
 than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the figure asked of a
 GPU machine (target >= 300 fps there, read-back included). ``models`` adds the default style in
 each projection model beside the disc, in the same run (target: every model >= half the disc's fps).
-``tilings`` (``--tiling 'rr{7,3}:heptagon'``) adds uniform tilings with the motif on one face kind
-(or ``all``), default style, timed frame by frame alternately with {7,3} (each on its own renderer,
-so neither re-uploads its instances): target >= 0.6x the {7,3} fps.
+``tilings`` (default rr{7,3} with the motif on its heptagons; ``--tiling 'NAME[:KIND]'`` instead)
+adds uniform tilings with the motif on one face kind (or ``all``), default style, timed frame by
+frame alternately with {7,3} (each on its own renderer, so neither re-uploads its instances):
+target >= 0.6x the {7,3} fps.
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ SIZE = (1024, 1024)
 N_VERTICES = 512
 #: Vertex counts per curve of the extra "new motif/frame" rows (a motif's size scaling).
 LARGE = (4096, 65536)
+#: Uniform tilings timed beside {7,3} (``NAME:KIND``).
+UNIFORM = ("rr{7,3}:heptagon",)
 
 
 def _median_fps(fn, frames: int) -> tuple[float, float]:
@@ -131,7 +134,7 @@ def _uniform_rows(renderer, tilings: tuple[str, ...], frames: int, size: tuple[i
 
 def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE,
             large: tuple[int, ...] = LARGE, large_frames: int | None = None, models: tuple[str, ...] = (),
-            tilings: tuple[str, ...] = ()) -> dict:
+            tilings: tuple[str, ...] = UNIFORM) -> dict:
     """Run the benchmark (module docstring) and return its figures as a dict.
 
     ``large``: vertex counts per curve of the extra "new motif/frame" rows, each timed over

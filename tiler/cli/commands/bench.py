@@ -51,8 +51,8 @@ def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], d
     parser.add_argument("--model", nargs="+", metavar="NAME", choices=(*MODEL_NAMES, "all"),
                         help=f"also time the default style in these projection models beside the disc ({', '.join(MODEL_NAMES)}, or all)")
     parser.add_argument("--tiling", action="append", metavar="NAME[:KIND]",
-                        help="also time a uniform tiling with the motif on one face kind (or all), alternating with {7,3}, "
-                             "e.g. 'rr{7,3}:heptagon' (repeatable)")
+                        help="the uniform tilings timed with the motif on one face kind (or all), alternating with {7,3} "
+                             "(repeatable; default: 'rr{7,3}:heptagon')")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         out: dict[str, Any] = {"frames": args.frames, "baseline": not args.no_baseline}
