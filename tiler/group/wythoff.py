@@ -983,7 +983,7 @@ def tiling(
 
     return Tiling(
         name=spec.name, p=p, q=q, kinds=spec.kinds, a=t["a"], b=t["b"], reflected=refl,
-        centers=t["centers"], kind=kind.astype(np.int32), ring=t["ring"], view=V, proper=spec.proper,
+        centers=t["centers"], kind=kind.astype(np.int32, copy=False), ring=t["ring"], view=V, proper=spec.proper,
         vertex_config=spec.vertex_config, edge_length=spec.edge_length,
         color_source=colors, edge_source=edge_source,
     )
