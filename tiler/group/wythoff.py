@@ -46,7 +46,13 @@ import numpy as np
 from core.disc import compose_rows, mobius_rows
 from core.regular import circumradius, edge_midpoint, validate_pq
 from tiler.group.adjacency import neighbours
-from tiler.group.anchors import anchor_program, assemble, assemble_into, layout
+from tiler.group.anchors import (
+    anchor_program,
+    assemble,
+    assemble_into,
+    first_copies,
+    layout,
+)
 from tiler.group.coloring import quotient
 from tiler.group.rings import generators, program
 from tiler.group.tiles import (
@@ -58,8 +64,8 @@ from tiler.group.tiles import (
 )
 from tiler.group.tiles import tiles as _tiles
 
-__all__ = ["COLORINGS", "CYCLE", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "step_form", "tiling",
-           "tiling_names"]
+__all__ = ["COLORINGS", "CYCLE", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "parse_triangle",
+           "step_form", "tiling", "tiling_names"]
 
 #: Colourings of a tiling's faces by name (:func:`coloring`).
 COLORINGS = ("proper", "kind", "ring")
@@ -92,6 +98,12 @@ def parse_tiling(name: str) -> tuple[str, int, int, bool]:
     """
     if not isinstance(name, str):
         raise ValueError(f"tiling name must be a string like 't{{7,3}}', got {name!r}")  # noqa: TRY004 (the CLI reports ValueError)
+    tg = parse_triangle(name)
+    if tg is not None:
+        if tg[3] != 2:
+            raise ValueError(f"{name!r}: the (p, q, m) triangle groups are in the Python API only "
+                             "(tiler.tiling(name, radius=...)); here use a {p,q} family name like t{7,3}")
+        return tg[0], tg[1], tg[2], tg[4]
     text = name.strip().lower()
     dual = False
     if text.startswith("dual"):
@@ -134,7 +146,35 @@ def step_form(name: str, p: int, q: int, step: int = 1) -> str:
     return names[(i + step) % len(names)]
 
 
-def _canonical(form: str, p: int, q: int, dual: bool) -> str:
+def parse_triangle(name: str) -> tuple[str, int, int, int, bool] | None:
+    """``(form, p, q, m, dual)`` of a (p, q, m) triangle-group name like ``t(7,3,3)``, ``r(4,4,3)``,
+    ``dual rr(5,3,3)`` (the forms of :data:`FORMS` but the snub, the Wythoff point placed in the
+    triangle with angles π/p, π/q, π/m at P, Q, E as for the (2, p, q) group), or None for any
+    other name.  ``(p,q,2)`` is the {p,q} family (``t(7,3,2)`` = ``t{7,3}``)."""
+    if not isinstance(name, str):
+        return None
+    text = name.strip().lower()
+    dual = text.startswith("dual")
+    if dual:
+        text = text[4:].strip()
+    mt = re.fullmatch(r"(t|r|rr|tr|sr)?\s*\(\s*(\d+)\s*,\s*(\d+)\s*,\s*(\d+)\s*\)", text)
+    if not mt:
+        return None
+    form, p, q, m = mt.group(1) or "", int(mt.group(2)), int(mt.group(3)), int(mt.group(4))
+    if m == 2:
+        p, q = validate_pq(p, q)
+        return form, p, q, 2, dual
+    if min(p, q, m) < 3 or 1 / p + 1 / q + 1 / m >= 1 or max(p, q, m) > 1000:
+        raise ValueError(f"({p},{q},{m}) is no hyperbolic triangle group with its right angle (if any) last: "
+                         "need p, q, m >= 3 (up to 1000) and 1/p + 1/q + 1/m < 1, or m = 2 for the {p,q} family")
+    if form == "sr":
+        raise ValueError(f"the snub of the ({p},{q},{m}) triangle group is not built (only of (2, p, q) groups)")
+    return form, p, q, m, dual
+
+
+def _canonical(form: str, p: int, q: int, dual: bool, m: int = 2) -> str:
+    if m != 2:
+        return ("dual " if dual else "") + f"{form}({p},{q},{m})"
     return ("dual " if dual else "") + f"{form}{{{p},{q}}}"
 
 
@@ -182,13 +222,21 @@ def _hd(z1, z2):
 
 
 class _Triangle:
-    """Mirrors, rotations and anchor frames of the (2, p, q) triangle of the {p,q} tiling."""
+    """Mirrors, rotations and anchor frames of the (2, p, q) triangle of the {p,q} tiling, or of
+    a (p, q, m) triangle (angle π/m at E instead of the right angle; ``m = 2``: the {p,q} one)."""
 
-    def __init__(self, p: int, q: int) -> None:
-        self.p, self.q = p, q
-        self.r = math.tanh(0.5 * circumradius(p, q))
+    def __init__(self, p: int, q: int, m: int = 2) -> None:
+        self.p, self.q, self.m = p, q, m
+        if m == 2:
+            self.r = math.tanh(0.5 * circumradius(p, q))
+            self.E = complex(edge_midpoint(p, q, 0))
+        else:  # sides from the angles (hyperbolic law of cosines for angles)
+            a, b, c = math.pi / p, math.pi / q, math.pi / m
+            pq = math.acosh((math.cos(c) + math.cos(a) * math.cos(b)) / (math.sin(a) * math.sin(b)))
+            pe = math.acosh((math.cos(b) + math.cos(a) * math.cos(c)) / (math.sin(a) * math.sin(c)))
+            self.r = math.tanh(0.5 * pq)
+            self.E = math.tanh(0.5 * pe) * cmath.exp(1j * math.pi / p)
         self.Q = complex(self.r)
-        self.E = complex(edge_midpoint(p, q, 0))
         self.Et = _rows_translation(self.E)
         self.e2p = cmath.exp(2j * math.pi / p)
         s = math.sqrt((1 - self.r) * (1 + self.r))
@@ -199,7 +247,7 @@ class _Triangle:
             "Q": (1j / s, -1j * self.r / s),
             "E": compose_rows(*self.Et, *_rows_rotation(math.pi / p)),
         }
-        self.order = {"P": p, "Q": q, "E": 2}
+        self.order = {"P": p, "Q": q, "E": m}
 
     def sE(self, z):
         return np.conj(z)
@@ -208,6 +256,11 @@ class _Triangle:
         return self.e2p * np.conj(z)
 
     def sP(self, z):
+        if self.m != 2:  # the reflection in the geodesic Q–E, seen from Q (where it is a diameter)
+            T = _rows_translation(self.Q)
+            d = complex(_apply(_inv(T), self.E))
+            u = d / abs(d)
+            return _apply(T, u * u * np.conj(_apply(_inv(T), z)))
         zl = _apply(_inv(self.Et), z)
         return _apply(self.Et, -self.e2p * np.conj(zl))
 
@@ -372,6 +425,7 @@ class _Spec:
     edges: tuple[tuple[str, np.ndarray, np.ndarray], ...]  # (anchor, local u, local v)
     vertex_config: str
     edge_length: float
+    m: int = 2  # the angle π/m at E (2: the (2, p, q) group of {p,q})
 
 
 def _placements(tri: _Triangle, anchor: str, items) -> _Placements:
@@ -389,8 +443,10 @@ def _placements(tri: _Triangle, anchor: str, items) -> _Placements:
 
 
 @lru_cache(maxsize=64)
-def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
-    tri = _Triangle(p, q)
+def _spec(form: str, p: int, q: int, dual: bool, m: int = 2) -> _Spec:
+    tri = _tri(p, q, m)
+    if m != 2 and form == "sr":
+        raise ValueError(f"the snub of the ({p},{q},{m}) triangle group is not built (only of (2, p, q) groups)")
     w = tri.wythoff_point(form)
     snub = form == "sr"
     dmir = tri.mirror_dist(w)
@@ -406,7 +462,7 @@ def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
         poly = _sort_around(pts)
         kname = _kind_name(len(poly))
         if any(k.name == kname for k in kinds):
-            kname += " at the edges" if anchor == "E" else f" at the {anchor} points"
+            kname += " at the edges" if anchor == "E" and m == 2 else f" at the {anchor} points"
         kinds.append(FaceKind(kname, len(poly), poly, float(np.max(_hd(0j, poly))), anchor))
         place.append(_placements(tri, anchor, [(0, False, 0j)]))
         modes.append(anchor if anchor != "E" else "none")
@@ -457,8 +513,10 @@ def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
         vanchor = "P"
     wl = complex(tri.local(vanchor, w))
     vorbit = tri.orbit(vanchor, wl, snub)
-    primal = _Spec(_canonical(form, p, q, False), form, p, q, False, w, tuple(kinds), tuple(place),
-                   tuple(modes), True, tuple(edges), "", edge_len)
+    if m != 2:  # no colouring quotient of (p, q, m) groups here: one colour per kind
+        modes = ["none"] * len(modes)
+    primal = _Spec(_canonical(form, p, q, False, m), form, p, q, False, w, tuple(kinds), tuple(place),
+                   tuple(modes), m == 2, tuple(edges), "", edge_len, m)
     config = _vertex_config(tri, primal, w)
     primal = _replace(primal, vertex_config=config)
     if not dual:
@@ -480,8 +538,8 @@ def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
             cv.append(complex(tri.local(anchor, patch.centre[pair[1]])))
         dual_edges.append((anchor, np.array(cu), np.array(cv)))
     face_config = "V" + primal.vertex_config
-    return _Spec(_canonical(form, p, q, True), form, p, q, True, w, (dual_kind,), (dual_place,),
-                 ("parity" if form == "tr" else "none",), form == "tr", tuple(dual_edges), face_config, float("nan"))
+    return _Spec(_canonical(form, p, q, True, m), form, p, q, True, w, (dual_kind,), (dual_place,),
+                 ("parity" if form == "tr" else "none",), form == "tr", tuple(dual_edges), face_config, float("nan"), m)
 
 
 def _replace(spec: _Spec, **kw) -> _Spec:
@@ -510,7 +568,7 @@ class _Patch:
     """The primal faces near the origin, as global polygons (for the dual's prototypes)."""
 
     def __init__(self, spec: _Spec, tri: _Triangle) -> None:
-        reach = circumradius(spec.p, spec.q) + 2 * max(k.circumradius for k in spec.kinds) + 0.5
+        reach = 2 * math.atanh(tri.r) + 2 * max(k.circumradius for k in spec.kinds) + 0.5  # (P to Q)
         t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)
         self.centre = t["centers"]
         self.sides = np.array([spec.kinds[k].sides for k in t["kind"]])
@@ -554,6 +612,8 @@ def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, max_tile
     ``need``: the radius each anchor kind is needed within (inf: no radius); ``max_tiles``: the
     ``max_tiles`` {p,q} tiles nearest the view centre (whole rings, as :func:`tiles`), and the
     vertices and edges those tiles own (:mod:`tiler.group.anchors`)."""
+    if tri.m != 2:
+        return _anchors_walk(tri, need, view)
     p, q = spec.p, spec.q
     out = {}
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
@@ -583,6 +643,68 @@ def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, max_tile
         else:
             out["Q"] = (a, b, dep, (lambda cen=cen: _vertex_colors(tri, V, cen)),
                         (lambda: quotient(q, p).n_colors), cen)
+    return out
+
+
+def _anchors_walk(tri: _Triangle, need: dict[str, float], view) -> dict:
+    """:func:`_anchors` for a (p, q, m) triangle group, m ≠ 2 (no {p,q} tiling to build on): the
+    rotation group walked breadth-first from the element nearest the view centre, each element
+    once (told apart by the image of a point inside the triangle), its images of P, Q and E each
+    once.  Slower than the sector programs, and bounded by a radius only."""
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    c = complex(-V[0, 1] / V[0, 0])
+    inner = complex(_hyperbolic_centroid(np.array([0j, tri.Q, tri.E])))
+    # generators: rotations about P, Q and E (first rows), and their inverses
+    gens = []
+    for z0, n in ((0j, tri.p), (tri.Q, tri.q), (tri.E, tri.m)):
+        T = _rows_translation(z0)
+        for sgn in (1, -1):
+            ga, gb = compose_rows(*T, *_rows_rotation(sgn * 2 * math.pi / n))
+            gens.append(compose_rows(ga, gb, *_inv(T)))
+    ga = np.array([g[0] for g in gens])
+    gb = np.array([g[1] for g in gens])
+    # walk greedily to the element whose triangle is nearest c
+    a0, b0 = 1 + 0j, 0j
+    for _ in range(100_000):
+        ca, cb = compose_rows(a0, b0, ga, gb)
+        d = _dist_to(c, mobius_rows(ca, cb, inner))
+        k = int(np.argmin(d))
+        if d[k] >= float(_dist_to(c, np.array([mobius_rows(a0, b0, inner)]))[0]) - 1e-12:
+            break
+        a0, b0 = complex(ca[k]), complex(cb[k])
+    # every anchor within its limit is a corner of an element whose inner point is within this
+    # (+ 1: the walk stays connected through elements just outside)
+    reach = max(need.values()) + float(max(_hd(inner, 0j), _hd(inner, tri.Q), _hd(inner, tri.E))) + 1.0
+    spacing = 2 * float(min(tri.mirror_dist(inner)))  # images of inner lie this far apart at least
+    levels = [(np.array([a0]), np.array([b0]))]
+    while len(levels[-1][0]):
+        fa, fb = levels[-1]
+        na, nb = compose_rows(fa[:, None], fb[:, None], ga[None, :], gb[None, :])
+        na, nb = na.ravel(), nb.ravel()
+        keep = _dist_to(c, mobius_rows(na, nb, inner)) <= reach
+        na, nb = na[keep], nb[keep]
+        # an element first met at level L may be met again at levels L + 1 and L + 2 only
+        old_a = np.concatenate([x[0] for x in levels[-2:]])
+        old_b = np.concatenate([x[1] for x in levels[-2:]])
+        w = mobius_rows(np.concatenate([old_a, na]), np.concatenate([old_b, nb]), inner)
+        fresh = first_copies(2 * w / ((1 - np.abs(w)) * (1 + np.abs(w))), spacing)[len(old_a):]
+        levels.append((na[fresh], nb[fresh]))
+    A = np.concatenate([x[0] for x in levels])
+    B = np.concatenate([x[1] for x in levels])
+    dep = np.concatenate([np.full(len(x[0]), k, np.int32) for k, x in enumerate(levels)])
+    out = {}
+    # an anchor's nearest other image is its mirror image in the side opposite it
+    spacing_at = {"P": 2 * float(tri.mirror_dist(0j)[2]), "Q": 2 * float(tri.mirror_dist(tri.Q)[1]),
+                  "E": 2 * float(tri.mirror_dist(tri.E)[0])}
+    for kind, lim in need.items():
+        if lim < 0:
+            continue
+        fa, fb = compose_rows(A, B, *tri.frames[kind])
+        cen = fb / np.conj(fa)
+        r = np.abs(cen)
+        first = first_copies(2 * cen / ((1 - r) * (1 + r)), spacing_at[kind])
+        keep = first & (_dist_to(c, cen) <= lim)
+        out[kind] = (fa[keep], fb[keep], dep[keep], None, lambda: 1, cen[keep])
     return out
 
 
@@ -921,9 +1043,12 @@ def tiling(
 
     Faces come kind by kind (``kinds`` order), each kind in its anchors' ring order.
     """
-    form, p, q, dual = parse_tiling(name)
+    tg = parse_triangle(name)
+    form, p, q, m, dual = tg if tg is not None else (*parse_tiling(name)[:3], 2, parse_tiling(name)[3])
     if radius is None and min_size is None and max_tiles is None:
         raise ValueError("give radius, min_size or max_tiles (otherwise the tiling is infinite)")
+    if m != 2 and (max_tiles is not None or (radius is None and min_size is None)):
+        raise ValueError(f"{name!r}: a (p, q, m) triangle group takes radius or min_size (max_tiles is for {{p,q}} families)")
     if max_tiles is not None:
         if int(max_tiles) != max_tiles or max_tiles < 1:
             raise ValueError(f"max_tiles must be an integer >= 1, got {max_tiles!r}")
@@ -936,8 +1061,8 @@ def tiling(
         min_size = float(min_size)
         if not (min_size > 0 and math.isfinite(min_size)):
             raise ValueError(f"min_size must be a positive number, got {min_size!r}")
-    spec = _spec(form, p, q, dual)
-    tri = _tri(p, q)
+    spec = _spec(form, p, q, dual, m)
+    tri = _tri(p, q, m)
     V, _ = _as_view(view)
     view_arg = view if view is not None else V
     limits = []
@@ -990,8 +1115,8 @@ def tiling(
 
 
 @lru_cache(maxsize=64)
-def _tri(p: int, q: int) -> _Triangle:
-    return _Triangle(p, q)
+def _tri(p: int, q: int, m: int = 2) -> _Triangle:
+    return _Triangle(p, q, m)
 
 
 def coloring(t: Tiling, name: str = "proper") -> tuple[np.ndarray, int]:
