@@ -52,11 +52,16 @@ def _render(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], d
                         help=f"also time the default style in these projection models beside the disc ({', '.join(MODEL_NAMES)}, or all)")
     parser.add_argument("--ripple", action="store_true",
                         help="instead: a ripple over {7,3} (32 distinct phases on screen), interleaved with the plain frame (target >= 30 fps at 1024^2)")
+    parser.add_argument("--tiling", action="append", metavar="NAME[:KIND]",
+                        help="the uniform tilings timed with the motif on one face kind (or all), alternating with {7,3} "
+                             "(repeatable; default: 'rr{7,3}:heptagon')")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         if args.ripple:
             return {"function": "measure_ripple", "frames": args.frames, **({"size": tuple(args.size)} if args.size else {})}
         out: dict[str, Any] = {"frames": args.frames, "baseline": not args.no_baseline}
+        if args.tiling:
+            out["tilings"] = tuple(args.tiling)
         if args.size:
             out["size"] = tuple(args.size)
         if args.model:
