@@ -11,9 +11,14 @@ profiles ``δ`` (the turning of the hyperbolic polygon at each vertex, eq. 5):
    (:func:`core.correspond.best_shift`, passed in by :func:`core.correspond`), fixing where the
    map starts;
 2. the cheapest monotone path from (0, 0) to (M, M) through the grid of sample pairs, where a
-   diagonal step costs ``(δ⁰_i − δ¹_j)²`` and a step along one curve only costs that plus
+   diagonal step costs ``(p⁰_i − p¹_j)²`` and a step along one curve only costs that plus
    :data:`STEP_PENALTY` × the profiles' mean square (so flat stretches stay in step), pairs
-   corners with corners of the same turn;
+   corners with corners. The profile is the corner strength with a little of its sign,
+   ``p = |δ| + SIGN · δ`` (:data:`SIGN`), smoothed by ``[1, 2, 1] / 4``: on the signed ``δ``
+   a butterfly's deep wing notch costs less matched to a flat stretch of the bat (or to a small
+   notch far along it) than to the bat's wing tip beside it, so the notch faded out where the tip
+   faded in; on ``|δ|`` alone convex and concave corners are interchangeable and a star's tips
+   pair with its inner corners as readily as with the other curve's tips;
 3. the path is read as two monotone maps ``a(u)``, ``b(u)`` of its own arc parameter u, mixed
    with ``u`` by :data:`MIX` so that both are strictly increasing (no two vertices coincide), and
    both input curves are sampled at ``n`` equal steps of u: every vertex lies on its input
@@ -29,13 +34,15 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from typing import Callable
 
-__all__ = ["feature_correspond", "warp_path", "at_fractions", "corner_ratio", "corner_count", "STEP_PENALTY", "MIX"]
+__all__ = ["feature_correspond", "profile", "warp_path", "at_fractions", "corner_ratio", "corner_count", "STEP_PENALTY", "SIGN", "MIX"]
 
 Complex = NDArray[np.complex128]
 Real = NDArray[np.float64]
 
-#: Cost of a step along one curve only, in units of the profiles' mean square exterior angle.
-STEP_PENALTY = 0.2
+#: Cost of a step along one curve only, in units of the profiles' mean square.
+STEP_PENALTY = 0.1
+#: Weight of the exterior angle's sign in the matched profile ``|δ| + SIGN · δ`` (module docstring).
+SIGN = 0.3
 #: Fraction of the identity mixed into the warp, keeping both maps strictly increasing.
 MIX = 0.005
 
@@ -92,13 +99,19 @@ def _angles(z: Complex) -> Real:
     return np.asarray(invariants(z)[1], dtype=np.float64)
 
 
+def profile(curve: ArrayLike) -> Real:
+    """The profile :func:`feature_correspond` matches: ``|δ| + SIGN · δ`` per vertex, smoothed."""
+    delta = _angles(np.asarray(curve, dtype=np.complex128))
+    return _smooth(np.abs(delta) + SIGN * delta)
+
+
 def _smooth(x: Real) -> Real:
     """``[1, 2, 1] / 4`` cyclic smoothing: a corner split over two samples becomes one peak."""
     return 0.25 * (np.roll(x, 1) + 2.0 * x + np.roll(x, -1))
 
 
 def warp_path(da: ArrayLike, db: ArrayLike, penalty: float | None = None) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """The dynamic-programming path ``(i_k, j_k)`` pairing two cyclic exterior-angle profiles.
+    """The dynamic-programming path ``(i_k, j_k)`` pairing two cyclic profiles (:func:`profile`).
 
     Monotone in both indices, from (0, 0) to (m, m); each step advances one or both by 1.
     """
@@ -147,7 +160,7 @@ def feature_correspond(
     b = resample(target, m, label="target")
     shift = 0 if shift is None else int(shift(a, b))
     b = np.roll(b, -shift)
-    pi, pj = warp_path(_smooth(_angles(a)), _smooth(_angles(b)))
+    pi, pj = warp_path(profile(a), profile(b))
     u = (pi + pj) / (2.0 * m)
     fa, fb = pi / m, pj / m
     grid = np.arange(n) / n
@@ -173,12 +186,29 @@ def corner_count(curve: ArrayLike, tau: float) -> int:
 
 
 def corner_ratio(source: ArrayLike, target: ArrayLike, middle: ArrayLike) -> float:
-    """Corners of the in-between ``middle`` over the larger count at either end.
+    """Corners of the in-between ``middle`` over the larger count at either end (issue 13's measure).
 
-    Corners of an end are the local maxima of ``|δ|`` above that curve's mean ``|δ|``; the
-    threshold ``τ`` is ¼ of the median strength of both ends' corners, and all three curves are
-    counted with it after resampling each uniformly (256 vertices). 1 means every corner travels
-    (none fades out in one place and in at another); above 1, corners are doubled.
+    The issue's wording: "the number of sharp corners (local maxima of |exterior angle| above ¼
+    of the ends' median corner strength) divided by the larger count at either end ... each
+    resampled to 256 vertices, then corresponded, blended at t = ½ and counted after resampling
+    the in-between uniformly". Read here as:
+
+    - all three curves are resampled uniformly (hyperbolic arc length, 256 vertices, from their
+      own first vertex) and counted on their hyperbolic exterior angles ``δ`` (eq. 5);
+    - a sharp corner is a cyclic local maximum of ``|δ|`` (strictly above its predecessor, at
+      least its successor) above the threshold ``τ``, one ``τ`` for all three curves;
+    - ``τ`` is ¼ of the median strength ``|δ|`` of the ends' corners, both ends pooled, where a
+      corner of an end for this median is a local maximum above that end's mean ``|δ|``. The
+      wording leaves "corner" in "median corner strength" open: taking every local maximum would
+      let the ripples of smooth stretches set ``τ`` (the heart has 34 local maxima and 2 corners,
+      and its ``τ`` would count all 34).
+
+    The caller blends the corresponded curves at t = ½ and passes the in-between; the ends are
+    passed as given to :func:`core.correspond` (already 256 vertices in the issue's set-up).
+    1 means every corner travels; above 1, corners of the two ends show apart (doubled). Below 1,
+    corners were lost at t = ½: a corner that meets an opposite turn on the other end passes
+    through straight near t = ½ (a notch turning into a tip in place), and one weaker than
+    ``2 τ`` without a partner is below ``τ`` at half strength.
     """
     from core.resample import resample
 

@@ -64,7 +64,8 @@ def test_features_align_corners_and_trace_the_inputs(a, b):
     s0, t0 = correspond(A, B, 256)
     old = corner_ratio(A, B, core.blend(s0, t0, 0.5).vertices)
     new = corner_ratio(A, B, core.blend(s, t, 0.5).vertices)
-    assert new <= 1.07 and new <= old  # measured: 1.06, 0.87, 1.00, 0.87, 0.40 against 1.33, 1.27, 1.40, 1.27, 0.50
+    # the issue's bound; measured 1.00, 0.87, 1.00, 0.80, 0.40 against shift's 1.33, 1.27, 1.40, 1.27, 0.50
+    assert new <= 1.05 and new <= old
 
 
 def test_shift_is_unchanged_and_bad_align_is_named():
@@ -90,3 +91,20 @@ def test_scene_key_and_flag_reach_the_animation():
     np.testing.assert_allclose(B, want[1], atol=1e-12)
     with pytest.raises(ValueError, match=r"align must be 'shift' or 'features'"):
         Scene(align="corners")
+
+
+def hausdorff(p: np.ndarray, q: np.ndarray) -> float:
+    """Symmetric hyperbolic Hausdorff distance between two closed polygons (both densely resampled)."""
+    p, q = core.resample(p, 1024), core.resample(q, 1024)
+    d = disc.dist(p[:, None], q[None, :])
+    return float(max(d.min(0).max(), d.min(1).max()))
+
+
+@pytest.mark.parametrize("a, b, move", [("bat", "butterfly", 0), ("wolf", "fish", 0), ("star", "heart", 0), ("fish", "bird", 0.8 - 0.3j)])
+def test_corresponded_curves_stay_within_one_edge_of_their_inputs(a, b, move):
+    # a Möbius placement out toward the rim (|z| up to ~0.99) is what users bring as well
+    A, B = (disc.to_origin(shapes.get(x, 256), -move) for x in (a, b))
+    s, t = correspond(A, B, 256, align="features")
+    for got, given in ((s, A), (t, B)):
+        mean_edge = float(np.sum(disc.dist(given, np.roll(given, -1)))) / 256
+        assert hausdorff(got, given) < mean_edge  # measured 0.2-0.7 of it at the origin
