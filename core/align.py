@@ -34,7 +34,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 from typing import Callable
 
-__all__ = ["feature_correspond", "profile", "warp_path", "at_fractions", "corner_ratio", "corner_count", "STEP_PENALTY", "SIGN", "MIX"]
+__all__ = ["feature_correspond", "profile", "warp_path", "at_fractions", "corner_ratio", "corner_count", "STEP_PENALTY", "SIGN", "MIX", "MAX_SAMPLES"]
 
 Complex = NDArray[np.complex128]
 Real = NDArray[np.float64]
@@ -43,6 +43,10 @@ Real = NDArray[np.float64]
 STEP_PENALTY = 0.1
 #: Weight of the exterior angle's sign in the matched profile ``|δ| + SIGN · δ`` (module docstring).
 SIGN = 0.3
+#: Largest alignment grid ``M``: the dynamic programme holds (M + 1)² cells (9 bytes each), so
+#: n = 65,536 curves are aligned on 1,024 samples (corners placed to 1/1,024 of the perimeter)
+#: and the map is interpolated to n.
+MAX_SAMPLES = 1024
 #: Fraction of the identity mixed into the warp, keeping both maps strictly increasing.
 MIX = 0.005
 
@@ -151,11 +155,12 @@ def feature_correspond(
 
     See the module docstring. ``shift(a, b)`` gives the cyclic shift of the target's uniform
     resample ``b`` matched to the source's ``a`` (:func:`core.correspond` passes its
-    ``best_shift``; default none); ``samples`` is the alignment grid ``M`` (default ``max(n, 256)``).
+    ``best_shift``; default none); ``samples`` is the alignment grid ``M`` (default ``n`` clipped to
+    256 .. :data:`MAX_SAMPLES`).
     """
     from core.resample import resample
 
-    m = max(n, 256) if samples is None else int(samples)
+    m = min(max(n, 256), MAX_SAMPLES) if samples is None else int(samples)
     a = resample(source, m, label="source")
     b = resample(target, m, label="target")
     shift = 0 if shift is None else int(shift(a, b))

@@ -75,22 +75,61 @@ def test_shift_is_unchanged_and_bad_align_is_named():
         correspond(A, B, 64, align="corners")
 
 
+def _fitted_pair(tiling: tuple[int, int] = (7, 3)) -> tuple[np.ndarray, np.ndarray]:
+    from tiler.animate.motifs import fitted
+
+    p, q = tiling
+    return tuple(fitted(x, p=p, q=q, symmetry="tile")[0] for x in ("bat", "butterfly"))
+
+
+def test_features_is_the_tilers_default_and_shift_still_reachable():
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
+    from tiler.cli import build_parser
+    from tiler.defaults import DEFAULTS
+
+    assert DEFAULTS["align"] == "features" and Scene().align is None  # unset: the tiler's default
+    src, tgt = _fitted_pair()
+    for scene, align in ((Scene(n=64), "features"), (Scene(n=64).with_overrides(align="shift"), "shift")):
+        anim = Animation(scene, (64, 64))
+        want = correspond(src, tgt, 64, align=align)
+        np.testing.assert_allclose(anim.source_curves[0], want[0], atol=1e-12)
+        np.testing.assert_allclose(anim.target_curves[0], want[1], atol=1e-12)
+    # the two differ (else this test could not tell them apart)
+    assert np.max(np.abs(correspond(src, tgt, 64)[1] - correspond(src, tgt, 64, align="features")[1])) > 1e-3
+    args = build_parser().parse_args(["still", "--align", "shift", "--out", "x.png"])
+    assert Scene().with_overrides(align=args.align).align == "shift"
+    assert build_parser().parse_args(["blend", "--out", "x.svg"]).align == "features"
+
+
 def test_scene_key_and_flag_reach_the_animation():
     from tiler.animate.scene import Scene
     from tiler.animate.sequence import Sequence
 
-    scene = Scene(n=64).with_overrides(align="features")
-    assert scene.version == 2 and scene.align == "features"
-    seq = Sequence.from_scene(scene, strict=True)
-    A, B = (np.asarray(c) for c in (seq.segments[0]._blenders[0]._pair.z0, seq.segments[0]._blenders[0]._pair.z1))
-    from tiler.animate.motifs import fitted
+    def first_pair(scene):
+        pair = Sequence.from_scene(scene, strict=True).segments[0]._blenders[0]._pair
+        return np.asarray(pair.z0), np.asarray(pair.z1)
 
-    src, tgt = (fitted(x, p=7, q=3, symmetry="tile")[0] for x in ("bat", "butterfly"))
-    want = correspond(src, tgt, 64, align="features")
-    np.testing.assert_allclose(A, want[0], atol=1e-12)
-    np.testing.assert_allclose(B, want[1], atol=1e-12)
+    # a sequence corresponds by shift unless told (a keyframe shared by two segments stays one polygon)
+    for scene, align in ((Scene(n=64), "shift"), (Scene(n=64).with_overrides(align="features"), "features")):
+        A, B = first_pair(scene)
+        want = correspond(*_fitted_pair(), 64, align=align)
+        np.testing.assert_allclose(A, want[0], atol=1e-12)
+        np.testing.assert_allclose(B, want[1], atol=1e-12)
+    assert Scene(n=64).with_overrides(align="features").version == 2
     with pytest.raises(ValueError, match=r"align must be 'shift' or 'features'"):
         Scene(align="corners")
+
+
+def test_a_uniform_tiling_takes_the_default_alignment():
+    # align = "features" used to be refused with a uniform tiling; as the default it must draw there
+    from tiler.animate.animation import Animation
+    from tiler.animate.scene import Scene
+
+    anim = Animation(Scene(n=64, tiling="rr{7,3}"), (64, 64))
+    motif = anim.motif(0.5)
+    d, delta, _ = core.invariants(motif[0])
+    assert len(motif) == 1 and np.max(np.abs(motif[0])) < 1 and core.is_closed(d, delta, tol=1e-8)
 
 
 def hausdorff(p: np.ndarray, q: np.ndarray) -> float:
@@ -108,3 +147,15 @@ def test_corresponded_curves_stay_within_one_edge_of_their_inputs(a, b, move):
     for got, given in ((s, A), (t, B)):
         mean_edge = float(np.sum(disc.dist(given, np.roll(given, -1)))) / 256
         assert hausdorff(got, given) < mean_edge  # measured 0.2-0.7 of it at the origin
+
+
+def test_large_n_aligns_on_a_bounded_grid():
+    # n = 20,000 would need a 3.6 GB dynamic programme at full size; the map is found on
+    # MAX_SAMPLES samples and still puts every vertex on its input polygon
+    from core.align import MAX_SAMPLES
+
+    A, B = shapes.get("bat", 256), shapes.get("butterfly", 256)
+    s, t = correspond(A, B, 20_000, align="features")
+    assert MAX_SAMPLES <= 4096 and s.shape == t.shape == (20_000,)
+    assert np.max(on_polygon(s[::50], A)) < 1e-9 and np.max(on_polygon(t[::50], B)) < 1e-9
+    assert np.all(disc.dist(s, np.roll(s, -1)) > 0) and np.all(disc.dist(t, np.roll(t, -1)) > 0)

@@ -13,7 +13,7 @@ from core.fit import SYMMETRIES
 from core.validate import METHODS
 
 __all__ = [
-    "DEFAULTS", "METHODS", "SYMMETRIES", "VIDEO_SIZE", "STILL_SIZE", "MAX_SIDE", "parse_size", "split_size",
+    "DEFAULTS", "ALIGNS", "METHODS", "SYMMETRIES", "VIDEO_SIZE", "STILL_SIZE", "MAX_SIDE", "parse_size", "split_size",
     "check_still_memory", "available_memory",
 ]
 
@@ -28,7 +28,11 @@ DEFAULTS: dict[str, Any] = {
     "symmetry": "tile",
     "size": (1024, 1024),
     "t": 0.5,
+    # correspondence of each curve pair (core.correspond): corners map to corners (core.align)
+    "align": "features",
 }
+#: The correspondences a scene or a flag may name (core.correspond's ``align``).
+ALIGNS = ("shift", "features")
 
 #: Image sizes when the scene gives none: videos, and stills (PNG or SVG).
 VIDEO_SIZE = (1280, 720)

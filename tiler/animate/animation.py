@@ -67,9 +67,9 @@ class Animation:
             _, self.p, self.q, _ = parse_tiling(scene.tiling)
             probe = tiling(scene.tiling, radius=0)
             self.face_kind = probe.kinds[select_kind(probe, scene.motif_on or 0)]
-        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity" or scene.align != "shift":
+        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity":
             if scene.tiling:
-                raise ValueError("scene: a sequence of motifs, a cycle, blending to infinity or align = 'features' "
+                raise ValueError("scene: a sequence of motifs, a cycle or blending to infinity "
                                  "cannot be combined with a uniform tiling yet; use p and q")
             from tiler.animate.sequence import Sequence
 
@@ -79,7 +79,7 @@ class Animation:
         else:
             source, target = motif_pair(
                 scene.source, scene.target, n=scene.n, p=self.p, q=self.q, symmetry=scene.symmetry,
-                pairing=scene.pairing,
+                pairing=scene.pairing, align=scene.align,
             )
             self.source_curves, self.target_curves = source, target
             self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)

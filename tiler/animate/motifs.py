@@ -82,6 +82,7 @@ def motif_pair(
     symmetry: str | None = None,
     pairing: str = "order",
     fill: float = FILL,
+    align: str | None = None,
 ) -> tuple[list[Complex], list[Complex]]:
     """Source and target curves ready for :func:`core.blend`: fitted, paired and corresponded.
 
@@ -89,7 +90,8 @@ def motif_pair(
     -------
     sources, targets : list of ndarray of complex, shape (n,)
         Pair k is ``(sources[k], targets[k])``: same vertex count, both counterclockwise, start
-        vertices matched; listed in the source drawing's order.
+        vertices matched; listed in the source drawing's order. ``align`` is
+        :func:`core.correspond`'s (default the tiler's, ``DEFAULTS["align"]``: ``"features"``).
 
     Raises
     ------
@@ -99,23 +101,25 @@ def motif_pair(
     src = fitted(source, p=p, q=q, symmetry=symmetry, fill=fill, role="source")
     tgt = fitted(target, p=p, q=q, symmetry=symmetry, fill=fill, role="target")
     try:
-        return corresponded(src, tgt, n=n, pairing=pairing)
+        return corresponded(src, tgt, n=n, pairing=pairing, align=align)
     except ValueError as exc:
         raise ValueError(f"source {source!r} and target {target!r}: {exc}") from None
 
 
 def corresponded(
-    sources: list[Complex], targets: list[Complex], *, n: int, pairing: str = "order", align: str = "shift"
+    sources: list[Complex], targets: list[Complex], *, n: int, pairing: str = "order", align: str | None = None
 ) -> tuple[list[Complex], list[Complex]]:
     """Two fitted drawings paired curve by curve (:func:`core.grow.pair_networks`) and corresponded.
 
     A curve without a partner is paired with :func:`core.grow.point_curve` about its own
     centroid. Pairs are listed as :func:`core.grow.pair_networks` orders them. ``align`` is
-    :func:`core.correspond`'s ("shift" or "features").
+    :func:`core.correspond`'s ("shift" or "features"; default the tiler's, ``DEFAULTS["align"]``).
     """
     from core.disc import centroid
     from core.grow import pair_networks, point_curve
+    from tiler.defaults import DEFAULTS
 
+    align = DEFAULTS["align"] if align is None else align
     out_s, out_t = [], []
     for i, j in pair_networks(sources, targets, pairing):
         a = sources[i] if i is not None else point_curve(centroid(targets[j]), n)

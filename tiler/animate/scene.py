@@ -38,7 +38,9 @@ before) adds sequences, blending to infinity and unequal networks
 
     version = 2
     pairing = "order"         # or "nearest": how the curves of two networks are paired
-    align = "shift"           # or "features": corners map to corners (core.align)
+    align = "features"        # corners map to corners (core.align); or "shift": one cyclic shift.
+                              # Unset: features for source -> target, shift for [[motif]] sequences,
+                              # cycles and blending to infinity (tiler.animate.sequence)
     direction = 0.0           # degrees: where target = "infinity" (or a motif "infinity") travels
 
     [[motif]]                 # keyframes on the t axis; with [[motif]], source/target are unused
@@ -63,7 +65,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
-from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
+from tiler.defaults import ALIGNS, DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
 from tiler.animate.tables import keyframe_tables, suggest
 from tiler.animate.camera import Keyframe, ViewPath
@@ -83,7 +85,6 @@ TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hol
 #: Scene file versions this tiler reads, and the version each later key first appeared in.
 VERSIONS = (1, 2)
 KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2}
-ALIGNS = ("shift", "features")
 
 
 @dataclass(frozen=True)
@@ -111,7 +112,8 @@ class Scene:
     motifs: tuple = ()
     direction: float = 0.0
     pairing: str = "order"
-    align: str = "shift"
+    #: None: the tiler's default (``DEFAULTS["align"]`` for source → target; "shift" in a sequence)
+    align: str | None = None
     #: a uniform tiling by name (``"rr{7,3}"``, see ``tiler tilings``; "" = the regular {p,q}) and
     #: the kind of face carrying the motif ("" = its first kind)
     tiling: str = ""
@@ -220,7 +222,9 @@ class Scene:
         if self.version >= 2:
             from tiler.animate.sequence import motifs_to_list
 
-            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing, "align": self.align}
+            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing}
+            if self.align is not None:
+                out["align"] = self.align
             if self.motifs:
                 out["motif"] = motifs_to_list(self.motifs)
         return out
@@ -359,7 +363,7 @@ def _validate_top(scene: Scene, *, where: str) -> None:
 
     if scene.pairing not in PAIRINGS:
         raise bad("pairing", " or ".join(repr(s) for s in PAIRINGS))
-    if scene.align not in ALIGNS:
+    if scene.align is not None and scene.align not in ALIGNS:
         raise bad("align", " or ".join(repr(s) for s in ALIGNS))
     if scene.motifs:
         from tiler.animate.sequence import validate_keys

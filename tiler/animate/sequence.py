@@ -214,8 +214,12 @@ class Sequence:
         Default direction (degrees) of ``"infinity"`` keyframes.
     pairing : {"order", "nearest"}
         How the curves of consecutive networks are paired.
-    align : {"shift", "features"}
-        How each pair of curves is corresponded (:func:`core.correspond`).
+    align : {"shift", "features"}, optional
+        How each pair of curves is corresponded (:func:`core.correspond`); default ``"shift"``:
+        each keyframe is then the same polygon (its uniform resample) in the segment arriving, the
+        hold and the segment leaving. ``"features"`` samples each curve along its partner's
+        corners, so a keyframe shared by two segments is two different polygons inscribed in
+        the same curve and the motion jumps there by up to a sampling step.
     strict, warn
         As for :class:`~tiler.animate.track.BlendTrack`.
     """
@@ -337,7 +341,7 @@ class Sequence:
             method=scene.method,
             direction=scene.direction,
             pairing=scene.pairing,
-            align=scene.align,
+            align=scene.align or "shift",
             strict=strict,
             warn=warn,
         )

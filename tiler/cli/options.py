@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from tiler.defaults import DEFAULTS, METHODS, SYMMETRIES, parse_size
+from tiler.defaults import ALIGNS, DEFAULTS, METHODS, SYMMETRIES, parse_size
 
 def size_type(text: str) -> tuple[int, int]:
     """argparse ``type=`` for ``WxH``: :func:`tiler.defaults.parse_size` with argparse's error."""
@@ -125,9 +125,9 @@ def add_timeline_options(parser: argparse.ArgumentParser) -> None:
 
 
 def add_sequence_options(parser: argparse.ArgumentParser) -> None:
-    """--sequence, --to-infinity, --pairing: sequences of motifs, blending to infinity, networks (scene version 2)."""
+    """--sequence, --to-infinity, --pairing, --align: sequences of motifs, blending to infinity, networks (scene version 2)."""
     g = parser.add_argument_group("sequence")
     g.add_argument("--sequence", metavar="A,B,C", help="blend a sequence of motifs (shape names or SVG files, comma-separated) instead of --source/--target; with --loop pingpong A -> B -> C -> B -> A, once A -> B -> C, cycle A -> B -> C -> A")
     g.add_argument("--to-infinity", type=float, metavar="DEGREES", dest="to_infinity", help="blend the source to infinity: it travels along the geodesic from its centroid in this direction (degrees) until |z| = 1 - 1e-9 (target = \"infinity\")")
     g.add_argument("--pairing", choices=("order", "nearest"), help="how the curves of two networks pair up: by document order or by nearest centroid; extra curves grow from a point (default: order)")
-    g.add_argument("--align", choices=("shift", "features"), help="correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners, dynamic programming over the turning profiles) (default: shift)")
+    g.add_argument("--align", choices=ALIGNS, help=f"correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners, dynamic programming over the exterior-angle profiles) (default: {DEFAULTS['align']} for --source/--target, shift for --sequence, --loop cycle and --to-infinity)")

@@ -11,7 +11,7 @@ import numpy as np
 
 from tiler.cli.errors import CliError
 from tiler.atomic import write_text
-from tiler.cli.options import DEFAULTS, add_motif_options, add_tiling_options
+from tiler.cli.options import ALIGNS, DEFAULTS, add_motif_options, add_tiling_options
 
 EXAMPLES = """\
 examples:
@@ -41,6 +41,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_tiling_options(parser)
     parser.add_argument("--frames", type=int, default=6, metavar="K", help="number of frames, t = 0 .. 1 evenly (default: 6)")
     parser.add_argument("--pairing", choices=("order", "nearest"), default="order", help="how curves of two networks pair up: by document order or by nearest centroid (default: order)")
+    parser.add_argument("--align", choices=ALIGNS, default=DEFAULTS["align"], help=f"correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners) (default: {DEFAULTS['align']})")
     parser.add_argument("--out", required=True, metavar="FILE.svg|.json|.png", help="output file; the format follows the extension")
     parser.add_argument("--plot", metavar="FILE.png", help="also write the diagnostics (paper figs. 6-7) for both methods")
     parser.set_defaults(func=run)
@@ -122,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
     target = args.target or DEFAULTS["target"]
     method = args.method or DEFAULTS["method"]
 
-    sources, targets = motif_pair(source, target, n=n, p=args.p, q=args.q, symmetry=args.symmetry, pairing=args.pairing)
+    sources, targets = motif_pair(source, target, n=n, p=args.p, q=args.q, symmetry=args.symmetry, pairing=args.pairing, align=args.align)
     check_blend_work(args.frames, len(sources), n)
     ts = [DEFAULTS["t"]] if args.frames == 1 else list(np.linspace(0.0, 1.0, args.frames))
     blenders = [Blender(s, g, method=method) for s, g in zip(sources, targets)]
