@@ -24,7 +24,17 @@ profiles ``δ`` (the turning of the hyperbolic polygon at each vertex, eq. 5):
    both input curves are sampled at ``n`` equal steps of u: every vertex lies on its input
    polygon (the corresponded curves trace their inputs).
 
-:func:`corner_ratio` is the measure of feature alignment used to tune and test this.
+:func:`corner_ratio` is the measure of feature alignment used to tune and test this. On the
+built-in pairs at 256 vertices (shift → features): bat → butterfly 1.33 → 1.00, wolf → bird
+1.27 → 0.87, fish → bird 1.40 → 1.00, wolf → fish 1.27 → 0.80, star → heart 0.50 → 0.40. The
+constants were chosen over STEP_PENALTY 0.05 … 0.8 and SIGN 0 … 1, on these pairs as placed by
+:func:`core.shapes.get`, fitted into a {7,3} tile, moved by a Möbius map and with rolled start
+vertices (the signed ``δ`` left bat → butterfly at 1.06, ``|δ|`` alone took wolf → fish to
+0.47); a term for the centred positions and a search over the start pair were tried and left
+out (no pair improved; fish → bird rose above 1.05). Known limit: the map need not be mirror
+symmetric for a mirror-symmetric pair. Star → heart pairs the heart's bottom tip with one of
+the star's two lower tips, since the symmetric map (onto the star's bottom inner corner) matches
+worse, so that in-between leans to one side.
 """
 
 from __future__ import annotations

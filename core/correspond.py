@@ -162,16 +162,17 @@ def correspond(
     criterion : {"position", "turning", "curvature"}
         The distortion the target's start vertex minimizes (module docstring).
     align : {"shift", "features"}
-        ``"shift"``: equal arc-length samples, one cyclic shift (this module). ``"features"``: a
-        monotone reparametrisation found by dynamic programming over the exterior-angle
-        profiles, so that corners map to corners (:mod:`core.align`; it starts from the
-        ``criterion``'s shift; samples are not equally spaced).
+        ``"shift"`` (core's default): equal arc-length samples, one cyclic shift (this module).
+        ``"features"`` (the tiler's default): a monotone reparametrisation found by dynamic
+        programming over the corner profiles, so that corners map to corners (:mod:`core.align`;
+        it starts from the ``criterion``'s shift; samples are not equally spaced, and every
+        vertex lies on its input polygon).
 
     Returns
     -------
     source, target : ndarray of complex, shape (n,)
-        Both equally spaced in hyperbolic arc length and counterclockwise; the source keeps its
-        start vertex, the target starts at the vertex minimizing the distortion
+        Both counterclockwise, equally spaced in hyperbolic arc length (``"shift"``); the source
+        keeps its start vertex, the target starts at the vertex minimizing the distortion
         (:func:`best_shift`).
     """
     s = as_curve(source, label="source")
