@@ -72,9 +72,9 @@ class Animation:
             else:
                 self.face_kinds = [probe.kinds[select_kind(probe, scene.motif_on or 0)]]
             self.face_kind = self.face_kinds[0]
-        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity" or scene.align != "shift":
+        if scene.motifs or scene.timeline.mode == "cycle" or scene.target == "infinity":
             if scene.tiling:
-                raise ValueError("scene: a sequence of motifs, a cycle, blending to infinity or align = 'features' "
+                raise ValueError("scene: a sequence of motifs, a cycle or blending to infinity "
                                  "cannot be combined with a uniform tiling yet; use p and q")
             from tiler.animate.sequence import Sequence
 
@@ -84,7 +84,7 @@ class Animation:
         else:
             source, target = motif_pair(
                 scene.source, scene.target, n=scene.n, p=self.p, q=self.q, symmetry=scene.symmetry,
-                pairing=scene.pairing,
+                pairing=scene.pairing, align=scene.align,
             )
             self.source_curves, self.target_curves = source, target
             self.track = BlendTrack(source, target, scene.method, strict=strict, warn=warn)

@@ -39,7 +39,9 @@ before) adds sequences, blending to infinity and unequal networks
 
     version = 2
     pairing = "order"         # or "nearest": how the curves of two networks are paired
-    align = "shift"           # or "features": corners map to corners (core.align)
+    align = "features"        # corners map to corners (core.align); or "shift": one cyclic shift.
+                              # Unset: features for source -> target, shift for [[motif]] sequences,
+                              # cycles and blending to infinity (tiler.animate.sequence)
     direction = 0.0           # degrees: where target = "infinity" (or a motif "infinity") travels
 
     [[motif]]                 # keyframes on the t axis; with [[motif]], source/target are unused
@@ -69,7 +71,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
-from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
+from tiler.defaults import ALIGNS, DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
 from tiler.animate.tables import keyframe_tables, suggest
 from tiler.animate.camera import Keyframe, ViewPath
@@ -93,7 +95,6 @@ KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2,
                 "ripple": 2, "ripple_wavelength": 2, "ripple_arms": 2, "ripple_steps": 2}
 #: The ripple's keys (tiler.animate.ripple), version 2.
 RIPPLE_KEYS = ("ripple", "ripple_wavelength", "ripple_arms", "ripple_steps")
-ALIGNS = ("shift", "features")
 
 
 @dataclass(frozen=True)
@@ -121,7 +122,8 @@ class Scene:
     motifs: tuple = ()
     direction: float = 0.0
     pairing: str = "order"
-    align: str = "shift"
+    #: None: the tiler's default (``DEFAULTS["align"]`` for source → target; "shift" in a sequence)
+    align: str | None = None
     #: a phase per tile (tiler.animate.ripple): a name, or in Python a function f(z, ring)
     ripple: Any = "none"
     ripple_wavelength: float = 4.0
@@ -251,7 +253,9 @@ class Scene:
         if self.version >= 2:
             from tiler.animate.sequence import motifs_to_list
 
-            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing, "align": self.align}
+            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing}
+            if self.align is not None:
+                out["align"] = self.align
             if callable(self.ripple):
                 raise ValueError("scene: a ripple function (Python) cannot be written to a scene file; "
                                  "use ripple = 'ring', 'distance', 'angle' or 'spiral'")
@@ -418,7 +422,7 @@ def _validate_top(scene: Scene, *, where: str) -> None:
 
     if scene.pairing not in PAIRINGS:
         raise bad("pairing", " or ".join(repr(s) for s in PAIRINGS))
-    if scene.align not in ALIGNS:
+    if scene.align is not None and scene.align not in ALIGNS:
         raise bad("align", " or ".join(repr(s) for s in ALIGNS))
     from tiler.animate.ripple import check as check_ripple
 
