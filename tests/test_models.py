@@ -16,7 +16,7 @@ from test_render import _compare, rose, standin_tiles
 import tiler
 from core.disc import mobius_rows
 from tiler.group import adjacency
-from tiler.render import edge_arc, models
+from tiler.render import edge_arc, lod, models
 from tiler.render.models import MODEL_NAMES, Model
 from tiler.render.renderer import Renderer
 from tiler.render.style import Style
@@ -237,6 +237,12 @@ def test_model_path_draws_the_disc_like_the_disc_path(ctx):
     tiles = standin_tiles(7, 3, 1 / 256)
     with Renderer((SIZE, SIZE), ctx=ctx) as r:
         plain = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True)).astype(int)
+        # copies under 2.5 px are sprites on the plain disc only (tiler.render.coverage: the
+        # models' maps have no inverse in the shader); their squares are left out below
+        sprites = r._motif.plan.sprites
+        m = np.asarray(tiles.matrices)
+        centre, radius = lod.image_circles(m[:, 0, 0], m[:, 0, 1], r._motif.rho)
+        disc_px, (ox, oy) = r.geometry()
         # the plain disc's programs carry no model code (it costs llvmpipe time per vertex and pixel)
         assert not r._model_progs
         assert all("u_model_a" not in r._progs[name] for name in ("line", "fill"))
@@ -246,7 +252,12 @@ def test_model_path_draws_the_disc_like_the_disc_path(ctx):
         again = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True)).astype(int)
     assert np.array_equal(again, plain)  # back on the plain programs, with the same vertex arrays' data
     diff = np.abs(plain - modelled).max(axis=-1)
-    assert np.mean(diff > 24) < 0.01
+    rows, cols = np.mgrid[0:SIZE, 0:SIZE]
+    square = np.zeros((SIZE, SIZE), bool)
+    for c, rad in zip(centre[sprites], radius[sprites]):
+        square |= np.maximum(abs(cols + 0.5 - ox - disc_px * c.real), abs(rows + 0.5 - oy + disc_px * c.imag)) <= disc_px * rad + 1
+    assert 0 < np.mean(square) < 0.1
+    assert np.mean((diff > 24) & ~square) < 0.01
 
 
 @pytest.mark.parametrize("name", MODEL_NAMES)

@@ -2,7 +2,8 @@
 
 A :class:`Layer` holds each level of detail of its closed curves (or open polylines) as a line strip (vertex and
 index buffers) and, for the motif, as filled triangles; plus per level one instance buffer of
-the tiles drawn at that level. Uploads happen only when the curves (``set_curves``) or the
+the tiles drawn at that level (and, for the motif, one of the small copies drawn as sprites,
+:mod:`tiler.render.coverage`). Uploads happen only when the curves (``set_curves``) or the
 tiles, view and size (``set_instances``) change (a level's fill triangles when it is first
 drawn after its curves changed); buffers are resized in place (same GL name),
 so the vertex arrays built on them once stay valid.
@@ -68,11 +69,15 @@ class Layer:
     """One instanced geometry (motif, tiling edge, disc circle): its LOD levels in GPU buffers, with VAOs.
 
     ``closed=False``: the curves are open polylines (drawn as lines only, no fill).
+    ``sprite_prog``: the program that fills the copies the plan marks as sprites (``shaders/sprite.glsl``).
     """
 
-    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None, closed: bool = True) -> None:
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None, closed: bool = True,
+                 sprite_prog: Any | None = None) -> None:
         if fill_prog is not None and not closed:
             raise ValueError("open polylines have no interior to fill")
+        if sprite_prog is not None and fill_prog is None:
+            raise ValueError("sprites fill copies: a layer with sprites needs a fill program")
         self.ctx = ctx
         self.closed = closed
         self.key: Any = None
@@ -80,6 +85,7 @@ class Layer:
         self.levels: list[dict] = []
         self.line_prog = line_prog
         self.fill_prog = fill_prog
+        self.sprite_prog = sprite_prog
         self.rho = 0.0
         self.perimeter = 0.0
         self.vertex_counts: list[int] = []
@@ -87,6 +93,8 @@ class Layer:
         self.n_levels = 0
         self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
         self.rim_counts: list[int] = []  # per level: instances that get an anti-aliasing rim
+        self.sprite_counts: list[tuple[int, int]] = []  # per level: (sprites, sprites with outlines)
+        self.drawn: list[int] = []  # per level: instances drawn (triangles and sprites)
         self.plan: lod.Plan | None = None
 
     def use(self, line_prog: Any, fill_prog: Any | None = None) -> None:
@@ -115,13 +123,19 @@ class Layer:
                 lv["fill_vbo"] = ctx.buffer(reserve=16)
                 lv["fill_ibo"] = ctx.buffer(reserve=16)
                 lv["bindings"]["fill"] = ("fill", [(lv["fill_vbo"], "2f", "in_pos"), inst], lv["fill_ibo"])
+            if self.sprite_prog is not None:
+                lv["sprite_inst"] = ctx.buffer(reserve=16)
+                # one point per sprite: the instance data read per vertex
+                lv["bindings"]["sprite"] = ("sprite", [(lv["sprite_inst"], "4f 2f", "in_ab", "in_flags")], None)
+                lv["bindings"]["line_sprite"] = (
+                    "line", [(lv["line_vbo"], *_LINE), (lv["sprite_inst"], *_INSTANCE)], lv["line_ibo"])
             self.levels.append(lv)
         return self.levels[k]
 
     def _vao(self, lv: dict, name: str) -> Any:
         """Level ``lv``'s vertex array ``name`` for the current program of its kind."""
         kind, content, index = lv["bindings"][name]
-        prog = self.line_prog if kind == "line" else self.fill_prog
+        prog = {"line": self.line_prog, "fill": self.fill_prog, "sprite": self.sprite_prog}[kind]
         key = (name, prog.glo)
         vao = lv["vaos"].get(key)
         if vao is None:
@@ -196,11 +210,14 @@ class Layer:
         data[:, 5] = colors
         counts = []
         rims = []
+        sprite_counts = []
+        sprites = pl.sprites if self.sprite_prog is not None else np.zeros(len(a), bool)
         for k in range(self.n_levels):
             # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
-            # need an anti-aliasing rim are copied to their own buffer (instanced draws here
-            # cannot start at an offset)
-            sel = np.flatnonzero(pl.level == k)
+            # need an anti-aliasing rim, and those drawn as sprites, are copied to their own
+            # buffers (instanced draws here cannot start at an offset)
+            at = pl.level == k
+            sel = np.flatnonzero(at & ~sprites)
             lin = pl.lines[sel]
             sel = np.concatenate([sel[lin], sel[~lin]])
             n_lines = int(np.count_nonzero(lin))
@@ -208,10 +225,17 @@ class Layer:
             rim = sel[~pl.covered[sel]]
             if "rim_inst" in self.levels[k]:
                 write(self.levels[k]["rim_inst"], data[rim])
+            spr = np.flatnonzero(at & sprites)
+            if "sprite_inst" in self.levels[k]:
+                spr_lin = pl.lines[spr]
+                write(self.levels[k]["sprite_inst"], data[np.concatenate([spr[spr_lin], spr[~spr_lin]])])
+                sprite_counts.append((len(spr), int(np.count_nonzero(spr_lin))))
             rims.append(len(rim))
             counts.append((len(sel), n_lines))
         self.counts = counts
         self.rim_counts = rims
+        self.sprite_counts = sprite_counts
+        self.drawn = [n + (sprite_counts[k][0] if sprite_counts else 0) for k, (n, _) in enumerate(counts)]
         self.plan = pl
         self.instance_key = key
         return True
@@ -258,6 +282,16 @@ class Layer:
                 segs += n * count
         return segs
 
+    def draw_sprites(self) -> int:
+        """Fill the tiles planned as sprites, one point each (the caller binds the coverage texture,
+        sets the sprite program's uniforms and enables program point sizes); returns the count."""
+        drawn = 0
+        for k, (n, _) in enumerate(self.sprite_counts):
+            if n:
+                self._vao(self.levels[k], "sprite").render(mode=self.ctx.POINTS, vertices=n)
+                drawn += n
+        return drawn
+
     def draw_lines(self, outlined_only: bool = True) -> int:
         """Outlines of the tiles whose outline is visible (or of all tiles); returns segments drawn."""
         segs = 0
@@ -266,6 +300,12 @@ class Layer:
             if count:
                 lv = self.levels[k]
                 self._vao(lv, "line").render(vertices=6 * lv["segments"], instances=count)
+                segs += count * lv["segments"]
+        for k, (n, n_lines) in enumerate(self.sprite_counts):
+            count = n_lines if outlined_only else n
+            if count:
+                lv = self.levels[k]
+                self._vao(lv, "line_sprite").render(vertices=6 * lv["segments"], instances=count)
                 segs += count * lv["segments"]
         return segs
 

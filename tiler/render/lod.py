@@ -20,7 +20,12 @@ import numpy as np
 from core.disc import compose_rows
 from numpy.typing import NDArray
 
-__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry"]
+__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "SPRITE_PX"]
+
+#: Copies under this radius in pixels get no anti-aliasing rim (a 1 px rim would fatten them
+#: visibly); on the disc they are drawn as sprites, anti-aliased by the motif's coverage texture
+#: (:mod:`tiler.render.coverage`), unless an outline of 1.2 px or more covers their edge.
+SPRITE_PX = 2.5
 
 
 def disc_geometry(size: tuple[int, int], margin_px: float) -> tuple[float, tuple[float, float]]:
@@ -98,14 +103,17 @@ def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: flo
 
 @dataclass
 class Plan:
-    """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible) and
+    """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible),
     ``covered[i]`` (no anti-aliasing rim needed: an opaque outline >= 1.2 px wide hides the fill's
-    aliased edge, or the tile is under 2.5 px in radius, where a rim would fatten it visibly)."""
+    aliased edge, or the tile is under :data:`SPRITE_PX` in radius, where a rim would fatten it
+    visibly) and ``sprites[i]`` (filled as a sprite instead of triangles: under
+    :data:`SPRITE_PX`, not under such an outline, and on the disc)."""
 
     level: NDArray[np.int64]
     lines: NDArray[np.bool_]
     radius_px: NDArray[np.float64]
     covered: NDArray[np.bool_]
+    sprites: NDArray[np.bool_]
 
     @property
     def visible(self) -> NDArray[np.bool_]:
@@ -183,5 +191,9 @@ def plan(
     r0 = np.abs(z0)
     width0 = line_width * (1.0 - r0) * (1.0 + r0) * scale0
     lines = visible & (width0 >= 0.2)
-    covered = visible & ((width0 >= 1.2) | (radius_px < 2.5))
-    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered)
+    hidden = width0 >= 1.2
+    small = radius_px < SPRITE_PX
+    covered = visible & (hidden | small)
+    # sprites map pixels back through the inverse of the disc's Möbius maps: not in other models
+    sprites = visible & small & ~hidden & (model is None or model.is_disc)
+    return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered, sprites=sprites)

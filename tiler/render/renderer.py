@@ -3,7 +3,8 @@
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
 motif's filled interiors (even–odd, one triangulation per frame shared by every copy,
 :mod:`tiler.render.fill`) with anti-aliasing rims in the fill colour where no outline hides their
-aliased edge (1 px; none for tiles under 2.5 px, which it would fatten visibly), the tiling's
+aliased edge (1 px; copies under 2.5 px, which a rim would fatten visibly, are drawn as sprites
+anti-aliased by the motif's coverage texture instead, :mod:`tiler.render.coverage`), the tiling's
 edges, the motif's outlines and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
@@ -39,6 +40,7 @@ from numpy.typing import NDArray
 
 import shaders
 from tiler.group import adjacency
+from tiler.render import coverage as sprites
 from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
@@ -50,6 +52,8 @@ __all__ = ["Renderer", "Style", "as_curves"]
 
 #: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
 _FOLD_VIEW = 2.0
+#: The texture unit of the motif's coverage texture (the sprites'), apart from the others.
+_COVERAGE_UNIT = 7
 
 
 
@@ -76,8 +80,9 @@ class FrameStats:
 
     ``tiles``: given; ``drawn``: left after culling; ``segments``: line segments drawn (outlines,
     rims, edges, boundary); ``edges``: tiling edges drawn (each at most once); ``triangles``:
-    fill triangles; ``levels``: tiles drawn at each level of detail (finest first); the upload
-    counters count since the renderer was made.
+    fill triangles; ``sprites``: small copies filled as sprites (:mod:`tiler.render.coverage`);
+    ``levels``: tiles drawn at each level of detail (finest first); the upload counters count
+    since the renderer was made.
     """
 
     tiles: int = 0
@@ -85,6 +90,7 @@ class FrameStats:
     segments: int = 0
     edges: int = 0
     triangles: int = 0
+    sprites: int = 0
     motif_uploads: int = 0
     instance_uploads: int = 0
     levels: list[int] = field(default_factory=list)
@@ -140,7 +146,7 @@ class Renderer:
         self.ctx = ctx
         self.target = framebuffer
         self.stats = FrameStats()
-        self._progs = {name: self._program(name) for name in ("line", "fill", "disc")}
+        self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "sprite")}
         # the line and fill programs with the projection models compiled in (MODELS defined),
         # built when a model other than the disc is first drawn: the disc's programs carry none
         # of that code (its branches and the hemisphere's discard cost llvmpipe ~14% of a frame)
@@ -148,7 +154,8 @@ class Renderer:
         self._disc_vbo = ctx.buffer(reserve=16)
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
-        self._motif = Layer(ctx, self._progs["line"], self._progs["fill"])
+        self._motif = Layer(ctx, self._progs["line"], self._progs["fill"], sprite_prog=self._progs["sprite"])
+        self._coverage = sprites.Coverage(ctx, self._progs["fill"])
         self._edges = Layer(ctx, self._progs["line"], None, closed=False)
         self._owned_key: Any = None
         self._owned: adjacency.OwnedEdges | None = None
@@ -392,8 +399,8 @@ class Renderer:
         tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
         if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
             self._instance_uploads += 1
-        stats.drawn = int(sum(n for n, _ in self._motif.counts))
-        stats.levels = [n for n, _ in self._motif.counts]
+        stats.drawn = int(sum(self._motif.drawn))
+        stats.levels = list(self._motif.drawn)
 
         if style.fill:
             self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
@@ -403,6 +410,10 @@ class Renderer:
             coarser = style.outlines and style.line_width >= 1.0
             stats.triangles += self._motif.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
+            # copies under 2.5 px: sprites anti-aliased by the motif's coverage (no rim)
+            stats.sprites = sprites.draw(self._motif, self._coverage, self._progs["sprite"], fb, (0, 0, w, h),
+                                         _COVERAGE_UNIT, dict(common, u_palette=palette, u_palette_size=len(style.palette)),
+                                         margin=self.window is not None)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
@@ -556,6 +567,7 @@ class Renderer:
     def _release_objects(self) -> None:
         for layer in (self._motif, self._edges, self._ring, *self._bounds):
             layer.release()
+        self._coverage.release()
         self._region_vao.release()
         self._region_vbo.release()
         self.resize((1, 1))

@@ -1,0 +1,77 @@
+#version 330
+// Small filled copies of the motif (tiles under a few pixels), anti-aliased by coverage: each
+// copy is one point sprite, a screen-aligned square over the image of the circle |z| <= u_rho
+// that bounds the motif (plus a pixel), and each fragment looks up how much of it the motif
+// covers in a mipmapped texture of the motif's even-odd interior (u_coverage, the square
+// |Re z|, |Im z| <= u_box of the central tile's coordinates), at the point that the inverse of
+// the tile's map w -> (conj(A) w - B) / (A - conj(B) w) sends the pixel's centre to: the exact
+// preimage, however a Möbius map bends the copy. The level is the pixel's own: the inverse's
+// derivative is 1 / (A - conj(B) w)^2, so a pixel spans 1 / (u_radius |A - conj(B) w|^2) of the
+// motif's units (a copy near the rim is squeezed several times more on its outer side than on
+// its inner one). The mipmaps are box averages, so the coverage summed over a copy is its area
+// (no fattening). Points are clipped by their centre: the
+// renderer widens the viewport by u_margin pixels all round, so that a copy whose centre lies
+// just outside the framebuffer (a window of a larger image) still draws its part inside.
+// Disc only (the projection models' maps have no such inverse here).
+
+uniform vec4 u_view;
+uniform vec2 u_center;
+uniform float u_radius;
+uniform vec2 u_viewport;
+uniform float u_flip;
+uniform vec4 u_palette[16];
+uniform int u_palette_size;
+uniform float u_rho;          // the motif's bounding radius about 0
+uniform float u_box;          // the texture spans [-u_box, u_box]^2
+uniform float u_bias;         // mipmap level bias (< 0: texels smaller than the pixel)
+uniform float u_margin;       // the viewport reaches this many pixels beyond the framebuffer
+uniform sampler2D u_coverage;
+
+#if defined VERTEX_SHADER
+
+in vec4 in_ab;       // tile map a (xy), b (zw)
+in vec2 in_flags;    // x = 1 for a reflected copy, y = colour index
+
+flat out vec4 v_map;     // view * tile: A (xy), B (zw)
+flat out float v_reflected;
+flat out vec4 v_color;
+
+#include "complex.glsl"
+
+void main() {
+    vec2 a = in_ab.xy, b = in_ab.zw;
+    vec2 A = cmul(u_view.xy, a) + cmul(u_view.zw, cconj(b));
+    vec2 B = cmul(u_view.xy, b) + cmul(u_view.zw, cconj(a));
+    // the image of |z| = rho: centre A B (1 - rho^2) / den, radius rho / den (tiler.render.lod)
+    float den = dot(A, A) - dot(B, B) * u_rho * u_rho;
+    vec2 c = cmul(A, B) * ((1.0 - u_rho * u_rho) / den);
+    vec2 p = u_center + u_radius * c * vec2(1.0, u_flip);
+    gl_PointSize = 2.0 * (u_radius * u_rho / den + 1.0);
+    v_map = vec4(A, B);
+    v_reflected = in_flags.x;
+    v_color = u_palette[int(in_flags.y + 0.5) % u_palette_size];
+    gl_Position = vec4((p + u_margin) / (u_viewport + 2.0 * u_margin) * 2.0 - 1.0, 0.0, 1.0);
+}
+
+#elif defined FRAGMENT_SHADER
+
+flat in vec4 v_map;
+flat in float v_reflected;
+flat in vec4 v_color;
+out vec4 f_color;
+
+#include "complex.glsl"
+
+void main() {
+    vec2 w = (gl_FragCoord.xy - u_center) / u_radius * vec2(1.0, u_flip);
+    vec2 A = v_map.xy, B = v_map.zw;
+    vec2 d = A - cmul(cconj(B), w);
+    vec2 z = cdiv(cmul(cconj(A), w) - B, d);
+    if (v_reflected > 0.5) z = cconj(z);  // a reflected copy is the map of conj(z)
+    // texels per pixel here: the texture's texels per unit over the pixels per unit
+    float texels = float(textureSize(u_coverage, 0).x) / (2.0 * u_box * u_radius * dot(d, d));
+    float coverage = textureLod(u_coverage, z * (0.5 / u_box) + 0.5, log2(texels) + u_bias).r;
+    f_color = vec4(v_color.rgb, v_color.a * coverage);
+}
+
+#endif

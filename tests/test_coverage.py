@@ -1,0 +1,129 @@
+"""Copies under 2.5 px drawn as sprites: anti-aliased without MSAA and without fattening.
+
+The reference is independent of the renderer: every pixel near a copy is cut into 8×8
+subpixels, each mapped back into the motif's coordinates by the inverse of the copy's map (of
+its conjugate for a mirrored copy) and tested by even–odd ray parity against the full-resolution
+curves (:func:`test_fill.parity`); a pixel's reference grey level is the share of its subpixels
+inside. The renderer's grey levels (black motif on white) must match it on the edge pixels to a
+mean of 0.11 (measured 0.06–0.08; jagged fills, as before sprites, are off by 0.23) and in total
+to 4 % (measured within 1 %: no fattening or thinning; a 1 px rim would add ~40 % to a 2 px copy).
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from test_fill import CASES, moved, parity
+
+from core import disc
+from tiler.render import lod
+from tiler.render.renderer import Renderer
+from tiler.render.style import Style
+from tiler.render.tiled import render_large
+
+pytestmark = pytest.mark.gl
+
+SIZE = 192
+STYLE = Style(palette=("#000000",), disc_color="#ffffff", background="#ffffff", outlines=False,
+              boundary=False, edges=False)
+SUB = 8
+
+
+def scatter(curves: list[np.ndarray], n: int, disc_px: float, seed: int) -> SimpleNamespace:
+    """Up to ``n`` copies of radius 1 … 2.45 px at random Möbius placements (half of them
+    mirrored), at least 4 px apart."""
+    rng = np.random.default_rng(seed)
+    rho = max(float(np.max(np.abs(c))) for c in curves)
+    ds = np.linspace(0.5, 9.0, 300)
+    maps = [disc.translation_matrix(d) for d in ds]
+    sizes = np.array([lod.image_circles(m[:1, 0], m[:1, 1], rho)[1][0] for m in maps]) * disc_px
+    chosen, centres, radii = [], [], []
+    for _ in range(50 * n):
+        if len(chosen) == n:
+            break
+        d = np.interp(rng.uniform(1.0, 2.45), sizes[::-1], ds[::-1])
+        m = disc.rotation_matrix(rng.uniform(0, 2 * np.pi)) @ disc.translation_matrix(d) @ disc.rotation_matrix(
+            rng.uniform(0, 2 * np.pi))
+        c, r = lod.image_circles(m[:1, 0], m[:1, 1], rho)
+        if all(abs(c[0] - c2) * disc_px > (r[0] + r2) * disc_px + 4 for c2, r2 in zip(centres, radii)):
+            chosen.append(m)
+            centres.append(c[0])
+            radii.append(r[0])
+    m = np.array(chosen)
+    return SimpleNamespace(a=m[:, 0, 0], b=m[:, 0, 1], reflected=rng.random(len(m)) < 0.5,
+                           colors=np.zeros(len(m), int))
+
+
+def supersampled(curves, tiles, disc_px: float, centre: tuple[float, float], rho: float):
+    """(coverage, near): the share of each pixel's 8×8 subpixels inside some copy, and the
+    pixels within a pixel and a half of a copy's bounding circle (where it is computed)."""
+    a, b, refl = np.asarray(tiles.a), np.asarray(tiles.b), np.asarray(tiles.reflected)
+    c, r = lod.image_circles(a, b, rho)
+    cx, cy = centre[0] + disc_px * c.real, centre[1] - disc_px * c.imag
+    rows, cols = np.mgrid[0:SIZE, 0:SIZE]
+    cover = np.zeros((SIZE, SIZE))
+    near = np.zeros((SIZE, SIZE), bool)
+    off = (np.arange(SUB) + 0.5) / SUB
+    for i in range(len(a)):
+        mine = np.hypot(cols + 0.5 - cx[i], rows + 0.5 - cy[i]) < disc_px * r[i] + 1.5
+        ys, xs = np.nonzero(mine)
+        sx = (xs[:, None] + off[None, :])[:, None, :] + 0 * off[None, :, None]
+        sy = (ys[:, None] + off[None, :])[:, :, None] + 0 * off[None, None, :]
+        w = ((sx - centre[0]) + 1j * (centre[1] - sy)) / disc_px
+        z = (np.conj(a[i]) * w - b[i]) / (-np.conj(b[i]) * w + a[i])
+        inside = parity(curves, np.conj(z) if refl[i] else z)
+        cover[ys, xs] = np.maximum(cover[ys, xs], inside.reshape(len(xs), -1).mean(axis=1))
+        near |= mine
+    return cover, near
+
+
+@pytest.fixture(scope="module")
+def renderer():
+    with Renderer((SIZE, SIZE)) as r:
+        yield r
+
+
+@pytest.mark.parametrize("name", ["plain_rose", "pentagram", "network_with_hole", "figure_eight"])
+def test_small_copies_match_supersampled_coverage(renderer, name):
+    curves = CASES[name]()
+    disc_px, centre = renderer.geometry(STYLE)
+    tiles = scatter(curves, 36, disc_px, seed=len(name))
+    img = renderer.frame(curves, tiles, style=STYLE)
+    assert len(tiles.a) >= 30 and renderer.stats.sprites == len(tiles.a)
+    got = 1.0 - img[..., :3].astype(float).mean(axis=-1) / 255.0
+    want, near = supersampled(curves, tiles, disc_px, centre, renderer._motif.rho)
+    assert np.all(got[~near] < 1 / 255)  # nothing drawn away from the copies
+    edge = near & (((want > 0) & (want < 1)) | ((got > 0.02) & (got < 0.98)))
+    error = np.abs(got - want)[edge]
+    assert error.mean() <= 0.11, error.mean()
+    assert got[near].sum() / want[near].sum() == pytest.approx(1.0, abs=0.04)
+
+
+def test_sprites_only_where_no_rim_or_outline_serves(renderer):
+    curves = CASES["plain_rose"]()
+    disc_px, _ = renderer.geometry(STYLE)
+    tiles = scatter(curves, 12, disc_px, seed=3)
+    n = len(tiles.a)
+    renderer.frame(curves, tiles, style=STYLE)
+    assert renderer.stats.sprites == n and renderer.stats.triangles == 0 and sum(renderer._motif.rim_counts) == 0
+    # an outline at least 1.2 px wide covers the fill's edge: triangles under it, no sprites
+    renderer.frame(curves, tiles, style=STYLE.with_(outlines=True, line_width=400.0))
+    assert renderer.stats.sprites == 0 and renderer.stats.triangles > 0
+    # a projection model other than the disc: triangles (its map has no inverse in the shader)
+    renderer.frame(curves, tiles, style=STYLE, model="klein")
+    assert renderer.stats.sprites == 0 and renderer.stats.drawn > 0
+
+
+def test_sprites_meet_across_window_seams():
+    """A still drawn in windows is the whole image, also where small copies straddle a seam
+    (points are clipped by their centre: the renderer widens the viewport for them)."""
+    from tiler.group.tiles import tiles as make_tiles
+
+    curves = [moved(c * 0.45, 0.05) for c in CASES["plain_rose"]()]
+    t = make_tiles(7, 3, min_size=1.0 / 200)
+    whole = render_large(curves, t, (SIZE, SIZE), style=STYLE, window=SIZE)
+    parts = render_large(curves, t, (SIZE, SIZE), style=STYLE, window=40)
+    diff = np.abs(whole.astype(int) - parts.astype(int)).max(axis=-1)
+    assert diff.max() <= 2, np.argwhere(diff > 2)[:5]

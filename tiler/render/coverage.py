@@ -1,0 +1,146 @@
+"""The motif's coverage texture: anti-aliased fills for copies too small for a rim.
+
+A copy a few pixels across gets no anti-aliasing rim (a 1 px rim would add half a pixel all
+round); filled with triangles alone its edge is jagged. Such copies (:data:`tiler.render.lod.SPRITE_PX`)
+are drawn as *sprites* instead (``shaders/sprite.glsl``): one square per copy whose pixels look
+up, through the inverse of the copy's map, how much of them the motif covers. That lookup is
+this texture: the motif's even–odd interior (the fill's own triangles, at a level fine enough for
+segments of a tenth of the motif's radius) rendered once per motif into a :data:`SIZE` ² R8 texture
+of the square ``|Re z|, |Im z| <= BOX·ρ``, with box-averaged mipmaps. A pixel samples the level
+whose texels are about half its footprint, so its value is the covered fraction of the pixel,
+near enough (the test measures it against 8×8 supersampling), and the sum over a copy is its area.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from tiler.render.layers import Layer
+from tiler.render.lod import SPRITE_PX
+
+__all__ = ["Coverage", "draw", "SIZE", "BOX", "BIAS", "LEVELS"]
+
+#: Texels a side.
+SIZE = 128
+#: The texture spans the motif's bounding radius times this (a margin of empty texels, so that
+#: the coarse mipmap levels that sub-pixel copies sample stay empty outside the motif).
+BOX = 2.0
+#: Mipmap level bias: texels of about half the pixel's footprint (a tent of ±½ px over boxes of
+#: ½ px, close to the pixel's own box; 0 would blur the edge over about three pixels).
+BIAS = -1.0
+#: Mipmap levels kept: the coarsest, 4×4, still has an empty ring of texels round the motif. Pixels
+#: that would want coarser ones (the far side of a copy next to the rim, whose preimage is huge)
+#: sample empty texels instead of the motif's average.
+LEVELS = int(np.log2(SIZE)) - 2
+#: Pixels the viewport reaches beyond the framebuffer while sprites are drawn: more than a
+#: sprite's half side (the largest copy's radius plus a pixel).
+MARGIN = int(np.ceil(SPRITE_PX + 1.0)) + 1
+#: Segments of the level rendered, in units of the motif's bounding radius: 1/10 (a quarter of a
+#: pixel on the largest sprite).
+SEGMENT = 0.1
+
+
+class Coverage:
+    """The coverage texture of one layer's motif, redrawn when its curves change."""
+
+    def __init__(self, ctx: Any, fill_prog: Any) -> None:
+        import moderngl
+
+        self.ctx = ctx
+        self.fill_prog = fill_prog  # the plain disc's fill program: draws the motif's triangles
+        self.texture = ctx.texture((SIZE, SIZE), 1, dtype="f1")
+        self.texture.repeat_x = self.texture.repeat_y = False
+        self._filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+        self.fbo = ctx.framebuffer(color_attachments=[self.texture])
+        self._identity = ctx.buffer(np.array([1, 0, 0, 0, 0, 0], dtype=np.float32))
+        self._vaos: dict[int, Any] = {}
+        self.key: Any = None
+        self.box = 1.0  # the texture's half side in the motif's coordinates
+
+    def update(self, layer: Layer) -> bool:
+        """Redraw the texture from ``layer``'s current curves unless done for them already; True
+        if redrawn. Leaves the coverage framebuffer bound: the caller binds its own again."""
+        if layer.key == self.key:
+            return False
+        counts = np.asarray(layer.vertex_counts, dtype=np.float64)
+        needed = layer.perimeter / max(layer.rho, 1e-300) / SEGMENT
+        # the coarsest level with at least that many vertices (else the finest)
+        k = max(int(np.searchsorted(-counts, -needed, side="right")) - 1, 0)
+        count = layer._fill_level(k)
+        vao = self._vaos.get(k)
+        if vao is None:
+            lv = layer.levels[k]
+            vao = self._vaos[k] = self.ctx.vertex_array(
+                self.fill_prog, [(lv["fill_vbo"], "2f", "in_pos"), (self._identity, "4f 2f/i", "in_ab", "in_flags")],
+                index_buffer=lv["fill_ibo"])
+        self.box = BOX * max(layer.rho, 1e-12)
+        half = 0.5 * SIZE
+        white = np.ones((16, 4), dtype=np.float32)
+        prog = self.fill_prog
+        for name, value in (("u_view", (1.0, 0.0, 0.0, 0.0)), ("u_center", (half, half)), ("u_radius", half / self.box),
+                            ("u_viewport", (float(SIZE), float(SIZE))), ("u_flip", 1.0), ("u_palette_size", 1)):
+            prog[name].value = value
+        prog["u_palette"].write(white.tobytes())
+        ctx = self.ctx
+        self.fbo.use()
+        ctx.viewport = (0, 0, SIZE, SIZE)
+        self.fbo.clear(0.0, 0.0, 0.0, 0.0)
+        ctx.disable(ctx.BLEND)  # (the caller enables what it needs again)
+        if count:
+            vao.render(vertices=count)
+        self.texture.build_mipmaps(max_level=LEVELS)
+        self.texture.filter = self._filter
+        self.key = layer.key
+        return True
+
+    def release(self) -> None:
+        """Free the texture, its framebuffer and vertex arrays."""
+        for vao in self._vaos.values():
+            vao.release()
+        self._vaos = {}
+        for obj in (self.fbo, self.texture, self._identity):
+            obj.release()
+
+
+def draw(layer: Layer, coverage: Coverage, prog: Any, fb: Any, viewport: tuple[int, int, int, int],
+         unit: int, uniforms: dict, margin: bool = False) -> int:
+    """Draw ``layer``'s sprites into ``fb`` with ``prog`` (``shaders/sprite.glsl``), redrawing the
+    coverage texture first if the curves changed; returns the sprites drawn.
+
+    ``uniforms``: the frame's common ones (view, centre, radius, viewport, flip, palette).
+    ``margin``: widen the viewport by :data:`MARGIN` while drawing, for a framebuffer that is a
+    window of a larger image (points are clipped by their centre: a copy centred just outside the
+    window still draws its part inside). A whole image needs none: every copy is centred in the disc.
+    """
+    if not any(n for n, _ in layer.sprite_counts):
+        return 0
+    import moderngl
+
+    ctx = coverage.ctx
+    if coverage.update(layer):
+        fb.use()
+        ctx.viewport = viewport
+    pad = 0
+    if margin:
+        x, y, w, h = viewport
+        most = ctx.info.get("GL_MAX_VIEWPORT_DIMS") or (1 << 14, 1 << 14)
+        pad = max(min(MARGIN, (int(min(most)) - max(w, h)) // 2), 0)  # within the GL's largest viewport
+        ctx.viewport = (x - pad, y - pad, w + 2 * pad, h + 2 * pad)
+    ctx.enable(ctx.BLEND | moderngl.PROGRAM_POINT_SIZE)  # sprites blend their coverage over what is drawn
+    coverage.texture.use(location=unit)
+    values = dict(uniforms, u_rho=float(layer.rho), u_box=float(coverage.box), u_bias=BIAS, u_coverage=unit,
+                  u_margin=float(pad))
+    for name, value in values.items():
+        if name not in prog:
+            continue
+        if name == "u_palette":
+            prog[name].write(np.asarray(value, dtype=np.float32).tobytes())
+        else:
+            prog[name].value = value
+    drawn = layer.draw_sprites()
+    ctx.disable(moderngl.PROGRAM_POINT_SIZE)
+    if pad:
+        ctx.viewport = viewport
+    return drawn
