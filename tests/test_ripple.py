@@ -161,6 +161,7 @@ def test_zero_phase_draws_the_plain_picture_in_every_style(ctx, style):
     loop = MotifLoop(frames)
     lag = np.zeros(len(tiles), np.int64)
     with Renderer(SIZE, ctx=ctx, style=Style(**style)) as r:
+        r._motif.sprite_prog = None  # a loop draws copies under 2.5 px as triangles: so does the plain path here
         for step in range(3):
             assert np.array_equal(r.frame(loop.at(step, lag), tiles), r.frame(frames[step], tiles))
 
@@ -183,6 +184,7 @@ def test_zero_phase_draws_the_plain_picture(ctx):
     zero = np.zeros(len(tiles), np.int64)
     loop = MotifLoop(frames)
     with Renderer(SIZE, ctx=ctx) as r:
+        r._motif.sprite_prog = None  # a loop draws copies under 2.5 px as triangles: so does the plain path here
         for step in range(k):
             assert np.array_equal(r.frame(loop.at(step, zero), tiles), r.frame(frames[step], tiles))
         # the same lag everywhere is zero phase too, shifted by that lag
@@ -345,6 +347,7 @@ def test_frames_with_different_numbers_of_curves(ctx):
     lag = np.arange(len(tiles)) % 3
     loop = MotifLoop(frames)
     with Renderer(SIZE, ctx=ctx, style=style) as r:
+        r._motif.sprite_prog = None  # (a loop's small copies are triangles, as above)
         for step in range(3):
             assert np.array_equal(r.frame(loop.at(step, 0 * lag), tiles), r.frame(frames[step], tiles))
         mixed = r.frame(loop.at(1, lag), tiles)

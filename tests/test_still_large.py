@@ -140,7 +140,8 @@ def test_transparent_disc_leaves_only_the_ink_opaque(tmp_path):
     # where the opaque still shows the bare disc colour, the transparent one has nothing at all
     bare = np.abs(rgb[..., :3].astype(float) - disc_rgb).max(axis=2) < 1
     assert bare.mean() > 0.05
-    assert (alpha[bare] == 0).all()
+    # (an anti-aliased edge covering under 1% of a pixel looks bare in the opaque still)
+    assert (alpha[bare] <= 2).all() and (alpha[bare] == 0).mean() > 0.99
     # and the ink (filled motifs, away from their anti-aliased edges) is opaque, in its own colour
     yy, xx = np.mgrid[:160, :200]
     inside = np.hypot(xx + 0.5 - 100, yy + 0.5 - 80) < 80 - Style().margin_px - 3
