@@ -195,6 +195,7 @@ class LoopLayer(Layer):
             rims.append(len(rim))
         self._buckets = buckets
         self.counts = counts
+        self.drawn = [n for n, _ in counts]  # (a loop draws no sprites: every copy as triangles)
         self.rim_counts = rims
         self.plan = pl
         self.instance_key = key

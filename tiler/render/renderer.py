@@ -435,8 +435,7 @@ class Renderer:
                 if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, tiles_key):
                     self._instance_uploads += 1
             layers.append(layer)
-        # per layer and level: the copies drawn, as triangles or as sprites
-        counts = [layer.drawn if len(layer.drawn) == len(layer.counts) else [n for n, _ in layer.counts] for layer in layers]
+        counts = [layer.drawn for layer in layers]  # per layer and level: copies drawn, as triangles or sprites
         stats.drawn = int(sum(n for c in counts for n in c))
         stats.levels = [sum(c[k] for c in counts if k < len(c)) for k in range(max(len(c) for c in counts))]
 
@@ -449,7 +448,7 @@ class Renderer:
                 stats.triangles += layer.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
             # copies under 2.5 px: sprites anti-aliased by the motif's coverage (no rim)
-            if self._motif in layers and model.is_disc:  # (the plain motif layer only: not a loop, not face groups)
+            if self._motif in layers:  # (its plan has sprites on the disc only; not drawn: stale ones)
                 stats.sprites = sprites.draw(self._motif, self._coverage, self._progs["sprite"], fb, (0, 0, w, h),
                                              _COVERAGE_UNIT, dict(common, u_palette=0, u_palette_size=palette_size),
                                              margin=self.window is not None)
