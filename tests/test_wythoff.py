@@ -378,3 +378,13 @@ def test_cli_tilings_lists_every_form():
     assert len(lines) == 16
     assert any(line.startswith("sr{5,4}") and "3.3.4.3.5" in line for line in lines)
     assert any(line.startswith("t{4,5}") and "5.8.8" in line for line in lines)
+
+
+def test_with_pq_keeps_the_form_and_its_frame():
+    from tiler.group.wythoff import parse_tiling, with_pq
+
+    assert with_pq("t{7,3}", 7, 3, 8, 3) == "t{8,3}"
+    assert with_pq("dual rr{7,3}", 7, 3, 7, 4) == "dual rr{7,4}"
+    # 2t{7,3} is t{3,7}, read in the (2, q, p) frame: a new p of the scene is its q there
+    assert with_pq("2t{7,3}", 7, 3, 8, 3) == "t{3,8}"
+    assert parse_tiling(with_pq("2t{7,3}", 7, 3, 8, 3)) == parse_tiling("2t{8,3}")

@@ -90,14 +90,11 @@ class LiveView:
         hyperbolic) raises ValueError and changes nothing."""
         from tiler.group.view import View
 
-        tiling = options.get("tiling", self.scene.tiling)
-        if tiling and ("p" in options or "q" in options):
-            from tiler.group.wythoff import parse_tiling
+        if self.scene.tiling and ("p" in options or "q" in options) and "tiling" not in options:
+            from tiler.group.wythoff import with_pq
 
-            form, p, q, dual = parse_tiling(tiling)
-            if (p, q) == (self.scene.p, self.scene.q) or (q, p) == (self.scene.p, self.scene.q):
-                p, q = options.get("p", self.scene.p), options.get("q", self.scene.q)
-                options["tiling"] = ("dual " if dual else "") + f"{form}{{{p},{q}}}"
+            s = self.scene
+            options["tiling"] = with_pq(s.tiling, s.p, s.q, options.get("p", s.p), options.get("q", s.q))
         scene = self.scene.with_overrides(**options)
         anim = Animation(scene, self.size)
         if (anim.p, anim.q) != (self.anim.p, self.anim.q):

@@ -430,12 +430,10 @@ class _App:
 
         With a uniform tiling shown, p and q change its {p,q} and keep its form."""
         if ("p" in options or "q" in options) and self.scene.tiling and "tiling" not in options:
-            from tiler.group.wythoff import _canonical, parse_tiling
+            from tiler.group.wythoff import with_pq
 
-            form, pp, qq, dual = parse_tiling(self.scene.tiling)
-            p, q = options.get("p", self.scene.p), options.get("q", self.scene.q)
-            swapped = (pp, qq) != (self.scene.p, self.scene.q)  # t{q,p} or {q,p}: the (2, q, p) frame
-            options["tiling"] = _canonical(form, q, p, dual) if swapped else _canonical(form, p, q, dual)
+            s = self.scene
+            options["tiling"] = with_pq(s.tiling, s.p, s.q, options.get("p", s.p), options.get("q", s.q))
             if self.scene.motif_on != "all":
                 options["motif_on"] = ""
             options["faces"] = {}

@@ -178,6 +178,18 @@ def _canonical(form: str, p: int, q: int, dual: bool, m: int = 2) -> str:
     return ("dual " if dual else "") + f"{form}{{{p},{q}}}"
 
 
+def with_pq(name: str, p: int, q: int, new_p: int, new_q: int) -> str:
+    """The tiling ``name``, shown with the scene's {p,q}, in the same Wythoff form on {new_p,new_q}.
+
+    A name read in the (2, q, p) frame (``2t{7,3}`` = ``t{3,7}``, ``{3,7}``: its parsed {p,q} is
+    not the scene's) keeps that frame: ``t{3,7}`` with p = 8 is ``t{3,8}``.
+    """
+    form, pp, qq, dual = parse_tiling(name)
+    if (pp, qq) != (p, q):
+        new_p, new_q = new_q, new_p
+    return _canonical(form, new_p, new_q, dual)
+
+
 def tiling_names(p: int = 7, q: int = 3) -> list[tuple[str, str]]:
     """Every tiling this module makes for one {p,q}: ``(name, one-line description)``."""
     out = []
