@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from tiler.cli.options import (
+    add_coloring_options,
     add_model_options,
     add_motif_options,
     add_ripple_options,
@@ -17,7 +18,6 @@ from tiler.cli.options import (
     scene_from_args,
     scene_inputs,
 )
-from tiler.cli.options import add_coloring_options
 
 EXAMPLES = """\
 examples:

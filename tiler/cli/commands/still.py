@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_ripple_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
+from tiler.cli.options import DEFAULTS, add_coloring_options, add_model_options, add_motif_options, add_ripple_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
 from tiler.render.tiled import TRANSPARENCY
-from tiler.cli.options import add_coloring_options
 
 EXAMPLES = """\
 examples:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from tiler.cli.options import (
+    add_coloring_options,
     add_model_options,
     add_motif_options,
     add_ripple_options,
@@ -15,7 +16,6 @@ from tiler.cli.options import (
     add_timeline_options,
     scene_from_args,
 )
-from tiler.cli.options import add_coloring_options
 
 EXAMPLES = """\
 examples:
