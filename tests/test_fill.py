@@ -318,3 +318,62 @@ def test_contact_sweep_finds_crossings_and_touches_only():
     assert contact(CASES["overlapping_network"]()) and contact([spiral_star_inbetween()])
     assert contact([circle(0.5), circle(0.3, centre=0.2)])  # touch at a shared vertex
     assert contact([np.array([0.0, 0.5, 0.25 + 0.0j])])  # folds back along itself
+
+
+# ----------------------------------------------------------------------------- triangle shape
+def _triangle_set(points: np.ndarray, indices: np.ndarray) -> set:
+    """Triangles as sets of vertex positions (independent of vertex numbering and order), on
+    Clipper's grid (a curve that the contact sweep cannot clear is resolved, so rounded, first)."""
+    grid = np.rint(points * fill.SCALE).astype(np.int64)
+    return {frozenset(map(tuple, grid[t].tolist())) for t in np.asarray(indices).reshape(-1, 3)}
+
+
+def _min_angle(points: np.ndarray, indices: np.ndarray) -> float:
+    p = points[np.asarray(indices).reshape(-1, 3)]
+    angles = []
+    for k in range(3):
+        u, v = p[:, (k + 1) % 3] - p[:, k], p[:, (k + 2) % 3] - p[:, k]
+        cos = (u * v).sum(1) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
+        angles.append(np.arccos(np.clip(cos, -1.0, 1.0)))
+    return float(np.min(angles))
+
+
+def _users_polygons() -> list[list[np.ndarray]]:
+    """Random star-shaped curves (general position: no four vertices on a circle), one with a hole,
+    and one moved by a Möbius map next to the rim."""
+    rng = np.random.default_rng(7)
+    out = []
+    for n in (40, 200, 700):
+        th = np.sort(rng.uniform(0, 2 * np.pi, n))
+        out.append([0.5 * (0.6 + 0.4 * rng.random(n)) * np.exp(1j * th)])
+    th = 2 * np.pi * np.arange(300) / 300
+    outer = 0.6 * (1 + 0.2 * np.cos(5 * th)) * np.exp(1j * (th + rng.uniform(0, 1e-3, 300)))
+    out.append([outer, 0.1 * (1 + 0.1 * rng.random(60)) * np.exp(-2j * np.pi * np.arange(60) / 60)])
+    g = core.disc.translation_matrix(4.0)  # a translation by 4: the copy lies within ~0.04 of the rim
+    out.append([core.disc.mobius(g, out[1][0])])
+    return out
+
+
+@pytest.mark.parametrize("k", range(5))
+def test_ear_clipping_becomes_the_constrained_delaunay_triangulation(k):
+    # fat triangles fill faster on llvmpipe; the triangulation must stay one of the same polygon
+    import mapbox_earcut
+
+    curves = _users_polygons()[k]
+    points, indices = fill.triangulate(curves)
+    z = np.concatenate(curves)
+    xy = np.column_stack([z.real, z.imag])
+    # a second method: Shewchuk's Triangle on the same edges, kept by parity (those of Clipper's
+    # rings where the contact sweep could not clear the curves, as triangulate does)
+    starts = np.cumsum([0] + [len(c) for c in curves])
+    if fill._any_contact(xy, starts[:-1], starts[1:]):
+        rings = fill.resolve(curves)
+        ref_points, ref_tri = fill._cdt(*fill._segments(np.concatenate(rings), [len(r) for r in rings])[:2], strict=True)
+        ref_points = ref_points / fill.SCALE
+    else:
+        ref_points, ref_tri = fill._cdt(*fill._segments(xy, [len(c) for c in curves])[:2], strict=True)
+    assert _triangle_set(points, indices) == _triangle_set(ref_points, ref_tri)
+    # never worse than ear clipping alone (Delaunay maximises the smallest angle)
+    ends = np.cumsum([len(c) for c in curves]).astype(np.uint32)
+    ears = mapbox_earcut.triangulate_float64(xy, ends)
+    assert _min_angle(points, indices) >= _min_angle(xy, ears) - 1e-12

@@ -195,6 +195,111 @@ def _cdt(points: NDArray[np.float64], segments: NDArray[np.int32], strict: bool)
     return out["vertices"], tri[inside]
 
 
+@njit(cache=True)
+def _orient(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+@njit(cache=True)
+def _delaunay_flips(xy: NDArray[np.float64], tri: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Lawson's edge flips: turn a triangulation of a polygon (with holes) into its constrained
+    Delaunay triangulation, same vertices, same boundary edges, same covered region.
+
+    Ear clipping leaves long slivers fanned across the motif; llvmpipe rasterizes a triangle at a
+    cost that grows with its perimeter in tiles and blocks, not with its area, so the fatter
+    triangles of the same polygon fill faster. An interior edge (shared by two triangles) is
+    flipped while the far vertex of one lies strictly inside the other's circumcircle and the
+    quadrilateral is strictly convex; boundary edges (one triangle) are never touched. Each
+    flip increases the sorted angle vector, so this terminates; a cap guards against rounding.
+    """
+    t_count = tri.shape[0]
+    out = tri.copy()
+    for t in range(t_count):  # counterclockwise, so that neighbours walk each shared edge oppositely
+        a, b, c = out[t, 0], out[t, 1], out[t, 2]
+        if _orient(xy[a, 0], xy[a, 1], xy[b, 0], xy[b, 1], xy[c, 0], xy[c, 1]) < 0.0:
+            out[t, 1], out[t, 2] = c, b
+    # nbr[t, i]: the triangle across the edge out[t, i] -> out[t, (i + 1) % 3] (-1: the boundary),
+    # found through each vertex's outgoing edges (compressed rows: no hashing)
+    n_v = xy.shape[0]
+    start = np.zeros(n_v + 1, np.int64)
+    for t in range(t_count):
+        for i in range(3):
+            start[out[t, i] + 1] += 1
+    for v in range(n_v):
+        start[v + 1] += start[v]
+    fill_at = start[:-1].copy()
+    head = np.empty(3 * t_count, np.int64)  # the edge's end vertex
+    edge = np.empty(3 * t_count, np.int64)  # t * 3 + i
+    for t in range(t_count):
+        for i in range(3):
+            u = out[t, i]
+            head[fill_at[u]] = out[t, (i + 1) % 3]
+            edge[fill_at[u]] = t * 3 + i
+            fill_at[u] += 1
+    nbr = np.full((t_count, 3), -1, np.int64)
+    for t in range(t_count):
+        for i in range(3):
+            u, v = out[t, i], out[t, (i + 1) % 3]
+            for k in range(start[v], start[v + 1]):  # the neighbour walks the edge as v -> u
+                if head[k] == u:
+                    nbr[t, i] = edge[k] // 3
+                    break
+    stack = np.empty(3 * t_count + 16, np.int64)
+    top = 0
+    for t in range(t_count):
+        for i in range(3):
+            if nbr[t, i] > t:
+                stack[top] = t * 3 + i
+                top += 1
+    budget = 20 * t_count + 100
+    while top > 0 and budget > 0:
+        top -= 1
+        t1, i1 = stack[top] // 3, stack[top] % 3
+        t2 = nbr[t1, i1]
+        if t2 < 0:
+            continue
+        a, b, c = out[t1, i1], out[t1, (i1 + 1) % 3], out[t1, (i1 + 2) % 3]
+        i2 = 0
+        while out[t2, i2] != b:
+            i2 += 1
+        d = out[t2, (i2 + 2) % 3]
+        # in-circle test of d against the counterclockwise (a, b, c), relative to d
+        adx, ady = xy[a, 0] - xy[d, 0], xy[a, 1] - xy[d, 1]
+        bdx, bdy = xy[b, 0] - xy[d, 0], xy[b, 1] - xy[d, 1]
+        cdx, cdy = xy[c, 0] - xy[d, 0], xy[c, 1] - xy[d, 1]
+        ad2, bd2, cd2 = adx * adx + ady * ady, bdx * bdx + bdy * bdy, cdx * cdx + cdy * cdy
+        det = (adx * (bdy * cd2 - bd2 * cdy) - ady * (bdx * cd2 - bd2 * cdx) + ad2 * (bdx * cdy - bdy * cdx))
+        scale = (abs(adx * (bdy * cd2)) + abs(adx * (bd2 * cdy)) + abs(ady * (bdx * cd2)) + abs(ady * (bd2 * cdx))
+                 + abs(ad2 * (bdx * cdy)) + abs(ad2 * (bdy * cdx)))
+        if not det > 1e-12 * scale:
+            continue
+        ax, ay, bx, by = xy[a, 0], xy[a, 1], xy[b, 0], xy[b, 1]
+        cx, cy, dx, dy = xy[c, 0], xy[c, 1], xy[d, 0], xy[d, 1]
+        if not (_orient(ax, ay, dx, dy, cx, cy) > 0.0 and _orient(dx, dy, bx, by, cx, cy) > 0.0):
+            continue  # not strictly convex: the flip would fold a triangle over
+        n_bc, n_ca = nbr[t1, (i1 + 1) % 3], nbr[t1, (i1 + 2) % 3]
+        n_ad, n_db = nbr[t2, (i2 + 1) % 3], nbr[t2, (i2 + 2) % 3]
+        out[t1, 0], out[t1, 1], out[t1, 2] = c, a, d
+        nbr[t1, 0], nbr[t1, 1], nbr[t1, 2] = n_ca, n_ad, t2
+        out[t2, 0], out[t2, 1], out[t2, 2] = d, b, c
+        nbr[t2, 0], nbr[t2, 1], nbr[t2, 2] = n_db, n_bc, t1
+        if n_ad >= 0:  # its edge d -> a now borders t1
+            for k in range(3):
+                if out[n_ad, k] == d and out[n_ad, (k + 1) % 3] == a:
+                    nbr[n_ad, k] = t1
+        if n_bc >= 0:  # its edge c -> b now borders t2
+            for k in range(3):
+                if out[n_bc, k] == c and out[n_bc, (k + 1) % 3] == b:
+                    nbr[n_bc, k] = t2
+        if top + 4 > stack.shape[0]:
+            break
+        for e in (t1 * 3, t1 * 3 + 1, t2 * 3, t2 * 3 + 1):
+            stack[top] = e
+            top += 1
+        budget -= 1
+    return out
+
+
 def _earcut(tree) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     """Ear clipping of each outer ring of a Clipper PolyTree with its holes (exact: the rings are simple)."""
     import mapbox_earcut
@@ -359,4 +464,8 @@ def triangulate(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float6
                 out = pts / SCALE, tri
     if out is None:
         return np.zeros((0, 2), np.float64), np.zeros(0, np.uint32)
-    return np.asarray(out[0], np.float64), out[1].ravel().astype(np.uint32)
+    points = np.asarray(out[0], np.float64)
+    tri = out[1].reshape(-1, 3).astype(np.int64)
+    if total <= EARCUT_MAX and len(tri):
+        tri = _delaunay_flips(np.ascontiguousarray(points), tri)  # ear clipping's slivers -> fat triangles
+    return points, tri.ravel().astype(np.uint32)
