@@ -30,8 +30,9 @@ in vec4 in_ab;        // per instance: tile map a (xy), b (zw)
 in vec2 in_flags;     // per instance: x = 1 for a reflected copy, y = colour index
 
 flat out vec4 v_seg;  // the segment ending at this point: previous and this point, window pixels
-out float v_half;     // half the drawn width, pixels
-out float v_alpha;    // fade of sub-pixel widths
+// x: half the drawn width, pixels; y: fade of sub-pixel widths. One vec2, not two floats: llvmpipe
+// sets up every varying slot of every triangle, and lines are most of a frame's triangles (~6%)
+out vec2 v_width;
 flat out vec4 v_color;
 
 #include "complex.glsl"
@@ -76,9 +77,9 @@ void main() {
     vec2 p2 = u_center + u_radius * mobius(A, B, z2) * flip;
 #endif
     // sub-pixel lines: drawn 1 px wide with their coverage as alpha, gone below ~1/4 px
-    v_alpha = min(width, 1.0) * smoothstep(0.25, 0.5, width);
-    v_half = 0.5 * max(width, 1.0);
-    float ext = v_half + 1.0;  // half width + the anti-aliasing ramp
+    float half_width = 0.5 * max(width, 1.0);
+    v_width = vec2(half_width, min(width, 1.0) * smoothstep(0.25, 0.5, width));
+    float ext = half_width + 1.0;  // half width + the anti-aliasing ramp
 
     float len0 = length(p1 - p0), len1 = length(p2 - p1);
     vec2 t1 = unit(p2 - p1, vec2(1.0, 0.0));
@@ -102,8 +103,7 @@ void main() {
 #elif defined FRAGMENT_SHADER
 
 flat in vec4 v_seg;
-in float v_half;
-in float v_alpha;
+in vec2 v_width;  // half width, sub-pixel fade
 flat in vec4 v_color;
 #if defined MODELS
 in float v_front;
@@ -116,8 +116,8 @@ void main() {
 #endif
     vec2 p = gl_FragCoord.xy - v_seg.xy, d = v_seg.zw - v_seg.xy;
     float h = clamp(dot(p, d) / max(dot(d, d), 1e-12), 0.0, 1.0);
-    float coverage = clamp(v_half + 0.5 - length(p - d * h), 0.0, 1.0);
-    f_color = vec4(v_color.rgb, v_color.a * v_alpha * coverage);
+    float coverage = clamp(v_width.x + 0.5 - length(p - d * h), 0.0, 1.0);
+    f_color = vec4(v_color.rgb, v_color.a * v_width.y * coverage);
 }
 
 #endif
