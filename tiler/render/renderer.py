@@ -248,10 +248,15 @@ class Renderer:
             self.size = (w, h)
 
     def _outside_strip(self, radius: float, center: tuple[float, float]) -> int:
-        """Upload (once per size) a triangle strip covering the image outside radius − 2 px."""
+        """Upload (once per size) a triangle strip covering the image outside radius − 2 px.
+
+        Its inner edge is a 32-gon inscribed in that circle (at most 2.4 px further in at 1024²,
+        where the disc shader gives exactly the disc's colour): llvmpipe's cost is in the strip's
+        long slivers, and 32 of them draw the same pixels ~5% of a default frame faster than 256.
+        """
         key = (self.size, radius, center, self.window)
         if key != self._disc_key:
-            n = 256
+            n = 32
             ang = 2 * np.pi * np.arange(n + 1) / n
             d = np.exp(1j * ang)
             inner = (radius - 2.0) * d
