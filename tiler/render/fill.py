@@ -12,7 +12,8 @@ How (details in :func:`triangulate`): curves that cross or touch are resolved in
 non-crossing rings by Clipper (pyclipper, an even–odd union on an integer grid of 2⁻²⁹, far
 below a pixel), which also handles touching and overlapping edges. Small motifs are then
 ear-clipped (mapbox-earcut, exact on simple rings and fastest at that size, but growing like n²
-on finely sampled curves). Large ones become a constrained Delaunay triangulation of the edges
+on finely sampled curves), and ear clipping's slivers are flipped into the constrained Delaunay
+triangulation of the same polygon (Lawson's flips; llvmpipe fills fat triangles faster). Large ones become a constrained Delaunay triangulation of the edges
 (Shewchuk's Triangle, divide and conquer, O(n log n)) whose triangles are kept by parity,
 flooding the triangulation from its hull and toggling across every constrained edge; Triangle
 itself splits edges that cross properly, so there Clipper is needed only for degenerate contacts. The same triangles are drawn for every tile, mirrored
