@@ -13,9 +13,9 @@ non-crossing rings by Clipper (pyclipper, an even–odd union on an integer grid
 below a pixel), which also handles touching and overlapping edges. Small motifs are then
 ear-clipped (mapbox-earcut, exact on simple rings and fastest at that size, but growing like n²
 on finely sampled curves), and ear clipping's slivers are flipped into the constrained Delaunay
-triangulation of the same polygon (Lawson's flips; llvmpipe fills fat triangles faster). Large ones become a constrained Delaunay triangulation of the edges
-(Shewchuk's Triangle, divide and conquer, O(n log n)) whose triangles are kept by parity,
-flooding the triangulation from its hull and toggling across every constrained edge; Triangle
+triangulation of the same polygon (Lawson's flips; llvmpipe fills fat triangles faster). Large
+ones become a constrained Delaunay triangulation of the edges (Shewchuk's Triangle, divide and
+conquer, O(n log n)) whose triangles are kept by parity, flooding the triangulation from its hull and toggling across every constrained edge; Triangle
 itself splits edges that cross properly, so there Clipper is needed only for degenerate contacts. The same triangles are drawn for every tile, mirrored
 copies included (fill triangles are drawn without face culling, so a copy's orientation does
 not matter); a Möbius map keeps which side of each vertex triple is which except for
@@ -293,7 +293,7 @@ def _delaunay_flips(xy: NDArray[np.float64], tri: NDArray[np.int64]) -> NDArray[
                 if out[n_bc, k] == c and out[n_bc, (k + 1) % 3] == b:
                     nbr[n_bc, k] = t2
         if top + 4 > stack.shape[0]:
-            break
+            stack = np.concatenate((stack, np.empty_like(stack)))
         for e in (t1 * 3, t1 * 3 + 1, t2 * 3, t2 * 3 + 1):
             stack[top] = e
             top += 1
