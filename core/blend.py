@@ -358,14 +358,15 @@ def blend(
 
 
 class Blender:
-    """Blends of one source/target pair at many times, reusing invariants and warm-starting.
+    """Blends of one source/target pair at many times, reusing invariants and continuation nodes.
 
     ``Blender(source, target, method).at(t)`` equals ``blend(source, target, t, method)``
-    wherever both converge, whatever came before: a cold blend follows the solution branch from
-    the nearer end (``t = 0`` or ``1``, where ``ε = 0``) through fixed nodes in t (their spacing
-    depends on the pair only) and then from the last node before ``t`` to ``t``; the Blender
-    keeps the nodes it has solved, so each ``at(t)`` costs one short leg, and does the same
-    computation as the cold blend (:class:`core.closure.Path`).
+    wherever both converge, whatever came before: both follow the solution branch from the
+    nearer end (``t = 0`` or ``1``, where ``ε = 0``) by continuation through nodes in t that
+    depend on the pair only, and solve t by one leg from a node; the Blender keeps the nodes it
+    has solved, so each ``at(t)`` costs one short leg, and does the same computation as the cold
+    blend (:class:`core.closure.Path`, docs/solver.md §7). Along one branch the vertices are a
+    continuous function of t; :attr:`folds` lists where the blend switches branches.
 
     Parameters
     ----------
@@ -388,8 +389,10 @@ class Blender:
         """The times at which the blend switches from one solution branch to the other (computed once).
 
         ``()`` when the branches from t = 0 and t = 1 are one branch, so that the vertices are
-        continuous in t. Otherwise each listed t is where the blend jumps: the branch from 0
-        serves ``t <= fold`` and the branch from 1 serves ``t > fold`` (docs/solver.md §7).
+        continuous in t. Otherwise each listed t is where the blend jumps: ``(0.5,)`` where the
+        two ends' branches both reach 1/2 but differ; ``(f,)`` where one ends at the fold f and
+        the other serves the times beyond; more where neither covers a gap between their folds
+        and branches seeded inside it serve it (docs/solver.md §7).
         """
         if self._folds is None:
             self._folds = self._path.folds()

@@ -22,14 +22,15 @@ can be indefinite (only its restriction to ``J Δε = 0`` need be positive), whi
 right) gives the same step from a positive definite matrix, and since ``J[:, k] = G u_k`` that
 only changes C.
 
-Globalization is a homotopy in ``t`` (path following): ``ε = 0`` solves ``t = 0`` and ``t = 1``
-exactly, and the solution is followed from the nearer end to ``t`` (:class:`Path`) through
-waypoints at fixed nodes ``end ± j Δ`` — Δ from the pair alone, so that the computation for a
-given ``t`` never depends on what was solved before — with adaptive sub-steps, a secant
-predictor and a Newton corrector that must contract (each correction above a micro-radian at
-most ``_CONTRACT`` of the previous, ``_JUMP`` radians in all), so that it does not wander to
-another KKT point. Where the branch from the nearer end folds back before ``t`` (very large
-polygons), the one from the farther end is tried. Measured on core.examples' star → heart pair:
+Globalization is a homotopy in ``t``: ``ε = 0`` solves ``t = 0`` and ``t = 1`` exactly, and
+each end starts a solution branch followed by predictor–corrector continuation (:class:`Path`,
+:class:`_Branch`): the tangent of the branch from the differentiated KKT system
+(:func:`_tangent`, in closed form at the ends, :func:`_end_tangent`), steps limited by the
+predicted change of the total turning ``Σ_k |Δε_k|``, and a Newton corrector that must stay on
+the branch (contract, and move at most a fraction of the predicted change, :func:`_leg`). A
+branch ends at a fold, where it can no longer advance by :attr:`Path.H_MIN` to a strict local
+minimum. The nodes depend on the pair only, never on the t asked for, so a cold solve and a warm
+one do the same computation. Measured on core.examples' star → heart pair:
 SQP straight from ε = 0 at t = 0.5 (Alg. 1, n = 353) ends in a KKT point with objective 1.8e4,
 the followed branch at 8.06 (the branches from t = 0 and t = 1 agree there to 1e−16); SLSQP
 from ε = 0 at n = 40, t = 0.8 stops at 49.1 where the branch gives 0.374. The numerical work
@@ -38,6 +39,7 @@ runs in numba-compiled kernels, a few calls per blend.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -61,6 +63,21 @@ _CHECK_SADDLE = True
 
 #: ... where ``max_k |P_k|²`` is below this (larger curves: the sign is not reliable)
 _SADDLE_CMAX = 1e4
+
+
+@njit(cache=True)
+def _half_cosh_sinh(d):
+    """``cosh(d/2), sinh(d/2)`` from one ``expm1`` per length (numba's array cosh and sinh cost
+    twice that, 1.5 ms at n = 10,000); both to an ulp or two, small lengths included."""
+    n = d.size
+    ch = np.empty(n)
+    sh = np.empty(n)
+    for k in range(n):
+        m = math.expm1(0.5 * d[k])
+        q = m / (1.0 + m)  # 1 − e^{−d/2}
+        sh[k] = 0.5 * (m + q)
+        ch[k] = 1.0 + 0.5 * m * q
+    return ch, sh
 
 
 @njit(cache=True)
@@ -366,38 +383,36 @@ def _residuals(F, J, w, eps, lam, sigma):
 
 
 @njit(cache=True)
-def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
-    """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
+def _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, de, dl):
+    """Solve the KKT system ``[[H, Jᵀ], [J, 0]] (Δε, Δλ) = −(G, F)`` with the exact Lagrangian Hessian H.
 
-    Writes ``eps_out, lam_out`` from ``(eps, lam)``; returns ``(ok, max |Δε|, curv)``.
-    ``curv = det(H_ρ) · det(J H_ρ⁻¹ Jᵀ)`` (up to the positive ``Π w_j``) has the sign of
-    ``−det`` of the KKT matrix, which is congruent for every ρ to the one with the plain
-    Hessian: it is positive when the Hessian restricted to ``J Δε = 0`` has an even number of
-    negative eigenvalues (none, at a strict local minimum) and negative at a saddle with one, as
-    on the far side of a fold (docs/solver.md §7). At ``λ = 0`` (the first step from an end) ``T = 0`` and this is,
-    in exact arithmetic, the least-norm Gauss–Newton step (docs/solver.md §4).
+    ``G`` (n) and ``F`` (3) are any right-hand side: the Lagrangian gradient and the closure
+    residual for a Newton step, their derivatives in τ for the tangent of a branch
+    (:func:`_tangent`). Writes ``de, dl``; returns ``(ok, curv)`` with
+    ``curv = det(H_ρ) · det(J H_ρ⁻¹ Jᵀ)`` (up to the positive ``Π w_j``), which has the sign of
+    ``−det`` of the KKT matrix, congruent for every ρ to the one with the plain Hessian: it is
+    positive when the Hessian restricted to ``J Δε = 0`` has an even number of negative
+    eigenvalues (none, at a strict local minimum) and negative at a saddle with one, as on the
+    far side of a fold (docs/solver.md §7).
     """
-    n = eps.size
+    n = w.size
     C = _curvature_matrix(s1, s2, lam)
     # Augmented Lagrangian: H + ρ JᵀJ in place of H, −ρ JᵀF added to the right-hand side, gives
-    # the same step (J Δε = −F) but a positive definite, well-conditioned matrix where H itself
-    # is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
+    # the same solution (J Δε = −F) but a positive definite, well-conditioned matrix where H
+    # itself is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
     rho = 2.0 * np.max(np.abs(C)) + _RHO0
     C = C + rho * _closure_gram(s1, s2)
     for k in range(n):
         jf = J[0, k] * F[0] + J[1, k] * F[1] + J[2, k] * F[2]
-        # the Lagrangian gradient, not W ε: the step is then solved for directly, without the
-        # cancellation of two O(ε) terms that limits the λ⁺ form's accuracy on large polygons
-        g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
-        R[k, 0] = g + rho * jf
+        R[k, 0] = G[k] + rho * jf
         R[k, 1] = J[0, k]
         R[k, 2] = J[1, k]
         R[k, 3] = J[2, k]
     ok, det_h = _hessian_solve_into(U, w, C, R, eta)
     Z = R
     if not ok:
-        return False, np.inf, 0.0
-    # H Δε + Jᵀ Δλ = −g − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (g + ρ JᵀF)
+        return False, 0.0
+    # H Δε + Jᵀ Δλ = −G − ρ JᵀF,  J Δε = −F  ⇒  (J H⁻¹ Jᵀ) Δλ = F − J H⁻¹ (G + ρ JᵀF)
     K = np.zeros((3, 3))
     rhs = np.empty((3, 1))
     rhs[0, 0] = F[0]
@@ -415,25 +430,53 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, eps_out, lam_out):
              + K[0, 2] * (K[1, 0] * K[2, 1] - K[1, 1] * K[2, 0]))
     lp, ok = _solve_small(K, rhs)
     if not ok:
-        return False, np.inf, 0.0
-    step = 0.0
+        return False, 0.0
     for k in range(n):
-        de = -Z[k, 0] - Z[k, 1] * lp[0, 0] - Z[k, 2] * lp[1, 0] - Z[k, 3] * lp[2, 0]
-        eps_out[k] = eps[k] + de
-        if abs(de) > step:
-            step = abs(de)
-    lam_out[0] = lam[0] + lp[0, 0]
-    lam_out[1] = lam[1] + lp[1, 0]
-    lam_out[2] = lam[2] + lp[2, 0]
-    return np.isfinite(step), step, det_h * det_k
+        de[k] = -Z[k, 0] - Z[k, 1] * lp[0, 0] - Z[k, 2] * lp[1, 0] - Z[k, 3] * lp[2, 0]
+    dl[0] = lp[0, 0]
+    dl[1] = lp[1, 0]
+    dl[2] = lp[2, 0]
+    return True, det_h * det_k
 
 
 @njit(cache=True)
-def _newton(d, delta, w, eps, lam, maxit, loose, check=True):
+def _step(U, w, J, F, s1, s2, eps, lam, R, eta, G, eps_out, lam_out):
+    """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
+
+    Writes ``eps_out, lam_out`` from ``(eps, lam)`` (``G``, size n, is work); returns
+    ``(ok, max |Δε|, Σ |Δε|, curv)`` with ``curv`` as in :func:`_kkt_solve`. At ``λ = 0`` (the first step
+    from an end) ``T = 0`` and this is, in exact arithmetic, the least-norm Gauss–Newton step
+    (docs/solver.md §4).
+    """
+    n = eps.size
+    for k in range(n):
+        # the Lagrangian gradient, not W ε: the step is then solved for directly, without the
+        # cancellation of two O(ε) terms that limits the λ⁺ form's accuracy on large polygons
+        G[k] = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
+    dl = np.empty(3)
+    ok, curv = _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, eps_out, dl)
+    if not ok:
+        return False, np.inf, np.inf, 0.0
+    step = 0.0
+    total = 0.0
+    for k in range(n):
+        de = eps_out[k]
+        eps_out[k] = eps[k] + de
+        total += abs(de)
+        if abs(de) > step:
+            step = abs(de)
+    for i in range(3):
+        lam_out[i] = lam[i] + dl[i]
+    return np.isfinite(total), step, total, curv
+
+
+@njit(cache=True)
+def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf):
     """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
     A corrector for path following: it must contract (each correction above a micro-radian at
-    most ``_CONTRACT`` of the previous) and move at most ``_JUMP`` radians in all, so that it
+    most ``_CONTRACT`` of the previous) and move at most ``_JUMP`` radians in any ``ε_k`` and
+    ``jump`` in ``Σ_k |Δε_k|`` in all (the total turning it changes), so that it
     converges to the solution the start point lies near rather than wander to another one.
     Returns ``(status, iterations, residual)``. With ``loose`` the tolerance is relaxed
     (intermediate continuation points need not be exact).
@@ -444,10 +487,10 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True):
     F = np.empty(3)
     R = np.empty((n, 4))
     eta = np.empty((n, 3))
+    G = np.empty(n)
     e_new = np.empty(n)
     l_new = np.empty(3)
-    ch = np.cosh(0.5 * d)
-    sh = np.sinh(0.5 * d)
+    ch, sh = _half_cosh_sinh(d)
     theta = np.empty(n)
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
@@ -456,6 +499,7 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True):
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
     step = np.inf
     moved = 0.0
+    moved1 = 0.0
     curv = 1.0  # no step taken yet: judged a minimum (ε = 0 at an end, or a known solution)
     it = 0
     while True:
@@ -472,16 +516,17 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True):
         at_floor = rf <= tol_f and step <= 1e-9
         if it >= maxit:
             return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it, rf
-        ok, new_step, c = _step(U, w, J, F, s1, s2, eps, lam, R, eta, e_new, l_new)
+        ok, new_step, new_total, c = _step(U, w, J, F, s1, s2, eps, lam, R, eta, G, e_new, l_new)
         # the sign is trusted where the walk is well conditioned; on curves of large hyperbolic
         # size (max |P_k|² ≳ 1e4, radius ≳ 4) rounding decides it and it would end good branches
         curv = c if (check and cmax < _SADDLE_CMAX) else 1.0
         it += 1
         moved += new_step
+        moved1 += new_total
         # contraction is only asked of macroscopic corrections: steps of a micro-radian cannot
         # reach another KKT point, and on large polygons (|P_k|² ~ 1e5) the first two are often
         # of one size, one fixing closure, the next stationarity
-        if not ok or moved > _JUMP or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-6):
+        if not ok or moved > _JUMP or moved1 > jump or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-6):
             return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it - 1, rf
         step = new_step
         eps[:] = e_new
@@ -494,9 +539,6 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True):
 
 #: the largest closure residual ever accepted as rounding, however large ``max_k |P_k|²`` is
 _TOL_CAP = 1e-8
-
-#: closure residual from which the first continuation step is expected to converge
-_REACH = 2.0
 
 #: the largest Newton correction (radians, any ε_k) a path-following corrector may take
 _JUMP = 0.5
@@ -511,67 +553,204 @@ _LOOSE = 1e-2
 _RHO0 = 1.0
 
 
+#: τ step of the central difference that gives ``∂G/∂τ`` for the tangent (G is smooth in τ:
+#: truncation ~1e−10, rounding ~1e−11 relative)
+_DTAU = 1e-5
+
+
 @njit(cache=True)
-def _solve(d0, d1, x0, x1, method, t, eps, lam, tau0, maxit, tight, e_before, l_before, h_before, check=True):
-    """Close the polygon at time ``t`` by following the solution from ``tau0`` (where ``(eps, lam)``
-    solves the problem) to ``t``: adaptive steps in τ, a secant predictor and a contracting Newton
-    corrector. From an end (``ε = 0`` solves ``t = 0`` and ``t = 1`` exactly) this defines the
-    solution branch; starting from any point of that branch reaches the same solution.
-    ``(e_before, l_before)``, the solution at ``tau0 − h_before``, seeds the secant predictor
-    (``h_before = 0``: none). Returns ``(status, iterations, closure_residual)``; ``eps`` and
-    ``lam`` hold the solution, to full accuracy with ``tight``, else only to the intermediate
-    tolerance ``_LOOSE``.
+def _kkt_residual(d0, d1, x0, x1, method, tau, eps, lam, G, F):
+    """The KKT residual at τ for a fixed ``(ε, λ)``: ``G = W ε + Jᵀ λ`` and the closure residual ``F``."""
+    n = d0.size
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
+    J = np.empty((3, n))
+    U = np.empty((n, 3))
+    theta = np.empty(n)
+    pa = np.empty(n + 1, dtype=np.complex128)
+    pb = np.empty(n + 1, dtype=np.complex128)
+    ch, sh = _half_cosh_sinh(d)
+    _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    for k in range(n):
+        G[k] = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
+
+
+@njit(cache=True)
+def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
+    """The tangent ``(dε/dτ, dλ/dτ)`` of the solution branch through a KKT point ``(ε, λ)`` of τ.
+
+    Differentiating ``G(ε(τ), λ(τ); τ) = 0`` gives ``K (ε', λ') = −∂G/∂τ`` with K the KKT
+    matrix; ``∂G/∂τ`` at the fixed point is a central difference (two O(n) evaluations) and K is
+    solved as for a Newton step (:func:`_kkt_solve`). Writes ``ve, vl``; returns whether the
+    system was regular and the tangent finite (at a turning point K is singular: the branch
+    ends there).
+    """
+    n = d0.size
+    Gp = np.empty(n)
+    Gm = np.empty(n)
+    Fp = np.empty(3)
+    Fm = np.empty(3)
+    _kkt_residual(d0, d1, x0, x1, method, tau + _DTAU, eps, lam, Gp, Fp)
+    _kkt_residual(d0, d1, x0, x1, method, tau - _DTAU, eps, lam, Gm, Fm)
+    inv = 0.5 / _DTAU
+    for k in range(n):
+        Gp[k] = (Gp[k] - Gm[k]) * inv
+    for i in range(3):
+        Fp[i] = (Fp[i] - Fm[i]) * inv
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
+    J = np.empty((3, n))
+    U = np.empty((n, 3))
+    F = np.empty(3)
+    theta = np.empty(n)
+    pa = np.empty(n + 1, dtype=np.complex128)
+    pb = np.empty(n + 1, dtype=np.complex128)
+    ch, sh = _half_cosh_sinh(d)
+    s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    ok, _ = _kkt_solve(U, w, J, s1, s2, lam, Gp, Fp, np.empty((n, 4)), np.empty((n, 3)), ve, vl)
+    if not ok:
+        return False
+    for k in range(n):
+        if not np.isfinite(ve[k]):
+            return False
+    return np.isfinite(vl[0]) and np.isfinite(vl[1]) and np.isfinite(vl[2])
+
+
+@njit(cache=True)
+def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
+    """:func:`_tangent` at an end, where ``ε = 0, λ = 0`` solve the problem: in closed form.
+
+    There ``G = W ε + Jᵀ λ`` vanishes for every τ, so ``∂G/∂τ = 0``, and T = 0: the tangent is
+    the least-norm ``ε' = −W⁻¹ Jᵀ μ``, ``(J W⁻¹ Jᵀ) μ = ∂F/∂τ``, ``λ' = μ``. ``∂F/∂τ`` is exact:
+    ``Σ_k J_k δ'_k + Σ_k J^d_k d'_k`` with ``∂S/∂d_k = P_{k+1} X_d P_{k+1}⁻¹ S``,
+    ``X_d = [[0, 1], [1, 0]] / 2`` (``L'(d) = L(d) X_d``), which as a pair is
+    ``(i Im(b ā), (a² − b²) / 2)`` for ``P_{k+1} = (a, b)``.
     """
     n = d0.size
     d = np.empty(n)
     delta = np.empty(n)
     w = np.empty(n)
-    tau = tau0
-    e_cur = eps.copy()
-    l_cur = lam.copy()
-    e_prev = e_before.copy()
-    l_prev = l_before.copy()
-    h_prev = h_before
-    # first step: Newton reaches about a closure residual of _REACH, and the residual of the
-    # predicted point grows about linearly with the distance in τ
-    _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    r = (t - tau0) / h_prev if h_prev != 0.0 else 0.0
-    theta = delta + e_cur + r * (e_cur - e_prev)
-    pa, pb = prefix_products(theta, d)
-    rf = max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
-    h = (t - tau0) * min(1.0, _REACH / max(rf, 1e-300))
-    total = 0
-    while True:
-        tau_new = tau + h
-        last = (h >= 0 and tau_new >= t) or (h < 0 and tau_new <= t)
-        if last:
-            tau_new = t
-            h = t - tau
-        r = h / h_prev if h_prev != 0.0 else 0.0
-        for k in range(n):
-            eps[k] = e_cur[k] + r * (e_cur[k] - e_prev[k])
-        for i in range(3):
-            lam[i] = l_cur[i] + r * (l_cur[i] - l_prev[i])
-        _problem(d0, d1, x0, x1, method, tau_new, d, delta, w)
-        status, iters, rf = _newton(d, delta, w, eps, lam, maxit, not (last and tight), check)
-        total += iters
-        if status == _OK:
-            if last:
-                return status, total, rf
-            e_prev[:] = e_cur
-            l_prev[:] = l_cur
-            e_cur[:] = eps
-            l_cur[:] = lam
-            h_prev = h
-            tau = tau_new
-            if iters <= 3:
-                h *= 1.5
-            elif iters >= 6:
-                h *= 0.7
+    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
+    J = np.empty((3, n))
+    U = np.empty((n, 3))
+    F = np.empty(3)
+    theta = np.empty(n)
+    pa = np.empty(n + 1, dtype=np.complex128)
+    pb = np.empty(n + 1, dtype=np.complex128)
+    ch, sh = _half_cosh_sinh(d)
+    s1, s2, _ = _evaluate(ch, sh, delta, np.zeros(n), theta, pa, pb, J, U, F)
+    cs1 = np.conj(s1)
+    cs2 = np.conj(s2)
+    f0, f1, f2 = 0.0, 0.0, 0.0  # ∂F/∂τ and J W⁻¹ Jᵀ as scalars, so that they stay in registers
+    k00, k01, k02, k11, k12, k22 = 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    for k in range(n):
+        dd = d1[k] - d0[k]
+        if method == 0:
+            ddel = x1[k] - x0[k]
         else:
-            h *= 0.5
-            if abs(h) < 1e-6 or total > 300:
-                return _FAILED, total, rf
+            x = (1.0 - tau) * x0[k] + tau * x1[k]
+            ddel = 0.5 * (x1[k] - x0[k]) * (d[k - 1] + d[k]) + 0.5 * x * (d1[k - 1] - d0[k - 1] + dd)
+        a = pa[k + 1]
+        b = pb[k + 1]
+        y1 = 1j * (b * np.conj(a)).imag
+        y2 = 0.5 * (a * a - b * b)
+        ds1 = y1 * s1 + y2 * cs2
+        ds2 = y1 * s2 + y2 * cs1
+        j0 = J[0, k]
+        j1 = J[1, k]
+        j2 = J[2, k]
+        f0 += j0 * ddel + ds2.real * dd
+        f1 += j1 * ddel + ds2.imag * dd
+        f2 += j2 * ddel + ds1.imag * dd
+        iw = 1.0 / w[k]
+        k00 += j0 * j0 * iw
+        k01 += j0 * j1 * iw
+        k02 += j0 * j2 * iw
+        k11 += j1 * j1 * iw
+        k12 += j1 * j2 * iw
+        k22 += j2 * j2 * iw
+    ft = np.empty((3, 1))
+    ft[0, 0] = f0
+    ft[1, 0] = f1
+    ft[2, 0] = f2
+    K = np.empty((3, 3))
+    K[0, 0] = k00
+    K[0, 1] = k01
+    K[1, 0] = k01
+    K[0, 2] = k02
+    K[2, 0] = k02
+    K[1, 1] = k11
+    K[1, 2] = k12
+    K[2, 1] = k12
+    K[2, 2] = k22
+    mu, ok = _solve_small(K, ft)
+    if not ok:
+        return False
+    for k in range(n):
+        ve[k] = -(J[0, k] * mu[0, 0] + J[1, k] * mu[1, 0] + J[2, k] * mu[2, 0]) / w[k]
+    for i in range(3):
+        vl[i] = mu[i, 0]
+    for k in range(n):
+        if not np.isfinite(ve[k]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check, beta):
+    """From the branch point ``(ε, λ)`` = ``(e0, l0)`` of ``tau0`` with tangent ``(ve, vl)`` to t.
+
+    Tangent predictor ``(e0, l0) + (t − tau0) (ve, vl)``, then the Newton corrector of
+    :func:`_newton` solved to full accuracy, which must stay on the branch: contract, and move
+    in all at most ``beta`` times the predicted change ``Σ_k |(t − tau0) ve_k|`` (plus
+    :data:`_MOVE_FLOOR`), both in the ℓ1 norm: the total turning changed, which is what moves
+    the vertices and does not depend on n. A corrector that moves farther has found another
+    KKT point. Writes
+    ``eps, lam``; returns ``(status, iterations, closure residual)``.
+    """
+    n = d0.size
+    h = t - tau0
+    pred = 0.0
+    for k in range(n):
+        dk = h * ve[k]
+        eps[k] = e0[k] + dk
+        pred += abs(dk)
+    for i in range(3):
+        lam[i] = l0[i] + h * vl[i]
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    _problem(d0, d1, x0, x1, method, t, d, delta, w)
+    jump = max(beta * pred, _MOVE_FLOOR)
+    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, False, check, jump)
+    if status == _OK or pred <= _MOVE_FLOOR:
+        return status, iters, rf
+    # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
+    # predictor, the node itself, may still converge; the point it reaches must then lie as near
+    # the tangent's prediction as the corrector from there may move (another KKT point reached
+    # from the node, 0.4 from a held-out pair's branch at n = 1463, is refused)
+    for k in range(n):
+        eps[k] = e0[k]
+    for i in range(3):
+        lam[i] = l0[i]
+    status, more, rf = _newton(d, delta, w, eps, lam, maxit, False, check, (1.0 + beta) * pred)
+    if status == _OK:
+        off = 0.0
+        for k in range(n):
+            off += abs(eps[k] - (e0[k] + h * ve[k]))
+        if off > jump:
+            status = _FAILED
+    return status, iters + more, rf
+
+
+#: a corrector may always move this far (Σ_k |Δε_k|, radians of total turning): the O(h²)
+#: error of the tangent predictor where ε(τ) bends while its tangent is small (measured: other
+#: KKT points the corrector must not reach lie 1–6 away in this norm)
+_MOVE_FLOOR = 0.3
 
 
 @dataclass(frozen=True)
@@ -615,38 +794,159 @@ def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float
     return d, delta, w
 
 
-@njit(cache=True)
-def _uncorrected_residual(d0, d1, x0, x1, method, tau):
-    """``max |F|`` of the interpolated polygon at ``tau`` before any correction."""
-    n = d0.size
-    d = np.empty(n)
-    delta = np.empty(n)
-    w = np.empty(n)
-    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
-    pa, pb = prefix_products(delta, d)
-    return max(abs(pb[n].real), abs(pb[n].imag), abs(pa[n].imag))
+class _Branch:
+    """One end's solution branch, followed by predictor–corrector continuation in τ.
+
+    Nodes ``(τ_i, ε_i, λ_i)`` are tight KKT points, each with its tangent ``v_i`` and a trial
+    step ``h_i``: the largest step whose predicted change ``h_i max_k |v_i,k|`` is at most
+    :attr:`Path.CHANGE`, at most twice the last accepted step (as much again after a corrector
+    of few iterations), and not past the far end. A march step from the last node tries
+    ``h_i``, halving it until the corrector converges on the branch (:func:`_leg`) to a strict
+    local minimum (the inertia check of :func:`_newton`); where the halving reaches
+    :attr:`Path.H_MIN` the branch ends (``stop``): a turning point (no solution beyond, the
+    tangent blows up) or a saddle-node crossing (the reduced Hessian loses positivity). The
+    march never looks at the t being asked for, so the nodes depend on the pair alone.
+    """
+
+    def __init__(self, path: "Path", end: float, seed=None, toward: float | None = None) -> None:
+        """The branch from ``end`` (ε = 0 there), or from ``seed = (ε, λ)`` at τ = ``end`` toward ``toward``."""
+        self.path = path
+        self.end = end
+        self.far = (1.0 - end) if toward is None else toward
+        self.sign = 1.0 if self.far > end else -1.0
+        n = path.args[0].size
+        ve, vl = np.empty(n), np.empty(3)
+        if seed is None:
+            e, l = np.zeros(n), np.zeros(3)
+            ok = _end_tangent(*path.args, end, ve, vl)
+        else:
+            e, l = seed
+            ok = _tangent(*path.args, end, e, l, ve, vl)
+        #: (τ, ε, λ, tangent ε', tangent λ', closure residual)
+        self.nodes = [(end, e, l, ve, vl, 0.0)]
+        self.steps = [self._trial(ve, math.inf)]
+        #: the τ at which the branch ends (its last node), the far end once reached, or None
+        self.stop: float | None = None if ok else end
+        #: Newton iterations spent marching (legs to asked-for times not counted: they depend on
+        #: what was asked, and the march must not)
+        self.work = 0
+
+    def _trial(self, ve, limit: float) -> float:
+        v1 = float(np.sum(np.abs(ve)))
+        h = Path.CHANGE / v1 if v1 > 0.0 else math.inf
+        return min(h, limit, abs(self.far - self.end), 1.0)
+
+    def _march(self) -> None:
+        """Add one node after the last (or set ``stop``)."""
+        path = self.path
+        tau, e0, l0, ve0, vl0, _ = self.nodes[-1]
+        h = self.steps[-1]
+        n = e0.size
+        halved = False
+        while True:
+            rest = abs(self.far - tau)
+            t_new = self.far if h >= rest else tau + self.sign * h
+            h = min(h, rest)
+            eps, lam = np.empty(n), np.empty(3)
+            status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, t_new, eps, lam, path.maxit, path.check_saddle,
+                                     path.beta)
+            path.work += int(iters)
+            self.work += int(iters)
+            if status == _OK:
+                ve, vl = np.empty(n), np.empty(3)
+                if _tangent(*path.args, t_new, eps, lam, ve, vl):
+                    self.nodes.append((t_new, eps, lam, ve, vl, float(rf)))
+                    # no growth right after a rejected trial: the same trial would be rejected again
+                    grow = 2.0 if (iters <= 4 and not halved) else 1.0
+                    self.steps.append(self._trial(ve, grow * h))
+                    if t_new == self.far:
+                        self.stop = self.far
+                    return
+            h *= 0.5
+            halved = True
+            if h < Path.H_MIN or len(self.nodes) >= Path.MAX_NODES or self.work > Path.MAX_WORK:
+                self.stop = tau
+                return
+
+    def _leg(self, i: int, t: float):
+        path = self.path
+        tau, e0, l0, ve, vl, _ = self.nodes[i]
+        n = e0.size
+        eps, lam = np.empty(n), np.empty(3)
+        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, t, eps, lam, path.maxit, path.check_saddle, path.beta)
+        path.work += int(iters)
+        return status == _OK, eps, lam, float(rf)
+
+    def reach(self, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:
+        """The branch at t: ``(ok, ε, λ, closure residual)``, from the first node whose trial step covers t.
+
+        The same nodes and the same leg for a given t whatever was asked before, so a cold solve
+        and a warm :class:`Path` agree exactly.
+        """
+        n = self.nodes[0][1].size
+        i = 0
+        while True:
+            tau, e, l, _, _, rf = self.nodes[i]
+            dist = (t - tau) * self.sign
+            if dist == 0.0 and i > 0:  # a node (solved to full accuracy)
+                return True, e.copy(), l.copy(), rf
+            # at the start (ε = 0 solves it in exact arithmetic) Newton still removes the rounding
+            # of the input's invariants, which near the rim is ~1e−8
+            if 0.0 <= dist <= self.steps[i]:
+                res = self._leg(i, t)
+                if res[0]:
+                    return res
+            if i + 1 < len(self.nodes):
+                if dist > 0.0 and (self.nodes[i + 1][0] - t) * self.sign > 0.0:
+                    # t lies before the next node, but the leg from node i did not converge on the
+                    # branch: come back from node i + 1
+                    return self._leg(i + 1, t)
+                i += 1
+                continue
+            if self.stop is not None or dist <= 0.0:
+                return False, np.zeros(n), np.zeros(3), float("nan")
+            self._march()
+
+    def extent(self, t: float) -> float | None:
+        """March until the nodes pass t; the τ where the branch stops before that, else None."""
+        while (self.nodes[-1][0] - t) * self.sign < 0.0 and self.stop is None:
+            self._march()
+        if (self.nodes[-1][0] - t) * self.sign >= 0.0:
+            return None
+        return self.stop
 
 
 class Path:
-    """The solution branches of one source/target pair, followed through fixed nodes in t.
+    """The solution branches of one source/target pair, followed by continuation in t.
 
-    A branch starts at an end (``t = 0`` or ``1``, where ``ε = 0`` is the exact solution) and
-    is followed to ``t`` through the nodes ``end ± j Δ`` and then from the last node before
-    ``t`` to ``t``. The node spacing Δ depends on the pair only (on how far from closed the
-    uncorrected polygon at t = 1/2 is), so a node's solution does not depend on which ``t`` asked
-    for it: a cold solve and a :class:`Path` that has already solved other times (the
-    :class:`~core.blend.Blender`) do the very same computation for ``t`` — no path dependence,
-    even where the closing problem has several solutions. Solved nodes are kept.
+    Each end (``t = 0`` or ``1``, where ``ε = 0`` is the exact solution) starts a branch
+    (:class:`_Branch`): tangent predictor, steps controlled by the predicted change, a corrector
+    that must stay on the branch, and the branch's end located at a fold (turning point or loss
+    of the strict-minimum inertia) to within :attr:`H_MIN`. A branch's nodes depend on the pair
+    only, never on the t asked for, and a t is reached by one leg from a node, so a cold solve
+    and a :class:`Path` that has already solved other times (the :class:`~core.blend.Blender`) do
+    the very same computation for t, and along one branch the vertices are a continuous function
+    of t. Solved nodes are kept.
     """
 
-    #: at most this many nodes per branch
-    MAX_NODES = 64
+    #: largest predicted change ``h Σ_k |dε_k/dτ|`` of one step (radians of total turning)
+    CHANGE = 2.5
 
-    #: one node per this much closure residual of the uncorrected polygon at t = 1/2 (measured:
-    #: 2 gives the fewest iterations on the star → heart pair; 1 and 3 cost 5–20 % more)
-    NODE_REACH = 2.0
+    #: a corrector may move at most this fraction of the predicted change (plus 1e−5 rad)
+    BETA = 0.5
 
-    def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True) -> None:
+    #: smallest step: a branch that cannot advance by this much ends there (a fold)
+    H_MIN = 2e-7
+
+    #: at most this many nodes, and Newton iterations of marching, per branch
+    MAX_NODES = 400
+    MAX_WORK = 4000
+
+    #: gaps between folds are filled by seeded branches at most this many levels deep
+    MAX_SEEDS = 3
+
+    def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True,
+                 beta: float | None = None) -> None:
         self.args = (
             np.ascontiguousarray(d0, dtype=np.float64),
             np.ascontiguousarray(d1, dtype=np.float64),
@@ -657,83 +957,93 @@ class Path:
         self.maxit = int(maxit)
         #: refuse saddles (docs/solver.md §7); False only for the last-resort path of :meth:`solve`
         self.check_saddle = bool(check_saddle)
+        #: the corrector's move allowance (:attr:`BETA`; the last-resort path has no guard)
+        self.beta = self.BETA if beta is None else float(beta)
         self._free: Path | None = None
-        n = self.args[0].size
-        rf = _uncorrected_residual(*self.args, 0.5)
-        k = int(min(self.MAX_NODES, max(1.0, np.ceil(rf / self.NODE_REACH)))) if np.isfinite(rf) else self.MAX_NODES
-        self.spacing = 0.5 / k
-        zero = (np.zeros(n), np.zeros(3))
         #: Newton iterations spent so far (nodes and legs)
         self.work = 0
-        # nodes[end][j]: the solution at end ± j Δ, or None where the branch could not get there
-        self.nodes: dict[float, dict[int, tuple[NDArray[np.float64], NDArray[np.float64]] | None]] = {
-            0.0: {0: zero},
-            1.0: {0: zero},
-        }
+        self._branches: dict[float, _Branch] = {}
+        #: the gap between the two ends' folds, and its middle branches (see :meth:`_middle`)
+        self._mids: list | None = None
 
-    def _tau(self, end: float, j: int) -> float:
-        return end + (j * self.spacing if end == 0.0 else -j * self.spacing)
-
-    def _node(self, end: float, j: int):
-        """The solution at node j of the branch from ``end`` (computed from the last known node)."""
-        known = self.nodes[end]
-        if j in known:
-            return known[j]
-        start = max(i for i in known if i < j)
-        if known[start] is None:
-            return None
-        for i in range(start + 1, j + 1):
-            e, l = known[i - 1][0].copy(), known[i - 1][1].copy()
-            eb, lb, hb = self._before(end, i - 1)
-            # nodes are only waypoints: solved to the intermediate tolerance
-            status, iters, _ = _solve(*self.args, self._tau(end, i), e, l, self._tau(end, i - 1), self.maxit, False, eb, lb, hb,
-                                      self.check_saddle)
-            self.work += int(iters)
-            known[i] = (e, l) if status == _OK else None
-            if known[i] is None:
-                return None
-        return known[j]
-
-    def _before(self, end: float, j: int):
-        """The secant seed for a step from node j: node j − 1 and the signed spacing (or none)."""
-        known = self.nodes[end]
-        if j >= 1 and known.get(j - 1) is not None:
-            e, l = known[j - 1]
-            return e, l, (self.spacing if end == 0.0 else -self.spacing)
-        e, l = known[j]
-        return e, l, 0.0
+    def branch(self, end: float) -> _Branch:
+        """The branch from ``end`` (0.0 or 1.0), created on first use."""
+        if end not in self._branches:
+            self._branches[end] = _Branch(self, end)
+        return self._branches[end]
 
     def along(self, end: float, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:
         """Follow the branch from ``end`` to ``t``: ``(ok, eps, lam, closure residual)``."""
-        n = self.args[0].size
-        # the last node strictly before t (t = 1/2 with one node per half is a direct step)
-        j = max(0, int(np.ceil(abs(t - end) / self.spacing - 1e-12)) - 1)
-        node = self._node(end, j)
-        if node is None:
-            return False, np.zeros(n), np.zeros(3), float("nan")
-        eps, lam = node[0].copy(), node[1].copy()
-        eb, lb, hb = self._before(end, j)
-        status, iters, rf = _solve(*self.args, float(t), eps, lam, self._tau(end, j), self.maxit, True, eb, lb, hb,
-                                   self.check_saddle)
+        return self.branch(end).reach(float(t))
+
+    def _seeded(self, lo: float, hi: float, depth: int, out: list) -> None:
+        """Fill ``(lo, hi)``, a gap no branch covers, with branches seeded at its middle (see :meth:`_middle`)."""
+        if not hi - lo > 2.0 * self.H_MIN or depth > self.MAX_SEEDS:
+            return
+        tm = 0.5 * (lo + hi)
+        ok, eps, lam, _, iters = _from_zero(*self.args, tm, self.maxit)
+        self.work += iters
+        if not ok:
+            return
+        # the seed must be a strict minimum by the corrector's own test
+        d, delta, w = interpolate(*self.args, tm)
+        e, l = eps.copy(), lam.copy()
+        status, iters, _ = _newton(d, delta, w, e, l, max(self.maxit, 20), False, self.check_saddle)
         self.work += int(iters)
-        return status == _OK, eps, lam, float(rf)
+        if status != _OK:
+            return
+        down = _Branch(self, tm, (e, l), lo)
+        up = _Branch(self, tm, (e.copy(), l.copy()), hi)
+        s_lo = down.extent(lo)
+        s_hi = up.extent(hi)
+        s_lo = lo if s_lo is None else s_lo
+        s_hi = hi if s_hi is None else s_hi
+        out.append((s_lo, tm, down))
+        out.append((tm, s_hi, up))
+        self._seeded(lo, s_lo, depth + 1, out)
+        self._seeded(s_hi, hi, depth + 1, out)
+
+    def _middle(self) -> list:
+        """Branches of minima in the gap that neither end's branch covers: ``[(lo, hi, branch)]``.
+
+        Where the branch from 0 ends at f0 and the one from 1 at f1 > f0, an SQP from ε = 0
+        (:func:`_from_zero`) at ``(f0 + f1) / 2`` seeds a branch followed by the same continuation
+        toward both sides; where those end short of f0 or f1, the gaps left are seeded the same
+        way (at most :attr:`MAX_SEEDS` deep). The gap is then served by a few continuous families
+        that jump only where one ends (all listed in :meth:`folds`). Computed once, as a whole.
+        """
+        if self._mids is None:
+            self._mids = []
+            f0 = self.branch(0.0).extent(1.0)
+            f1 = self.branch(1.0).extent(0.0)
+            if f0 is not None and f1 is not None and f0 < f1:
+                self._seeded(f0, f1, 0, self._mids)
+        return self._mids
 
     def solve(self, t: float) -> ClosureResult:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
-        else (neither reaches t) an SQP started at ε = 0 (:func:`_from_zero`), else the
-        branches followed past their folds without the saddle test (``branch`` NaN for both)."""
+        else the middle branch of the gap between their folds (:meth:`_middle`), else an SQP
+        started at ε = 0 (:func:`_from_zero`), else the branches followed past their folds
+        without the saddle test (``branch`` NaN for the last three)."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
             ok, eps, lam, rf = self.along(end, t)
             if ok:
                 return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end)
+        for lo, hi, b in self._middle():
+            if lo <= t <= hi:
+                ok, eps, lam, rf = b.reach(t)
+                if ok:
+                    return ClosureResult(eps, lam, d, delta, True, self.work - work, rf)
         ok, eps, lam, rf, iters = _from_zero(*self.args, float(t), self.maxit)
         self.work += iters
         if not ok and self.check_saddle:
-            # last resort: the branches followed without the saddle test (past their folds)
+            # last resort: the branches followed without the saddle test and without the guard
+            # on the corrector's move (past their folds, onto whatever KKT point Newton reaches):
+            # a closed saddle or a point of another branch beats a BlendError
             if self._free is None:
-                self._free = Path(*self.args, maxit=self.maxit, check_saddle=False)
+                self._free = Path(*self.args, maxit=self.maxit, check_saddle=False, beta=math.inf)
             before = self._free.work
             res = self._free.solve(t)
             self.work += self._free.work - before
@@ -744,28 +1054,32 @@ class Path:
     def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
         """The times at which :meth:`solve` switches from one end's branch to the other's.
 
-        Where both branches reach t = 1/2: none if they meet there (``max |Δε| <= tol``: one
-        branch joins the ends), else ``(0.5,)``. Where one branch stops short of 1/2 (it folds
-        back), the last t it reaches, found by bisection; solve uses the other branch beyond it.
+        Both branches reach t = 1/2: none if they meet there (``max |Δε| <= tol``: one branch
+        joins the ends), else ``(0.5,)``. One branch ends at a fold f short of 1/2: ``(f,)``, the
+        other branch serving the times beyond f, if it reaches back to f; where it ends too
+        (at g), both ends ``(f, g)``: between them no branch of minima exists and the SQP from
+        ε = 0 is used.
         """
-        reach = {}
+        ok = {}
         sols = {}
         for end in (0.0, 1.0):
-            ok, eps, _, _ = self.along(end, 0.5)
-            sols[end] = eps if ok else None
-            if not ok:
-                lo, hi = 0.0, 0.5  # distance from the end: reached, not reached
-                for _ in range(30):
-                    mid = 0.5 * (lo + hi)
-                    if self.along(end, end + mid if end == 0.0 else end - mid)[0]:
-                        lo = mid
-                    else:
-                        hi = mid
-                reach[end] = end + lo if end == 0.0 else end - lo
-        if not reach:
+            ok[end], sols[end], _, _ = self.along(end, 0.5)
+        if ok[0.0] and ok[1.0]:
             gap = float(np.max(np.abs(sols[0.0] - sols[1.0])))
             return () if gap <= tol else (0.5,)
-        return tuple(sorted(reach.values()))
+        out = []
+        for end in (0.0, 1.0):
+            if not ok[end]:
+                b = self.branch(end)
+                f = b.stop if b.stop is not None else 0.5
+                out.append(f)
+                g = self.branch(1.0 - end).extent(f)
+                if g is not None:
+                    out.append(g)
+        for lo, hi, b in self._middle():
+            # the seeded branches serve the gap; where each ends is a switch too (not its seed)
+            out.append(lo if b.sign < 0.0 else hi)
+        return tuple(sorted(set(out)))
 
 
 def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iterations: int = 60):

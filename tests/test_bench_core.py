@@ -45,7 +45,7 @@ def test_bench_core_robust_is_wired_to_the_robustness_benchmark(monkeypatch, cap
     monkeypatch.setattr(robust, "measure", fake_measure)
     monkeypatch.setattr(robust, "report", lambda result: f"table of {sorted(result)}\n")
     assert cli.main(["bench", "core", "--robust", "--quick", "--pairs", "3", "--seed", "5"]) == 0
-    assert seen == {"pairs": 3, "seed": 5, "quick": True}
+    assert seen == {"pairs": 3, "seed": 5, "quick": True, "large": False}
     assert capsys.readouterr().out == "table of ['marker']\n"
     assert cli.main(["bench", "core", "--robust", "--json", "--pairs", "2"]) == 0
     assert json.loads(capsys.readouterr().out) == {"marker": 1}

@@ -52,3 +52,21 @@ def test_independent_sqp_and_dense_hessian_agree_with_the_solver():
     tt = lam[0] * prod[..., 0, 1].real + lam[1] * prod[..., 0, 1].imag + lam[2] * prod[..., 0, 0].imag
     h = np.triu(tt) + np.triu(tt, 1).T + np.diag(w)
     np.testing.assert_allclose(h @ x, rhs, atol=1e-8 * np.max(np.abs(rhs)) * np.max(np.abs(h)))
+
+
+def test_large_curve_check_counts_failures_against_the_independent_sqp(monkeypatch):
+    """One radius, a coarse grid: the rows are there, and a BlendError forced at every t is counted
+    as a failure, and as false exactly where the independent SQP from ε = 0 closes."""
+    result = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))
+    (row,) = result["large"]
+    assert row["blends"] == len(robust.LARGE_PAIRS) * 3 and row["failures"] == 0 and row["false_failures"] == 0
+
+    def refuse(self, t):
+        raise core.BlendError("forced")
+
+    monkeypatch.setattr(core.Blender, "at", refuse)
+    (row,) = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))["large"]
+    assert row["failures"] == row["blends"]
+    # at radius 0.5 plain SQP from ε = 0 closes every one of them (at t = 0 and 1, ε = 0 itself)
+    assert row["false_failures"] == row["blends"]
+    assert "large curves" in robust.format_table({**robust.measure(quick=True, pairs=1), **result})

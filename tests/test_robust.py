@@ -358,3 +358,46 @@ def test_branch_stops_at_its_fold_instead_of_returning_a_saddle():
         closed, eps = robust._sqp_from_zero(d, delta, w)
         if closed:
             assert b.objective <= 1.001 * float(np.sum(w * eps**2))
+
+
+# --- continuation in t ---------------------------------------------------------------------------
+
+
+def _held_out(label: str):
+    from tiler.bench import robust
+
+    rng = np.random.default_rng(0)
+    drawn = {name: (a, b) for name, a, b in (robust._pair(rng, 2000) for _ in range(14))}
+    return drawn[label]
+
+
+def test_continuation_stays_on_one_branch_where_two_minima_coexist():
+    """A held-out pair (the robustness benchmark's seed 0, deep non-convex → Fourier, n = 147,
+    Alg. 2) with two strict local minima for t around 0.36–0.53 (objectives ≈ 600 and ≈ 1900):
+    a leg straight from an end once landed on the other one for some t, so the vertices jumped
+    by ~0.1 at t ≈ 0.4408, 0.4706, 0.5247 with no listed fold. Bisected here to Δt = 1e−6 across
+    those times: no jump, and the Blender and a cold blend agree."""
+    z0, z1 = _held_out("nonconvex->fourier n=147")
+    bl = Blender(z0, z1, method="curvature")
+    assert bl.folds == ()
+    for tj in (0.3634022, 0.4408237, 0.4706135, 0.4921139, 0.5247082):
+        a = bl.at(tj - 1e-6).vertices
+        b = bl.at(tj + 1e-6).vertices
+        assert np.max(np.abs(a - b)) < 1e-4
+    for t in (0.3634022, 0.45, 0.55):
+        assert np.max(np.abs(core.blend(z0, z1, t, method="curvature").vertices - bl.at(t).vertices)) < 1e-9
+
+
+def test_tangent_at_an_end_is_the_derivative_of_the_branch():
+    """The closed-form tangent at t = 0 against a central difference of the followed branch."""
+    z0, z1 = examples.pair("star-heart", 40)
+    for method in METHODS:
+        p = _Pair(z0, z1, method)
+        ve, vl = np.empty(40), np.empty(3)
+        assert closure._end_tangent(p.d0, p.d1, p.x0, p.x1, p.code, 0.0, ve, vl)
+        h = 1e-4
+        path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
+        e1 = path.along(0.0, h)[1]
+        e2 = path.along(0.0, 2 * h)[1]
+        slope = (4 * e1 - e2) / (2 * h)  # one-sided second-order difference from ε(0) = 0
+        assert np.max(np.abs(slope - ve)) < 1e-5 * (1 + np.max(np.abs(ve)))

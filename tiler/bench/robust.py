@@ -29,7 +29,7 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["measure", "format_table", "FAMILIES"]
+__all__ = ["measure", "measure_large", "format_table", "FAMILIES", "LARGE_PAIRS", "LARGE_RADII"]
 
 Complex = NDArray[np.complex128]
 
@@ -249,6 +249,7 @@ def measure(
     n_max: int = 2000,
     grid: int = 21,
     second_order_n: int = 200,
+    large: bool = False,
 ) -> dict[str, Any]:
     """Run the benchmark; see the module docstring for what is counted.
 
@@ -268,6 +269,8 @@ def measure(
         Number of t values of the sweep (0 … 1).
     second_order_n : int
         Largest n at which the dense second-order check and the independent SQP are run.
+    large : bool
+        Also run :func:`measure_large` (minutes).
 
     Returns
     -------
@@ -344,8 +347,46 @@ def measure(
         stats["share_not_strict_minimum"] = stats["not_strict_minimum"] / max(stats["checked_second_order"], 1)
         stats["share_worse"] = stats["worse_than_other"] / max(stats["compared"], 1)
         per_method[method] = stats
-    return {"seed": seed, "pairs": pairs, "grid": grid, "n_max": n_max, "per_method": per_method,
-            "cases": cases, "seconds": time.perf_counter() - start}
+    out = {"seed": seed, "pairs": pairs, "grid": grid, "n_max": n_max, "per_method": per_method,
+           "cases": cases, "seconds": time.perf_counter() - start}
+    if large:
+        out.update(measure_large(methods=methods))
+    return out
+
+
+#: built-in shapes blended at large hyperbolic size (``--large``): each into the next
+LARGE_PAIRS = (("circle", "star"), ("ellipse", "heart"), ("star", "heart"), ("heart", "circle"))
+#: hyperbolic radii about 0 they are fitted into
+LARGE_RADII = (0.5, 1.0, 2.0, 3.0, 4.0, 5.0)
+
+
+def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid: int = 21,
+                  methods: tuple[str, ...] = ("angle", "curvature")) -> dict[str, Any]:
+    """Curves of large hyperbolic size: :data:`LARGE_PAIRS` at each radius, n vertices, ``grid`` values of t.
+
+    A **failure** is a ``BlendError``; it is *false* where the independent SQP from ε = 0 of this
+    module closes the polygon (the issue's target: none).
+    """
+    import core
+    from core import shapes
+
+    start = time.perf_counter()
+    rows = []
+    for radius in radii:
+        for method in methods:
+            fails = false = 0
+            for a, b in LARGE_PAIRS:
+                blender = core.Blender(shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius), method=method)
+                for t in np.linspace(0.0, 1.0, grid):
+                    try:
+                        blender.at(float(t))
+                    except core.BlendError:
+                        fails += 1
+                        d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, float(t))
+                        false += bool(_sqp_from_zero(d, delta, w)[0])
+            rows.append({"radius": radius, "method": method, "blends": len(LARGE_PAIRS) * grid, "failures": fails,
+                         "false_failures": false})
+    return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
 def format_table(result: dict[str, Any]) -> str:
@@ -369,6 +410,12 @@ def format_table(result: dict[str, Any]) -> str:
         )
     for c in result["cases"][:40]:
         lines.append("  " + ", ".join(f"{k} {v}" for k, v in c.items()))
+    if "large" in result:
+        lines.append(f"large curves ({', '.join(a + '->' + b for a, b in LARGE_PAIRS)}; n = 256, 21 t), "
+                     f"{result['seconds_large']:.0f} s")
+        lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (independent SQP closes)':>31}")
+        for r in result["large"]:
+            lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {r['false_failures']:>31}")
     return "\n".join(lines)
 
 

@@ -26,10 +26,13 @@ def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dic
     g.add_argument("--pairs", type=int, default=40, metavar="K", help="with --robust: random pairs (default: 40)")
     g.add_argument("--seed", type=int, default=0, metavar="S", help="with --robust: random seed (default: 0)")
     g.add_argument("--quick", action="store_true", help="with --robust: a few small pairs (seconds)")
+    g.add_argument("--large", action="store_true",
+                   help="with --robust: also circle, ellipse, star, heart of hyperbolic radius 0.5-5, n = 256 (minutes)")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         if args.robust:
-            return {"module": "tiler.bench.robust", "pairs": args.pairs, "seed": args.seed, "quick": args.quick}
+            return {"module": "tiler.bench.robust", "pairs": args.pairs, "seed": args.seed, "quick": args.quick,
+                    "large": args.large}
         return {"repeat": args.repeat, "full": args.full}
 
     return kwargs
