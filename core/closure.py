@@ -795,12 +795,12 @@ def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float
 
 
 class _Branch:
-    """One end's solution branch, followed by predictor–corrector continuation in τ.
+    """One solution branch (from an end, or seeded in a gap), followed by continuation in τ.
 
     Nodes ``(τ_i, ε_i, λ_i)`` are tight KKT points, each with its tangent ``v_i`` and a trial
-    step ``h_i``: the largest step whose predicted change ``h_i max_k |v_i,k|`` is at most
-    :attr:`Path.CHANGE`, at most twice the last accepted step (as much again after a corrector
-    of few iterations), and not past the far end. A march step from the last node tries
+    step ``h_i``: the largest step whose predicted change of total turning ``h_i Σ_k |v_i,k|``
+    is at most :attr:`Path.CHANGE`, at most twice the last accepted step (once only after a
+    rejected trial or a corrector of more than 4 iterations), and not past the far end. A march step from the last node tries
     ``h_i``, halving it until the corrector converges on the branch (:func:`_leg`) to a strict
     local minimum (the inertia check of :func:`_newton`); where the halving reaches
     :attr:`Path.H_MIN` the branch ends (``stop``): a turning point (no solution beyond, the
