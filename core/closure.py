@@ -470,8 +470,16 @@ def _step(U, w, J, F, s1, s2, eps, lam, R, eta, G, eps_out, lam_out):
     return np.isfinite(total), step, total, curv
 
 
+#: residual to which intermediate continuation points are solved
+_LOOSE = 1e-2
+
+#: residual to which the nodes of a branch are solved (only their tangents' start points: the
+#: blend at t is always solved to full accuracy by a leg from a node)
+_NODE_TOL = 1e-7
+
+
 @njit(cache=True)
-def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf):
+def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=_LOOSE):
     """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
     A corrector for path following: it must contract (each correction above a micro-radian at
@@ -508,8 +516,8 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf):
         tol_f = min(1e-14 + 2e-15 * np.sqrt(n) * cmax, _TOL_CAP)
         tol_g = max(1e-12 * (1.0 + np.max(np.abs(eps))), tol_f)
         if loose:
-            tol_f = max(tol_f, _LOOSE)
-            tol_g = max(tol_g, _LOOSE)
+            tol_f = max(tol_f, floor)
+            tol_g = max(tol_g, floor)
         if rf <= tol_f and rg <= tol_g:
             return (_SADDLE if (_CHECK_SADDLE and curv <= 0.0) else _OK), it, rf
         # closed, and the last correction was already tiny: what is left is rounding noise
@@ -546,16 +554,13 @@ _JUMP = 0.5
 #: each Newton correction of the corrector must be at most this fraction of the previous one
 _CONTRACT = 0.8
 
-#: residual to which intermediate continuation points are solved
-_LOOSE = 1e-2
-
 #: floor of the augmentation weight ρ (the rest, 2 max |C|, covers the negative curvature of T)
 _RHO0 = 1.0
 
 
-#: τ step of the central difference that gives ``∂G/∂τ`` for the tangent (G is smooth in τ:
-#: truncation ~1e−10, rounding ~1e−11 relative)
-_DTAU = 1e-5
+#: τ step of the forward difference that gives ``∂G/∂τ`` for the tangent (G is smooth in τ:
+#: truncation and rounding both ~1e−7 relative, far below what a predictor needs)
+_DTAU = 1e-7
 
 
 @njit(cache=True)
@@ -582,23 +587,16 @@ def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
     """The tangent ``(dε/dτ, dλ/dτ)`` of the solution branch through a KKT point ``(ε, λ)`` of τ.
 
     Differentiating ``G(ε(τ), λ(τ); τ) = 0`` gives ``K (ε', λ') = −∂G/∂τ`` with K the KKT
-    matrix; ``∂G/∂τ`` at the fixed point is a central difference (two O(n) evaluations) and K is
-    solved as for a Newton step (:func:`_kkt_solve`). Writes ``ve, vl``; returns whether the
-    system was regular and the tangent finite (at a turning point K is singular: the branch
-    ends there).
+    matrix; ``∂G/∂τ`` at the fixed point is a forward difference (one more O(n) evaluation
+    besides the one that K needs; the point's own residual is subtracted, so a point solved only
+    loosely still gives the tangent of the branch through it) and K is solved as for a Newton
+    step (:func:`_kkt_solve`). Writes ``ve, vl``; returns whether the system was regular and the
+    tangent finite (at a turning point K is singular: the branch ends there).
     """
     n = d0.size
     Gp = np.empty(n)
-    Gm = np.empty(n)
     Fp = np.empty(3)
-    Fm = np.empty(3)
     _kkt_residual(d0, d1, x0, x1, method, tau + _DTAU, eps, lam, Gp, Fp)
-    _kkt_residual(d0, d1, x0, x1, method, tau - _DTAU, eps, lam, Gm, Fm)
-    inv = 0.5 / _DTAU
-    for k in range(n):
-        Gp[k] = (Gp[k] - Gm[k]) * inv
-    for i in range(3):
-        Fp[i] = (Fp[i] - Fm[i]) * inv
     d = np.empty(n)
     delta = np.empty(n)
     w = np.empty(n)
@@ -611,6 +609,12 @@ def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
     pb = np.empty(n + 1, dtype=np.complex128)
     ch, sh = _half_cosh_sinh(d)
     s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    inv = 1.0 / _DTAU
+    for k in range(n):
+        g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
+        Gp[k] = (Gp[k] - g) * inv
+    for i in range(3):
+        Fp[i] = (Fp[i] - F[i]) * inv
     ok, _ = _kkt_solve(U, w, J, s1, s2, lam, Gp, Fp, np.empty((n, 4)), np.empty((n, 3)), ve, vl)
     if not ok:
         return False
@@ -701,7 +705,7 @@ def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
 
 
 @njit(cache=True)
-def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check, beta):
+def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check, beta, node=False):
     """From the branch point ``(ε, λ)`` = ``(e0, l0)`` of ``tau0`` with tangent ``(ve, vl)`` to t.
 
     Tangent predictor ``(e0, l0) + (t − tau0) (ve, vl)``, then the Newton corrector of
@@ -726,7 +730,7 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
     w = np.empty(n)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
     jump = max(beta * pred, _MOVE_FLOOR)
-    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, False, check, jump)
+    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL)
     if status == _OK or pred <= _MOVE_FLOOR:
         return status, iters, rf
     # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
@@ -737,7 +741,7 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
         eps[k] = e0[k]
     for i in range(3):
         lam[i] = l0[i]
-    status, more, rf = _newton(d, delta, w, eps, lam, maxit, False, check, (1.0 + beta) * pred)
+    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * pred, _NODE_TOL)
     if status == _OK:
         off = 0.0
         for k in range(n):
@@ -745,6 +749,31 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
         if off > jump:
             status = _FAILED
     return status, iters + more, rf
+
+
+@njit(cache=True)
+def _predicted_residual(d0, d1, x0, x1, method, tau0, e0, ve, t):
+    """``max(|Re s2|, |Im s2|, |Im s1|)`` of the tangent's prediction ``e0 + (t − tau0) ve`` at t.
+
+    One product over the polygon and no derivatives: the cheap test by which a trial step is
+    shortened before a corrector is tried on it (:meth:`_Branch._trial`).
+    """
+    n = d0.size
+    d = np.empty(n)
+    delta = np.empty(n)
+    w = np.empty(n)
+    _problem(d0, d1, x0, x1, method, t, d, delta, w)
+    ch, sh = _half_cosh_sinh(d)
+    h = t - tau0
+    a = 1.0 + 0.0j
+    b = 0.0 + 0.0j
+    for k in range(n):
+        th = 0.5 * (delta[k] + e0[k] + h * ve[k])
+        r = complex(math.cos(th), math.sin(th))
+        ma = r * ch[k]
+        mb = r * sh[k]
+        a, b = a * ma + b * np.conj(mb), a * mb + b * np.conj(ma)
+    return max(abs(b.real), abs(b.imag), abs(a.imag))
 
 
 #: a corrector may always move this far (Σ_k |Δε_k|, radians of total turning): the O(h²)
@@ -824,17 +853,26 @@ class _Branch:
             ok = _tangent(*path.args, end, e, l, ve, vl)
         #: (τ, ε, λ, tangent ε', tangent λ', closure residual)
         self.nodes = [(end, e, l, ve, vl, 0.0)]
-        self.steps = [self._trial(ve, math.inf)]
+        self.steps = [self._trial(end, e, ve, math.inf)]
         #: the τ at which the branch ends (its last node), the far end once reached, or None
         self.stop: float | None = None if ok else end
         #: Newton iterations spent marching (legs to asked-for times not counted: they depend on
         #: what was asked, and the march must not)
         self.work = 0
 
-    def _trial(self, ve, limit: float) -> float:
+    def _trial(self, tau: float, e, ve, limit: float) -> float:
+        """The trial step from the node ``(tau, e)`` with tangent ``ve``: the change and growth
+        limits, then shrunk while the prediction's closure residual exceeds :attr:`Path.REACH`
+        (a corrector that fails costs as much as one that converges; this test, one product)."""
         v1 = float(np.sum(np.abs(ve)))
         h = Path.CHANGE / v1 if v1 > 0.0 else math.inf
-        return min(h, limit, abs(self.far - self.end), 1.0)
+        h = min(h, limit, abs(self.far - self.end), 1.0)
+        for _ in range(Path.REACH_HALVINGS):
+            t = tau + self.sign * min(h, abs(self.far - tau))
+            if not _predicted_residual(*self.path.args, tau, e, ve, t) > Path.REACH:
+                break
+            h *= Path.REACH_SHRINK
+        return h
 
     def _march(self) -> None:
         """Add one node after the last (or set ``stop``)."""
@@ -849,7 +887,7 @@ class _Branch:
             h = min(h, rest)
             eps, lam = np.empty(n), np.empty(3)
             status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, t_new, eps, lam, path.maxit, path.check_saddle,
-                                     path.beta)
+                                     path.beta, True)
             path.work += int(iters)
             self.work += int(iters)
             if status == _OK:
@@ -858,7 +896,7 @@ class _Branch:
                     self.nodes.append((t_new, eps, lam, ve, vl, float(rf)))
                     # no growth right after a rejected trial: the same trial would be rejected again
                     grow = 2.0 if (iters <= 4 and not halved) else 1.0
-                    self.steps.append(self._trial(ve, grow * h))
+                    self.steps.append(self._trial(t_new, eps, ve, grow * h))
                     if t_new == self.far:
                         self.stop = self.far
                     return
@@ -888,8 +926,6 @@ class _Branch:
         while True:
             tau, e, l, _, _, rf = self.nodes[i]
             dist = (t - tau) * self.sign
-            if dist == 0.0 and i > 0:  # a node (solved to full accuracy)
-                return True, e.copy(), l.copy(), rf
             # at the start (ε = 0 solves it in exact arithmetic) Newton still removes the rounding
             # of the input's invariants, which near the rim is ~1e−8
             if 0.0 <= dist <= self.steps[i]:
@@ -931,6 +967,15 @@ class Path:
 
     #: largest predicted change ``h Σ_k |dε_k/dτ|`` of one step (radians of total turning)
     CHANGE = 2.5
+
+    #: largest closure residual ``max(|Re s2|, |Im s2|, |Im s1|)`` of a trial step's prediction
+    #: (measured on star → heart: correctors from predictions at ~1.0 fail, from ~0.6 converge
+    #: in 4–5 iterations; ellipse → blob's whole-interval prediction has 0.8)
+    REACH = 0.85
+
+    #: ... tested at most this many times per node, shrinking the trial step by this factor each time
+    REACH_HALVINGS = 6
+    REACH_SHRINK = 0.5
 
     #: a corrector may move at most this fraction of the predicted change (plus 1e−5 rad)
     BETA = 0.5
