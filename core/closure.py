@@ -57,6 +57,7 @@ CURVATURE = 1
 _OK = 0
 _FAILED = 1
 _SADDLE = 2  # converged, but not to a local minimum (the reduced Hessian has a negative eigenvalue)
+_FAR = 3  # not tried: the start point's closure residual exceeds the corrector's reach
 
 #: refuse converged points whose KKT inertia says saddle (see :func:`_step`)
 _CHECK_SADDLE = True
@@ -479,15 +480,16 @@ _NODE_TOL = 1e-7
 
 
 @njit(cache=True)
-def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=_LOOSE):
+def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=_LOOSE, reach=np.inf):
     """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
     A corrector for path following: it must contract (each correction above a micro-radian at
     most ``_CONTRACT`` of the previous) and move at most ``_JUMP`` radians in any ``ε_k`` and
     ``jump`` in ``Σ_k |Δε_k|`` in all (the total turning it changes), so that it
     converges to the solution the start point lies near rather than wander to another one.
-    Returns ``(status, iterations, residual)``. With ``loose`` the tolerance is relaxed
-    (intermediate continuation points need not be exact).
+    Returns ``(status, iterations, residual)``. With ``loose`` the tolerance is relaxed to
+    ``floor`` (intermediate continuation points need not be exact). A start point whose closure
+    residual ``max(|Re s2|, |Im s2|, |Im s1|)`` exceeds ``reach`` is refused untried (``_FAR``).
     """
     n = d.size
     J = np.empty((3, n))
@@ -505,6 +507,8 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
     sigma = min(1.0, np.sum(d))
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
+    if max(abs(F[0]), abs(F[1]), abs(F[2])) > reach:
+        return _FAR, 0, rf
     step = np.inf
     moved = 0.0
     moved1 = 0.0
@@ -730,7 +734,11 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
     w = np.empty(n)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
     jump = max(beta * pred, _MOVE_FLOOR)
-    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL)
+    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH)
+    if status == _FAR:
+        # a failed corrector costs as much as one that converges: the march halves the step
+        # without trying it (and without the node's own start point below)
+        return _FAILED, 0, rf
     if status == _OK or pred <= _MOVE_FLOOR:
         return status, iters, rf
     # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
@@ -751,30 +759,10 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
     return status, iters + more, rf
 
 
-@njit(cache=True)
-def _predicted_residual(d0, d1, x0, x1, method, tau0, e0, ve, t):
-    """``max(|Re s2|, |Im s2|, |Im s1|)`` of the tangent's prediction ``e0 + (t − tau0) ve`` at t.
-
-    One product over the polygon and no derivatives: the cheap test by which a trial step is
-    shortened before a corrector is tried on it (:meth:`_Branch._trial`).
-    """
-    n = d0.size
-    d = np.empty(n)
-    delta = np.empty(n)
-    w = np.empty(n)
-    _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    ch, sh = _half_cosh_sinh(d)
-    h = t - tau0
-    a = 1.0 + 0.0j
-    b = 0.0 + 0.0j
-    for k in range(n):
-        th = 0.5 * (delta[k] + e0[k] + h * ve[k])
-        r = complex(math.cos(th), math.sin(th))
-        ma = r * ch[k]
-        mb = r * sh[k]
-        a, b = a * ma + b * np.conj(mb), a * mb + b * np.conj(ma)
-    return max(abs(b.real), abs(b.imag), abs(a.imag))
-
+#: largest closure residual ``max(|Re s2|, |Im s2|, |Im s1|)`` of a tangent prediction that a
+#: corrector is tried from (measured on star → heart: correctors from predictions at 0.8–1.0
+#: fail, from 0.2–0.45 converge in 4–5 iterations; ellipse → blob's legs start at ≤ 0.15)
+_REACH = 0.75
 
 #: a corrector may always move this far (Σ_k |Δε_k|, radians of total turning): the O(h²)
 #: error of the tangent predictor where ε(τ) bends while its tangent is small (measured: other
@@ -853,26 +841,17 @@ class _Branch:
             ok = _tangent(*path.args, end, e, l, ve, vl)
         #: (τ, ε, λ, tangent ε', tangent λ', closure residual)
         self.nodes = [(end, e, l, ve, vl, 0.0)]
-        self.steps = [self._trial(end, e, ve, math.inf)]
+        self.steps = [self._trial(ve, math.inf)]
         #: the τ at which the branch ends (its last node), the far end once reached, or None
         self.stop: float | None = None if ok else end
         #: Newton iterations spent marching (legs to asked-for times not counted: they depend on
         #: what was asked, and the march must not)
         self.work = 0
 
-    def _trial(self, tau: float, e, ve, limit: float) -> float:
-        """The trial step from the node ``(tau, e)`` with tangent ``ve``: the change and growth
-        limits, then shrunk while the prediction's closure residual exceeds :attr:`Path.REACH`
-        (a corrector that fails costs as much as one that converges; this test, one product)."""
+    def _trial(self, ve, limit: float) -> float:
         v1 = float(np.sum(np.abs(ve)))
         h = Path.CHANGE / v1 if v1 > 0.0 else math.inf
-        h = min(h, limit, abs(self.far - self.end), 1.0)
-        for _ in range(Path.REACH_HALVINGS):
-            t = tau + self.sign * min(h, abs(self.far - tau))
-            if not _predicted_residual(*self.path.args, tau, e, ve, t) > Path.REACH:
-                break
-            h *= Path.REACH_SHRINK
-        return h
+        return min(h, limit, abs(self.far - self.end), 1.0)
 
     def _march(self) -> None:
         """Add one node after the last (or set ``stop``)."""
@@ -896,7 +875,7 @@ class _Branch:
                     self.nodes.append((t_new, eps, lam, ve, vl, float(rf)))
                     # no growth right after a rejected trial: the same trial would be rejected again
                     grow = 2.0 if (iters <= 4 and not halved) else 1.0
-                    self.steps.append(self._trial(t_new, eps, ve, grow * h))
+                    self.steps.append(self._trial(ve, grow * h))
                     if t_new == self.far:
                         self.stop = self.far
                     return
@@ -923,12 +902,14 @@ class _Branch:
         """
         n = self.nodes[0][1].size
         i = 0
+        tried = -1  # the last node whose leg to t failed (a march does not change that leg)
         while True:
             tau, e, l, _, _, rf = self.nodes[i]
             dist = (t - tau) * self.sign
             # at the start (ε = 0 solves it in exact arithmetic) Newton still removes the rounding
             # of the input's invariants, which near the rim is ~1e−8
-            if 0.0 <= dist <= self.steps[i]:
+            if 0.0 <= dist <= self.steps[i] and i != tried:
+                tried = i
                 res = self._leg(i, t)
                 if res[0]:
                     return res
@@ -967,15 +948,6 @@ class Path:
 
     #: largest predicted change ``h Σ_k |dε_k/dτ|`` of one step (radians of total turning)
     CHANGE = 2.5
-
-    #: largest closure residual ``max(|Re s2|, |Im s2|, |Im s1|)`` of a trial step's prediction
-    #: (measured on star → heart: correctors from predictions at ~1.0 fail, from ~0.6 converge
-    #: in 4–5 iterations; ellipse → blob's whole-interval prediction has 0.8)
-    REACH = 0.85
-
-    #: ... tested at most this many times per node, shrinking the trial step by this factor each time
-    REACH_HALVINGS = 6
-    REACH_SHRINK = 0.5
 
     #: a corrector may move at most this fraction of the predicted change (plus 1e−5 rad)
     BETA = 0.5
