@@ -34,6 +34,8 @@ _LAZY = {
     "Edges": "tiler.group.edges",
     "tiling": "tiler.group.wythoff",
     "Tiling": "tiler.group.wythoff",
+    "colored": "tiler.group.colorings",
+    "COLORINGS": "tiler.group.colorings",
     # the renderer
     "Renderer": "tiler.render.renderer",
     "FrameStats": "tiler.render.renderer",
@@ -43,6 +45,7 @@ _LAZY = {
     "write_pdf": "tiler.render.pdf",
     "Model": "tiler.render.models",
     "MODEL_NAMES": "tiler.render.models",
+    "MotifLoop": "tiler.render.loop_layer",
     # the animation
     "Scene": "tiler.animate.scene",
     "load_scene": "tiler.animate.scene",
@@ -56,6 +59,7 @@ _LAZY = {
     "RenderReport": "tiler.animate.export",
     "run_window": "tiler.animate.window",
     "motif_pair": "tiler.animate.motifs",
+    "Ripple": "tiler.animate.ripple",
     # notebooks
     "show": "tiler.animate.notebook",
     "widget": "tiler.animate.widget",

@@ -46,12 +46,13 @@ def _renderer(size: tuple[int, int]) -> Any:
     return r
 
 
-def draw(size: tuple[int, int], motifs: Any, tiles: Any, view: Any = None, style: Any = None) -> NDArray[np.uint8]:
+def draw(size: tuple[int, int], motifs: Any, tiles: Any, view: Any = None, style: Any = None,
+         model: Any = None) -> NDArray[np.uint8]:
     """:meth:`tiler.Renderer.frame` on the kernel's renderer, its context made current first (a
     still written meanwhile by another renderer leaves its own context current)."""
     r = _renderer(size)
     with r.ctx:
-        return r.frame(motifs, tiles, view=view, style=style)
+        return r.frame(motifs, tiles, view=view, style=style, model=model)
 
 
 def png_bytes(image: NDArray[np.uint8]) -> bytes:
@@ -77,7 +78,8 @@ def still(
     size = tuple(size or scene.size or STILL_SIZE)
     anim = Animation(scene, size, strict=True)
     view = anim.view(0.0)
-    return draw(size, anim.motif(scene.t if t is None else t), anim.tiles(view), view=view.matrix, style=anim.style)
+    tiles = anim.tiles(view)
+    return draw(size, anim.still(scene.t if t is None else t, tiles, view.matrix), tiles, view=view.matrix, style=anim.style)
 
 
 def tile_polygon(p: int, q: int, per_side: int = 16) -> NDArray[np.complex128]:

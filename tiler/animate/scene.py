@@ -11,6 +11,7 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     p = 7
     q = 3
     symmetry = "tile"         # or "rotation", "kaleidoscope"
+    coloring = "proper"       # or "kind", "ring", "copy", "mirror" (tiler.group.colorings)
     size = "1280x720"
     t = 0.5                   # the still's blend parameter
 
@@ -21,7 +22,7 @@ renderer's ``[style]``, the ``[timeline]`` and the camera's ``[[view]]`` keyfram
     easing = "smoothstep"     # or "linear"
     hold = 0.5                # seconds held at each end (default: 0.5, at most duration/8)
 
-    [style]                   # passed to tiler.Style
+    [style]                   # passed to tiler.Style (palette = "viridis": a named palette or colormap)
 
     [[view]]                  # camera keyframes over the loop
     at = 0.0                  # fraction of the loop
@@ -38,7 +39,9 @@ before) adds sequences, blending to infinity and unequal networks
 
     version = 2
     pairing = "order"         # or "nearest": how the curves of two networks are paired
-    align = "shift"           # or "features": corners map to corners (core.align)
+    align = "features"        # corners map to corners (core.align); or "shift": one cyclic shift.
+                              # Unset: features for source -> target, shift for [[motif]] sequences,
+                              # cycles and blending to infinity (tiler.animate.sequence)
     direction = 0.0           # degrees: where target = "infinity" (or a motif "infinity") travels
 
     [[motif]]                 # keyframes on the t axis; with [[motif]], source/target are unused
@@ -46,6 +49,11 @@ before) adds sequences, blending to infinity and unequal networks
     shape = "bat"             # a shape name, an SVG file, or "infinity"
     method = "curvature"      # optional: method of the blend leaving this motif
     hold = 0.1                # optional: length of t the motif is held
+
+    ripple = "distance"       # or "ring", "angle", "spiral", "none": t varies across the tiling
+    ripple_wavelength = 4.0   # rings / hyperbolic distance per loop of phase (negative: inward)
+    ripple_arms = 1           # waves around the view centre ("angle", "spiral")
+    ripple_steps = 0          # distinct phases per loop (0: the timeline's frames per loop)
 
 A key of a later version in an earlier file is an error naming the version that knows it.
 
@@ -63,7 +71,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
-from tiler.defaults import DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
+from tiler.defaults import ALIGNS, DEFAULTS, MAX_SIDE, METHODS, SYMMETRIES, split_size
 from tiler.atomic import write_text
 from tiler.animate.tables import keyframe_tables, suggest
 from tiler.animate.camera import Keyframe, ViewPath
@@ -73,7 +81,8 @@ from tiler.animate.projection import ModelPath, model_path_from
 __all__ = ["Scene", "load_scene", "save_scene", "TOP_LEVEL_KEYS", "TIMELINE_FLAGS"]
 
 #: Keys allowed at the top level of a scene file (besides the [timeline], [style] and [[view]] tables).
-TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t", "tiling", "motif_on")
+TOP_LEVEL_KEYS = ("source", "target", "n", "method", "p", "q", "symmetry", "size", "t", "tiling", "motif_on",
+                  "coloring")
 #: The projection model's keys (a name or [[model]] keyframes, and the screen window).
 MODEL_KEYS = ("model", "zoom", "pan")
 _TIMELINE_KEYS = tuple(f.name for f in dataclasses.fields(Timeline))
@@ -82,8 +91,10 @@ _VIEW_KEYS = ("at", "center", "angle")
 TIMELINE_FLAGS = {"duration": "duration", "fps": "fps", "easing": "easing", "hold": "hold", "loop": "mode"}
 #: Scene file versions this tiler reads, and the version each later key first appeared in.
 VERSIONS = (1, 2)
-KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2}
-ALIGNS = ("shift", "features")
+KEY_VERSIONS = {"motif": 2, "direction": 2, "pairing": 2, "align": 2,
+                "ripple": 2, "ripple_wavelength": 2, "ripple_arms": 2, "ripple_steps": 2}
+#: The ripple's keys (tiler.animate.ripple), version 2.
+RIPPLE_KEYS = ("ripple", "ripple_wavelength", "ripple_arms", "ripple_steps")
 
 
 @dataclass(frozen=True)
@@ -111,11 +122,22 @@ class Scene:
     motifs: tuple = ()
     direction: float = 0.0
     pairing: str = "order"
-    align: str = "shift"
+    #: None: the tiler's default (``DEFAULTS["align"]`` for source → target; "shift" in a sequence)
+    align: str | None = None
+    #: a phase per tile (tiler.animate.ripple): a name, or in Python a function f(z, ring)
+    ripple: Any = "none"
+    ripple_wavelength: float = 4.0
+    ripple_arms: int = 1
+    ripple_steps: int = 0
     #: a uniform tiling by name (``"rr{7,3}"``, see ``tiler tilings``; "" = the regular {p,q}) and
     #: the kind of face carrying the motif ("" = its first kind)
     tiling: str = ""
     motif_on: str = ""
+    #: the tiles' colouring (tiler.group.colorings: proper, kind, ring, copy, mirror)
+    coloring: str = "proper"
+    #: a motif pair per face kind of the tiling ([faces.square] source = ..., target = ...):
+    #: kind name -> {"source": ..., "target": ...}; kinds not named take source and target
+    faces: Mapping[str, Mapping[str, str]] = field(default_factory=dict)
     model: Any = "disc"
     zoom: float = 1.0
     pan: tuple[float, float] = (0.0, 0.0)
@@ -133,7 +155,7 @@ class Scene:
         version = data.get("version", 1)
         if not _is_int(version) or version not in VERSIONS:
             raise ValueError(f"{where}: version must be one of {', '.join(map(str, VERSIONS))}, got {version!r}")
-        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view", "version"}
+        known = set(TOP_LEVEL_KEYS) | {"timeline", "style", "view", "version", "faces"}
         known |= {k for k, v in KEY_VERSIONS.items() if v <= version}
         known |= set(MODEL_KEYS)
         for key in data:
@@ -153,6 +175,8 @@ class Scene:
         for key in ("source", "target"):
             if key in kwargs and isinstance(kwargs[key], str):
                 kwargs[key] = _resolve_curve(kwargs[key], base_dir)
+        if "faces" in data:
+            kwargs["faces"] = _faces_from(data["faces"], where, base_dir)
         if "timeline" in data:
             kwargs["timeline"] = _timeline_from(data["timeline"], where)
         if "style" in data:
@@ -160,7 +184,7 @@ class Scene:
         if "view" in data:
             kwargs["view"] = _view_from(data["view"], where)
         kwargs["version"] = version
-        for key in ("direction", "pairing", "align"):
+        for key in ("direction", "pairing", "align", *RIPPLE_KEYS):
             if key in data:
                 kwargs[key] = data[key]
         if "motif" in data:
@@ -196,6 +220,11 @@ class Scene:
             top.update(pairing=options["pairing"], version=2)
         if options.get("align") is not None:
             top.update(align=options["align"], version=2)
+        if options.get("palette") is not None:
+            top["style"] = {**self.style, "palette": options["palette"]}
+        for key in RIPPLE_KEYS:
+            if options.get(key) is not None:
+                top.update({key: options[key], "version": 2})
         timeline = {TIMELINE_FLAGS[k]: v for k, v in options.items() if k in TIMELINE_FLAGS}
         if timeline:
             top["timeline"] = replace(self.timeline, **timeline)
@@ -209,6 +238,10 @@ class Scene:
         for k in ("tiling", "motif_on"):  # written only when set
             if not out[k]:
                 del out[k]
+        if out["coloring"] == "proper":
+            del out["coloring"]
+        if self.faces:
+            out["faces"] = {k: dict(v) for k, v in self.faces.items()}
         if self.size is not None:
             out["size"] = f"{self.size[0]}x{self.size[1]}"
         out["timeline"] = {k: v for k, v in dataclasses.asdict(self.timeline).items() if v is not None}
@@ -220,7 +253,13 @@ class Scene:
         if self.version >= 2:
             from tiler.animate.sequence import motifs_to_list
 
-            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing, "align": self.align}
+            out = {"version": self.version, **out, "direction": self.direction, "pairing": self.pairing}
+            if self.align is not None:
+                out["align"] = self.align
+            if callable(self.ripple):
+                raise ValueError("scene: a ripple function (Python) cannot be written to a scene file; "
+                                 "use ripple = 'ring', 'distance', 'angle' or 'spiral'")
+            out.update({key: getattr(self, key) for key in RIPPLE_KEYS})
             if self.motifs:
                 out["motif"] = motifs_to_list(self.motifs)
         return out
@@ -236,13 +275,19 @@ class Scene:
         return "# tiler scene: tiler render --scene THIS.toml --out video.mp4\n" + tomli_w.dumps(self.to_dict())
 
     def make_style(self) -> Any:
-        """The renderer's :class:`tiler.render.style.Style` for this scene (None if the scene sets no style)."""
-        if not self.style:
+        """The renderer's :class:`tiler.render.style.Style` for this scene (None if the scene sets no style).
+
+        The ring colouring takes the colormap ``viridis`` unless the style names a palette.
+        """
+        style = dict(self.style)
+        if self.coloring == "ring" and "palette" not in style:
+            style["palette"] = "viridis"
+        if not style:
             return None
         from tiler.render.style import Style
 
         try:
-            return Style(**self.style)
+            return Style(**style)
         except TypeError as exc:
             raise ValueError(f"scene: [style]: {exc}") from None
 
@@ -335,6 +380,24 @@ def _validate_top(scene: Scene, *, where: str) -> None:
         if scene.symmetry != "tile":
             raise ValueError(f"{prefix}symmetry {scene.symmetry!r} is for the regular {{p,q}}; a uniform tiling "
                              "takes symmetry 'tile'")
+        from tiler.group.wythoff import tiling
+
+        kinds = [k.name for k in tiling(scene.tiling, radius=0).kinds]
+        if scene.motif_on and scene.motif_on != "all" and scene.motif_on not in kinds:
+            raise ValueError(f"{prefix}motif_on: {scene.tiling} has no face kind {scene.motif_on!r}; "
+                             f"its kinds: {', '.join(kinds)}, or 'all'")
+        for name in scene.faces:
+            if name not in kinds:
+                raise ValueError(f"{prefix}[faces.{name}]: {scene.tiling} has no face kind {name!r}; "
+                                 f"its kinds: {', '.join(kinds)}")
+    elif scene.faces:
+        raise ValueError(f"{prefix}[faces] needs a uniform tiling (key tiling)")
+    from tiler.group.colorings import check_coloring
+
+    try:
+        check_coloring(scene.coloring, scene.symmetry, uniform=bool(scene.tiling))
+    except ValueError as exc:
+        raise ValueError(f"{prefix}{exc}") from None
     if scene.size is not None:
         ok = (
             isinstance(scene.size, tuple)
@@ -359,8 +422,16 @@ def _validate_top(scene: Scene, *, where: str) -> None:
 
     if scene.pairing not in PAIRINGS:
         raise bad("pairing", " or ".join(repr(s) for s in PAIRINGS))
-    if scene.align not in ALIGNS:
+    if scene.align is not None and scene.align not in ALIGNS:
         raise bad("align", " or ".join(repr(s) for s in ALIGNS))
+    from tiler.animate.ripple import check as check_ripple
+
+    steps = scene.ripple_steps
+    check_ripple(scene.ripple, scene.ripple_wavelength, scene.ripple_arms,
+                 None if (steps == 0 and not isinstance(steps, bool)) else steps, prefix=prefix)
+    if (callable(scene.ripple) or scene.ripple != "none") and scene.timeline.mode == "once":
+        raise ValueError(f"{prefix}ripple needs a looping timeline (loop = 'pingpong' or 'cycle'): under 'once' "
+                         "tiles that lag would not finish")
     if scene.motifs:
         from tiler.animate.sequence import validate_keys
 
@@ -383,6 +454,23 @@ def _parse_size(value: Any, where: str) -> tuple[int, int]:
     if not (_is_int(w) and _is_int(h) and 0 < w <= MAX_SIDE and 0 < h <= MAX_SIDE):
         raise ValueError(f"{where}: width and height must be integers in 1..{MAX_SIDE}, got {value!r}")
     return (w, h)
+
+
+def _faces_from(data: Any, where: str, base_dir: Path | None) -> dict[str, dict[str, str]]:
+    """``[faces.KIND]`` tables: a motif pair (source, target; each defaulting to the scene's) per face kind."""
+    if not isinstance(data, Mapping):
+        raise ValueError(f"{where}: [faces] must be a table of [faces.KIND] tables, got {type(data).__name__}")  # noqa: TRY004 (the CLI reports ValueError)
+    out = {}
+    for name, pair in data.items():
+        if not isinstance(pair, Mapping):
+            raise ValueError(f"{where}: faces.{name} must be a table with source and/or target")  # noqa: TRY004
+        for key, value in pair.items():
+            if key not in ("source", "target"):
+                raise ValueError(f"{where}: [faces.{name}]: unknown key {key!r} (source, target)")
+            if not isinstance(value, str) or not value:
+                raise ValueError(f"{where}: [faces.{name}]: {key} must be a shape name or an SVG file path, got {value!r}")
+        out[str(name)] = {k: _resolve_curve(v, base_dir) for k, v in pair.items()}
+    return out
 
 
 def _resolve_curve(value: str, base_dir: Path | None) -> str:

@@ -42,6 +42,8 @@ tiler window controls:
   1 / 2           blend by angles (Algorithm 1) / by curvature (Algorithm 2)
   [ / ]           p - 1 / p + 1
   - / =           q - 1 / q + 1
+  c               next colouring (proper, kind, ring, copy, mirror: those the symmetry mode has)
+  t / T           next / previous uniform tiling of the {p,q}: {p,q}, t, r, 2t, {q,p}, rr, tr, sr
   s               save a screenshot (PNG)
   r               start / stop recording an MP4 (one frame per 1/fps of the timeline)
   w               write the current scene to a .toml file
@@ -114,6 +116,7 @@ class _App:
         self.zoom = 1.0  # ctrl + scroll, times the scene's zoom
         self.model_from: Any = None  # the picture a model change started from
         self.model_progress = 1.0  # of that transition, 0 -> 1 over MODEL_TRANSITION seconds
+        self._regular_symmetry: str | None = None  # the regular {p,q}'s symmetry mode, while t shows another form
 
     # -- set-up ---------------------------------------------------------------------------------
 
@@ -229,7 +232,8 @@ class _App:
     def draw(self) -> None:
         view = self.view()
         tiles = self.anim.tiles(view)
-        self.renderer.draw(self.anim.motif(self.t), tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen,
+        motif = self.anim.motif(self.t) if self.anim.ripple is None else self.anim.picture(self.clock, tiles, view.matrix)
+        self.renderer.draw(motif, tiles, view=view.matrix, style=self.anim.style, framebuffer=self.ctx.screen,
                            model=self.model())
         if self.recorder is not None:
             w, h = self.recorder.size
@@ -374,12 +378,65 @@ class _App:
                 self._stop_recording()
         elif key == glfw.KEY_M and action == glfw.PRESS:
             self.cycle_model(-1 if mods & glfw.MOD_SHIFT else 1)
+        elif key == glfw.KEY_C and action == glfw.PRESS:
+            self.cycle_coloring()
+        elif key == glfw.KEY_T and action == glfw.PRESS:
+            self.cycle_tiling(-1 if mods & glfw.MOD_SHIFT else 1)
         elif key == glfw.KEY_W and action == glfw.PRESS:
             self.say(f"tiler: wrote {self.write_scene(Path(f'tiler-scene-{_stamp()}.toml'))}")
         self.update_title(self._last_ms, force=True)
 
+    def cycle_coloring(self) -> None:
+        """Switch to the next colouring the scene's symmetry mode (or uniform tiling) has; the motif,
+        its blend and the camera stay."""
+        from tiler.group.colorings import colorings_for
+
+        names = colorings_for(self.scene.symmetry, uniform=bool(self.scene.tiling))
+        current = self.scene.coloring
+        name = names[(names.index(current) + 1) % len(names)] if current in names else names[0]
+        self.scene = replace(self.scene, coloring=name)
+        self.anim.recolor(self.scene)
+        from tiler.render.style import Style
+
+        self.renderer.style = self.anim.style or Style()  # (ring's colormap must not outlive it)
+        self.say(f"tiler: coloring {name}")
+
+    def cycle_tiling(self, step: int) -> None:
+        """Step the tiling's Wythoff form (:data:`tiler.group.wythoff.CYCLE`) with the same {p,q}.
+
+        The motif stays on every kind if it was ('all'), else moves to the new tiling's first kind;
+        [faces.KIND] pairs are kept for the kinds the new tiling has; the regular {p,q} gets its
+        symmetry mode back (a uniform tiling draws one motif per face)."""
+        from tiler.group.wythoff import parse_tiling, step_form, tiling
+
+        s = self.scene
+        name = step_form(s.tiling, s.p, s.q, step)
+        regular = parse_tiling(name) == ("", s.p, s.q, False)
+        options: dict[str, Any] = {"tiling": "" if regular else name}
+        kinds = [] if regular else [k.name for k in tiling(name, radius=0).kinds]
+        if s.motif_on != "all":
+            options["motif_on"] = ""
+        options["faces"] = {k: v for k, v in s.faces.items() if k in kinds}
+        if regular:
+            options["symmetry"] = self._regular_symmetry or s.symmetry
+        elif not s.tiling:
+            self._regular_symmetry = s.symmetry
+            options["symmetry"] = "tile"
+        self.change(**options)
+        self.say(f"tiler: tiling {name}")
+
     def change(self, **options: Any) -> None:
-        """Switch p, q or the method; a change that would not make a hyperbolic tiling is refused."""
+        """Switch p, q or the method; a change that would not make a hyperbolic tiling is refused.
+
+        With a uniform tiling shown, p and q change its {p,q} and keep its form."""
+        if ("p" in options or "q" in options) and self.scene.tiling and "tiling" not in options:
+            from tiler.group.wythoff import with_pq
+
+            s = self.scene
+            options["tiling"] = with_pq(s.tiling, s.p, s.q, options.get("p", s.p), options.get("q", s.q))
+            if self.scene.motif_on != "all":
+                options["motif_on"] = ""
+            options["faces"] = {}
         try:
             scene = replace(self.scene, **options)
         except ValueError as exc:

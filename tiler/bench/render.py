@@ -14,6 +14,16 @@ Targets (2-core llvmpipe, MSAA off, 1024²): outlines >= 30 fps, default >= 20 f
 than plot_geodesic and faster than plot_tiling. ``--size 1920x1080`` gives the figure asked of a
 GPU machine (target >= 300 fps there, read-back included). ``models`` adds the default style in
 each projection model beside the disc, in the same run (target: every model >= half the disc's fps).
+``--ripple``: only a ripple over {7,3} at 1024² (``tiler.animate.ripple``): a loop of 32 in-between
+motifs (512 vertices per curve) uploaded once, each tile at its own frame on a one-armed spiral
+(angle and hyperbolic distance from the centre), so that all 32 phases are on screen, the step advancing every
+frame; alternating frame by frame with the plain default-style frame (one motif, unchanged) and
+the plain animated frame (a new motif every frame), so the ratios hold on a loaded machine
+(target: ripple >= 30 fps).
+``tilings`` (default rr{7,3} with the motif on its heptagons; ``--tiling 'NAME[:KIND]'`` instead)
+adds uniform tilings with the motif on one face kind (or ``all``), default style, timed frame by
+frame alternately with {7,3} (each on its own renderer, so neither re-uploads its instances):
+target >= 0.6x the {7,3} fps.
 """
 
 from __future__ import annotations
@@ -31,6 +41,8 @@ SIZE = (1024, 1024)
 N_VERTICES = 512
 #: Vertex counts per curve of the extra "new motif/frame" rows (a motif's size scaling).
 LARGE = (4096, 65536)
+#: Uniform tilings timed beside {7,3} (``NAME:KIND``).
+UNIFORM = ("rr{7,3}:heptagon",)
 
 
 def _median_fps(fn, frames: int) -> tuple[float, float]:
@@ -87,8 +99,48 @@ def _new_motif_fps(renderer, motif: list, tiles, frames: int) -> tuple[float, fl
     return _median_fps(lambda: renderer.frame(wobble[next(counter) % 2], tiles), frames)
 
 
+def _uniform_rows(renderer, tilings: tuple[str, ...], frames: int, size: tuple[int, int]) -> list[dict]:
+    """Default-style fps of uniform tilings (``NAME`` or ``NAME:KIND``) against {7,3}, alternating frame by frame."""
+    import time as _time
+
+    import numpy as np
+
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.group.wythoff import tiling
+    from tiler.render.renderer import Renderer
+    from tiler.render.uniform import face_instances, fit_motif, select_kind
+
+    radius, _ = renderer.geometry()
+    base_motif = _motif(7, 3)
+    base = make_tiles(7, 3, min_size=1.0 / radius)
+    rows = []
+    with Renderer(size) as other:  # its own (standalone) context: each renderer keeps its instances
+        for spec in tilings:
+            name, _, kind = spec.partition(":")
+            t = tiling(name, min_size=1.0 / radius)
+            fi = face_instances(t, kind or 0)
+            p, q = t.p, t.q
+            motif = _motif(p, q)
+            curves = fi.fit(motif) if hasattr(fi, "fit") else fit_motif(motif, p, q, t.kinds[select_kind(t, kind or 0)])
+            renderer.frame(base_motif, base)
+            other.frame(curves, fi)
+            a, b = [], []
+            for _ in range(frames):
+                start = _time.perf_counter()
+                renderer.frame(base_motif, base)
+                a.append(_time.perf_counter() - start)
+                start = _time.perf_counter()
+                other.frame(curves, fi)
+                b.append(_time.perf_counter() - start)
+            base_fps, fps = 1 / float(np.median(a)), 1 / float(np.median(b))
+            rows.append({"tiling": t.name, "kind": kind or t.kinds[0].name, "faces": len(fi), "drawn": other.stats.drawn,
+                         "edges": other.stats.edges, "fps": fps, "base_fps": base_fps, "ratio": fps / base_fps})
+    return rows
+
+
 def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZE,
-            large: tuple[int, ...] = LARGE, large_frames: int | None = None, models: tuple[str, ...] = ()) -> dict:
+            large: tuple[int, ...] = LARGE, large_frames: int | None = None, models: tuple[str, ...] = (),
+            tilings: tuple[str, ...] = UNIFORM) -> dict:
     """Run the benchmark (module docstring) and return its figures as a dict.
 
     ``large``: vertex counts per curve of the extra "new motif/frame" rows, each timed over
@@ -141,13 +193,94 @@ def measure(frames: int = 30, baseline: bool = True, size: tuple[int, int] = SIZ
                     row["vs_geodesic_edges"] = row["plot_geodesic_s"] * row["edges_fps"]
                     row["vs_tiling"] = row["plot_tiling_s"] * row["default_fps"]
             rows.append(row)
+        uniform = _uniform_rows(renderer, tuple(tilings), frames, size) if tilings else []
     return {
         "size": list(size),
         "frames": frames,
         "info": info,
         "rows": rows,
+        "uniform": uniform,
         "targets": {"outlines_fps": 30, "default_fps": 20, "vs_geodesic": 100, "vs_tiling": 1},
     }
+
+
+#: The ripple row: {p,q}, loop steps (distinct phases), and the fps target.
+RIPPLE_TILING = (7, 3)
+RIPPLE_STEPS = 32
+
+
+def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = RIPPLE_STEPS, n: int = N_VERTICES) -> dict:
+    """The ripple row (module docstring): frames per second of the ripple and, interleaved, of the plain paths."""
+    import numpy as np
+
+    import core
+    from tiler.animate.motifs import motif_pair
+    from tiler.animate.ripple import Ripple, phases, tile_lags
+    from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.loop_layer import MotifLoop
+    from tiler.render.renderer import Renderer
+
+    if frames < 1:
+        raise ValueError(f"frames must be >= 1, got {frames}")
+    p, q = RIPPLE_TILING
+    src, tgt = motif_pair("bat", "butterfly", n=n, p=p, q=q, symmetry="tile")
+    ts = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(steps) / steps)  # a seamless loop of t
+    loop = MotifLoop([[core.blend(s, t, x).vertices for s, t in zip(src, tgt)] for x in ts])
+    plain = loop.frames[steps // 2]
+    wobble = [[c * (1 - 1e-9 * k) for c in plain] for k in range(2)]
+    with Renderer(size) as renderer:
+        info = {"renderer": renderer.ctx.info.get("GL_RENDERER", "?")}  # (current only until the first frame)
+        radius, _ = renderer.geometry()
+        tiles = make_tiles(p, q, min_size=1.0 / radius)
+        # a spiral (one arm) whose wavelength is the drawn tiles' largest distance: the angle
+        # spreads every ring's tiles over the whole loop, so every phase is on screen
+        renderer.frame(plain, tiles)
+        drawn = renderer._motif.plan.visible
+        dist = phases(Ripple("distance", wavelength=1.0), tiles)
+        wavelength = float(dist[drawn].max())
+        lag = tile_lags(phases(Ripple("spiral", wavelength=wavelength), tiles), steps)
+        counter = iter(range(10**9))
+        calls = {
+            "ripple": lambda: renderer.frame(loop.at(next(counter), lag), tiles),
+            "plain": lambda: renderer.frame(plain, tiles),
+            "new_motif": lambda: renderer.frame(wobble[next(counter) % 2], tiles),
+        }
+        for fn in calls.values():
+            fn()  # warm-up: compile, upload, triangulate the loop's levels
+        for _ in range(steps):
+            calls["ripple"]()
+        seen = len(np.unique(lag[renderer._loop.plan.visible]))
+        times: dict[str, list[float]] = {name: [] for name in calls}
+        for _ in range(frames):
+            for name, fn in calls.items():
+                start = time.perf_counter()
+                fn()
+                times[name].append(time.perf_counter() - start)
+        stats = renderer.stats
+    med = {name: float(np.median(v)) for name, v in times.items()}
+    return {
+        "size": list(size), "frames": frames, "info": info, "p": p, "q": q, "tiles": len(tiles),
+        "drawn": stats.drawn, "steps": steps, "phases_on_screen": seen, "wavelength": wavelength,
+        **{f"{name}_fps": 1.0 / v for name, v in med.items()},
+        **{f"{name}_best_fps": 1.0 / min(times[name]) for name in times},
+        "vs_plain": med["plain"] / med["ripple"], "vs_new_motif": med["new_motif"] / med["ripple"],
+        "targets": {"ripple_fps": 30},
+    }
+
+
+def report_ripple(res: dict) -> str:
+    """The ripple row as text."""
+    lines = [
+        f"ripple: {{{res['p']},{res['q']}}} at {res['size'][0]}x{res['size'][1]} on {res['info']['renderer']}, "
+        f"{res['tiles']} tiles ({res['drawn']} drawn), a loop of {res['steps']} motifs, {res['phases_on_screen']} "
+        f"distinct phases on screen (spiral, wavelength {res['wavelength']:.2f}); fps incl. read-back, "
+        f"median (best) of {res['frames']} frames, the three interleaved frame by frame:",
+        f"  ripple           {res['ripple_fps']:8.1f} ({res['ripple_best_fps']:.0f})",
+        f"  plain, one motif {res['plain_fps']:8.1f} ({res['plain_best_fps']:.0f})   ripple / plain: {res['vs_plain']:.2f}x",
+        f"  plain, new motif {res['new_motif_fps']:8.1f} ({res['new_motif_best_fps']:.0f})   ripple / new motif: {res['vs_new_motif']:.2f}x",
+        f"target: ripple >= {res['targets']['ripple_fps']} fps: {'met' if res['ripple_fps'] >= res['targets']['ripple_fps'] else 'NOT met'}",
+    ]
+    return "\n".join(lines) + "\n"
 
 
 def _cell(row: dict, name: str) -> str:
@@ -155,7 +288,9 @@ def _cell(row: dict, name: str) -> str:
 
 
 def report(res: dict) -> str:
-    """The table of a :func:`measure` result, as text."""
+    """The table of a :func:`measure` (or :func:`measure_ripple`) result, as text."""
+    if "phases_on_screen" in res:
+        return report_ripple(res)
     return printed(_print_table, res)
 
 
@@ -191,6 +326,13 @@ def _print_table(res: dict) -> None:
                       f"{m['segments']:>8} segments {m['fps'] / disc:>6.2f}x")
         worst = min(m["fps"] / r["models"]["disc"]["fps"] for r in with_models for m in r["models"].values())
         print(f"target: every model >= 0.5x the disc: {'met' if worst >= 0.5 else 'NOT met'} (worst {worst:.2f}x)")
+    if res.get("uniform"):
+        print("uniform tilings, default style, the motif on one face kind (or all), alternating frame by frame with {7,3}:")
+        print(f"{'tiling':>10} {'kind':>10} {'faces':>6} {'drawn':>6} {'fps':>8} {'{7,3} fps':>10} {'ratio':>6}")
+        for u in res["uniform"]:
+            print(f"{u['tiling']:>10} {u['kind']:>10} {u['faces']:>6} {u['drawn']:>6} {u['fps']:>8.1f} {u['base_fps']:>10.1f} {u['ratio']:>5.2f}x")
+        worst = min(u["ratio"] for u in res["uniform"])
+        print(f"target: >= 0.6x the {{7,3}} fps: {'met' if worst >= 0.6 else 'NOT met'} (worst {worst:.2f}x)")
     t = res["targets"]
     rows = res["rows"]
     ok = lambda cond: "met" if cond else "NOT met"  # noqa: E731

@@ -10,7 +10,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from tiler.defaults import DEFAULTS, METHODS, SYMMETRIES, parse_size
+from tiler.defaults import ALIGNS, DEFAULTS, METHODS, SYMMETRIES, parse_size
 
 def size_type(text: str) -> tuple[int, int]:
     """argparse ``type=`` for ``WxH``: :func:`tiler.defaults.parse_size` with argparse's error."""
@@ -26,6 +26,7 @@ def scene_inputs(args: argparse.Namespace, scene: Any) -> list[tuple[str, Any]]:
     ``[[motif]]``/``--sequence`` keyframe (built-in names are not files and are skipped there)."""
     inputs = [("--source", scene.source), ("--target", scene.target), ("--scene", getattr(args, "scene", None))]
     inputs += [(f"motif {k} ({key.shape})", key.shape) for k, key in enumerate(getattr(scene, "motifs", ()))]
+    inputs += [(f"faces.{kind}.{key}", v) for kind, pair in getattr(scene, "faces", {}).items() for key, v in pair.items()]
     return inputs
 
 
@@ -54,7 +55,7 @@ def add_tiling_options(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--q", type=int, metavar="Q", help=f"tiles meeting at each vertex; (p-2)(q-2) > 4 (default: {DEFAULTS['q']})")
     g.add_argument("--symmetry", choices=SYMMETRIES, help="tile: one copy per tile; rotation: p copies per tile; kaleidoscope: 2p copies with mirrored ones (default: tile)")
     g.add_argument("--tiling", metavar="NAME", help="a uniform tiling instead of {p,q}: t{7,3}, r{5,4}, rr{7,3}, sr{7,3}, ... (see 'tiler tilings')")
-    g.add_argument("--motif-on", metavar="KIND", help="the kind of face of --tiling carrying the motif, e.g. heptagon (default: its first kind)")
+    g.add_argument("--motif-on", metavar="KIND", help="the kind of face of --tiling carrying the motif, e.g. heptagon, or 'all': every kind, each fitted to its own face (default: its first kind)")
 
 
 def add_size_option(parser: argparse.ArgumentParser, default: str = "1024x1024") -> None:
@@ -125,9 +126,57 @@ def add_timeline_options(parser: argparse.ArgumentParser) -> None:
 
 
 def add_sequence_options(parser: argparse.ArgumentParser) -> None:
-    """--sequence, --to-infinity, --pairing: sequences of motifs, blending to infinity, networks (scene version 2)."""
+    """--sequence, --to-infinity, --pairing, --align: sequences of motifs, blending to infinity, networks (scene version 2)."""
     g = parser.add_argument_group("sequence")
     g.add_argument("--sequence", metavar="A,B,C", help="blend a sequence of motifs (shape names or SVG files, comma-separated) instead of --source/--target; with --loop pingpong A -> B -> C -> B -> A, once A -> B -> C, cycle A -> B -> C -> A")
     g.add_argument("--to-infinity", type=float, metavar="DEGREES", dest="to_infinity", help="blend the source to infinity: it travels along the geodesic from its centroid in this direction (degrees) until |z| = 1 - 1e-9 (target = \"infinity\")")
     g.add_argument("--pairing", choices=("order", "nearest"), help="how the curves of two networks pair up: by document order or by nearest centroid; extra curves grow from a point (default: order)")
-    g.add_argument("--align", choices=("shift", "features"), help="correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners, dynamic programming over the turning profiles) (default: shift)")
+    g.add_argument("--align", choices=ALIGNS, help=f"correspondence of each curve pair: shift (equal arc-length samples, one cyclic shift) or features (corners map to corners, dynamic programming over the exterior-angle profiles) (default: {DEFAULTS['align']} for --source/--target, shift for --sequence, --loop cycle and --to-infinity)")
+
+
+def _wavelength_type(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"wavelength must be a nonzero number, got {text!r}") from None
+    if value == 0 or value != value or abs(value) == float("inf"):
+        raise argparse.ArgumentTypeError(f"wavelength must be a finite nonzero number (negative: inward), got {text!r}")
+    return value
+
+
+def add_ripple_options(parser: argparse.ArgumentParser) -> None:
+    """--ripple, --ripple-wavelength, --ripple-arms, --ripple-steps: t varying across the tiling (scene version 2)."""
+    from tiler.animate.ripple import RIPPLES
+
+    g = parser.add_argument_group("ripple (each tile at its own phase of the loop)")
+    g.add_argument("--ripple", choices=RIPPLES, help="make the morph travel through the tiling: ring (by the tile's ring), distance (by hyperbolic distance from the view centre), angle (round the view centre), spiral (angle + distance); none: every tile at the same t (default: none)")
+    g.add_argument("--ripple-wavelength", type=_wavelength_type, metavar="W", dest="ripple_wavelength", help="rings (ring) or hyperbolic distance (distance, spiral) between wave fronts, one loop of phase; negative: waves run inward (default: 4)")
+    g.add_argument("--ripple-arms", type=int, metavar="N", dest="ripple_arms", help="waves round the view centre for angle and spiral, a whole number >= 1 (default: 1)")
+    g.add_argument("--ripple-steps", type=int, metavar="K", dest="ripple_steps", help="distinct phases: motifs solved once per loop (default: the loop's frame count, so every frame is exact)")
+
+
+def _palette_type(text: str) -> Any:
+    """argparse ``type=`` for --palette: a palette or colormap name, or colours separated by commas."""
+    from tiler.render.palettes import check_palette
+
+    value: Any = tuple(c.strip() for c in text.split(",")) if "," in text or text.startswith("#") else text
+    try:
+        check_palette(value)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return value
+
+
+def add_coloring_options(parser: argparse.ArgumentParser) -> None:
+    """--coloring, --palette: how the tiles are coloured (scene key coloring, [style] palette)."""
+    from tiler.group.colorings import COLORINGS
+    from tiler.render.palettes import palette_names
+
+    g = parser.add_argument_group("colouring")
+    g.add_argument("--coloring", choices=COLORINGS,
+                   help="proper: neighbours differ; kind: by face kind; ring: by distance from the centre (colormap); "
+                        "copy: by rotation copy (--symmetry rotation); mirror: mirrored copies one colour "
+                        "(--symmetry kaleidoscope) (default: proper)")
+    g.add_argument("--palette", type=_palette_type, metavar="NAME",
+                   help=f"fill colours: {', '.join(palette_names())}, any matplotlib colormap (with the [plot] "
+                        "extra), or #rrggbb colours separated by commas (default: default; viridis for --coloring ring)")

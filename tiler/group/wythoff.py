@@ -21,8 +21,8 @@ sr{p,q}    inside (snub)        p-gons, q-gons, snub triangles
 ``t{q,p}`` (= ``2t{p,q}``) and ``{q,p}`` are the same forms read in the (2, q, p) frame.  Every
 face is centred at a P, Q or E point of the triangle group (the snub's triangles at the images of
 one point under the rotation group), so the faces come from three kinds of *anchors*, all from
-the vectorized {p,q} machinery: the {p,q} tiles (P), the {q,p} tiles moved onto the {p,q}
-vertices (Q), and the {p,q} edges, each once (E, :func:`tiler.group.adjacency.owned_edges`).  A
+the vectorized {p,q} machinery: the {p,q} tiles (P), and the {p,q} vertices (Q) and edges (E),
+each once, from the cached sector program of :mod:`tiler.group.anchors`.  A
 face's map is its anchor's map times a fixed local placement; its polygon is a fixed polygon of
 its kind in that local frame.  The dual of a uniform tiling (its Laves tiling) has one face per
 vertex, around it, with the centres of the faces meeting there as its vertices, and one edge per
@@ -44,13 +44,28 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from core.disc import compose_rows, mobius_rows
-from core.regular import circumradius, edge_midpoint, inradius, validate_pq
-from tiler.group.adjacency import edge_maps, owned_edges
+from core.regular import circumradius, edge_midpoint, validate_pq
+from tiler.group.adjacency import neighbours
+from tiler.group.anchors import (
+    anchor_program,
+    assemble,
+    assemble_into,
+    first_copies,
+    layout,
+)
 from tiler.group.coloring import quotient
-from tiler.group.tiles import _as_view, _dist_to, _min_size_radius
+from tiler.group.rings import generators, program
+from tiler.group.tiles import (
+    _as_view,
+    _dist_to,
+    _min_size_radius,
+    _recentre,
+    _select_rings,
+)
 from tiler.group.tiles import tiles as _tiles
 
-__all__ = ["COLORINGS", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "tiling", "tiling_names"]
+__all__ = ["COLORINGS", "CYCLE", "FORMS", "FaceKind", "Tiling", "TilingEdges", "coloring", "parse_tiling", "parse_triangle",
+           "step_form", "tiling", "tiling_names"]
 
 #: Colourings of a tiling's faces by name (:func:`coloring`).
 COLORINGS = ("proper", "kind", "ring")
@@ -83,6 +98,12 @@ def parse_tiling(name: str) -> tuple[str, int, int, bool]:
     """
     if not isinstance(name, str):
         raise ValueError(f"tiling name must be a string like 't{{7,3}}', got {name!r}")  # noqa: TRY004 (the CLI reports ValueError)
+    tg = parse_triangle(name)
+    if tg is not None:
+        if tg[3] != 2:
+            raise ValueError(f"{name!r}: the (p, q, m) triangle groups are in the Python API only "
+                             "(tiler.tiling(name, radius=...)); here use a {p,q} family name like t{7,3}")
+        return tg[0], tg[1], tg[2], tg[4]
     text = name.strip().lower()
     dual = False
     if text.startswith("dual"):
@@ -104,8 +125,69 @@ def parse_tiling(name: str) -> tuple[str, int, int, bool]:
     return form, p, q, dual
 
 
-def _canonical(form: str, p: int, q: int, dual: bool) -> str:
+#: The order the window's ``t`` key steps through the uniform tilings of one {p,q} ("2t" is
+#: t{q,p}, "2" the regular {q,p}).
+CYCLE = ("", "t", "r", "2t", "2", "rr", "tr", "sr")
+
+
+def step_form(name: str, p: int, q: int, step: int = 1) -> str:
+    """The tiling ``step`` places after ``name`` in :data:`CYCLE` among the forms of {p,q}
+    (``name`` "" is the regular {p,q}; a dual steps through the duals).  A tiling that is no
+    form of {p,q} steps from the regular one."""
+    p, q = validate_pq(p, q)
+    cur = parse_tiling(name) if name else ("", p, q, False)
+    dual = cur[3]
+    names = []
+    for form in CYCLE:
+        f, pp, qq = (form[1:], q, p) if form.startswith("2") else (form, p, q)
+        names.append(_canonical(f, pp, qq, dual))
+    keys = [parse_tiling(n) for n in names]
+    i = keys.index(cur) if cur in keys else 0
+    return names[(i + step) % len(names)]
+
+
+def parse_triangle(name: str) -> tuple[str, int, int, int, bool] | None:
+    """``(form, p, q, m, dual)`` of a (p, q, m) triangle-group name like ``t(7,3,3)``, ``r(4,4,3)``,
+    ``dual rr(5,3,3)`` (the forms of :data:`FORMS` but the snub, the Wythoff point placed in the
+    triangle with angles π/p, π/q, π/m at P, Q, E as for the (2, p, q) group), or None for any
+    other name.  ``(p,q,2)`` is the {p,q} family (``t(7,3,2)`` = ``t{7,3}``)."""
+    if not isinstance(name, str):
+        return None
+    text = name.strip().lower()
+    dual = text.startswith("dual")
+    if dual:
+        text = text[4:].strip()
+    mt = re.fullmatch(r"(t|r|rr|tr|sr)?\s*\(\s*(\d+)\s*,\s*(\d+)\s*,\s*(\d+)\s*\)", text)
+    if not mt:
+        return None
+    form, p, q, m = mt.group(1) or "", int(mt.group(2)), int(mt.group(3)), int(mt.group(4))
+    if m == 2:
+        p, q = validate_pq(p, q)
+        return form, p, q, 2, dual
+    if min(p, q, m) < 3 or 1 / p + 1 / q + 1 / m >= 1 or max(p, q, m) > 1000:
+        raise ValueError(f"({p},{q},{m}) is no hyperbolic triangle group with its right angle (if any) last: "
+                         "need p, q, m >= 3 (up to 1000) and 1/p + 1/q + 1/m < 1, or m = 2 for the {p,q} family")
+    if form == "sr":
+        raise ValueError(f"the snub of the ({p},{q},{m}) triangle group is not built (only of (2, p, q) groups)")
+    return form, p, q, m, dual
+
+
+def _canonical(form: str, p: int, q: int, dual: bool, m: int = 2) -> str:
+    if m != 2:
+        return ("dual " if dual else "") + f"{form}({p},{q},{m})"
     return ("dual " if dual else "") + f"{form}{{{p},{q}}}"
+
+
+def with_pq(name: str, p: int, q: int, new_p: int, new_q: int) -> str:
+    """The tiling ``name``, shown with the scene's {p,q}, in the same Wythoff form on {new_p,new_q}.
+
+    A name read in the (2, q, p) frame (``2t{7,3}`` = ``t{3,7}``, ``{3,7}``: its parsed {p,q} is
+    not the scene's) keeps that frame: ``t{3,7}`` with p = 8 is ``t{3,8}``.
+    """
+    form, pp, qq, dual = parse_tiling(name)
+    if (pp, qq) != (p, q):
+        new_p, new_q = new_q, new_p
+    return _canonical(form, new_p, new_q, dual)
 
 
 def tiling_names(p: int = 7, q: int = 3) -> list[tuple[str, str]]:
@@ -152,13 +234,21 @@ def _hd(z1, z2):
 
 
 class _Triangle:
-    """Mirrors, rotations and anchor frames of the (2, p, q) triangle of the {p,q} tiling."""
+    """Mirrors, rotations and anchor frames of the (2, p, q) triangle of the {p,q} tiling, or of
+    a (p, q, m) triangle (angle π/m at E instead of the right angle; ``m = 2``: the {p,q} one)."""
 
-    def __init__(self, p: int, q: int) -> None:
-        self.p, self.q = p, q
-        self.r = math.tanh(0.5 * circumradius(p, q))
+    def __init__(self, p: int, q: int, m: int = 2) -> None:
+        self.p, self.q, self.m = p, q, m
+        if m == 2:
+            self.r = math.tanh(0.5 * circumradius(p, q))
+            self.E = complex(edge_midpoint(p, q, 0))
+        else:  # sides from the angles (hyperbolic law of cosines for angles)
+            a, b, c = math.pi / p, math.pi / q, math.pi / m
+            pq = math.acosh((math.cos(c) + math.cos(a) * math.cos(b)) / (math.sin(a) * math.sin(b)))
+            pe = math.acosh((math.cos(b) + math.cos(a) * math.cos(c)) / (math.sin(a) * math.sin(c)))
+            self.r = math.tanh(0.5 * pq)
+            self.E = math.tanh(0.5 * pe) * cmath.exp(1j * math.pi / p)
         self.Q = complex(self.r)
-        self.E = complex(edge_midpoint(p, q, 0))
         self.Et = _rows_translation(self.E)
         self.e2p = cmath.exp(2j * math.pi / p)
         s = math.sqrt((1 - self.r) * (1 + self.r))
@@ -169,7 +259,7 @@ class _Triangle:
             "Q": (1j / s, -1j * self.r / s),
             "E": compose_rows(*self.Et, *_rows_rotation(math.pi / p)),
         }
-        self.order = {"P": p, "Q": q, "E": 2}
+        self.order = {"P": p, "Q": q, "E": m}
 
     def sE(self, z):
         return np.conj(z)
@@ -178,6 +268,11 @@ class _Triangle:
         return self.e2p * np.conj(z)
 
     def sP(self, z):
+        if self.m != 2:  # the reflection in the geodesic Q–E, seen from Q (where it is a diameter)
+            T = _rows_translation(self.Q)
+            d = complex(_apply(_inv(T), self.E))
+            u = d / abs(d)
+            return _apply(T, u * u * np.conj(_apply(_inv(T), z)))
         zl = _apply(_inv(self.Et), z)
         return _apply(self.Et, -self.e2p * np.conj(zl))
 
@@ -342,6 +437,7 @@ class _Spec:
     edges: tuple[tuple[str, np.ndarray, np.ndarray], ...]  # (anchor, local u, local v)
     vertex_config: str
     edge_length: float
+    m: int = 2  # the angle π/m at E (2: the (2, p, q) group of {p,q})
 
 
 def _placements(tri: _Triangle, anchor: str, items) -> _Placements:
@@ -359,8 +455,10 @@ def _placements(tri: _Triangle, anchor: str, items) -> _Placements:
 
 
 @lru_cache(maxsize=64)
-def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
-    tri = _Triangle(p, q)
+def _spec(form: str, p: int, q: int, dual: bool, m: int = 2) -> _Spec:
+    tri = _tri(p, q, m)
+    if m != 2 and form == "sr":
+        raise ValueError(f"the snub of the ({p},{q},{m}) triangle group is not built (only of (2, p, q) groups)")
     w = tri.wythoff_point(form)
     snub = form == "sr"
     dmir = tri.mirror_dist(w)
@@ -376,7 +474,7 @@ def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
         poly = _sort_around(pts)
         kname = _kind_name(len(poly))
         if any(k.name == kname for k in kinds):
-            kname += " at the edges" if anchor == "E" else f" at the {anchor} points"
+            kname += " at the edges" if anchor == "E" and m == 2 else f" at the {anchor} points"
         kinds.append(FaceKind(kname, len(poly), poly, float(np.max(_hd(0j, poly))), anchor))
         place.append(_placements(tri, anchor, [(0, False, 0j)]))
         modes.append(anchor if anchor != "E" else "none")
@@ -427,8 +525,10 @@ def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
         vanchor = "P"
     wl = complex(tri.local(vanchor, w))
     vorbit = tri.orbit(vanchor, wl, snub)
-    primal = _Spec(_canonical(form, p, q, False), form, p, q, False, w, tuple(kinds), tuple(place),
-                   tuple(modes), True, tuple(edges), "", edge_len)
+    if m != 2:  # no colouring quotient of (p, q, m) groups here: one colour per kind
+        modes = ["none"] * len(modes)
+    primal = _Spec(_canonical(form, p, q, False, m), form, p, q, False, w, tuple(kinds), tuple(place),
+                   tuple(modes), m == 2, tuple(edges), "", edge_len, m)
     config = _vertex_config(tri, primal, w)
     primal = _replace(primal, vertex_config=config)
     if not dual:
@@ -450,8 +550,8 @@ def _spec(form: str, p: int, q: int, dual: bool) -> _Spec:
             cv.append(complex(tri.local(anchor, patch.centre[pair[1]])))
         dual_edges.append((anchor, np.array(cu), np.array(cv)))
     face_config = "V" + primal.vertex_config
-    return _Spec(_canonical(form, p, q, True), form, p, q, True, w, (dual_kind,), (dual_place,),
-                 ("parity" if form == "tr" else "none",), form == "tr", tuple(dual_edges), face_config, float("nan"))
+    return _Spec(_canonical(form, p, q, True, m), form, p, q, True, w, (dual_kind,), (dual_place,),
+                 ("parity" if form == "tr" else "none",), form == "tr", tuple(dual_edges), face_config, float("nan"), m)
 
 
 def _replace(spec: _Spec, **kw) -> _Spec:
@@ -480,7 +580,7 @@ class _Patch:
     """The primal faces near the origin, as global polygons (for the dual's prototypes)."""
 
     def __init__(self, spec: _Spec, tri: _Triangle) -> None:
-        reach = circumradius(spec.p, spec.q) + 2 * max(k.circumradius for k in spec.kinds) + 0.5
+        reach = 2 * math.atanh(tri.r) + 2 * max(k.circumradius for k in spec.kinds) + 0.5  # (P to Q)
         t = _generate(spec, tri, [reach] * len(spec.kinds), np.eye(2, dtype=complex), None)
         self.centre = t["centers"]
         self.sides = np.array([spec.kinds[k].sides for k in t["kind"]])
@@ -521,36 +621,209 @@ def _vertex_config(tri: _Triangle, spec: _Spec, w: complex) -> str:
 def _anchors(tri: _Triangle, spec: _Spec, need: dict[str, float], view, max_tiles: int | None):
     """Anchor maps (first rows, in the tiling frame), ring and colour source per anchor kind.
 
-    ``need``: the radius each anchor kind is needed within (inf: no radius); ``max_tiles``: at
-    most that many {p,q} tiles (and the {q,p} tiles of the same area, p/q as many)."""
+    ``need``: the radius each anchor kind is needed within (inf: no radius); ``max_tiles``: the
+    ``max_tiles`` {p,q} tiles nearest the view centre (whole rings, as :func:`tiles`), and the
+    vertices and edges those tiles own (:mod:`tiler.group.anchors`)."""
+    if tri.m != 2:
+        return _anchors_walk(tri, need, view)
     p, q = spec.p, spec.q
     out = {}
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
-    rp = max(need.get("P", -1.0), need["E"] + inradius(p, q) if "E" in need else -1.0)
+    rp = need.get("P", -1.0)
     if rp >= 0:
         tp = _tiles(p, q, radius=None if math.isinf(rp) else rp, max_tiles=max_tiles, view=view)
         out["P"] = (tp.a, tp.b, tp.depth, (lambda tp=tp: tp.colors), (lambda: quotient(p, q).n_colors), tp.centers)
-        if "E" in need:
-            owned = owned_edges(tp, tp.a, tp.b)
-            ea, eb = edge_maps(tp.a, tp.b, owned, p, q)
-            ea, eb = compose_rows(ea, eb, *_rows_rotation(math.pi / p))
-            out["E"] = (ea, eb, tp.depth[owned.tile], None, lambda: 1, None)
-    if "Q" in need and need["Q"] >= 0:
-        M = tri.frames["Q"]
-        Mm = np.array([[M[0], M[1]], [np.conj(M[1]), np.conj(M[0])]])
-        mq = None if max_tiles is None else math.ceil(max_tiles * p / q)
-        unbounded = math.isinf(need["Q"])
-        # max_tiles alone with no view: the {q,p} tiles nearest Q (the nearest {p,q} vertex), whose
-        # selection needs no distances (tiles() sorts rings about a tile centre for free)
-        W = None if unbounded and np.allclose(V, np.eye(2)) else V @ Mm
-        tq = _tiles(q, p, radius=None if unbounded else need["Q"], max_tiles=mq, view=W)
-        qa, qb = compose_rows(M[0], M[1], tq.a, tq.b)
-        out["Q"] = (qa, qb, tq.depth, (lambda tq=tq: tq.colors), (lambda: quotient(q, p).n_colors), None)
+    todo = [k for k in ("E", "Q") if need.get(k, -1.0) >= 0]
+    if todo:
+        g = generators(p, q)
+        prog = program(p, q)
+        Ga, Gb, _, c = _recentre(g, prog, V)
+    for kind in todo:
+        lim = need[kind]
+        # a tile holding the anchor has its centre within the anchor's distance + this
+        reach = g.rho if kind == "E" else g.R
+        sec, cut = _select_rings(g, prog, c, None if math.isinf(lim) else lim + reach, max_tiles)
+        a, b, cen, dep = assemble(anchor_program(kind, p, q, tri.frames[kind]), len(sec), cut)
+        if not math.isinf(lim):
+            keep = _dist_to(c, cen) <= lim
+            a, b, cen, dep = a[keep], b[keep], cen[keep], dep[keep]
+        if not (Ga == 1 and Gb == 0):
+            a, b = compose_rows(Ga, Gb, a, b)
+            cen = b / np.conj(a)
+        if kind == "E":
+            out["E"] = (a, b, dep, None, lambda: 1, cen)
+        else:
+            out["Q"] = (a, b, dep, (lambda cen=cen: _vertex_colors(tri, V, cen)),
+                        (lambda: quotient(q, p).n_colors), cen)
+    return out
+
+
+def _anchors_walk(tri: _Triangle, need: dict[str, float], view) -> dict:
+    """:func:`_anchors` for a (p, q, m) triangle group, m ≠ 2 (no {p,q} tiling to build on): the
+    rotation group walked breadth-first from the element nearest the view centre, each element
+    once (told apart by the image of a point inside the triangle), its images of P, Q and E each
+    once.  Slower than the sector programs, and bounded by a radius only."""
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    c = complex(-V[0, 1] / V[0, 0])
+    inner = complex(_hyperbolic_centroid(np.array([0j, tri.Q, tri.E])))
+    # generators: rotations about P, Q and E (first rows), and their inverses
+    gens = []
+    for z0, n in ((0j, tri.p), (tri.Q, tri.q), (tri.E, tri.m)):
+        T = _rows_translation(z0)
+        for sgn in (1, -1):
+            ga, gb = compose_rows(*T, *_rows_rotation(sgn * 2 * math.pi / n))
+            gens.append(compose_rows(ga, gb, *_inv(T)))
+    ga = np.array([g[0] for g in gens])
+    gb = np.array([g[1] for g in gens])
+    # walk greedily to the element whose triangle is nearest c
+    a0, b0 = 1 + 0j, 0j
+    for _ in range(100_000):
+        ca, cb = compose_rows(a0, b0, ga, gb)
+        d = _dist_to(c, mobius_rows(ca, cb, inner))
+        k = int(np.argmin(d))
+        if d[k] >= float(_dist_to(c, np.array([mobius_rows(a0, b0, inner)]))[0]) - 1e-12:
+            break
+        a0, b0 = complex(ca[k]), complex(cb[k])
+    # every anchor within its limit is a corner of an element whose inner point is within this
+    # (+ 1: the walk stays connected through elements just outside)
+    reach = max(need.values()) + float(max(_hd(inner, 0j), _hd(inner, tri.Q), _hd(inner, tri.E))) + 1.0
+    spacing = 2 * float(min(tri.mirror_dist(inner)))  # images of inner lie this far apart at least
+    levels = [(np.array([a0]), np.array([b0]))]
+    while len(levels[-1][0]):
+        fa, fb = levels[-1]
+        na, nb = compose_rows(fa[:, None], fb[:, None], ga[None, :], gb[None, :])
+        na, nb = na.ravel(), nb.ravel()
+        keep = _dist_to(c, mobius_rows(na, nb, inner)) <= reach
+        na, nb = na[keep], nb[keep]
+        # an element first met at level L may be met again at levels L + 1 and L + 2 only
+        old_a = np.concatenate([x[0] for x in levels[-2:]])
+        old_b = np.concatenate([x[1] for x in levels[-2:]])
+        w = mobius_rows(np.concatenate([old_a, na]), np.concatenate([old_b, nb]), inner)
+        fresh = first_copies(2 * w / ((1 - np.abs(w)) * (1 + np.abs(w))), spacing)[len(old_a):]
+        levels.append((na[fresh], nb[fresh]))
+    A = np.concatenate([x[0] for x in levels])
+    B = np.concatenate([x[1] for x in levels])
+    dep = np.concatenate([np.full(len(x[0]), k, np.int32) for k, x in enumerate(levels)])
+    out = {}
+    # an anchor's nearest other image is its mirror image in the side opposite it
+    spacing_at = {"P": 2 * float(tri.mirror_dist(0j)[2]), "Q": 2 * float(tri.mirror_dist(tri.Q)[1]),
+                  "E": 2 * float(tri.mirror_dist(tri.E)[0])}
+    for kind, lim in need.items():
+        if lim < 0:
+            continue
+        fa, fb = compose_rows(A, B, *tri.frames[kind])
+        cen = fb / np.conj(fa)
+        r = np.abs(cen)
+        first = first_copies(2 * cen / ((1 - r) * (1 + r)), spacing_at[kind])
+        keep = first & (_dist_to(c, cen) <= lim)
+        out[kind] = (fa[keep], fb[keep], dep[keep], None, lambda: 1, cen[keep])
+    return out
+
+
+def _vertex_colors(tri: _Triangle, V: np.ndarray, cen: np.ndarray) -> np.ndarray:
+    """The {q,p} proper colouring's colour of the {q,p} tiles centred at the {p,q} vertices ``cen``."""
+    if len(cen) == 0:
+        return np.zeros(0, np.int32)
+    p, q = tri.p, tri.q
+    M = tri.frames["Q"]
+    Mm = np.array([[M[0], M[1]], [np.conj(M[1]), np.conj(M[0])]])
+    vc = complex(-V[0, 1] / V[0, 0])
+    reach = float(np.max(_dist_to(vc, cen))) + 0.05
+    tq = _tiles(q, p, radius=reach, view=V @ Mm)
+    qa, qb = compose_rows(M[0], M[1], tq.a, tq.b)
+    j = neighbours(qb / np.conj(qa), cen, q, p)
+    if np.any(j < 0):  # pragma: no cover - every vertex within reach has its {q,p} tile
+        raise RuntimeError("a vertex of the tiling has no {q,p} tile")
+    return tq.colors[j]
+
+
+def _face_buffers(n: int) -> dict[str, np.ndarray]:
+    """The face arrays as views of one allocation: numpy backs allocations of 4 MB and more with
+    huge pages, so ~10^5 faces cost a few page faults on first touch instead of ~1500 (which
+    took more time than the arithmetic on a loaded machine)."""
+    buf = np.empty(max(1, n) * 64, np.uint8)
+    a = buf[: 16 * n].view(complex)
+    b = buf[16 * n: 32 * n].view(complex)
+    c = buf[32 * n: 48 * n].view(complex)
+    kind = buf[48 * n: 52 * n].view(np.int32)
+    ring = buf[52 * n: 56 * n].view(np.int32)
+    refl = buf[56 * n: 57 * n].view(bool)
+    return {"a": a, "b": b, "centers": c, "kind": kind, "ring": ring, "reflected": refl}
+
+
+def _generate_rings(spec: _Spec, tri: _Triangle, view, max_tiles: int) -> dict:
+    """:func:`_generate` for ``max_tiles`` alone: every face of the anchors of the nearest
+    ``max_tiles`` tiles, written straight from the cached sector programs into one buffer."""
+    p, q = spec.p, spec.q
+    V = np.asarray(getattr(view, "matrix", view), dtype=complex)
+    g = generators(p, q)
+    prog = program(p, q)
+    Ga, Gb, _, c = _recentre(g, prog, V)
+    sec, cut = _select_rings(g, prog, c, None, max_tiles)
+    plans = {}
+    for kd in spec.kinds:
+        if kd.anchor not in plans:
+            ap = anchor_program(kd.anchor, p, q, tri.frames[kd.anchor])
+            plans[kd.anchor] = (ap, layout(ap, len(sec), cut))
+    counts = [sum(plans[kd.anchor][1][2]) * len(pl.a) for kd, pl in zip(spec.kinds, spec.place)]
+    out = _face_buffers(sum(counts))
+    moved = not (Ga == 1 and Gb == 0)
+    anchors: dict = {}
+    raw: list = []
+    off = 0
+    for ki, (kd, pl, n) in enumerate(zip(spec.kinds, spec.place, counts)):
+        ap, plan = plans[kd.anchor]
+        m = len(pl.a)
+        sl = slice(off, off + n)
+        off += n
+        if m == 1 and pl.a[0] == 1 and pl.b[0] == 0 and kd.anchor not in anchors:
+            a, b, cen, dep = out["a"][sl], out["b"][sl], out["centers"][sl], out["ring"][sl]
+            assemble_into(ap, plan, a, b, cen, dep)
+            if moved:
+                a[:], b[:] = compose_rows(Ga, Gb, a, b)
+                np.divide(b, np.conj(a), out=cen)
+        else:
+            if kd.anchor not in anchors:
+                fa, fb, fc, fd = assemble(ap, len(sec), cut)
+                if moved:
+                    fa, fb = compose_rows(Ga, Gb, fa, fb)
+                    fc = fb / np.conj(fa)
+            else:
+                fa, fb, fd, _, _, fc = anchors[kd.anchor]
+            if m == 1 and pl.a[0] == 1 and pl.b[0] == 0:
+                out["a"][sl], out["b"][sl], out["centers"][sl] = fa, fb, fc
+            else:
+                a, b = compose_rows(fa[:, None], fb[:, None], pl.a[None, :], pl.b[None, :])
+                out["a"][sl], out["b"][sl] = a.ravel(), b.ravel()
+                np.divide(out["b"][sl], np.conj(out["a"][sl]), out=out["centers"][sl])
+            out["ring"][sl] = np.repeat(fd, m) if m > 1 else fd
+            a, b, cen, dep = fa, fb, fc, fd
+        out["kind"][sl] = ki
+        out["reflected"][sl] = np.tile(pl.reflected, n // m) if pl.reflected.any() else False
+        raw.append((n, m))
+        if kd.anchor not in anchors:
+            if kd.anchor == "P":
+                colors = (lambda: _tiles(p, q, max_tiles=max_tiles, view=view).colors)
+                anchors["P"] = (a, b, dep, colors, (lambda: quotient(p, q).n_colors), cen)
+            elif kd.anchor == "Q":
+                anchors["Q"] = (a, b, dep, (lambda cen=cen: _vertex_colors(tri, V, cen)),
+                                (lambda: quotient(q, p).n_colors), cen)
+            else:
+                anchors["E"] = (a, b, dep, None, lambda: 1, cen)
+
+    def anchor_index() -> np.ndarray:
+        idx = [np.arange(n) // m for n, m in raw]
+        return np.concatenate(idx) if idx else np.zeros(0, np.int64)
+
+    out["anchor_index"] = anchor_index
+    out["anchors"] = anchors
     return out
 
 
 def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, max_tiles: int | None) -> dict:
     """Faces of every kind whose centre lies within its limit of the view centre."""
+    if max_tiles is not None and all(math.isinf(lim) for lim in limits):
+        return _generate_rings(spec, tri, view, max_tiles)
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
     c = complex(-V[0, 1] / V[0, 0])
     need: dict[str, float] = {}
@@ -602,7 +875,7 @@ def _generate(spec: _Spec, tri: _Triangle, limits: list[float], view, max_tiles:
     return cat
 
 
-def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndarray, np.ndarray]:
+def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Endpoints (tiling frame) of every edge whose midpoint lies within ``limit`` of the view centre."""
     V = np.asarray(getattr(view, "matrix", view), dtype=complex)
     c = complex(-V[0, 1] / V[0, 0])
@@ -611,8 +884,8 @@ def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndar
         reach = float(np.max(np.maximum(_hd(0j, ul), _hd(0j, vl))))
         need[anchor] = max(need.get(anchor, -1.0), limit + reach)
     anchors = _anchors(tri, spec, need, view, None)
-    us, vs = [], []
-    for anchor, ul, vl in spec.edges:
+    us, vs, gs = [], [], []
+    for (anchor, ul, vl), grp in zip(spec.edges, _edge_classes(spec)):
         fa, fb = anchors[anchor][:2]
         u = mobius_rows(fa[:, None], fb[:, None], ul[None, :]).ravel()
         v = mobius_rows(fa[:, None], fb[:, None], vl[None, :]).ravel()
@@ -620,7 +893,23 @@ def _edge_rows(spec: _Spec, tri: _Triangle, limit: float, view) -> tuple[np.ndar
         keep = _dist_to(c, mid) <= limit
         us.append(u[keep])
         vs.append(v[keep])
-    return np.concatenate(us), np.concatenate(vs)
+        gs.append(np.full(int(np.count_nonzero(keep)), grp, np.int32))
+    return np.concatenate(us), np.concatenate(vs), np.concatenate(gs)
+
+
+def _edge_classes(spec: _Spec) -> list[int]:
+    """Per prototype edge orbit, the index of its length among the tiling's distinct edge lengths
+    (one for a uniform tiling; up to three for a dual)."""
+    lengths: list[float] = []
+    out = []
+    for _, ul, vl in spec.edges:
+        L = float(_hd(ul[0], vl[0]))
+        k = next((i for i, x in enumerate(lengths) if abs(x - L) < 1e-9), None)
+        if k is None:
+            lengths.append(L)
+            k = len(lengths) - 1
+        out.append(k)
+    return out
 
 
 def _geodesic_mid(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -638,10 +927,17 @@ def _geodesic_mid(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class TilingEdges:
-    """Each edge of a tiling once, as its two endpoints (tiling frame, without the view)."""
+    """Each edge of a tiling once, as its two endpoints (tiling frame, without the view), and
+    ``group``: the index of its length among the tiling's distinct edge lengths (all 0 for a
+    uniform tiling, whose edges are all alike; a dual's edges come in up to three lengths)."""
 
     u: np.ndarray
     v: np.ndarray
+    group: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    def __post_init__(self) -> None:
+        if self.group is None:
+            object.__setattr__(self, "group", np.zeros(len(self.u), np.int32))
 
     def __len__(self) -> int:
         return len(self.u)
@@ -666,8 +962,8 @@ class Tiling:
     centers : complex ndarray (N,)
         ``g(0)``: the face's centre (for a dual face, the vertex of the uniform tiling it surrounds).
     kind, ring : int32 ndarray (N,)
-        Face kind, and the ring (:func:`tiler.group.tiles.tiles`' depth) of the {p,q} tile, {q,p}
-        tile or {p,q} edge the face is attached to.
+        Face kind, and the ring (:func:`tiler.group.tiles.tiles`' depth) in which the {p,q} tile,
+        vertex or edge the face is attached to first appears.
     colors : int32 ndarray (N,)
         (On first access.)  Colours ``0 .. n_colors − 1``: each kind its own range; within a kind,
         the {p,q} (or {q,p}) proper colouring of the anchor tiles where faces of one kind share
@@ -751,16 +1047,20 @@ def tiling(
         Keep the faces whose Euclidean circumradius after the view is at least ``min_size``.
     max_tiles : int, optional
         Bound the work: the faces attached to the ``max_tiles`` {p,q} tiles nearest the view
-        centre (whole rings, as :func:`tiler.group.tiles.tiles`) and to the ``max_tiles·p/q``
-        nearest {q,p} tiles; with a radius or min_size as well, both apply.
+        centre (whole rings, as :func:`tiler.group.tiles.tiles`) and to the vertices and edges
+        they own (:mod:`tiler.group.anchors`); with a radius or min_size as well, both apply.
+        Alone, it is the fast path: the faces are written from cached sector programs.
     view : (2, 2) complex or View, optional
         As for :func:`tiler.group.tiles.tiles` (a View of the {p,q} keeps the {p,q} colours).
 
     Faces come kind by kind (``kinds`` order), each kind in its anchors' ring order.
     """
-    form, p, q, dual = parse_tiling(name)
+    tg = parse_triangle(name)
+    form, p, q, m, dual = tg if tg is not None else (*parse_tiling(name)[:3], 2, parse_tiling(name)[3])
     if radius is None and min_size is None and max_tiles is None:
         raise ValueError("give radius, min_size or max_tiles (otherwise the tiling is infinite)")
+    if m != 2 and (max_tiles is not None or (radius is None and min_size is None)):
+        raise ValueError(f"{name!r}: a (p, q, m) triangle group takes radius or min_size (max_tiles is for {{p,q}} families)")
     if max_tiles is not None:
         if int(max_tiles) != max_tiles or max_tiles < 1:
             raise ValueError(f"max_tiles must be an integer >= 1, got {max_tiles!r}")
@@ -773,8 +1073,8 @@ def tiling(
         min_size = float(min_size)
         if not (min_size > 0 and math.isfinite(min_size)):
             raise ValueError(f"min_size must be a positive number, got {min_size!r}")
-    spec = _spec(form, p, q, dual)
-    tri = _tri(p, q)
+    spec = _spec(form, p, q, dual, m)
+    tri = _tri(p, q, m)
     V, _ = _as_view(view)
     view_arg = view if view is not None else V
     limits = []
@@ -810,26 +1110,25 @@ def tiling(
     def edge_source() -> TilingEdges:
         if reach < 0 or len(kind) == 0:
             z = np.zeros(0, complex)
-            return TilingEdges(z, z)
+            return TilingEdges(z, z, np.zeros(0, np.int32))
         if math.isinf(reach):  # max_tiles alone: the edges of the faces' own radius
             reach_f = float(np.max(_dist_to(complex(-V[0, 1] / V[0, 0]), t["centers"])))
         else:
             reach_f = reach
         lim = reach_f + max(k.circumradius for k in spec.kinds)
-        u, v = _edge_rows(spec, tri, lim, view_arg)
-        return TilingEdges(u, v)
+        return TilingEdges(*_edge_rows(spec, tri, lim, view_arg))
 
     return Tiling(
         name=spec.name, p=p, q=q, kinds=spec.kinds, a=t["a"], b=t["b"], reflected=refl,
-        centers=t["centers"], kind=kind.astype(np.int32), ring=t["ring"], view=V, proper=spec.proper,
+        centers=t["centers"], kind=kind.astype(np.int32, copy=False), ring=t["ring"], view=V, proper=spec.proper,
         vertex_config=spec.vertex_config, edge_length=spec.edge_length,
         color_source=colors, edge_source=edge_source,
     )
 
 
 @lru_cache(maxsize=64)
-def _tri(p: int, q: int) -> _Triangle:
-    return _Triangle(p, q)
+def _tri(p: int, q: int, m: int = 2) -> _Triangle:
+    return _Triangle(p, q, m)
 
 
 def coloring(t: Tiling, name: str = "proper") -> tuple[np.ndarray, int]:

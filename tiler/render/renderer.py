@@ -3,7 +3,8 @@
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
 motif's filled interiors (even–odd, one triangulation per frame shared by every copy,
 :mod:`tiler.render.fill`) with anti-aliasing rims in the fill colour where no outline hides their
-aliased edge (1 px; none for tiles under 2.5 px, which it would fatten visibly), the tiling's
+aliased edge (1 px; copies under 2.5 px, which a rim would fatten visibly, are drawn as sprites
+anti-aliased by the motif's coverage texture instead, :mod:`tiler.render.coverage`), the tiling's
 edges, the motif's outlines and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
@@ -14,7 +15,8 @@ its anti-aliased rim is blended once. Lines are miter-joined strips anti-aliased
 distance in the fragment shader (``shaders/line.glsl``). Per frame only what changed is uploaded: the motif's
 buffers when the curves change, the instance buffers when the tiles, the view or the image
 size change (culling and level of detail are decided per tile on the CPU, one instanced draw
-per level, see :mod:`tiler.render.lod`).
+per level, see :mod:`tiler.render.lod`). A loop of motifs with a lag per tile (ripples) is
+drawn by :mod:`tiler.render.loop_layer` with the same programs, by indirect draws.
 
 Precision: the shaders work in float32. A tile drawn at all covers at least ``min_tile_px``
 pixels, which bounds ``|a|²`` by about ``ρ·R/min_tile_px`` (ρ the motif's radius, R the disc
@@ -39,17 +41,22 @@ from numpy.typing import NDArray
 
 import shaders
 from tiler.group import adjacency
+from tiler.render import coverage as sprites
 from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
+from tiler.render import palettes
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, write
+from tiler.render.loop_layer import LoopFrame, LoopLayer
 from tiler.render.style import Style
 
 __all__ = ["Renderer", "Style", "as_curves"]
 
 #: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
 _FOLD_VIEW = 2.0
+#: The texture unit of the motif's coverage texture (the sprites'), apart from the others.
+_COVERAGE_UNIT = 7
 
 
 
@@ -76,8 +83,9 @@ class FrameStats:
 
     ``tiles``: given; ``drawn``: left after culling; ``segments``: line segments drawn (outlines,
     rims, edges, boundary); ``edges``: tiling edges drawn (each at most once); ``triangles``:
-    fill triangles; ``levels``: tiles drawn at each level of detail (finest first); the upload
-    counters count since the renderer was made.
+    fill triangles; ``sprites``: small copies filled as sprites (:mod:`tiler.render.coverage`);
+    ``levels``: tiles drawn at each level of detail (finest first); the upload counters count
+    since the renderer was made.
     """
 
     tiles: int = 0
@@ -85,6 +93,7 @@ class FrameStats:
     segments: int = 0
     edges: int = 0
     triangles: int = 0
+    sprites: int = 0
     motif_uploads: int = 0
     instance_uploads: int = 0
     levels: list[int] = field(default_factory=list)
@@ -140,7 +149,7 @@ class Renderer:
         self.ctx = ctx
         self.target = framebuffer
         self.stats = FrameStats()
-        self._progs = {name: self._program(name) for name in ("line", "fill", "disc")}
+        self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "sprite")}
         # the line and fill programs with the projection models compiled in (MODELS defined),
         # built when a model other than the disc is first drawn: the disc's programs carry none
         # of that code (its branches and the hemisphere's discard cost llvmpipe ~14% of a frame)
@@ -148,8 +157,14 @@ class Renderer:
         self._disc_vbo = ctx.buffer(reserve=16)
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
-        self._motif = Layer(ctx, self._progs["line"], self._progs["fill"])
+        self._motif = Layer(ctx, self._progs["line"], self._progs["fill"], sprite_prog=self._progs["sprite"])
+        self._coverage = sprites.Coverage(ctx, self._progs["fill"])
+        self._loop: LoopLayer | None = None  # the motif of a MotifLoop (ripples), made on first use
         self._edges = Layer(ctx, self._progs["line"], None, closed=False)
+        # uniform tilings (tiler.render.uniform): a motif layer per further face group, an edge
+        # layer per further edge length
+        self._more_motifs: list[Layer] = []
+        self._more_edges: list[Layer] = []
         self._owned_key: Any = None
         self._owned: adjacency.OwnedEdges | None = None
         self._ring = Layer(ctx, self._progs["line"], None)
@@ -161,6 +176,9 @@ class Renderer:
         self._bounds = (Layer(ctx, self._progs["line"], None), Layer(ctx, self._progs["line"], None, closed=False))
         self._bounds_key: Any = None
         self._warned_palette = False
+        self._palette_tex: Any = None
+        self._palette_key: Any = None
+        self._palette_info = (1, True)
         self._motif_uploads = 0
         self._instance_uploads = 0
         #: ``((W, H), (x, y))``: draw the window of a larger W×H image whose top-left pixel is
@@ -181,6 +199,12 @@ class Renderer:
         if not self._model_progs:
             self._model_progs = {name: self._program(name, ("MODELS",)) for name in ("line", "fill")}
         return self._model_progs["line"], self._model_progs["fill"]
+
+    def _loop_layer(self) -> LoopLayer:
+        """The layer that draws a :class:`~tiler.render.loop_layer.MotifLoop` (indirect draws from GL 4.3)."""
+        if self._loop is None:
+            self._loop = LoopLayer(self.ctx, self._progs["line"], self._progs["fill"])
+        return self._loop
 
     def samples(self, style: Style | None = None) -> int:
         """The MSAA sample count actually used: ``style.msaa`` clamped to ``ctx.max_samples`` (0 = off)."""
@@ -264,8 +288,10 @@ class Renderer:
 
         Parameters
         ----------
-        motifs : complex array, list of complex arrays, or object with ``vertices``
-            The motif's closed curve(s) in the central tile's coordinates.
+        motifs : complex array, list of complex arrays, object with ``vertices``, or LoopFrame
+            The motif's closed curve(s) in the central tile's coordinates; or a
+            :class:`tiler.render.loop_layer.LoopFrame` (``MotifLoop(frames).at(step, lag)``): each
+            tile at its own frame of a loop of motifs (ripples).
         tiles : Tiles
             From the group generator (:func:`tiler.tiles`): the first rows ``a``, ``b`` of the
             SU(1,1) maps (or ``matrices``, (N, 2, 2)), optionally ``reflected`` (the copy is
@@ -325,22 +351,24 @@ class Renderer:
         view = as_view(view, tiles)
         if view.shape != (2, 2):
             raise ValueError(f"view must be a (2, 2) SU(1,1) matrix, got shape {view.shape}")
-        curves = as_curves(motifs)
-        ta, tb, reflected, colors = tile_fields(tiles)
+        parts = self._motif_parts(motifs, tiles)
         self._edge_view = view  # (edges given by the tiles themselves are composed with it when folded)
-        raw = (ta, tb)  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if style.edges and (getattr(tiles, "p", None) is None or getattr(tiles, "q", None) is None):
             raise ValueError("style.edges needs tiles with p and q attributes (the {p,q} of the tiling)")
+        raw = parts[0][2:4]  # the tiles' own maps (edge ownership is a property of the tiles alone)
         if abs(view[0, 0]) > _FOLD_VIEW:
             # The shader composes view·tile in float32. A view far from the identity and the
             # tiles selected for it are both large while their product (bounded for every tile
             # drawn) is not: float32 would cancel whole pixels away. Compose in float64 here.
             va, vb = view[0, 0], view[0, 1]
-            ta, tb = compose_rows(va, vb, ta, tb)
+            parts = [(layer, curves, *compose_rows(va, vb, ta, tb), refl, cols) for layer, curves, ta, tb, refl, cols in parts]
             view = IDENTITY
+        ta, tb = parts[0][2:4]
         n_colors = int(getattr(tiles, "n_colors", 0) or 0)
-        # (a one-colour palette is a deliberate choice; a short one is probably not)
-        if style.fill and n_colors > len(style.palette) > 1 and not self._warned_palette:
+        # (a one-colour palette is a deliberate choice; a short one is probably not; a colormap
+        # is sampled at n_colors)
+        if (style.fill and not isinstance(style.palette, str) and n_colors > len(style.palette) > 1
+                and not self._warned_palette):
             warnings.warn(
                 f"the tiling uses {n_colors} colours but the palette has {len(style.palette)}: "
                 "some neighbouring tiles will share a fill colour",
@@ -366,11 +394,11 @@ class Renderer:
         }
         if not model.is_disc:
             common.update(projection.uniforms(model))
-        palette = list(style.palette) + [style.palette[0]] * (16 - len(style.palette))
+        palette_size, opaque_fill = self._palette(style.palette, n_colors) if style.fill else (1, True)
         line, fill = self._programs(model)
         disc_p = self._progs["disc"]
-        self._motif.use(line, fill)
-        self._edges.use(line)
+        for layer in (self._edges, *self._more_edges):
+            layer.use(line)
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
         if model.is_disc:
@@ -381,41 +409,65 @@ class Renderer:
         else:
             self._draw_region(model, radius, center, flip, style, fb)
 
-        stats = FrameStats(tiles=len(ta))
+        stats = FrameStats(tiles=sum(len(part[2]) for part in parts))
         # ---- motif: upload curves when they change, instances when tiles/view/size change
-        key = tuple(c.tobytes() for c in curves)
-        if self._motif.set_curves(curves, key):
-            self._motif_uploads += 1
         geom = plan_options(self._image_size(), style)
         if not model.is_disc:
             geom["model"] = model
-        tiles_key = (ta.tobytes(), tb.tobytes(), reflected.tobytes(), colors.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
-        if self._motif.set_instances(ta, tb, reflected, colors, view, geom, tiles_key):
-            self._instance_uploads += 1
-        stats.drawn = int(sum(n for n, _ in self._motif.counts))
-        stats.levels = [n for n, _ in self._motif.counts]
+        layers = []
+        for layer, curves, ta_k, tb_k, refl_k, cols_k in parts:
+            layer.use(line, fill)
+            tiles_key = (ta_k.tobytes(), tb_k.tobytes(), refl_k.tobytes(), cols_k.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
+            if isinstance(curves, LoopFrame):
+                # a loop of motifs, each tile at its own frame (tiler.render.loop_layer)
+                loop = curves
+                if layer.set_loop(loop.loop):
+                    self._motif_uploads += 1
+                if len(loop.lag) != len(ta_k):
+                    raise ValueError(f"the loop's lag has {len(loop.lag)} entries for {len(ta_k)} tiles (one per tile)")
+                if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, (tiles_key, loop.lag.tobytes()), lag=loop.lag):
+                    self._instance_uploads += 1
+                layer.set_step(loop.step, coarser=style.outlines and style.line_width >= 1.0, fill=style.fill)
+            else:
+                key = tuple(c.tobytes() for c in curves)
+                if layer.set_curves(curves, key):
+                    self._motif_uploads += 1
+                if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, tiles_key):
+                    self._instance_uploads += 1
+            layers.append(layer)
+        counts = [layer.drawn for layer in layers]  # per layer and level: copies drawn, as triangles or sprites
+        stats.drawn = int(sum(n for c in counts for n in c))
+        stats.levels = [sum(c[k] for c in counts if k < len(c)) for k in range(max(len(c) for c in counts))]
 
         if style.fill:
-            self._uniforms(fill, **common, u_palette=palette, u_palette_size=len(style.palette))
-            opaque_fill = all(c[3] >= 1.0 for c in style.palette)
+            self._uniforms(fill, **common, u_palette=0, u_palette_size=palette_size)
             if opaque_fill:
                 ctx.disable(ctx.BLEND)  # opaque fills: skipping the blend saves a read per pixel
             coarser = style.outlines and style.line_width >= 1.0
-            stats.triangles += self._motif.draw_fill(coarser=coarser)
+            for layer in layers:
+                stats.triangles += layer.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
+            # copies under 2.5 px: sprites anti-aliased by the motif's coverage (no rim)
+            if self._motif in layers:  # (its plan has sprites on the disc only; not drawn: stale ones)
+                stats.sprites = sprites.draw(self._motif, self._coverage, self._progs["sprite"], fb, (0, 0, w, h),
+                                             _COVERAGE_UNIT, dict(common, u_palette=0, u_palette_size=palette_size),
+                                             margin=self.window is not None)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
-                           u_palette=palette, u_palette_size=len(style.palette))
-            stats.segments += self._motif.draw_rims(coarser=coarser)
+                           u_palette=0, u_palette_size=palette_size)
+            for layer in layers:
+                stats.segments += layer.draw_rims(coarser=coarser)
         # line layers, each in one pass with ordinary blending (the strips do not overlap themselves)
         if style.edges and style.edge_width > 0:
             self._uniforms(line, u_color=style.edge_color)
             stats.segments += self._draw_edges(tiles, raw, ta, tb, view, style, common, geom)
-            stats.edges = int(sum(n for _, n in self._edges.counts))
+            stats.edges = int(sum(n for layer in (self._edges, *self._more_edges) if layer.instance_key is not None
+                                  for _, n in layer.counts))
         if style.outlines and style.line_width > 0:
             self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0, u_color=style.line_color)
-            stats.segments += self._motif.draw_lines(outlined_only=True)
+            for layer in layers:
+                stats.segments += layer.draw_lines(outlined_only=True)
         if style.boundary and style.boundary_width > 0:
             self._uniforms(line, u_color=style.boundary_color)
             if model.is_disc:
@@ -427,21 +479,55 @@ class Renderer:
         self.stats = stats
         return stats
 
+    def _motif_parts(self, motifs: Any, tiles: Any) -> list[tuple]:
+        """``(layer, curves, a, b, reflected, colors)`` per motif drawn: one, or one per face group
+        of a uniform tiling's :class:`tiler.render.uniform.FaceGroups` (``motifs`` then a
+        :class:`tiler.render.uniform.MotifGroups`, one motif per group)."""
+        groups = getattr(tiles, "groups", None)
+        if isinstance(motifs, LoopFrame):  # a ripple: tiler.render.loop_layer
+            if groups is not None:
+                raise ValueError("a ripple draws one motif loop: it cannot be combined with motifs on several face kinds")
+            return [(self._loop_layer(), motifs, *tile_fields(tiles))]
+        if groups is None:
+            return [(self._motif, as_curves(motifs), *tile_fields(tiles))]
+        per = getattr(motifs, "groups", None)
+        if per is None or len(per) != len(groups):
+            raise ValueError(f"tiles in {len(groups)} face groups need one motif per group "
+                             "(a tiler.render.uniform.MotifGroups)")
+        while len(self._more_motifs) < len(groups) - 1:
+            self._more_motifs.append(Layer(self.ctx, self._progs["line"], self._progs["fill"]))
+        layers = (self._motif, *self._more_motifs)
+        return [(layer, as_curves(m), *tile_fields(g)) for layer, m, g in zip(layers, per, groups)]
+
     def _draw_edges(self, tiles, raw, ta, tb, view, style, common, geom) -> int:
         """Each edge once: the base arc instanced by ``T · R(2πk/p) · E`` for the edges k each tile owns."""
         p, q = int(tiles.p), int(tiles.q)
-        own_edges = getattr(tiles, "edge_instances", None)  # uniform tilings: tiler.render.uniform
-        if own_edges is not None:
-            key, arc, ea, eb = own_edges()
-            self._edges.set_curves([arc], key)
-            if ta is not raw[0]:  # the view was folded into the tiles' maps: fold it into the edges'
-                ea, eb = compose_rows(self._edge_view[0, 0], self._edge_view[0, 1], ea, eb)
-            egeom = dict(geom, line_width=style.edge_width)
-            n = len(ea)
-            self._edges.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom,
-                                      (key, ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items()))))
-            self._uniforms(self._edges.line_prog, **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
-            return self._edges.draw_lines(outlined_only=True)
+        own_groups = getattr(tiles, "edge_groups", None)  # uniform tilings: tiler.render.uniform
+        if own_groups is None and getattr(tiles, "edge_instances", None) is not None:
+            def own_groups() -> list:
+                return [tiles.edge_instances()]
+        if own_groups is not None:
+            segments = 0
+            groups = own_groups()
+            while len(self._more_edges) < len(groups) - 1:
+                self._more_edges.append(Layer(self.ctx, self._edges.line_prog, None, closed=False))
+            for layer in self._more_edges[len(groups) - 1:]:
+                layer.counts = []  # (layers beyond this tiling's edge lengths draw nothing)
+                layer.instance_key = None
+            for layer, (key, arc, ea, eb) in zip((self._edges, *self._more_edges), groups):
+                layer.set_curves([arc], key)
+                if ta is not raw[0]:  # the view was folded into the tiles' maps: fold it into the edges'
+                    ea, eb = compose_rows(self._edge_view[0, 0], self._edge_view[0, 1], ea, eb)
+                egeom = dict(geom, line_width=style.edge_width)
+                n = len(ea)
+                layer.set_instances(ea, eb, np.zeros(n, bool), np.zeros(n, np.int64), view, egeom,
+                                    (key, ea.tobytes(), eb.tobytes(), view.tobytes(), tuple(sorted(egeom.items()))))
+                self._uniforms(layer.line_prog, **common, u_width=style.edge_width, u_hyperbolic=1, u_color_mode=0)
+                segments += layer.draw_lines(outlined_only=True)
+            return segments
+        for layer in self._more_edges:
+            layer.counts = []
+            layer.instance_key = None
         self._edges.set_curves([edge_arc.edge_arc(p, q)], (p, q))
         egeom = dict(geom, line_width=style.edge_width)
         ekey = (p, q, ta.tobytes(), tb.tobytes(), view.tobytes(), tuple(sorted(egeom.items())))
@@ -482,7 +568,7 @@ class Renderer:
 
     def _reach(self, radius: float) -> float:
         """Half the screen's larger side in disc radii, doubled: what boundary images are clipped to."""
-        return max(self.size) / radius + 1.0
+        return max(self._image_size()) / radius + 1.0  # (of the whole image, in a window)
 
     def _draw_region(self, model: projection.Model, radius: float, center, flip: bool, style: Style, fb) -> None:
         """The disc's colour, then the background outside the model's image of the disc (nothing
@@ -541,10 +627,28 @@ class Renderer:
         for name, value in values.items():
             if name not in prog:
                 continue
-            if name == "u_palette":
-                prog[name].write(np.asarray(value, dtype=np.float32).tobytes())
-            else:
-                prog[name].value = value
+            prog[name].value = value
+
+    def _palette(self, palette: Any, n_colors: int) -> tuple[int, bool]:
+        """Bind the palette's colour table (uploaded when it changes) to texture unit 0; its
+        length, and whether every colour is opaque."""
+        key = (palette, n_colors if isinstance(palette, str) else 0)
+        if key != self._palette_key:
+            table = palettes.cached_colors(palette, n_colors)
+            m = len(table)
+            width, rows = min(m, 1024), -(-m // 1024)
+            data = np.zeros((rows * width, 4), np.float32)
+            data[:m] = table
+            if self._palette_tex is None or self._palette_tex.size != (width, rows):
+                if self._palette_tex is not None:
+                    self._palette_tex.release()
+                self._palette_tex = self.ctx.texture((width, rows), 4, dtype="f4")
+                self._palette_tex.filter = (self.ctx.NEAREST, self.ctx.NEAREST)
+            self._palette_tex.write(data.tobytes())
+            self._palette_info = (m, bool(np.all(table[:, 3] >= 1.0)))
+            self._palette_key = key
+        self._palette_tex.use(location=0)
+        return self._palette_info
 
     def release(self) -> None:
         """Free the GPU objects (and the context, if the renderer made it)."""
@@ -554,8 +658,10 @@ class Renderer:
 
     @_made_current
     def _release_objects(self) -> None:
-        for layer in (self._motif, self._edges, self._ring, *self._bounds):
+        for layer in (self._motif, self._edges, self._ring, *self._bounds, *self._more_motifs, *self._more_edges,
+                      *([self._loop] if self._loop else [])):
             layer.release()
+        self._coverage.release()
         self._region_vao.release()
         self._region_vbo.release()
         self.resize((1, 1))
@@ -563,6 +669,9 @@ class Renderer:
         self._disc_vbo.release()
         for prog in (*self._progs.values(), *self._model_progs.values()):
             prog.release()
+        if self._palette_tex is not None:
+            self._palette_tex.release()
+            self._palette_tex = None
 
     def __enter__(self) -> "Renderer":
         return self

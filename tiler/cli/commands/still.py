@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from tiler.cli.options import DEFAULTS, add_model_options, add_motif_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
+from tiler.cli.options import DEFAULTS, add_coloring_options, add_model_options, add_motif_options, add_ripple_options, add_sequence_options, add_scene_option, add_size_option, add_tiling_options, scene_from_args, scene_inputs
+from tiler.render.tiled import TRANSPARENCY
 
 EXAMPLES = """\
 examples:
@@ -41,15 +42,19 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_motif_options(parser)
     add_sequence_options(parser)
+    add_ripple_options(parser)
     parser.add_argument("--t", type=_unit_interval, metavar="T", help=f"blend time in [0, 1]: 0 = source, 1 = target (default: {DEFAULTS['t']})")
     add_tiling_options(parser)
+    add_coloring_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
     add_model_options(parser)
     parser.add_argument("--out", required=True, metavar="FILE.png|FILE.svg|FILE.pdf",
                         help="output image: .png (raster), .svg (vector paths, exact arcs) or .pdf (the SVG as a vector PDF page)")
     parser.add_argument("--supersample", type=int, default=1, metavar="N", help="PNG: draw at N times the size and average N x N pixels (default: 1)")
-    parser.add_argument("--transparent", action="store_true", help="PNG: transparent (alpha 0) outside the disc")
+    parser.add_argument("--transparent", nargs="?", const="outside", choices=TRANSPARENCY, metavar="outside|all",
+                        help="PNG: transparent (alpha 0) outside the disc; 'all': the disc's own colour too, "
+                             "so only the tiling's ink is opaque (default with no value: outside)")
     parser.set_defaults(func=run)
 
 
@@ -76,15 +81,17 @@ def run(args: argparse.Namespace) -> int:
         from tiler.defaults import check_still_memory
 
         check_still_memory(size, supersample=args.supersample)  # before any solving
+    if (callable(scene.ripple) or scene.ripple != "none") and kind != "png":
+        raise ValueError(f"a ripple is drawn by the GPU renderer: write the still as .png, not .{kind}")
     anim = Animation(scene, size, strict=True)
     style = anim.style or Style()
     if args.transparent:
         from tiler.render.tiled import transparent_style
 
-        style = transparent_style(style)
+        style = transparent_style(style, disc=args.transparent == "all")
     view = anim.view(0.0)
     tiles = anim.tiles(view)
-    motif = anim.motif(scene.t)
+    motif = anim.still(scene.t, tiles, view.matrix)
     if kind == "svg":
         from tiler.render.svg import write_svg
 

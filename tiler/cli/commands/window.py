@@ -5,8 +5,10 @@ from __future__ import annotations
 import argparse
 
 from tiler.cli.options import (
+    add_coloring_options,
     add_model_options,
     add_motif_options,
+    add_ripple_options,
     add_sequence_options,
     add_scene_option,
     add_size_option,
@@ -39,7 +41,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_motif_options(parser)
     add_sequence_options(parser)
+    add_ripple_options(parser)
     add_tiling_options(parser)
+    add_coloring_options(parser)
     add_timeline_options(parser)
     add_size_option(parser)
     add_scene_option(parser)
