@@ -507,8 +507,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
     sigma = min(1.0, np.sum(d))
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
-    if max(abs(F[0]), abs(F[1]), abs(F[2])) > reach:
-        return _FAR, 0, rf
+    far = max(abs(F[0]), abs(F[1]), abs(F[2]))
+    if far > reach:
+        return _FAR, 0, far
     step = np.inf
     moved = 0.0
     moved1 = 0.0
@@ -709,54 +710,72 @@ def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
 
 
 @njit(cache=True)
-def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check, beta, node=False):
+def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxit, check, beta, node=False):
     """From the branch point ``(ε, λ)`` = ``(e0, l0)`` of ``tau0`` with tangent ``(ve, vl)`` to t.
 
-    Tangent predictor ``(e0, l0) + (t − tau0) (ve, vl)``, then the Newton corrector of
-    :func:`_newton` solved to full accuracy, which must stay on the branch: contract, and move
-    in all at most ``beta`` times the predicted change ``Σ_k |(t − tau0) ve_k|`` (plus
-    :data:`_MOVE_FLOOR`), both in the ℓ1 norm: the total turning changed, which is what moves
-    the vertices and does not depend on n. A corrector that moves farther has found another
-    KKT point. Writes
-    ``eps, lam``; returns ``(status, iterations, closure residual)``.
+    Predictor ``(e0, l0) + h (ve, vl) + h²/2 (ae, al)`` with ``h = t − tau0`` (``(ae, al)``: the
+    branch's second derivative estimated from the previous node, zero at the first), then the
+    Newton corrector of :func:`_newton` solved to full accuracy, which must stay on the branch:
+    contract, and land within ``beta`` times the predicted change ``Σ_k |pred_k − e0_k|`` (plus
+    :data:`_MOVE_FLOOR`) of the prediction, in the ℓ1 norm: the total turning changed, which is
+    what moves the vertices and does not depend on n. A corrector that lands farther has found
+    another KKT point; one that wanders more than :data:`_WANDER` times that far on its way is
+    stopped early. Writes ``eps, lam``; returns ``(status, iterations, closure residual)``;
+    ``_FAR`` with the prediction's ``max |F|`` when it was beyond the corrector's reach.
     """
     n = d0.size
     h = t - tau0
-    pred = 0.0
+    hh = 0.5 * h * h
+    pred = np.empty(n)
+    change = 0.0
     for k in range(n):
-        dk = h * ve[k]
-        eps[k] = e0[k] + dk
-        pred += abs(dk)
+        dk = h * ve[k] + hh * ae[k]
+        pred[k] = e0[k] + dk
+        eps[k] = pred[k]
+        change += abs(dk)
     for i in range(3):
-        lam[i] = l0[i] + h * vl[i]
+        lam[i] = l0[i] + h * vl[i] + hh * al[i]
     d = np.empty(n)
     delta = np.empty(n)
     w = np.empty(n)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    jump = max(beta * pred, _MOVE_FLOOR)
-    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH)
+    jump = max(beta * change, _MOVE_FLOOR)
+    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, _WANDER * jump, _NODE_TOL, _REACH)
     if status == _FAR:
-        # a failed corrector costs as much as one that converges: the march halves the step
+        # a failed corrector costs as much as one that converges: the march shortens the step
         # without trying it (and without the node's own start point below)
-        return _FAILED, 0, rf
-    if status == _OK or pred <= _MOVE_FLOOR:
+        return _FAR, 0, rf
+    if status == _OK:
+        off = 0.0
+        for k in range(n):
+            off += abs(eps[k] - pred[k])
+        if off <= jump:
+            return status, iters, rf
+        status = _FAILED
+    if change <= _MOVE_FLOOR:
         return status, iters, rf
     # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
     # predictor, the node itself, may still converge; the point it reaches must then lie as near
-    # the tangent's prediction as the corrector from there may move (another KKT point reached
-    # from the node, 0.4 from a held-out pair's branch at n = 1463, is refused)
+    # the prediction as the corrector from there may move (another KKT point reached from the
+    # node, 0.4 from a held-out pair's branch at n = 1463, is refused)
     for k in range(n):
         eps[k] = e0[k]
     for i in range(3):
         lam[i] = l0[i]
-    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * pred, _NODE_TOL)
+    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * change, _NODE_TOL)
     if status == _OK:
         off = 0.0
         for k in range(n):
-            off += abs(eps[k] - (e0[k] + h * ve[k]))
+            off += abs(eps[k] - pred[k])
         if off > jump:
             status = _FAILED
     return status, iters + more, rf
+
+
+#: a corrector from the prediction may wander (Σ_k |Δε_k| along its way) this many times as far as
+#: it may land from it before it is stopped (it overshoots and comes back where the branch bends:
+#: star → heart from t = 0 to 1/4 moves 0.73 in its first step and lands 0.45 from the prediction)
+_WANDER = 3.0
 
 
 #: largest closure residual ``max(|Re s2|, |Im s2|, |Im s1|)`` of a tangent prediction that a
@@ -841,6 +860,8 @@ class _Branch:
             ok = _tangent(*path.args, end, e, l, ve, vl)
         #: (τ, ε, λ, tangent ε', tangent λ', closure residual)
         self.nodes = [(end, e, l, ve, vl, 0.0)]
+        #: second derivatives (ε'', λ'') at each node, from its tangent and the previous node's
+        self.accel = [(np.zeros(n), np.zeros(3))]
         self.steps = [self._trial(ve, math.inf)]
         #: the τ at which the branch ends (its last node), the far end once reached, or None
         self.stop: float | None = None if ok else end
@@ -865,21 +886,26 @@ class _Branch:
             t_new = self.far if h >= rest else tau + self.sign * h
             h = min(h, rest)
             eps, lam = np.empty(n), np.empty(3)
-            status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, t_new, eps, lam, path.maxit, path.check_saddle,
-                                     path.beta, True)
+            ae0, al0 = self.accel[-1]
+            status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, ae0, al0, t_new, eps, lam, path.maxit,
+                                     path.check_saddle, path.beta, True)
             path.work += int(iters)
             self.work += int(iters)
             if status == _OK:
                 ve, vl = np.empty(n), np.empty(3)
                 if _tangent(*path.args, t_new, eps, lam, ve, vl):
                     self.nodes.append((t_new, eps, lam, ve, vl, float(rf)))
+                    dt = t_new - tau
+                    self.accel.append(((ve - ve0) / dt, (vl - vl0) / dt))
                     # no growth right after a rejected trial: the same trial would be rejected again
                     grow = 2.0 if (iters <= 4 and not halved) else 1.0
                     self.steps.append(self._trial(ve, grow * h))
                     if t_new == self.far:
                         self.stop = self.far
                     return
-            h *= 0.5
+            # a prediction beyond the corrector's reach: its residual grows like h², so shorten to
+            # where it would be about 0.8 of the reach (not below a quarter, not above 0.85)
+            h *= min(0.85, max(0.25, math.sqrt(0.8 * _REACH / rf))) if status == _FAR else 0.5
             halved = True
             if h < Path.H_MIN or len(self.nodes) >= Path.MAX_NODES or self.work > Path.MAX_WORK:
                 self.stop = tau
@@ -888,9 +914,11 @@ class _Branch:
     def _leg(self, i: int, t: float):
         path = self.path
         tau, e0, l0, ve, vl, _ = self.nodes[i]
+        ae, al = self.accel[i]
         n = e0.size
         eps, lam = np.empty(n), np.empty(3)
-        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, t, eps, lam, path.maxit, path.check_saddle, path.beta)
+        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, ae, al, t, eps, lam, path.maxit, path.check_saddle,
+                                 path.beta)
         path.work += int(iters)
         return status == _OK, eps, lam, float(rf)
 
