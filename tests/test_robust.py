@@ -401,3 +401,28 @@ def test_tangent_at_an_end_is_the_derivative_of_the_branch():
         e2 = path.along(0.0, 2 * h)[1]
         slope = (4 * e1 - e2) / (2 * h)  # one-sided second-order difference from ε(0) = 0
         assert np.max(np.abs(slope - ve)) < 1e-5 * (1 + np.max(np.abs(ve)))
+
+
+def test_second_order_predictor_is_nearer_the_branch_than_the_tangent():
+    """From every node after the first, ``ε_i + h ε'_i + ½ h² ε''_i`` (ε'' from the previous
+    node's tangent) predicts the followed branch better than the tangent alone (at every node, and by 30% in
+    all): star → heart
+    (ε(t) bends), both methods, steps 0.05 and 0.1 in t, against the branch point solved there."""
+    z0, z1 = examples.pair("star-heart", 200)
+    for method in METHODS:
+        p = _Pair(z0, z1, method)
+        path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
+        branch = path.branch(0.0)
+        branch.extent(0.9)
+        assert len(branch.nodes) >= 3
+        errors = []
+        for (tau, e, _, ve, _, _), (ae, _) in zip(branch.nodes[1:], branch.accel[1:]):
+            for h in (0.05, 0.1):
+                ok, on_branch, _, _ = path.along(0.0, tau + h)
+                assert ok
+                first = np.sum(np.abs(on_branch - (e + h * ve)))
+                second = np.sum(np.abs(on_branch - (e + h * ve + 0.5 * h * h * ae)))
+                assert second < first
+                errors.append((first, second))
+        first, second = np.sum(errors, axis=0)
+        assert second < 0.7 * first
