@@ -720,44 +720,59 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
     :data:`_MOVE_FLOOR`) of the prediction, in the ℓ1 norm: the total turning changed, which is
     what moves the vertices and does not depend on n. A corrector that lands farther has found
     another KKT point; one that wanders more than :data:`_WANDER` times that far on its way is
-    stopped early. Writes ``eps, lam``; returns ``(status, iterations, closure residual)``;
-    ``_FAR`` with the prediction's ``max |F|`` when it was beyond the corrector's reach.
+    stopped early. Where the second-order prediction fails, the tangent's alone is tried (near a
+    fold the tangent changes by orders of magnitude between nodes and the difference quotient is no
+    estimate of ε''), then the node itself. Writes ``eps, lam``; returns
+    ``(status, iterations, closure residual)``; ``_FAR`` with the first-order prediction's
+    ``max |F|`` when every prediction was beyond the corrector's reach.
     """
     n = d0.size
     h = t - tau0
-    hh = 0.5 * h * h
-    pred = np.empty(n)
-    change = 0.0
+    curved = False
     for k in range(n):
-        dk = h * ve[k] + hh * ae[k]
-        pred[k] = e0[k] + dk
-        eps[k] = pred[k]
-        change += abs(dk)
-    for i in range(3):
-        lam[i] = l0[i] + h * vl[i] + hh * al[i]
+        if ae[k] != 0.0:
+            curved = True
+            break
     d = np.empty(n)
     delta = np.empty(n)
     w = np.empty(n)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    jump = max(beta * change, _MOVE_FLOOR)
-    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, _WANDER * jump, _NODE_TOL, _REACH)
+    pred = np.empty(n)
+    iters = 0
+    rf = np.inf
+    jump = _MOVE_FLOOR
+    change = 0.0
+    for attempt in range(2):
+        if attempt == 0 and not curved:
+            continue
+        hh = 0.5 * h * h if attempt == 0 else 0.0
+        change = 0.0
+        for k in range(n):
+            dk = h * ve[k] + hh * ae[k]
+            pred[k] = e0[k] + dk
+            eps[k] = pred[k]
+            change += abs(dk)
+        for i in range(3):
+            lam[i] = l0[i] + h * vl[i] + hh * al[i]
+        jump = max(beta * change, _MOVE_FLOOR)
+        status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, _WANDER * jump, _NODE_TOL, _REACH)
+        iters += more
+        if status == _OK:
+            off = 0.0
+            for k in range(n):
+                off += abs(eps[k] - pred[k])
+            if off <= jump:
+                return status, iters, rf
     if status == _FAR:
         # a failed corrector costs as much as one that converges: the march shortens the step
         # without trying it (and without the node's own start point below)
-        return _FAR, 0, rf
-    if status == _OK:
-        off = 0.0
-        for k in range(n):
-            off += abs(eps[k] - pred[k])
-        if off <= jump:
-            return status, iters, rf
-        status = _FAILED
+        return _FAR, iters, rf
     if change <= _MOVE_FLOOR:
-        return status, iters, rf
+        return _FAILED, iters, rf
     # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
     # predictor, the node itself, may still converge; the point it reaches must then lie as near
-    # the prediction as the corrector from there may move (another KKT point reached from the
-    # node, 0.4 from a held-out pair's branch at n = 1463, is refused)
+    # the tangent's prediction as the corrector from there may move (another KKT point reached
+    # from the node, 0.4 from a held-out pair's branch at n = 1463, is refused)
     for k in range(n):
         eps[k] = e0[k]
     for i in range(3):
