@@ -716,11 +716,12 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
     Predictor ``(e0, l0) + h (ve, vl) + h²/2 (ae, al)`` with ``h = t − tau0`` (``(ae, al)``: the
     branch's second derivative estimated from the previous node, zero at the first), then the
     Newton corrector of :func:`_newton` solved to full accuracy, which must stay on the branch:
-    contract, and land within ``beta`` times the predicted change ``Σ_k |pred_k − e0_k|`` (plus
-    :data:`_MOVE_FLOOR`) of the prediction, in the ℓ1 norm: the total turning changed, which is
-    what moves the vertices and does not depend on n. A corrector that lands farther has found
-    another KKT point; one that wanders more than :data:`_WANDER` times that far on its way is
-    stopped early. Where the second-order prediction fails, the tangent's alone is tried (near a
+    contract, and move in all at most ``beta`` times the predicted change
+    ``Σ_k |pred_k − e0_k|`` (plus :data:`_MOVE_FLOOR`), in the ℓ1 norm: the total turning
+    changed, which is what moves the vertices and does not depend on n. A corrector that moves
+    farther has found another KKT point (a cap on the landing point alone, with a longer way
+    allowed, let the march cross a fold onto a minimum 0.07 away: held-out seed 2,
+    jagged → jagged n = 1020, Alg. 2, t ≈ 0.0741). Where the second-order prediction fails, the tangent's alone is tried (near a
     fold the tangent changes by orders of magnitude between nodes and the difference quotient is no
     estimate of ε''), then the node itself. Writes ``eps, lam``; returns
     ``(status, iterations, closure residual)``; ``_FAR`` with the first-order prediction's
@@ -755,14 +756,10 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
         for i in range(3):
             lam[i] = l0[i] + h * vl[i] + hh * al[i]
         jump = max(beta * change, _MOVE_FLOOR)
-        status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, _WANDER * jump, _NODE_TOL, _REACH)
+        status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH)
         iters += more
         if status == _OK:
-            off = 0.0
-            for k in range(n):
-                off += abs(eps[k] - pred[k])
-            if off <= jump:
-                return status, iters, rf
+            return status, iters, rf
     if status == _FAR:
         # a failed corrector costs as much as one that converges: the march shortens the step
         # without trying it (and without the node's own start point below)
@@ -785,12 +782,6 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
         if off > jump:
             status = _FAILED
     return status, iters + more, rf
-
-
-#: a corrector from the prediction may wander (Σ_k |Δε_k| along its way) this many times as far as
-#: it may land from it before it is stopped (it overshoots and comes back where the branch bends:
-#: star → heart from t = 0 to 1/4 moves 0.73 in its first step and lands 0.45 from the prediction)
-_WANDER = 3.0
 
 
 #: largest closure residual ``max(|Re s2|, |Im s2|, |Im s1|)`` of a tangent prediction that a
@@ -919,8 +910,8 @@ class _Branch:
                         self.stop = self.far
                     return
             # a prediction beyond the corrector's reach: its residual grows like h², so shorten to
-            # where it would be about 0.8 of the reach (not below a quarter, not above 0.85)
-            h *= min(0.85, max(0.25, math.sqrt(0.8 * _REACH / rf))) if status == _FAR else 0.5
+            # where it would be Path.AIM of the reach (by a factor between a quarter and 0.85)
+            h *= min(0.85, max(0.25, math.sqrt(Path.AIM * _REACH / rf))) if status == _FAR else 0.5
             halved = True
             if h < Path.H_MIN or len(self.nodes) >= Path.MAX_NODES or self.work > Path.MAX_WORK:
                 self.stop = tau
@@ -994,6 +985,10 @@ class Path:
 
     #: a corrector may move at most this fraction of the predicted change (plus 1e−5 rad)
     BETA = 0.5
+
+    #: a step whose prediction is beyond the corrector's reach is shortened to where the prediction's
+    #: closure residual would be this fraction of the reach
+    AIM = 0.4
 
     #: smallest step: a branch that cannot advance by this much ends there (a fold)
     H_MIN = 2e-7
