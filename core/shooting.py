@@ -1,0 +1,218 @@
+"""Multiple shooting for the closing problem of curves of large hyperbolic size (docs/solver.md §8).
+
+The single product ``S = M_0 … M_{n−1}`` of the closure condition has entries of size
+``e^{diameter/2}``: on a curve of hyperbolic radius 4–5 a change of one angle moves ``S`` by
+``max_k |P_k|² ~ 1e4``, and an SQP from ε = 0 diverges. Here every vertex k gets its own SU(1,1)
+frame ``Q_k`` (``Q_0 = I``, ``Q_n = ±I``) and the closure becomes n matching conditions, one per
+edge, ``F(Q_{k+1}⁻¹ Q_k M_k) = 0`` with ``F = (Re s2, Im s2, Im s1)``, each with entries of the
+size of one edge. The frames start at the vertices of the source and target polygons interpolated
+along geodesics (their directions interpolated by angle), which spreads the defect over all edges.
+
+A penalty path ``½ Σ w_k ε_k² + ½ ρ ‖F‖²`` for ρ = 1 … 1e8 is minimised by Levenberg–Marquardt
+on the sparse (block-banded) Jacobian (:func:`penalty_path`). This is a building block, not yet a
+solver: it is not called by :mod:`core.closure`. Measured on the radius-4 circle → star pair
+(Alg. 1, t = 1/2, n = 256) it ends with matching conditions at 3e−8, but the single product
+``S`` rebuilt from its ε is then 5e−3 from −I (the walk amplifies by ~2e5) and the point is not
+yet stationary (``‖W ε + Jᵀ λ‖ ≈ 2``), and neither SLSQP nor the Newton corrector of
+:mod:`core.closure` polishes it within the acceptance tolerance (docs/solver.md §8).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spl
+from numpy.typing import NDArray
+
+from core.polygon import prefix_products
+
+__all__ = ["penalty_path"]
+
+#: su(1,1) basis E_0 = diag(i, −i), E_1 = [[0, 1], [1, 0]], E_2 = [[0, i], [−i, 0]]
+_E = np.array([[[1j, 0], [0, -1j]], [[0, 1], [1, 0]], [[0, 1j], [-1j, 0]]], dtype=np.complex128)
+
+#: ∂R(θ)/∂θ = X R(θ)
+_X = 0.5 * _E[0]
+
+#: penalty weights of the path (each warm-started from the last)
+_RHOS = 10.0 ** np.arange(0, 9)
+
+
+def _pairs(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    """SU(1,1) matrices ``[[a, b], [conj b, conj a]]``, shape (..., 2, 2)."""
+    out = np.empty(a.shape + (2, 2), dtype=np.complex128)
+    out[..., 0, 0] = a
+    out[..., 0, 1] = b
+    out[..., 1, 0] = np.conj(b)
+    out[..., 1, 1] = np.conj(a)
+    return out
+
+
+def _inverse(m: NDArray[np.complex128]) -> NDArray[np.complex128]:
+    out = np.empty_like(m)
+    out[..., 0, 0] = m[..., 1, 1]
+    out[..., 0, 1] = -m[..., 0, 1]
+    out[..., 1, 0] = -m[..., 1, 0]
+    out[..., 1, 1] = m[..., 0, 0]
+    return out
+
+
+def _closure_equations(m: NDArray[np.complex128]) -> NDArray[np.float64]:
+    """``(Re s2, Im s2, Im s1)`` of each matrix, shape (..., 3) (docs/solver.md §2)."""
+    return np.stack([m[..., 0, 1].real, m[..., 0, 1].imag, m[..., 0, 0].imag], axis=-1)
+
+
+def _exp(xi: NDArray[np.float64]) -> NDArray[np.complex128]:
+    """``exp(Σ_α ξ_α E_α)`` in closed form (``Z² = κ I``), shape (..., 2, 2)."""
+    z = np.einsum("...a,aij->...ij", xi.astype(np.complex128), _E)
+    kappa = -xi[..., 0] ** 2 + xi[..., 1] ** 2 + xi[..., 2] ** 2
+    r = np.sqrt(np.abs(kappa))
+    c = np.where(kappa >= 0, np.cosh(r), np.cos(r))
+    safe = np.where(r > 1e-8, r, 1.0)
+    s = np.where(r > 1e-8, np.where(kappa >= 0, np.sinh(safe), np.sin(safe)) / safe, 1.0 + kappa / 6.0)
+    return c[..., None, None] * np.eye(2) + s[..., None, None] * z
+
+
+def _geodesic_point(z0: NDArray[np.complex128], z1: NDArray[np.complex128], t: float) -> NDArray[np.complex128]:
+    """The points at fraction t of the geodesics z0 → z1 (elementwise)."""
+    w = (z1 - z0) / (1.0 - np.conj(z0) * z1)
+    r = np.abs(w)
+    safe = np.where(r > 0.0, r, 1.0)
+    v = np.where(r > 0.0, np.tanh(t * np.arctanh(np.minimum(r, 1.0 - 1e-16))) * w / safe, 0.0)
+    return (v + z0) / (1.0 + np.conj(z0) * v)
+
+
+def _frames_guess(d0, d1, theta0, theta1, t: float) -> NDArray[np.complex128]:
+    """Frames ``Q_k`` (k = 0 … n) of the polygon whose vertices and directions interpolate those of
+    the source (``d0, theta0``) and target walks at t: ``Q = T(z) R(φ)``, z along the geodesic
+    between the two vertices, the half angle ``φ/2 = arg a`` (unwrapped along k, so that the sign
+    of ``Q_n = ±I`` follows the turning number) linear in t."""
+    pa0, pb0 = prefix_products(np.ascontiguousarray(theta0), np.ascontiguousarray(d0))
+    pa1, pb1 = prefix_products(np.ascontiguousarray(theta1), np.ascontiguousarray(d1))
+    z = _geodesic_point(pa0 * pb0 / np.abs(pa0) ** 2, pa1 * pb1 / np.abs(pa1) ** 2, t)
+    half = (1.0 - t) * np.unwrap(np.angle(pa0)) + t * np.unwrap(np.angle(pa1))
+    r = np.abs(z)
+    s = 1.0 / np.sqrt((1.0 - r) * (1.0 + r))
+    return _pairs(np.exp(1j * half) * s, z * np.exp(-1j * half) * s)
+
+
+class _Shooting:
+    """The matching conditions of one closing problem with a frame at every vertex.
+
+    Unknowns: ``ε_k`` and the frames ``Q_1 … Q_{n−1}`` (moved as ``Q_k exp(ξ_k · E)``);
+    ``Q_0 = I`` and ``Q_n = ±I`` (the sign of the guess's ``Q_n``) are fixed. Variable order
+    ``ε_0, ξ_1, ε_1, ξ_2, …, ε_{n−1}`` keeps the Jacobian block-banded.
+    """
+
+    def __init__(self, d, delta, frames):
+        self.d, self.delta = d, delta
+        self.n = n = d.size
+        self.ch, self.sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+        self.frames = frames.copy()
+        sign = 1.0 if frames[n, 0, 0].real > 0.0 else -1.0
+        self.frames[0] = np.eye(2)
+        self.frames[n] = sign * np.eye(2)
+        self.eps = np.zeros(n)
+        self.size = 4 * n - 3
+        self.ie = 4 * np.arange(n)
+        # columns of each edge's local unknowns: ξ_k (3), ε_k, ξ_{k+1} (3); −1 where fixed
+        cols = np.full((n, 7), -1)
+        k = np.arange(n)
+        cols[1:, :3] = 4 * (k[1:, None] - 1) + 1 + np.arange(3)
+        cols[:, 3] = 4 * k
+        cols[:-1, 4:] = 4 * k[:-1, None] + 1 + np.arange(3)
+        self.cols = cols
+
+    def _parts(self, eps, frames):
+        r = np.exp(0.5j * (self.delta + eps))
+        edges = _pairs(r * self.ch, r * self.sh)
+        return _inverse(frames[1:]) @ frames[:-1], edges
+
+    def residual(self, eps=None, frames=None) -> NDArray[np.float64]:
+        """The 3n matching conditions."""
+        a, b = self._parts(self.eps if eps is None else eps, self.frames if frames is None else frames)
+        return _closure_equations(a @ b).reshape(-1)
+
+    def jacobian(self) -> sp.csr_matrix:
+        n = self.n
+        a, b = self._parts(self.eps, self.frames)
+        local = np.empty((n, 7, 3))
+        local[:, :3] = _closure_equations(np.einsum("kij,ajl->kail", a, _E) @ b[:, None])
+        local[:, 3] = _closure_equations(a @ _X @ b)
+        local[:, 4:] = _closure_equations(-np.einsum("aij,kjl->kail", _E, a @ b))
+        rows = np.broadcast_to(3 * np.arange(n)[:, None, None] + np.arange(3), (n, 7, 3))
+        cols = np.broadcast_to(self.cols[:, :, None], (n, 7, 3))
+        keep = cols >= 0
+        return sp.csr_matrix((local[keep], (rows[keep], cols[keep])), shape=(3 * n, self.size))
+
+    def moved(self, dx, alpha: float = 1.0):
+        """``(ε, frames)`` after the step ``α dx``."""
+        eps = self.eps + alpha * dx[self.ie]
+        frames = self.frames.copy()
+        xi = alpha * np.delete(dx, self.ie).reshape(self.n - 1, 3)
+        frames[1:self.n] = frames[1:self.n] @ _exp(xi)
+        return eps, frames
+
+
+def _penalty_step(sh: _Shooting, w, rho: float, mu: float, iterations: int = 60) -> tuple[float, bool, int]:
+    """Levenberg–Marquardt on ``½ Σ w ε² + ½ ρ ‖F‖²`` from the current point; ``(μ, ok, iterations)``."""
+    weights = np.zeros(sh.size)
+    weights[sh.ie] = w
+
+    def cost(eps, frames):
+        f = sh.residual(eps, frames)
+        return 0.5 * float(np.sum(w * eps * eps)) + 0.5 * rho * float(f @ f), f
+
+    phi, f = cost(sh.eps, sh.frames)
+    it = 0
+    for it in range(1, iterations + 1):
+        jac = sh.jacobian()
+        grad = rho * (jac.T @ f)
+        grad[sh.ie] += w * sh.eps
+        normal = (rho * (jac.T @ jac) + sp.diags(weights)).tocsc()
+        diag = sp.diags(normal.diagonal() + 1e-12)
+        while True:
+            dx = -spl.spsolve((normal + mu * diag).tocsc(), grad)
+            eps, frames = sh.moved(dx)
+            phi_new, f_new = cost(eps, frames)
+            if np.isfinite(phi_new) and phi_new < phi:
+                break
+            mu *= 4.0
+            if mu > 1e10:
+                return mu, False, it
+        sh.eps, sh.frames = eps, frames
+        done = phi - phi_new <= 1e-9 * phi
+        phi, f = phi_new, f_new
+        mu = max(mu / 4.0, 1e-9)
+        if done:
+            break
+    return mu, True, it
+
+
+def penalty_path(d, delta, w, frames, rhos=_RHOS) -> tuple[NDArray[np.float64], NDArray[np.complex128], float, int]:
+    """Minimise ``½ Σ w_k ε_k² + ½ ρ ‖F‖²`` over ε and the frames along the penalty path ``rhos``.
+
+    Parameters
+    ----------
+    d, delta, w : ndarray of float, shape (n,)
+        Lengths, exterior angles and weights of the closing problem (``core.closure.interpolate``).
+    frames : ndarray of complex, shape (n + 1, 2, 2)
+        Starting frames, e.g. :func:`_frames_guess`; the sign of ``frames[n]`` fixes ``Q_n = ±I``.
+    rhos : sequence of float
+        Increasing penalty weights, each solved warm from the last.
+
+    Returns
+    -------
+    eps, frames, residual, iterations
+        The corrections, the frames, ``max |F|`` of the matching conditions at the end of the path
+        (NaN where Levenberg–Marquardt could not decrease the penalty) and the LM iterations.
+    """
+    sh = _Shooting(np.ascontiguousarray(d, dtype=np.float64), np.ascontiguousarray(delta, dtype=np.float64),
+                   np.asarray(frames, dtype=np.complex128))
+    mu, total = 1e-3, 0
+    for rho in rhos:
+        mu, ok, it = _penalty_step(sh, np.asarray(w, dtype=np.float64), float(rho), mu)
+        total += it
+        if not ok:
+            return sh.eps, sh.frames, float("nan"), total
+    return sh.eps, sh.frames, float(np.max(np.abs(sh.residual()))), total

@@ -1,0 +1,99 @@
+"""The multiple-shooting formulation of the closing problem (core.shooting, docs/solver.md §8).
+
+Expectations are independent of the code under test: central finite differences for the
+Jacobian, the polygon's own prefix products (core.polygon) for the frames of a closed polygon,
+and the closure matrix of core.polygon for what the matching conditions imply.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from core import closure, polygon, shapes, shooting
+
+
+def _random_problem(n: int, rng: np.random.Generator):
+    d = rng.uniform(0.2, 1.2, n)
+    delta = rng.uniform(0.3, 1.5, n)
+    frames = shooting._pairs(np.ones(n + 1, dtype=complex), np.zeros(n + 1, dtype=complex))
+    frames = frames @ shooting._exp(rng.normal(0.0, 0.4, (n + 1, 3)))
+    frames[n] = -np.eye(2)
+    sh = shooting._Shooting(d, delta, frames)
+    sh.eps = rng.normal(0.0, 0.2, n)
+    return sh
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_jacobian_matches_central_differences(seed: int) -> None:
+    sh = _random_problem(7, np.random.default_rng(seed))
+    jac = sh.jacobian().toarray()
+    h = 1e-6
+    numeric = np.empty_like(jac)
+    for v in range(sh.size):
+        dx = np.zeros(sh.size)
+        dx[v] = h
+        numeric[:, v] = (sh.residual(*sh.moved(dx)) - sh.residual(*sh.moved(-dx))) / (2 * h)
+    assert np.max(np.abs(jac - numeric)) < 1e-8 * (1 + np.max(np.abs(jac)))
+
+
+def test_exp_is_in_su11_and_matches_series() -> None:
+    rng = np.random.default_rng(3)
+    xi = rng.normal(0.0, 1.0, (20, 3))
+    m = shooting._exp(xi)
+    assert np.allclose(np.linalg.det(m), 1.0, atol=1e-12)
+    z = np.einsum("ka,aij->kij", xi.astype(complex), shooting._E)
+    series = np.broadcast_to(np.eye(2, dtype=complex), z.shape).copy()
+    term = series.copy()
+    for k in range(1, 40):
+        term = term @ z / k
+        series = series + term
+    assert np.max(np.abs(m - series)) < 1e-10 * np.max(np.abs(series))
+
+
+def test_frames_of_a_closed_walk_satisfy_every_matching_condition() -> None:
+    z = shapes.get("heart", 40, radius=3.0)
+    inv = polygon.invariants(z)
+    pa, pb = polygon.prefix_products(inv.angles, inv.lengths)
+    sh = shooting._Shooting(inv.lengths, inv.angles, shooting._pairs(pa, pb))
+    # the frames are the walk's: every edge matches to the rounding of |P_k|² (~e^6 here)
+    cmax = float(np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2))
+    assert np.max(np.abs(sh.residual())) < 1e-13 * cmax
+    # and a turned angle breaks exactly the edge it belongs to
+    eps = np.zeros(inv.lengths.size)
+    eps[11] = 1e-3
+    f = sh.residual(eps, sh.frames).reshape(-1, 3)
+    broken = np.flatnonzero(np.max(np.abs(f), axis=1) > 1e-8)
+    assert broken.tolist() == [11]
+
+
+@pytest.mark.parametrize("end", [0.0, 1.0])
+def test_frames_guess_is_exact_at_the_ends(end: float) -> None:
+    z0 = shapes.get("circle", 48, radius=2.5)
+    z1 = shapes.get("star", 48, radius=2.5)
+    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    for method, x0, x1 in ((closure.ANGLE, i0.angles, i1.angles), (closure.CURVATURE, i0.curvatures, i1.curvatures)):
+        d, delta, _ = closure.interpolate(i0.lengths, i1.lengths, x0, x1, method, end)
+        th0 = closure.interpolate(i0.lengths, i1.lengths, x0, x1, method, 0.0)[1]
+        th1 = closure.interpolate(i0.lengths, i1.lengths, x0, x1, method, 1.0)[1]
+        frames = shooting._frames_guess(i0.lengths, i1.lengths, th0, th1, end)
+        # Q_n = −I for simple counterclockwise curves (docs/solver.md §2)
+        assert np.allclose(frames[-1], -np.eye(2), atol=1e-9)
+        sh = shooting._Shooting(d, delta, frames)
+        assert np.max(np.abs(sh.residual())) < 1e-9
+
+
+def test_penalty_path_closes_a_blend_that_the_walk_confirms() -> None:
+    # a moderate pair (radius 1.5, n = 24): the path must end with matching conditions at
+    # rounding, and the polygon rebuilt from its corrections by one product must then close
+    z0 = shapes.get("ellipse", 24, radius=1.5)
+    z1 = shapes.get("heart", 24, radius=1.5)
+    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    t = 0.5
+    d, delta, w = closure.interpolate(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
+    frames = shooting._frames_guess(i0.lengths, i1.lengths, i0.angles, i1.angles, t)
+    eps, _, residual, _ = shooting.penalty_path(d, delta, w, frames)
+    assert residual < 1e-7
+    s = polygon.closure_matrix(d, delta + eps)
+    assert np.max(np.abs(s + np.eye(2))) < 1e-5
+    assert np.max(np.abs(polygon.closure_matrix(d, delta) + np.eye(2))) > 1e-2  # it needed closing
