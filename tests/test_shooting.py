@@ -2,7 +2,8 @@
 
 Expectations are independent of the code under test: central finite differences for the
 Jacobian, the polygon's own prefix products (core.polygon) for the frames of a closed polygon,
-and the closure matrix of core.polygon for what the matching conditions imply.
+the closure matrix of core.polygon for what the matching conditions imply, and the followed
+branch of core.closure for the correction the penalty path ends at.
 """
 
 from __future__ import annotations
@@ -97,3 +98,7 @@ def test_penalty_path_closes_a_blend_that_the_walk_confirms() -> None:
     s = polygon.closure_matrix(d, delta + eps)
     assert np.max(np.abs(s + np.eye(2))) < 1e-5
     assert np.max(np.abs(polygon.closure_matrix(d, delta) + np.eye(2))) > 1e-2  # it needed closing
+    # and it ends at the smallest correction the followed branch finds (the penalty's bias is 1/ρ)
+    res = closure.solve(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
+    assert res.converged
+    assert np.max(np.abs(eps - res.correction)) < 1e-5
