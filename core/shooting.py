@@ -11,10 +11,11 @@ along geodesics (their directions interpolated by angle), which spreads the defe
 A penalty path ``½ Σ w_k ε_k² + ½ ρ ‖F‖²`` for ρ = 1 … 1e8 is minimised by Levenberg–Marquardt
 on the sparse (block-banded) Jacobian (:func:`penalty_path`). This is a building block, not yet a
 solver: it is not called by :mod:`core.closure`. Measured on the radius-4 circle → star pair
-(Alg. 1, t = 1/2, n = 256) it ends with matching conditions at 3e−8, but the single product
-``S`` rebuilt from its ε is then 5e−3 from −I (the walk amplifies by ~2e5) and the point is not
-yet stationary (``‖W ε + Jᵀ λ‖ ≈ 2``), and neither SLSQP nor the Newton corrector of
-:mod:`core.closure` polishes it within the acceptance tolerance (docs/solver.md §8).
+(Alg. 1, t = 1/2, n = 256; 33 s, 540 LM iterations under load) it ends with matching conditions
+at 2.8e−8, but the single product ``S`` rebuilt from its ε is then 7e−3 from −I (the walk
+amplifies by ~2.5e5) and the point is not yet stationary (``‖W ε + Jᵀ λ‖ ≈ 1.9``); neither
+SLSQP nor the Newton corrector of :mod:`core.closure` polishes it within the acceptance
+tolerance (docs/solver.md §8).
 """
 
 from __future__ import annotations
