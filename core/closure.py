@@ -50,6 +50,11 @@ from core.polygon import prefix_into, prefix_products
 
 __all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"]
 
+# First-run compile time (issue 10): numba compiles a kernel once per distinct argument types, and
+# every kernel's module re-optimises the kernels it calls. So every call passes all arguments, with
+# the same types (an omitted default or a literal True/False is one more signature, a full compile of
+# everything below it), and small helpers with one caller are inlined (``inline="always"``).
+
 ANGLE = 0
 CURVATURE = 1
 
@@ -135,12 +140,12 @@ def _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F):
     return s1, s2, cmax
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _mul(a1, b1, a2, b2):
     return a1 * a2 + b1 * np.conj(b2), a1 * b2 + b1 * np.conj(a2)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _basis(al):
     """The su(1,1) basis ``E_0 = (i, 0), E_1 = (0, 1), E_2 = (0, i)`` as pairs."""
     if al == 0:
@@ -150,7 +155,7 @@ def _basis(al):
     return 0.0 + 0j, 1j
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _curvature_matrix(s1, s2, lam):
     """``C_αβ = Σ_i λ_i F_i(E_α E_β S)`` for the su(1,1) basis of :func:`_basis`."""
     C = np.empty((3, 3))
@@ -164,7 +169,7 @@ def _curvature_matrix(s1, s2, lam):
     return C
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _closure_gram(s1, s2):
     """``GᵀG`` for the 3×3 map ``G`` with ``J[:, k] = G u_k`` (``G[:, α] = F(E_α S)``)."""
     G = np.empty((3, 3))
@@ -181,6 +186,21 @@ def _closure_gram(s1, s2):
     return M
 
 
+@njit(cache=True, inline="always")
+def _abs_max(A):
+    """``max |A_ij|`` of a 3×3 matrix, NaN if an entry is NaN (as ``np.max(np.abs(A))``, whose
+    2-D reduction compiles for seconds)."""
+    m = 0.0
+    for i in range(3):
+        for j in range(3):
+            a = abs(A[i, j])
+            if a != a:
+                return a
+            if a > m:
+                m = a
+    return m
+
+
 @njit(cache=True)
 def _solve_small(A, B):
     """Solve ``A X = B`` for a 3×3 ``A`` by Gaussian elimination with partial pivoting.
@@ -190,7 +210,7 @@ def _solve_small(A, B):
     A = A.copy()
     X = B.copy()
     m = X.shape[1]
-    scale = np.max(np.abs(A))
+    scale = _abs_max(A)
     if not scale > 0.0 or not np.isfinite(scale):
         return X, False
     for col in range(3):
@@ -364,7 +384,7 @@ def _hessian_solve_into(U, w, C, R, eta):
     return ok, det
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _residuals(F, J, w, eps, lam, sigma):
     """``(closure residual, max |g_k / w_k|)`` with ``g = W ε + Jᵀ λ`` the Lagrangian gradient (in radians).
 
@@ -401,7 +421,7 @@ def _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, de, dl):
     # Augmented Lagrangian: H + ρ JᵀJ in place of H, −ρ JᵀF added to the right-hand side, gives
     # the same solution (J Δε = −F) but a positive definite, well-conditioned matrix where H
     # itself is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
-    rho = 2.0 * np.max(np.abs(C)) + _RHO0
+    rho = 2.0 * _abs_max(C) + _RHO0
     C = C + rho * _closure_gram(s1, s2)
     for k in range(n):
         jf = J[0, k] * F[0] + J[1, k] * F[1] + J[2, k] * F[2]
@@ -440,7 +460,7 @@ def _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, de, dl):
     return True, det_h * det_k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step(U, w, J, F, s1, s2, eps, lam, R, eta, G, eps_out, lam_out):
     """One Newton step on the KKT system with the exact Lagrangian Hessian ``W + T``.
 
@@ -541,8 +561,10 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
         if not ok or moved > _JUMP or moved1 > jump or (it > 1 and new_step > _CONTRACT * step and new_step > 1e-6):
             return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it - 1, rf
         step = new_step
-        eps[:] = e_new
-        lam[:] = l_new
+        for k in range(n):  # element loops: a slice assignment compiles numba's error-message formatting
+            eps[k] = e_new[k]
+        for i in range(3):
+            lam[i] = l_new[i]
         s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
         rf, rg = _residuals(F, J, w, eps, lam, sigma)
         if not (np.isfinite(rf) and np.isfinite(rg)):
@@ -567,7 +589,7 @@ _RHO0 = 1.0
 _DTAU = 1e-7
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _kkt_residual(d0, d1, x0, x1, method, tau, eps, lam, G, F):
     """The KKT residual at τ for a fixed ``(ε, λ)``: ``G = W ε + Jᵀ λ`` and the closure residual ``F``."""
     n = d0.size
@@ -749,7 +771,7 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
         eps[k] = e0[k]
     for i in range(3):
         lam[i] = l0[i]
-    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * pred, _NODE_TOL)
+    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * pred, _NODE_TOL, math.inf)
     if status == _OK:
         off = 0.0
         for k in range(n):
@@ -890,7 +912,8 @@ class _Branch:
         tau, e0, l0, ve, vl, _ = self.nodes[i]
         n = e0.size
         eps, lam = np.empty(n), np.empty(3)
-        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, t, eps, lam, path.maxit, path.check_saddle, path.beta)
+        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, t, eps, lam, path.maxit, path.check_saddle, path.beta,
+                                 False)
         path.work += int(iters)
         return status == _OK, eps, lam, float(rf)
 
@@ -1005,7 +1028,8 @@ class Path:
         # the seed must be a strict minimum by the corrector's own test
         d, delta, w = interpolate(*self.args, tm)
         e, l = eps.copy(), lam.copy()
-        status, iters, _ = _newton(d, delta, w, e, l, max(self.maxit, 20), False, self.check_saddle)
+        status, iters, _ = _newton(d, delta, w, e, l, max(self.maxit, 20), False, self.check_saddle, math.inf, _LOOSE,
+                                   math.inf)
         self.work += int(iters)
         if status != _OK:
             return
@@ -1154,7 +1178,7 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
             break
         eps, f, jac, cmax, r = e_try, f_try, jac_try, cmax_try, r_try
     e2, l2 = eps.copy(), lam.copy()
-    status, iters, rf = _newton(d, delta, w, e2, l2, max(maxit, 20), False)
+    status, iters, rf = _newton(d, delta, w, e2, l2, max(maxit, 20), False, True, math.inf, _LOOSE, math.inf)
     # a closed saddle is still returned here (the last resort; Blend.branch is NaN): where no
     # branch of minima reaches t, a closed polygon beats a BlendError
     if status == _OK or status == _SADDLE:

@@ -136,7 +136,7 @@ def _walk_invariants(z):
         else:
             beta = np.arctan2(v.imag, v.real)
         total += delta[k] + beta
-    m = int(np.round(total / (2.0 * np.pi)))
+    m = round(total / (2.0 * np.pi))  # as np.round (half to even), without its array machinery
     for k in range(n):
         dsum = d[k - 1] + d[k]
         kappa[k] = 2.0 * delta[k] / dsum if dsum > 0.0 else 0.0  # 0: a zero-length edge, refused later
@@ -144,7 +144,7 @@ def _walk_invariants(z):
     return d, delta, kappa, alpha, zero, m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _resolve_hairpins(delta):
     """Give every hairpin (``π − |δ_k| < HAIRPIN``) the sign opposite to its neighbours' turning.
 
@@ -304,7 +304,7 @@ def is_closed(lengths: ArrayLike, angles: ArrayLike, tol: float = 1e-10) -> bool
     return bool(np.max(np.abs(np.abs(s) - np.eye(2))) <= tol and abs(s[0, 0].imag) <= tol)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> np.ndarray:
     """Vertices ``H P_k · 0`` with ``H = T(start) R(phi)``; kept strictly inside the disc."""
     n = pa.size - 1
