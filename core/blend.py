@@ -34,7 +34,6 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from core import closure, polygon, validate
@@ -116,14 +115,13 @@ def _closure_tolerance(n: int, cmax: float, size: float = 1.0) -> float:
     return min(max(1e-10, 1e-14 * math.sqrt(n) * cmax), 1e-7) * min(1.0, size)
 
 
-@njit(cache=True)
 def _start_vertex(a: complex, b: complex, t: float) -> complex:
     """Eq. 17: the point at fraction t of the geodesic a → b, measured from the nearer end.
 
     From the far end ``tanh(t d / 2)`` rounds to 1 once ``t d / 2 ≳ 19`` (two curves at
     ``|z| = 1 − 1e−9`` on opposite sides are ~42 apart), which put the point off the geodesic;
     from the nearer end the distance walked is at most ``d / 2`` and the point lands at the
-    rounding of complex128 there (docs/solver.md §5).
+    rounding of complex128 there (docs/solver.md §5). Plain Python: it runs once per blend, on scalars.
     """
     if t == 0.0:
         return a
@@ -135,13 +133,13 @@ def _start_vertex(a: complex, b: complex, t: float) -> complex:
     ha = (1.0 - ra) * (1.0 + ra)
     rb = abs(b)
     hb = (1.0 - rb) * (1.0 + rb)
-    w = (b - a) / (ha + np.conj(a) * (a - b))  # b moved to a frame where a is 0
+    w = (b - a) / (ha + a.conjugate() * (a - b))  # b moved to a frame where a is 0
     r = abs(w)
     if r == 0.0:
         return a
-    d = 2.0 * np.arcsinh(abs(a - b) / np.sqrt(ha * hb))
-    v = np.tanh(0.5 * t * d) * (w / r)
-    return (v + a) / (1.0 + np.conj(a) * v)
+    d = 2.0 * math.asinh(abs(a - b) / math.sqrt(ha * hb))
+    v = math.tanh(0.5 * t * d) * (w / r)
+    return (v + a) / (1.0 + a.conjugate() * v)
 
 
 def _toward(p: complex, q: complex) -> complex:
@@ -181,14 +179,10 @@ def _transport_direction(a: complex, b: complex, p: complex, alpha0: float, alph
     return gp + alpha0 - ga + t * theta
 
 
-@njit(cache=True)
-def _objective(eps, d):
+def _objective(eps: NDArray[np.float64], d: NDArray[np.float64]) -> float:
     """Eq. 21: ``Σ_k 4 ε_k² / (d_{k−1} + d_k)²``."""
-    f = 0.0
-    for k in range(eps.size):
-        s = d[k - 1] + d[k]
-        f += 4.0 * eps[k] * eps[k] / (s * s)
-    return f
+    s = np.roll(d, 1) + d
+    return float(np.sum(4.0 * eps * eps / (s * s)))
 
 
 def _turning_word(m: int) -> str:
