@@ -34,6 +34,7 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from core import closure, polygon, validate
@@ -179,10 +180,14 @@ def _transport_direction(a: complex, b: complex, p: complex, alpha0: float, alph
     return gp + alpha0 - ga + t * theta
 
 
-def _objective(eps: NDArray[np.float64], d: NDArray[np.float64]) -> float:
-    """Eq. 21: ``Σ_k 4 ε_k² / (d_{k−1} + d_k)²``."""
-    s = np.roll(d, 1) + d
-    return float(np.sum(4.0 * eps * eps / (s * s)))
+@njit(cache=True)
+def _objective(eps, d):
+    """Eq. 21: ``Σ_k 4 ε_k² / (d_{k−1} + d_k)²`` (compiled: numpy's roll alone costs more at small n)."""
+    f = 0.0
+    for k in range(eps.size):
+        s = d[k - 1] + d[k]
+        f += 4.0 * eps[k] * eps[k] / (s * s)
+    return f
 
 
 def _turning_word(m: int) -> str:
