@@ -210,8 +210,9 @@ def _cache_is_empty() -> bool:
 def _announce_compile() -> None:
     """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty.
 
-    The first blend in a fresh install compiles the numba kernels (15–60 s: 40 s of CPU on the 2-core build machine); without
-    a word that looks like a hang (:func:`_cache_is_empty`).
+    The first blend in a fresh install compiles the numba kernels (15–40 s: 36–43 s of CPU on the
+    2-core build machine, 75–80 s before each kernel was compiled for one signature only, under the
+    same load); without a word that looks like a hang (:func:`_cache_is_empty`).
     """
     global _announced
     if _announced:
@@ -219,7 +220,7 @@ def _announce_compile() -> None:
     _announced = True
     if _cache_is_empty():
         print(
-            "hyperblend: compiling the closing solver (first run only, usually 15-60 s; cached afterwards)",
+            "hyperblend: compiling the closing solver (first run only, usually 15-40 s; cached afterwards)",
             file=sys.stderr,
             flush=True,
         )
