@@ -527,8 +527,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
     sigma = min(1.0, np.sum(d))
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
-    if max(abs(F[0]), abs(F[1]), abs(F[2])) > reach:
-        return _FAR, 0, rf
+    far = max(abs(F[0]), abs(F[1]), abs(F[2]))
+    if far > reach:
+        return _FAR, 0, far
     step = np.inf
     moved = 0.0
     moved1 = 0.0
@@ -731,38 +732,62 @@ def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
 
 
 @njit(cache=True)
-def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check, beta, node=False):
+def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxit, check, beta, node=False):
     """From the branch point ``(ε, λ)`` = ``(e0, l0)`` of ``tau0`` with tangent ``(ve, vl)`` to t.
 
-    Tangent predictor ``(e0, l0) + (t − tau0) (ve, vl)``, then the Newton corrector of
-    :func:`_newton` solved to full accuracy, which must stay on the branch: contract, and move
-    in all at most ``beta`` times the predicted change ``Σ_k |(t − tau0) ve_k|`` (plus
-    :data:`_MOVE_FLOOR`), both in the ℓ1 norm: the total turning changed, which is what moves
-    the vertices and does not depend on n. A corrector that moves farther has found another
-    KKT point. Writes
-    ``eps, lam``; returns ``(status, iterations, closure residual)``.
+    Predictor ``(e0, l0) + h (ve, vl) + h²/2 (ae, al)`` with ``h = t − tau0`` (``(ae, al)``: the
+    branch's second derivative estimated from the previous node, zero at the first), then the
+    Newton corrector of :func:`_newton` solved to full accuracy, which must stay on the branch:
+    contract, and move in all at most ``beta`` times the predicted change
+    ``Σ_k |pred_k − e0_k|`` (plus :data:`_MOVE_FLOOR`), in the ℓ1 norm: the total turning
+    changed, which is what moves the vertices and does not depend on n. A corrector that moves
+    farther has found another KKT point (a cap on the landing point alone, with a longer way
+    allowed, let the march cross a fold onto a minimum 0.07 away: held-out seed 2,
+    jagged → jagged n = 1020, Alg. 2, t ≈ 0.0741). Where the second-order prediction fails, the tangent's alone is tried (near a
+    fold the tangent changes by orders of magnitude between nodes and the difference quotient is no
+    estimate of ε''), then the node itself. Writes ``eps, lam``; returns
+    ``(status, iterations, closure residual)``; ``_FAR`` with the first-order prediction's
+    ``max |F|`` when every prediction was beyond the corrector's reach.
     """
     n = d0.size
     h = t - tau0
-    pred = 0.0
+    curved = False
     for k in range(n):
-        dk = h * ve[k]
-        eps[k] = e0[k] + dk
-        pred += abs(dk)
-    for i in range(3):
-        lam[i] = l0[i] + h * vl[i]
+        if ae[k] != 0.0:
+            curved = True
+            break
     d = np.empty(n)
     delta = np.empty(n)
     w = np.empty(n)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    jump = max(beta * pred, _MOVE_FLOOR)
-    status, iters, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH)
+    pred = np.empty(n)
+    iters = 0
+    rf = np.inf
+    jump = _MOVE_FLOOR
+    change = 0.0
+    for attempt in range(2):
+        if attempt == 0 and not curved:
+            continue
+        hh = 0.5 * h * h if attempt == 0 else 0.0
+        change = 0.0
+        for k in range(n):
+            dk = h * ve[k] + hh * ae[k]
+            pred[k] = e0[k] + dk
+            eps[k] = pred[k]
+            change += abs(dk)
+        for i in range(3):
+            lam[i] = l0[i] + h * vl[i] + hh * al[i]
+        jump = max(beta * change, _MOVE_FLOOR)
+        status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH)
+        iters += more
+        if status == _OK:
+            return status, iters, rf
     if status == _FAR:
-        # a failed corrector costs as much as one that converges: the march halves the step
+        # a failed corrector costs as much as one that converges: the march shortens the step
         # without trying it (and without the node's own start point below)
-        return _FAILED, 0, rf
-    if status == _OK or pred <= _MOVE_FLOOR:
-        return status, iters, rf
+        return _FAR, iters, rf
+    if change <= _MOVE_FLOOR:
+        return _FAILED, iters, rf
     # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
     # predictor, the node itself, may still converge; the point it reaches must then lie as near
     # the tangent's prediction as the corrector from there may move (another KKT point reached
@@ -771,11 +796,11 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, t, eps, lam, maxit, check
         eps[k] = e0[k]
     for i in range(3):
         lam[i] = l0[i]
-    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * pred, _NODE_TOL, math.inf)
+    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * change, _NODE_TOL, math.inf)
     if status == _OK:
         off = 0.0
         for k in range(n):
-            off += abs(eps[k] - (e0[k] + h * ve[k]))
+            off += abs(eps[k] - pred[k])
         if off > jump:
             status = _FAILED
     return status, iters + more, rf
@@ -863,6 +888,8 @@ class _Branch:
             ok = _tangent(*path.args, end, e, l, ve, vl)
         #: (τ, ε, λ, tangent ε', tangent λ', closure residual)
         self.nodes = [(end, e, l, ve, vl, 0.0)]
+        #: second derivatives (ε'', λ'') at each node, from its tangent and the previous node's
+        self.accel = [(np.zeros(n), np.zeros(3))]
         self.steps = [self._trial(ve, math.inf)]
         #: the τ at which the branch ends (its last node), the far end once reached, or None
         self.stop: float | None = None if ok else end
@@ -887,21 +914,26 @@ class _Branch:
             t_new = self.far if h >= rest else tau + self.sign * h
             h = min(h, rest)
             eps, lam = np.empty(n), np.empty(3)
-            status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, t_new, eps, lam, path.maxit, path.check_saddle,
-                                     path.beta, True)
+            ae0, al0 = self.accel[-1]
+            status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, ae0, al0, t_new, eps, lam, path.maxit,
+                                     path.check_saddle, path.beta, True)
             path.work += int(iters)
             self.work += int(iters)
             if status == _OK:
                 ve, vl = np.empty(n), np.empty(3)
                 if _tangent(*path.args, t_new, eps, lam, ve, vl):
                     self.nodes.append((t_new, eps, lam, ve, vl, float(rf)))
+                    dt = t_new - tau
+                    self.accel.append(((ve - ve0) / dt, (vl - vl0) / dt))
                     # no growth right after a rejected trial: the same trial would be rejected again
                     grow = 2.0 if (iters <= 4 and not halved) else 1.0
                     self.steps.append(self._trial(ve, grow * h))
                     if t_new == self.far:
                         self.stop = self.far
                     return
-            h *= 0.5
+            # a prediction beyond the corrector's reach: its residual grows like h², so shorten to
+            # where it would be Path.AIM of the reach (by a factor between a quarter and 0.85)
+            h *= min(0.85, max(0.25, math.sqrt(Path.AIM * _REACH / rf))) if status == _FAR else 0.5
             halved = True
             if h < Path.H_MIN or len(self.nodes) >= Path.MAX_NODES or self.work > Path.MAX_WORK:
                 self.stop = tau
@@ -910,10 +942,11 @@ class _Branch:
     def _leg(self, i: int, t: float):
         path = self.path
         tau, e0, l0, ve, vl, _ = self.nodes[i]
+        ae, al = self.accel[i]
         n = e0.size
         eps, lam = np.empty(n), np.empty(3)
-        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, t, eps, lam, path.maxit, path.check_saddle, path.beta,
-                                 False)
+        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, ae, al, t, eps, lam, path.maxit, path.check_saddle,
+                                 path.beta, False)
         path.work += int(iters)
         return status == _OK, eps, lam, float(rf)
 
@@ -974,6 +1007,10 @@ class Path:
 
     #: a corrector may move at most this fraction of the predicted change (plus 1e−5 rad)
     BETA = 0.5
+
+    #: a step whose prediction is beyond the corrector's reach is shortened to where the prediction's
+    #: closure residual would be this fraction of the reach
+    AIM = 0.4
 
     #: smallest step: a branch that cannot advance by this much ends there (a fold)
     H_MIN = 2e-7
