@@ -210,8 +210,8 @@ def _cache_is_empty() -> bool:
 def _announce_compile() -> None:
     """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty.
 
-    The first blend in a fresh install compiles the numba kernels (15–40 s: 36–43 s of CPU on the
-    2-core build machine, 75–80 s before each kernel was compiled for one signature only, under the
+    The first blend in a fresh install compiles the numba kernels (15–40 s: 34–43 s of CPU on the
+    2-core build machine, 73–80 s before each kernel was compiled for one signature only, under the
     same load); without a word that looks like a hang (:func:`_cache_is_empty`).
     """
     global _announced
