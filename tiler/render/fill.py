@@ -323,27 +323,34 @@ def _earcut(tree) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
     return np.concatenate(pts), np.concatenate(tris).reshape(-1, 3)
 
 
-@njit(cache=True)
 def _any_contact(xy: NDArray[np.float64], starts: NDArray[np.int64], ends: NDArray[np.int64]) -> bool:
     """Whether any two edges of the closed rings ``xy[starts[r]:ends[r]]`` meet other than at the
     vertex two consecutive edges share (or nearly: within 1e-12, so the answer errs towards True).
 
     Edges are swept in order of their smallest x; each is compared with those starting within its
-    x-range, so this costs O(n log n + n c), c the edges a vertical line meets.
+    x-range, so this costs O(n log n + n c), c the edges a vertical line meets. The sort is numpy's
+    (numba's own argsort would add seconds to the first run's compile).
     """
+    xy = np.ascontiguousarray(xy, dtype=np.float64)
     n = xy.shape[0]
     nxt = np.empty(n, np.int64)
     prv = np.empty(n, np.int64)
-    for r in range(len(starts)):
-        s, e = starts[r], ends[r]
-        for k in range(s, e):
-            nxt[k] = k + 1 if k + 1 < e else s
-            prv[k] = k - 1 if k > s else e - 1
+    for s, e in zip(np.asarray(starts, np.int64), np.asarray(ends, np.int64)):  # a ring per curve: few
+        nxt[s:e] = np.roll(np.arange(s, e), -1)
+        prv[s:e] = np.roll(np.arange(s, e), 1)
+    lox = np.minimum(xy[:, 0], xy[nxt, 0])
+    return _any_contact_sorted(xy, nxt, prv, np.argsort(lox))
+
+
+@njit(cache=True)
+def _any_contact_sorted(xy, nxt, prv, order) -> bool:
+    """:func:`_any_contact`'s sweep, given each vertex's next and previous one in its ring and the
+    edges' order by their smallest x."""
+    n = xy.shape[0]
     ax, ay = xy[:, 0], xy[:, 1]
     bx, by = ax[nxt], ay[nxt]
     lox, hix = np.minimum(ax, bx), np.maximum(ax, bx)
     loy, hiy = np.minimum(ay, by), np.maximum(ay, by)
-    order = np.argsort(lox)
     eps = 1e-12
     for p in range(n):
         i = order[p]
