@@ -134,6 +134,10 @@ def warp_path(da: ArrayLike, db: ArrayLike, penalty: float | None = None) -> tup
     if da.shape != db.shape:
         raise ValueError(f"profiles must have the same length, got {da.size} and {db.size}")
     scale = float(np.mean(da * da) + np.mean(db * db)) * 0.5
+    # the aligner is compiled just before the solver on a first run: the notice comes before both
+    from core.blend import _announce_compile
+
+    _announce_compile()
     return _dtw(da, db, (STEP_PENALTY if penalty is None else penalty) * scale)
 
 
