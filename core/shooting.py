@@ -25,6 +25,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spl
 from numpy.typing import NDArray
 
+from core.disc import inverse as _inverse
 from core.polygon import prefix_products
 
 __all__ = ["penalty_path"]
@@ -46,15 +47,6 @@ def _pairs(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.c
     out[..., 0, 1] = b
     out[..., 1, 0] = np.conj(b)
     out[..., 1, 1] = np.conj(a)
-    return out
-
-
-def _inverse(m: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    out = np.empty_like(m)
-    out[..., 0, 0] = m[..., 1, 1]
-    out[..., 0, 1] = -m[..., 0, 1]
-    out[..., 1, 0] = -m[..., 1, 0]
-    out[..., 1, 1] = m[..., 0, 0]
     return out
 
 
