@@ -591,8 +591,9 @@ _DTAU = 1e-7
 
 
 @njit(cache=True, inline="always")
-def _kkt_residual(d0, d1, x0, x1, method, tau, eps, lam, G, F):
-    """The KKT residual at τ for a fixed ``(ε, λ)``: ``G = W ε + Jᵀ λ`` and the closure residual ``F``."""
+def _evaluated(d0, d1, x0, x1, method, tau, eps):
+    """The problem at τ (:func:`_problem`) evaluated at ``eps`` (:func:`_evaluate`), in fresh arrays:
+    ``(d, w, J, U, F, pa, pb, s1, s2)``."""
     n = d0.size
     d = np.empty(n)
     delta = np.empty(n)
@@ -600,13 +601,13 @@ def _kkt_residual(d0, d1, x0, x1, method, tau, eps, lam, G, F):
     _problem(d0, d1, x0, x1, method, tau, d, delta, w)
     J = np.empty((3, n))
     U = np.empty((n, 3))
+    F = np.empty(3)
     theta = np.empty(n)
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
     ch, sh = _half_cosh_sinh(d)
-    _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
-    for k in range(n):
-        G[k] = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
+    s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    return d, w, J, U, F, pa, pb, s1, s2
 
 
 @njit(cache=True)
@@ -621,25 +622,14 @@ def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
     tangent finite (at a turning point K is singular: the branch ends there).
     """
     n = d0.size
-    Gp = np.empty(n)
-    Fp = np.empty(3)
-    _kkt_residual(d0, d1, x0, x1, method, tau + _DTAU, eps, lam, Gp, Fp)
-    d = np.empty(n)
-    delta = np.empty(n)
-    w = np.empty(n)
-    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
-    J = np.empty((3, n))
-    U = np.empty((n, 3))
-    F = np.empty(3)
-    theta = np.empty(n)
-    pa = np.empty(n + 1, dtype=np.complex128)
-    pb = np.empty(n + 1, dtype=np.complex128)
-    ch, sh = _half_cosh_sinh(d)
-    s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    _, wp, Jp, _, Fp, _, _, _, _ = _evaluated(d0, d1, x0, x1, method, tau + _DTAU, eps)
+    _, w, J, U, F, _, _, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, eps)
     inv = 1.0 / _DTAU
+    Gp = np.empty(n)  # ∂G/∂τ, with G = W ε + Jᵀ λ at the fixed (ε, λ)
     for k in range(n):
+        gp = wp[k] * eps[k] + Jp[0, k] * lam[0] + Jp[1, k] * lam[1] + Jp[2, k] * lam[2]
         g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
-        Gp[k] = (Gp[k] - g) * inv
+        Gp[k] = (gp - g) * inv
     for i in range(3):
         Fp[i] = (Fp[i] - F[i]) * inv
     ok, _ = _kkt_solve(U, w, J, s1, s2, lam, Gp, Fp, np.empty((n, 4)), np.empty((n, 3)), ve, vl)
@@ -662,18 +652,7 @@ def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
     ``(i Im(b ā), (a² − b²) / 2)`` for ``P_{k+1} = (a, b)``.
     """
     n = d0.size
-    d = np.empty(n)
-    delta = np.empty(n)
-    w = np.empty(n)
-    _problem(d0, d1, x0, x1, method, tau, d, delta, w)
-    J = np.empty((3, n))
-    U = np.empty((n, 3))
-    F = np.empty(3)
-    theta = np.empty(n)
-    pa = np.empty(n + 1, dtype=np.complex128)
-    pb = np.empty(n + 1, dtype=np.complex128)
-    ch, sh = _half_cosh_sinh(d)
-    s1, s2, _ = _evaluate(ch, sh, delta, np.zeros(n), theta, pa, pb, J, U, F)
+    d, w, J, _, _, pa, pb, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, np.zeros(n))
     cs1 = np.conj(s1)
     cs2 = np.conj(s2)
     f0, f1, f2 = 0.0, 0.0, 0.0  # ∂F/∂τ and J W⁻¹ Jᵀ as scalars, so that they stay in registers
@@ -743,9 +722,10 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
     changed, which is what moves the vertices and does not depend on n. A corrector that moves
     farther has found another KKT point (a cap on the landing point alone, with a longer way
     allowed, let the march cross a fold onto a minimum 0.07 away: held-out seed 2,
-    jagged → jagged n = 1020, Alg. 2, t ≈ 0.0741). Where the second-order prediction fails, the tangent's alone is tried (near a
-    fold the tangent changes by orders of magnitude between nodes and the difference quotient is no
-    estimate of ε''), then the node itself. Writes ``eps, lam``; returns
+    jagged → jagged n = 1020, Alg. 2, t ≈ 0.0741). Where the second-order prediction fails, the
+    tangent's alone is tried (near a fold the tangent changes by orders of magnitude between
+    nodes and the difference quotient is no estimate of ε''), then the node itself. Writes
+    ``eps, lam``; returns
     ``(status, iterations, closure residual)``; ``_FAR`` with the first-order prediction's
     ``max |F|`` when every prediction was beyond the corrector's reach.
     """
@@ -861,13 +841,15 @@ def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float
 class _Branch:
     """One solution branch (from an end, or seeded in a gap), followed by continuation in τ.
 
-    Nodes ``(τ_i, ε_i, λ_i)`` are tight KKT points, each with its tangent ``v_i`` and a trial
-    step ``h_i``: the largest step whose predicted change of total turning ``h_i Σ_k |v_i,k|``
-    is at most :attr:`Path.CHANGE`, at most twice the last accepted step (once only after a
-    rejected trial or a corrector of more than 4 iterations), and not past the far end. A march step from the last node tries
-    ``h_i``, halving it until the corrector converges on the branch (:func:`_leg`) to a strict
-    local minimum (the inertia check of :func:`_newton`); where the halving reaches
-    :attr:`Path.H_MIN` the branch ends (``stop``): a turning point (no solution beyond, the
+    Nodes ``(τ_i, ε_i, λ_i)`` are tight KKT points, each with its tangent ``v_i``, a second
+    derivative estimated from the previous node's tangent (zero at the first) and a trial step
+    ``h_i``: the largest step whose predicted change of total turning ``h_i Σ_k |v_i,k|`` is at
+    most :attr:`Path.CHANGE`, at most twice the last accepted step (once only after a rejected
+    trial or a corrector of more than 4 iterations), and not past the far end. A march step from
+    the last node tries ``h_i``, shortening it (by the prediction's residual where that is beyond
+    reach, :attr:`Path.AIM`, else by half) until the corrector converges on the branch
+    (:func:`_leg`) to a strict local minimum (the inertia check of :func:`_newton`); where the
+    step falls below :attr:`Path.H_MIN` the branch ends (``stop``): a turning point (no solution beyond, the
     tangent blows up) or a saddle-node crossing (the reduced Hessian loses positivity). The
     march never looks at the t being asked for, so the nodes depend on the pair alone.
     """
@@ -1005,7 +987,8 @@ class Path:
     #: largest predicted change ``h Σ_k |dε_k/dτ|`` of one step (radians of total turning)
     CHANGE = 2.5
 
-    #: a corrector may move at most this fraction of the predicted change (plus 1e−5 rad)
+    #: a corrector may move at most this fraction of the predicted change (and always
+    #: :data:`_MOVE_FLOOR`)
     BETA = 0.5
 
     #: a step whose prediction is beyond the corrector's reach is shortened to where the prediction's
