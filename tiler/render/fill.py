@@ -15,11 +15,12 @@ ear-clipped (mapbox-earcut, exact on simple rings and fastest at that size, but 
 on finely sampled curves), and ear clipping's slivers are flipped into the constrained Delaunay
 triangulation of the same polygon (Lawson's flips; llvmpipe fills fat triangles faster). Large
 ones become a constrained Delaunay triangulation of the edges (Shewchuk's Triangle, divide and
-conquer, O(n log n)) whose triangles are kept by parity, flooding the triangulation from its hull and toggling across every constrained edge; Triangle
-itself splits edges that cross properly, so there Clipper is needed only for degenerate contacts. The same triangles are drawn for every tile, mirrored
-copies included (fill triangles are drawn without face culling, so a copy's orientation does
-not matter); a Möbius map keeps which side of each vertex triple is which except for
-near-degenerate slivers, whose error stays far below a pixel.
+conquer, O(n log n)) whose triangles are kept by parity, flooding the triangulation from its
+hull and toggling across every constrained edge; Triangle itself splits edges that cross
+properly, so there Clipper is needed only for degenerate contacts. The same triangles are drawn
+for every tile, mirrored copies included (fill triangles are drawn without face culling, so a
+copy's orientation does not matter); a Möbius map keeps which side of each vertex triple is
+which except for near-degenerate slivers, whose error stays far below a pixel.
 """
 
 from __future__ import annotations

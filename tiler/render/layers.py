@@ -295,18 +295,13 @@ class Layer:
     def draw_lines(self, outlined_only: bool = True) -> int:
         """Outlines of the tiles whose outline is visible (or of all tiles); returns segments drawn."""
         segs = 0
-        for k, (n, n_lines) in enumerate(self.counts):
-            count = n_lines if outlined_only else n
-            if count:
-                lv = self.levels[k]
-                self._vao(lv, "line").render(vertices=6 * lv["segments"], instances=count)
-                segs += count * lv["segments"]
-        for k, (n, n_lines) in enumerate(self.sprite_counts):
-            count = n_lines if outlined_only else n
-            if count:
-                lv = self.levels[k]
-                self._vao(lv, "line_sprite").render(vertices=6 * lv["segments"], instances=count)
-                segs += count * lv["segments"]
+        for counts, binding in ((self.counts, "line"), (self.sprite_counts, "line_sprite")):
+            for k, (n, n_lines) in enumerate(counts):
+                count = n_lines if outlined_only else n
+                if count:
+                    lv = self.levels[k]
+                    self._vao(lv, binding).render(vertices=6 * lv["segments"], instances=count)
+                    segs += count * lv["segments"]
         return segs
 
     def release(self) -> None:
