@@ -25,7 +25,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spl
 from numpy.typing import NDArray
 
-from core.disc import inverse as _inverse
+from core.disc import _su11 as _pairs, geodesic, inverse as _inverse
 from core.polygon import prefix_products
 
 __all__ = ["penalty_path"]
@@ -38,16 +38,6 @@ _X = 0.5 * _E[0]
 
 #: penalty weights of the path (each warm-started from the last)
 _RHOS = 10.0 ** np.arange(0, 9)
-
-
-def _pairs(a: NDArray[np.complex128], b: NDArray[np.complex128]) -> NDArray[np.complex128]:
-    """SU(1,1) matrices ``[[a, b], [conj b, conj a]]``, shape (..., 2, 2)."""
-    out = np.empty(a.shape + (2, 2), dtype=np.complex128)
-    out[..., 0, 0] = a
-    out[..., 0, 1] = b
-    out[..., 1, 0] = np.conj(b)
-    out[..., 1, 1] = np.conj(a)
-    return out
 
 
 def _closure_equations(m: NDArray[np.complex128]) -> NDArray[np.float64]:
@@ -66,15 +56,6 @@ def _exp(xi: NDArray[np.float64]) -> NDArray[np.complex128]:
     return c[..., None, None] * np.eye(2) + s[..., None, None] * z
 
 
-def _geodesic_point(z0: NDArray[np.complex128], z1: NDArray[np.complex128], t: float) -> NDArray[np.complex128]:
-    """The points at fraction t of the geodesics z0 → z1 (elementwise)."""
-    w = (z1 - z0) / (1.0 - np.conj(z0) * z1)
-    r = np.abs(w)
-    safe = np.where(r > 0.0, r, 1.0)
-    v = np.where(r > 0.0, np.tanh(t * np.arctanh(np.minimum(r, 1.0 - 1e-16))) * w / safe, 0.0)
-    return (v + z0) / (1.0 + np.conj(z0) * v)
-
-
 def _frames_guess(d0, d1, theta0, theta1, t: float) -> NDArray[np.complex128]:
     """Frames ``Q_k`` (k = 0 … n) of the polygon whose vertices and directions interpolate those of
     the source (``d0, theta0``) and target walks at t: ``Q = T(z) R(φ)``, z along the geodesic
@@ -82,7 +63,7 @@ def _frames_guess(d0, d1, theta0, theta1, t: float) -> NDArray[np.complex128]:
     of ``Q_n = ±I`` follows the turning number) linear in t."""
     pa0, pb0 = prefix_products(np.ascontiguousarray(theta0), np.ascontiguousarray(d0))
     pa1, pb1 = prefix_products(np.ascontiguousarray(theta1), np.ascontiguousarray(d1))
-    z = _geodesic_point(pa0 * pb0 / np.abs(pa0) ** 2, pa1 * pb1 / np.abs(pa1) ** 2, t)
+    z = geodesic(pa0 * pb0 / np.abs(pa0) ** 2, pa1 * pb1 / np.abs(pa1) ** 2, t)
     half = (1.0 - t) * np.unwrap(np.angle(pa0)) + t * np.unwrap(np.angle(pa1))
     r = np.abs(z)
     s = 1.0 / np.sqrt((1.0 - r) * (1.0 + r))
