@@ -327,6 +327,41 @@ def test_uploads_only_what_changed(renderer):
     assert s3.motif_uploads == s2.motif_uploads and s3.instance_uploads > s2.instance_uploads
 
 
+def test_flushes_between_draws_leave_the_picture_unchanged(renderer, monkeypatch):
+    """The draws are flushed one by one (tiler.render.context.flush, for llvmpipe's threads): the
+    same frames with every flush a no-op must be the same pixels, ripples and MSAA included."""
+    from tiler.render import context, layers, loop_layer
+    from tiler.render import renderer as renderer_module
+    from tiler.render.loop_layer import MotifLoop
+
+    assert context.flush() is True  # glFlush was found here (Mesa), so the flushes are real
+    tiles = standin_tiles(7, 3, 1.0 / 128)
+    ring = 0.05 * np.exp(2j * np.pi * np.arange(64) / 64)
+    motifs = [[rose(7, 0.25)], [rose(5, 0.3), ring]]
+    loop = MotifLoop([[rose(7, 0.1 + 0.02 * k)] for k in range(4)])
+    lag = np.arange(len(tiles.matrices)) % 4
+    frames = [lambda m=m, st=st: renderer.frame(m, tiles, style=st)
+              for m in motifs for st in (Style(), Style(msaa=4), Style(fill=False, edges=False))]
+    frames.append(lambda: renderer.frame(loop.at(1, lag), tiles))
+    flushed = [f() for f in frames]
+    for module in (context, layers, loop_layer, renderer_module):
+        monkeypatch.setattr(module, "flush", lambda: False)
+    for f, want in zip(frames, flushed):
+        assert np.array_equal(f(), want)
+
+
+def test_each_frame_is_its_own_array(renderer):
+    """The read-back lands in one buffer kept across frames; each frame returns a copy of it."""
+    tiles = standin_tiles(7, 3, 1.0 / 128)
+    first = renderer.frame([rose(7, 0.25)], tiles)
+    kept = first.copy()
+    second = renderer.frame([rose(5, 0.3)], tiles)
+    assert not np.shares_memory(first, second) and np.array_equal(first, kept)
+    assert first.flags.c_contiguous and first.flags.writeable and not np.array_equal(first, second)
+    renderer.resize((128, 96))
+    assert renderer.frame([rose(5, 0.3)], tiles).shape == (96, 128, 4)
+
+
 # ----------------------------------------------------------------------------- MSAA, targets, errors
 def test_msaa_is_clamped_and_close_to_shader_antialiasing(renderer, ctx):
     assert renderer.samples(Style(msaa=64)) == min(64, ctx.max_samples)

@@ -7,16 +7,63 @@ touches GL until :func:`create_context` is called.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import functools
 import sys
-from typing import Any
+from typing import Any, Callable
 
-__all__ = ["create_context", "INSTALL_HINT"]
+__all__ = ["create_context", "flush", "INSTALL_HINT"]
 
 #: What to install when no OpenGL driver answers; part of every "no context" error.
 INSTALL_HINT = (
     "install an OpenGL 3.3 driver with EGL: on Debian/Ubuntu 'apt-get install libegl1 libgl1-mesa-dri' "
     "(Mesa, software llvmpipe works without a GPU); on Fedora 'dnf install mesa-libEGL mesa-dri-drivers'"
 )
+
+
+#: Where ``glFlush`` is looked up: the library moderngl's backends load their GL entry points from.
+_GL_LIBRARIES = {
+    "linux": ("libGL.so.1", "libOpenGL.so.0"),
+    "darwin": ("/System/Library/Frameworks/OpenGL.framework/OpenGL",),
+    "win32": ("opengl32",),
+}
+
+
+@functools.lru_cache(maxsize=1)
+def _gl_flush() -> Callable[[], Any] | None:
+    """``glFlush`` of the platform's GL library, or ``None`` where none can be loaded."""
+    platform = next((k for k in _GL_LIBRARIES if sys.platform.startswith(k)), None)
+    names = list(_GL_LIBRARIES.get(platform, ()))
+    found = ctypes.util.find_library("GL")
+    if found:
+        names.append(found)
+    for name in names:
+        try:
+            function = getattr(ctypes.CDLL(name), "glFlush")
+        except (OSError, AttributeError):
+            continue
+        function.restype = None
+        function.argtypes = []
+        return function
+    return None
+
+
+def flush() -> bool:
+    """Hand the commands issued so far to the driver without waiting for them (``glFlush``).
+
+    moderngl has no call for it. On Mesa's llvmpipe a frame's triangles are first binned on the
+    calling thread and rasterized by the worker threads only when the frame is flushed (at the
+    read-back at the latest), so the two do not overlap; a flush between a frame's layers lets
+    the workers rasterize one layer while the next is binned. Elsewhere it is harmless. Affects
+    the context current on this thread; returns ``False`` (and does nothing) where the GL
+    library could not be loaded.
+    """
+    function = _gl_flush()
+    if function is None:
+        return False
+    function()
+    return True
 
 
 def _backend() -> str | None:

@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from tiler.render import lod
+from tiler.render.context import flush
 from tiler.render.fill import triangulate
 from tiler.render.inputs import as_curves
 from tiler.render.layers import _INSTANCE, _LINE, Layer, line_arrays, write
@@ -272,6 +273,7 @@ class LoopLayer(Layer):
             else:
                 self._render_each(vao, lv["rim_inst"] if vao_name.startswith("rim") else lv["inst"],
                                   self.line_prog if kind != "fill" else self.fill_prog, cmds)
+            flush()  # (as tiler.render.layers.render: rasterized while the next level is binned)
             total += int(np.sum(cmds[:, 0] * cmds[:, 1]))
         return total
 

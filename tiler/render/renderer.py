@@ -42,6 +42,7 @@ from numpy.typing import NDArray
 import shaders
 from tiler.group import adjacency
 from tiler.render import coverage as sprites
+from tiler.render.context import flush
 from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
@@ -170,6 +171,9 @@ class Renderer:
         self._ring = Layer(ctx, self._progs["line"], None)
         self._ring_radius = None
         self._fbos: dict = {}
+        #: the read-back's landing buffer, kept across frames (a fresh 4 MB one each frame cost
+        #: ~5 ms of page faults at 1024²; each frame still returns its own array)
+        self._readback: NDArray[np.uint8] | None = None
         self._region_vbo = ctx.buffer(reserve=16)
         self._region_vao = ctx.vertex_array(self._progs["disc"], [(self._region_vbo, "2f", "in_pos")])
         self._region_key: Any = None
@@ -245,6 +249,7 @@ class Renderer:
                         att.release()
                     fb.release()
             self._fbos = {}
+            self._readback = None
             self.size = (w, h)
 
     def _outside_strip(self, radius: float, center: tuple[float, float]) -> int:
@@ -323,9 +328,10 @@ class Renderer:
         if samples:
             self.ctx.copy_framebuffer(plain, drawn)
         w, h = self.size
-        out = np.empty((h, w, 4), dtype=np.uint8)
-        plain.read_into(out, components=4, alignment=1)
-        return np.ascontiguousarray(out[::-1])
+        if self._readback is None or self._readback.shape != (h, w, 4):
+            self._readback = np.empty((h, w, 4), dtype=np.uint8)
+        plain.read_into(self._readback, components=4, alignment=1)
+        return self._readback[::-1].copy()
 
     @_made_current
     def draw(
@@ -410,6 +416,7 @@ class Renderer:
             fb.clear(*style.disc_color)
             ctx.disable(ctx.BLEND)  # the background replaces what is there: no read of the old pixels
             self._disc_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
+            flush()  # (tiler.render.layers.render)
             ctx.enable(ctx.BLEND)
         else:
             self._draw_region(model, radius, center, flip, style, fb)
