@@ -29,15 +29,13 @@ from __future__ import annotations
 
 import cmath
 import math
-import os
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from core import closure, polygon, validate
+from core import closure, compiling, polygon, validate
 
 __all__ = ["Blend", "BlendError", "blend", "Blender", "STARTS", "TINY"]
 
@@ -196,34 +194,15 @@ def _turning_word(m: int) -> str:
     return f"clockwise (turning number {m})"
 
 
-_announced = False
-
-
-def _cache_is_empty() -> bool:
-    """Whether numba has no on-disk cache of the main Newton kernel (False if that cannot be told)."""
-    try:
-        return not os.path.exists(closure._newton._cache._cache_file._index_path)
-    except Exception:  # numba internals moved: stay quiet rather than fail
-        return False
+#: The first blend in a fresh install compiles the solver's numba kernels (34-43 s of CPU on the
+#: 2-core build machine, 73-80 s before each kernel was compiled for one signature only, under
+#: the same load): said once on stderr (core.compiling).
+SOLVER_NOTICE = compiling.Notice("the closing solver", "15-40 s", lambda: closure._newton)
 
 
 def _announce_compile() -> None:
-    """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty.
-
-    The first blend in a fresh install compiles the numba kernels (15–40 s: 34–43 s of CPU on the
-    2-core build machine, 73–80 s before each kernel was compiled for one signature only, under the
-    same load); without a word that looks like a hang (:func:`_cache_is_empty`).
-    """
-    global _announced
-    if _announced:
-        return
-    _announced = True
-    if _cache_is_empty():
-        print(
-            "hyperblend: compiling the closing solver (first run only, usually 15-40 s; cached afterwards)",
-            file=sys.stderr,
-            flush=True,
-        )
+    """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty."""
+    SOLVER_NOTICE()
 
 
 class _Pair:

@@ -14,11 +14,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
+
 import core
 from core import closure, examples
 from core.blend import _Pair
 
 NOTICE = "compiling the closing solver"
+FILL_NOTICE = "compiling the fill triangulation"
 
 
 def _blend_module():
@@ -26,7 +29,7 @@ def _blend_module():
 
 
 def test_a_fresh_numba_cache_is_seen_as_empty(tmp_path):
-    code = "import sys, core; print(sys.modules['core.blend']._cache_is_empty())"
+    code = "import sys, core; print(sys.modules['core.blend'].SOLVER_NOTICE.cache_is_empty())"
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
@@ -35,25 +38,43 @@ def test_a_fresh_numba_cache_is_seen_as_empty(tmp_path):
     # this process has blended (or does so now), so its own cache holds the Newton kernel
     z0, z1 = examples.pair("ellipse-blob", 20)
     core.blend(z0, z1, 0.5)
-    assert _blend_module()._cache_is_empty() is False
+    assert _blend_module().SOLVER_NOTICE.cache_is_empty() is False
 
 
 def test_still_says_once_on_stderr_that_it_compiles_and_nothing_when_warm(monkeypatch, capsys, tmp_path: Path):
     from tiler.cli import main
+    from tiler.render import fill
 
-    args = ["still", "--size", "64x64", "--n", "48", "--out", str(tmp_path / "a.svg")]
-    monkeypatch.setattr(_blend_module(), "_announced", False)
-    monkeypatch.setattr(_blend_module(), "_cache_is_empty", lambda: True)
+    notices = (_blend_module().SOLVER_NOTICE, fill.NOTICE)
+    args = ["still", "--size", "64x64", "--n", "48", "--out", str(tmp_path / "a.png")]
+    for notice in notices:
+        monkeypatch.setattr(notice, "announced", False)
+        monkeypatch.setattr(notice, "cache_is_empty", lambda: True)
     assert main(args) == 0
     assert main(args) == 0
     out = capsys.readouterr()
-    assert out.err.count(NOTICE) == 1 and NOTICE not in out.out
-    line = next(s for s in out.err.splitlines() if NOTICE in s)
-    assert "first run only" in line and " s" in line  # says how long it usually takes
-    monkeypatch.setattr(_blend_module(), "_announced", False)
-    monkeypatch.setattr(_blend_module(), "_cache_is_empty", lambda: False)
+    lines = [s for s in out.err.splitlines() if "compiling" in s]
+    # the solver's notice, then the fill triangulation's (the renderer's kernels), each once
+    assert len(lines) == 2 and NOTICE in lines[0] and FILL_NOTICE in lines[1] and "compiling" not in out.out
+    for line in lines:
+        assert "first run only" in line and " s" in line  # says how long it usually takes
+    for notice in notices:
+        monkeypatch.setattr(notice, "announced", False)
+        monkeypatch.setattr(notice, "cache_is_empty", lambda: False)
     assert main(args) == 0
-    assert NOTICE not in capsys.readouterr().err
+    assert "compiling" not in capsys.readouterr().err
+
+
+def test_the_fill_notice_reads_the_fill_kernels_cache(tmp_path):
+    from tiler.render import fill
+
+    code = "from tiler.render import fill; print(fill.NOTICE.cache_is_empty())"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "True" and "compiling" not in out.stderr
+    fill.triangulate([0.5 * np.exp(2j * np.pi * np.arange(12) / 12)])  # compiled (or loaded) here
+    assert fill.NOTICE.cache_is_empty() is False
 
 
 def test_every_solver_path_calls_the_kernels_with_one_signature():

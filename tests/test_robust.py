@@ -325,18 +325,18 @@ def test_first_run_announces_the_compile_once(monkeypatch, capsys):
 
     blend_module = sys.modules["core.blend"]
 
-    monkeypatch.setattr(blend_module, "_announced", False)
-    monkeypatch.setattr(blend_module, "_cache_is_empty", lambda: True)
+    monkeypatch.setattr(blend_module.SOLVER_NOTICE, "announced", False)
+    monkeypatch.setattr(blend_module.SOLVER_NOTICE, "cache_is_empty", lambda: True)
     z0, z1 = examples.pair("ellipse-blob", 20)
     core.blend(z0, z1, 0.5)
     core.blend(z0, z1, 0.6)
     err = capsys.readouterr().err
     assert err.count("compiling the closing solver") == 1
-    monkeypatch.setattr(blend_module, "_announced", False)
-    monkeypatch.setattr(blend_module, "_cache_is_empty", lambda: False)
+    monkeypatch.setattr(blend_module.SOLVER_NOTICE, "announced", False)
+    monkeypatch.setattr(blend_module.SOLVER_NOTICE, "cache_is_empty", lambda: False)
     core.blend(z0, z1, 0.5)
     assert capsys.readouterr().err == ""
-    assert blend_module._cache_is_empty() is False  # this test run has compiled the kernels
+    assert blend_module.SOLVER_NOTICE.cache_is_empty() is False  # this test run has compiled the kernels
 
 
 @pytest.mark.slow

@@ -26,10 +26,15 @@ which except for near-degenerate slivers, whose error stays far below a pixel.
 from __future__ import annotations
 
 import numpy as np
+from core.compiling import Notice
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["contains", "resolve", "triangulate", "SCALE"]
+__all__ = ["contains", "resolve", "triangulate", "SCALE", "NOTICE"]
+
+#: The first fill in a fresh install compiles this module's numba kernels (about 9 s of CPU on the
+#: 2-core build machine, after the solver's): said once on stderr.
+NOTICE = Notice("the fill triangulation", "5-15 s", lambda: _delaunay_flips)
 
 #: Clipper works on integers: curve coordinates (inside the unit disc) are rounded to multiples
 #: of 1/SCALE. 2**29 keeps every coordinate below Clipper's 2**30 fast-arithmetic range.
@@ -448,6 +453,7 @@ def triangulate(curves: list[NDArray[np.complex128]]) -> tuple[NDArray[np.float6
     curves = [c for c in _check(curves) if len(c) >= 3]
     if not curves:
         return np.zeros((0, 2), np.float64), np.zeros(0, np.uint32)
+    NOTICE()
     total = sum(len(c) for c in curves)
     z = np.concatenate(curves)
     xy = np.column_stack([z.real, z.imag])
