@@ -56,3 +56,18 @@ def test_unrelated_system_error_propagates(capsys):
 
     with pytest.raises(SystemError):
         _run_with(fail, capsys)
+
+
+def test_warnings_are_one_line_naming_the_problem(capsys, tmp_path):
+    # a 3-colour palette for the 8 colours of {7,3}'s proper colouring: the renderer warns
+    args = ["still", "--size", "64x64", "--n", "48", "--palette", "#ff0000,#00ff00,#0000ff",
+            "--out", str(tmp_path / "a.png")]
+    assert cli.main(args) == 0
+    err = [line for line in capsys.readouterr().err.splitlines() if line.strip()]
+    warned = [line for line in err if "palette" in line]
+    assert warned == ["tiler: warning: the tiling uses 8 colours but the palette has 3: "
+                      "some neighbouring tiles will share a fill colour"]
+    assert not any("UserWarning" in line or ".py:" in line for line in err)
+    # --debug leaves warnings to Python (here: to pytest's recorder)
+    with pytest.warns(UserWarning, match="8 colours but the palette has 3"):
+        assert cli.main(["--debug", *args]) == 0

@@ -8,7 +8,8 @@ dependencies inside that callable, so ``tiler --help`` stays fast and GL-free.
 
 Errors meant for the user are raised as :class:`tiler.cli.errors.CliError` (or ``ValueError`` /
 ``OSError`` from the library) and printed as one line on stderr with exit code 2; ``--debug``
-shows the traceback instead.
+shows the traceback instead. Warnings are one line too (``tiler: warning: ...``), without
+Python's file, line and source; ``--debug`` keeps Python's form.
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from typing import NoReturn, Sequence
+import warnings
+from typing import Any, NoReturn, Sequence
 
 from tiler import __version__
 from tiler.cli.errors import CliError
@@ -62,7 +64,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        result = args.func(args)
+        with warnings.catch_warnings():
+            if not args.debug:
+                warnings.showwarning = _warning_line
+            result = args.func(args)
     except KeyboardInterrupt:
         print("tiler: interrupted", file=sys.stderr)
         return 130
@@ -86,6 +91,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("tiler: interrupted", file=sys.stderr)
         return 130
     return int(result or 0)
+
+
+def _warning_line(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: Any = None, line: str | None = None) -> None:
+    """``warnings.showwarning`` for the command line: the message alone, as one line on stderr."""
+    text = " ".join(str(message).split())
+    print(f"tiler: warning: {text}", file=sys.stderr if file is None else file)
 
 
 def _interrupted(exc: BaseException) -> bool:
