@@ -70,6 +70,11 @@ _CHECK_SADDLE = True
 #: ... where ``max_k |P_k|²`` is below this (larger curves: the sign is not reliable)
 _SADDLE_CMAX = 1e4
 
+#: the KKT system is solved densely (:func:`_kkt_solve_dense`) where ``max_k |P_k|²`` exceeds this
+#: and n is at most :data:`_DENSE_MAX_N`: the O(n) recursion loses accuracy there
+_DENSE_CMAX = 2e3
+_DENSE_MAX_N = 512
+
 
 @njit(cache=True)
 def _half_cosh_sinh(d):
@@ -404,6 +409,120 @@ def _residuals(F, J, w, eps, lam, sigma):
 
 
 @njit(cache=True)
+def _kkt_solve_dense(U, w, J, C, G, F, rho, de, dl):
+    """:func:`_kkt_solve`'s system assembled as a dense (n + 3)² matrix and solved by LU with
+    partial pivoting and one step of iterative refinement; same outputs.
+
+    On curves of large hyperbolic size the recursion of :func:`_hessian_solve_into` cancels
+    terms of size ``|P_k|⁴``: at ``max_k |P_k|² = 1.2e5`` (circle → star of radius 4) its solution
+    was off by 27 times its own size on a system whose condition number is only 9e6, and Newton
+    stalled; elimination with pivoting keeps the error at the condition number's level. Row j of
+    the Hessian is ``w_j δ_jk + u_jᵀ C u_k − [k < j] u_jᵀ (C − Cᵀ) u_k`` (the recursion's rows
+    written out; ``C`` already augmented by ``ρ``). ``curv`` is ``−sign det`` of the KKT matrix
+    (:func:`_kkt_solve`). O(n³): used below :data:`_DENSE_MAX_N` only.
+    """
+    n = w.size
+    m = n + 3
+    K = np.zeros((m, m))
+    uc = np.empty((n, 3))  # u_jᵀ C
+    ua = np.empty((n, 3))  # u_jᵀ (C − Cᵀ)
+    for j in range(n):
+        for b in range(3):
+            sc = 0.0
+            sa = 0.0
+            for a in range(3):
+                sc += U[j, a] * C[a, b]
+                sa += U[j, a] * (C[a, b] - C[b, a])
+            uc[j, b] = sc
+            ua[j, b] = sa
+    for j in range(n):
+        for k in range(n):
+            h = uc[j, 0] * U[k, 0] + uc[j, 1] * U[k, 1] + uc[j, 2] * U[k, 2]
+            if k < j:
+                h -= ua[j, 0] * U[k, 0] + ua[j, 1] * U[k, 1] + ua[j, 2] * U[k, 2]
+            K[j, k] = h
+        K[j, j] += w[j]
+        for i in range(3):
+            K[j, n + i] = J[i, j]
+            K[n + i, j] = J[i, j]
+    x = np.empty(m)
+    for j in range(n):
+        x[j] = -(G[j] + rho * (J[0, j] * F[0] + J[1, j] * F[1] + J[2, j] * F[2]))
+    for i in range(3):
+        x[n + i] = -F[i]
+    rhs = x.copy()
+    LU = K.copy()
+    piv = np.empty(m, dtype=np.int64)
+    prow = np.empty(m)
+    sign = 1.0
+    scale = 0.0
+    for r in range(m):
+        for c in range(m):
+            if abs(LU[r, c]) > scale:
+                scale = abs(LU[r, c])
+    if not (scale > 0.0 and np.isfinite(scale)):
+        return False, 0.0
+    for col in range(m):
+        p = col
+        big = abs(LU[col, col])
+        for r in range(col + 1, m):
+            if abs(LU[r, col]) > big:
+                big = abs(LU[r, col])
+                p = r
+        if big <= 1e-300 + 1e-17 * scale:
+            return False, 0.0
+        piv[col] = p
+        if p != col:
+            sign = -sign
+            for c in range(m):
+                LU[col, c], LU[p, c] = LU[p, c], LU[col, c]
+        if LU[col, col] < 0.0:
+            sign = -sign
+        inv = 1.0 / LU[col, col]
+        for c in range(col + 1, m):  # the pivot row apart: the update loop below then vectorizes
+            prow[c] = LU[col, c]
+        for r in range(col + 1, m):
+            f = LU[r, col] * inv
+            LU[r, col] = f
+            if f != 0.0:
+                for c in range(col + 1, m):
+                    LU[r, c] -= f * prow[c]
+    sol = np.zeros(m)
+    for sweep in range(2):  # the solve, then one refinement on its residual
+        y = x.copy()
+        for col in range(m):
+            p = piv[col]
+            if p != col:
+                y[col], y[p] = y[p], y[col]
+        for r in range(m):
+            acc = y[r]
+            for c in range(r):
+                acc -= LU[r, c] * y[c]
+            y[r] = acc
+        for r in range(m - 1, -1, -1):
+            acc = y[r]
+            for c in range(r + 1, m):
+                acc -= LU[r, c] * y[c]
+            y[r] = acc / LU[r, r]
+        if sweep == 0:
+            for r in range(m):
+                sol[r] = y[r]
+            for r in range(m):  # x := rhs − K sol
+                acc = rhs[r]
+                for c in range(m):
+                    acc -= K[r, c] * sol[c]
+                x[r] = acc
+        else:
+            for r in range(m):
+                sol[r] += y[r]
+    for k in range(n):
+        de[k] = sol[k]
+    for i in range(3):
+        dl[i] = sol[n + i]
+    return True, -sign
+
+
+@njit(cache=True)
 def _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, de, dl):
     """Solve the KKT system ``[[H, Jᵀ], [J, 0]] (Δε, Δλ) = −(G, F)`` with the exact Lagrangian Hessian H.
 
@@ -423,6 +542,13 @@ def _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, de, dl):
     # itself is indefinite. JᵀJ has the same structure, J[:, k] = G u_k, so it only changes C.
     rho = 2.0 * _abs_max(C) + _RHO0
     C = C + rho * _closure_gram(s1, s2)
+    if n <= _DENSE_MAX_N:
+        cmax = 0.0
+        for k in range(n):
+            if U[k, 0] > cmax:
+                cmax = U[k, 0]
+        if 2.0 * cmax > _DENSE_CMAX:  # U[k, 0] is half of |P_k|² (_evaluate)
+            return _kkt_solve_dense(U, w, J, C, G, F, rho, de, dl)
     for k in range(n):
         jf = J[0, k] * F[0] + J[1, k] * F[1] + J[2, k] * F[2]
         R[k, 0] = G[k] + rho * jf

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import core
 from core import closure, examples, polygon
 from core.blend import _Pair
 
@@ -128,3 +129,50 @@ def _dense_t(d, delta, eps, lam):
             t[j, k] = lam[0] * m[0, 1].real + lam[1] * m[0, 1].imag + lam[2] * m[0, 0].imag
             t[k, j] = t[j, k]
     return t
+
+
+def test_dense_kkt_solve_matches_the_kkt_matrix_of_the_dense_hessian():
+    """The dense KKT path (taken on curves of large hyperbolic size) against the KKT matrix built
+    from the independent dense Hessian of :func:`_dense_t`, and against the O(n) recursion where
+    the recursion is accurate (a small curve): same step, same inertia sign."""
+    z0, z1 = examples.pair("star-heart", N)
+    rng = np.random.default_rng(5)
+    for method, t in (("curvature", 0.4), ("angle", 0.5)):
+        p = _Pair(z0, z1, method)
+        res = closure.solve(p.d0, p.d1, p.x0, p.x1, p.code, t)
+        d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, t)
+        eps, lam = res.correction, res.multipliers
+        J, U, _, s1, s2 = _evaluate(d, delta, eps)
+        for _ in range(3):
+            G, F = rng.standard_normal(N), rng.standard_normal(3)
+            C = closure._curvature_matrix(s1, s2, lam)
+            rho = 2.0 * np.max(np.abs(C)) + closure._RHO0
+            de, dl = np.empty(N), np.empty(3)
+            ok, curv = closure._kkt_solve_dense(U, w, J, C + rho * closure._closure_gram(s1, s2), G, F, rho, de, dl)
+            kkt = np.block([[np.diag(w) + _dense_t(d, delta, eps, lam), J.T], [J, np.zeros((3, 3))]])
+            expect = np.linalg.solve(kkt, -np.concatenate([G, F]))
+            assert ok
+            np.testing.assert_allclose(np.concatenate([de, dl]), expect, rtol=0, atol=1e-9 * np.max(np.abs(expect)))
+            assert np.sign(curv) == -np.sign(np.linalg.det(kkt))
+            de2, dl2 = np.empty(N), np.empty(3)
+            ok2, curv2 = closure._kkt_solve(U, w, J, s1, s2, lam, G, F, np.empty((N, 4)), np.empty((N, 3)), de2, dl2)
+            assert ok2 and np.sign(curv2) == np.sign(curv)
+            np.testing.assert_allclose(de2, de, rtol=0, atol=1e-9 * np.max(np.abs(de)))
+
+
+def test_a_large_curve_that_the_recursion_could_not_close():
+    """Circle -> star of hyperbolic radius 4 (n = 256, Alg. 1) raised BlendError from t ≈ 0.05 to
+    0.8: the O(n) recursion's KKT solutions were off by more than their own size there
+    (max |P_k|² ~ 1e5). With the dense solve every t closes, at a strict local minimum (the
+    reduced Hessian of the robustness benchmark's independent construction)."""
+    from core import shapes
+    from tiler.bench.robust import _reduced_hessian_min
+
+    src, tgt = shapes.get("circle", 256, radius=4.0), shapes.get("star", 256, radius=4.0)
+    blender = core.Blender(src, tgt, method="angle")
+    p = _Pair(src, tgt, "angle")
+    for t in (0.3, 0.5):
+        b = blender.at(t)
+        d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, t)
+        assert np.max(np.abs(_residual(d, delta + b.correction))) < 1e-8
+        assert _reduced_hessian_min(d, delta, w, b.correction) > 1e-4
