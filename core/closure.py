@@ -67,7 +67,8 @@ _FAR = 3  # not tried: the start point's closure residual exceeds the corrector'
 #: refuse converged points whose KKT inertia says saddle (see :func:`_step`)
 _CHECK_SADDLE = True
 
-#: ... where ``max_k |P_k|²`` is below this (larger curves: the sign is not reliable)
+#: ... where ``max_k |P_k|²`` is below this or the KKT matrix is factored densely (larger curves
+#: through the recursion: the sign is not reliable)
 _SADDLE_CMAX = 1e4
 
 #: the KKT system is solved densely (:func:`_kkt_solve_dense`) where ``max_k |P_k|²`` exceeds this
@@ -676,9 +677,11 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
         if it >= maxit:
             return (_OK if at_floor and not (_CHECK_SADDLE and curv <= 0.0) else _FAILED), it, rf
         ok, new_step, new_total, c = _step(U, w, J, F, s1, s2, eps, lam, R, eta, G, e_new, l_new)
-        # the sign is trusted where the walk is well conditioned; on curves of large hyperbolic
-        # size (max |P_k|² ≳ 1e4, radius ≳ 4) rounding decides it and it would end good branches
-        curv = c if (check and cmax < _SADDLE_CMAX) else 1.0
+        # the sign is trusted where the walk is well conditioned or the KKT matrix was factored
+        # densely (_kkt_solve_dense, its pivots); from the recursion on curves of large
+        # hyperbolic size (max |P_k|² ≳ 1e4, radius ≳ 4) rounding decides it and it would end
+        # good branches
+        curv = c if (check and (cmax < _SADDLE_CMAX or n <= _DENSE_MAX_N)) else 1.0
         it += 1
         moved += new_step
         moved1 += new_total
