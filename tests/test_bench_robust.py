@@ -60,6 +60,13 @@ def test_large_curve_check_counts_failures_against_the_independent_sqp(monkeypat
     result = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))
     (row,) = result["large"]
     assert row["blends"] == len(robust.LARGE_PAIRS) * 3 and row["failures"] == 0 and row["false_failures"] == 0
+    # the interior blend (t = 1/2) of each pair is checked, and each is a strict minimum
+    assert row["checked"] == len(robust.LARGE_PAIRS) and row["not_strict_minimum"] == 0
+
+    # a reduced Hessian read as indefinite is counted for every checked blend
+    monkeypatch.setattr(robust, "_reduced_hessian_min", lambda *args: -0.5)
+    (row,) = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))["large"]
+    assert row["not_strict_minimum"] == row["checked"] == len(robust.LARGE_PAIRS)
 
     def refuse(self, t):
         raise core.BlendError("forced")
@@ -68,5 +75,5 @@ def test_large_curve_check_counts_failures_against_the_independent_sqp(monkeypat
     (row,) = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))["large"]
     assert row["failures"] == row["blends"]
     # at radius 0.5 plain SQP from ε = 0 closes every one of them (at t = 0 and 1, ε = 0 itself)
-    assert row["false_failures"] == row["blends"]
+    assert row["false_failures"] == row["blends"] and row["checked"] == 0
     assert "large curves" in robust.format_table({**robust.measure(quick=True, pairs=1), **result})

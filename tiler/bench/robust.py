@@ -365,7 +365,10 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     """Curves of large hyperbolic size: :data:`LARGE_PAIRS` at each radius, n vertices, ``grid`` values of t.
 
     A **failure** is a ``BlendError``; it is *false* where the independent SQP from ε = 0 of this
-    module closes the polygon (the issue's target: none).
+    module closes the polygon (the issue's target: none). Every closed blend strictly between the
+    ends is checked densely (:func:`_reduced_hessian_min`): ``not_strict_minimum`` counts those
+    whose reduced Hessian has a negative eigenvalue (last-resort results, ``Blend.branch`` NaN,
+    where no branch of minima reaches t), out of ``checked``.
     """
     import core
     from core import shapes
@@ -374,18 +377,22 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     rows = []
     for radius in radii:
         for method in methods:
-            fails = false = 0
+            fails = false = checked = saddles = 0
             for a, b in LARGE_PAIRS:
                 blender = core.Blender(shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius), method=method)
                 for t in np.linspace(0.0, 1.0, grid):
+                    d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, float(t))
                     try:
-                        blender.at(float(t))
+                        res = blender.at(float(t))
                     except core.BlendError:
                         fails += 1
-                        d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, float(t))
                         false += bool(_sqp_from_zero(d, delta, w)[0])
+                        continue
+                    if 0.0 < t < 1.0:
+                        checked += 1
+                        saddles += _reduced_hessian_min(d, delta, w, res.correction) < -1e-9
             rows.append({"radius": radius, "method": method, "blends": len(LARGE_PAIRS) * grid, "failures": fails,
-                         "false_failures": false})
+                         "false_failures": false, "checked": checked, "not_strict_minimum": int(saddles)})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
@@ -413,9 +420,11 @@ def format_table(result: dict[str, Any]) -> str:
     if "large" in result:
         lines.append(f"large curves ({', '.join(a + '->' + b for a, b in LARGE_PAIRS)}; n = 256, 21 t), "
                      f"{result['seconds_large']:.0f} s")
-        lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (independent SQP closes)':>31}")
+        lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (independent SQP closes)':>31} "
+                     f"{'not strict min':>15}")
         for r in result["large"]:
-            lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {r['false_failures']:>31}")
+            lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {r['false_failures']:>31} "
+                         f"{r['not_strict_minimum']:>8}/{r['checked']:<6}")
     return "\n".join(lines)
 
 
