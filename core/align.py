@@ -135,9 +135,9 @@ def warp_path(da: ArrayLike, db: ArrayLike, penalty: float | None = None) -> tup
         raise ValueError(f"profiles must have the same length, got {da.size} and {db.size}")
     scale = float(np.mean(da * da) + np.mean(db * db)) * 0.5
     # the aligner is compiled just before the solver on a first run: the notice comes before both
-    from core.blend import _announce_compile
+    from core.blend import SOLVER_NOTICE
 
-    _announce_compile()
+    SOLVER_NOTICE()
     return _dtw(da, db, (STEP_PENALTY if penalty is None else penalty) * scale)
 
 

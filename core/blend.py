@@ -200,16 +200,11 @@ def _turning_word(m: int) -> str:
 SOLVER_NOTICE = compiling.Notice("the closing solver", "15-40 s", lambda: closure._newton)
 
 
-def _announce_compile() -> None:
-    """Say once on stderr that the solver is being compiled when numba's on-disk cache is empty."""
-    SOLVER_NOTICE()
-
-
 class _Pair:
     """Invariants of a validated source/target pair, shared by :func:`blend` and :class:`Blender`."""
 
     def __init__(self, source: ArrayLike, target: ArrayLike, method: str, start: str = "transport") -> None:
-        _announce_compile()
+        SOLVER_NOTICE()
         self.z0, self.z1 = validate.pair(source, target)
         self.method = validate.method(method)
         self.start = validate.start(start)

@@ -331,7 +331,6 @@ def test_flushes_between_draws_leave_the_picture_unchanged(renderer, monkeypatch
     """The draws are flushed one by one (tiler.render.context.flush, for llvmpipe's threads): the
     same frames with every flush a no-op must be the same pixels, ripples and MSAA included."""
     from tiler.render import context, layers, loop_layer
-    from tiler.render import renderer as renderer_module
     from tiler.render.loop_layer import MotifLoop
 
     assert context.flush() is True  # glFlush was found here (Mesa), so the flushes are real
@@ -344,7 +343,7 @@ def test_flushes_between_draws_leave_the_picture_unchanged(renderer, monkeypatch
               for m in motifs for st in (Style(), Style(msaa=4), Style(fill=False, edges=False))]
     frames.append(lambda: renderer.frame(loop.at(1, lag), tiles))
     flushed = [f() for f in frames]
-    for module in (context, layers, loop_layer, renderer_module):
+    for module in (context, layers, loop_layer):
         monkeypatch.setattr(module, "flush", lambda: False)
     for f, want in zip(frames, flushed):
         assert np.array_equal(f(), want)

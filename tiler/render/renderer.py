@@ -42,13 +42,12 @@ from numpy.typing import NDArray
 import shaders
 from tiler.group import adjacency
 from tiler.render import coverage as sprites
-from tiler.render.context import flush
 from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
 from tiler.render import palettes
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
-from tiler.render.layers import Layer, write
+from tiler.render.layers import Layer, render, write
 from tiler.render.loop_layer import LoopFrame, LoopLayer
 from tiler.render.style import Style
 
@@ -415,8 +414,7 @@ class Renderer:
         if model.is_disc:
             fb.clear(*style.disc_color)
             ctx.disable(ctx.BLEND)  # the background replaces what is there: no read of the old pixels
-            self._disc_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
-            flush()  # (tiler.render.layers.render)
+            render(self._disc_vao, mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
             ctx.enable(ctx.BLEND)
         else:
             self._draw_region(model, radius, center, flip, style, fb)
