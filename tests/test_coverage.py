@@ -1,12 +1,15 @@
-"""Copies under 2.5 px drawn as sprites: anti-aliased without MSAA and without fattening.
+"""Copies under lod.SPRITE_PX (8 px) drawn as sprites: anti-aliased without MSAA and without fattening.
 
 The reference is independent of the renderer: every pixel near a copy is cut into 8×8
 subpixels, each mapped back into the motif's coordinates by the inverse of the copy's map (of
 its conjugate for a mirrored copy) and tested by even–odd ray parity against the full-resolution
 curves (:func:`test_fill.parity`); a pixel's reference grey level is the share of its subpixels
 inside. The renderer's grey levels (black motif on white) must match it on the edge pixels to a
-mean of 0.11 (measured 0.06–0.08; jagged fills, as before sprites, are off by 0.23) and in total
-to 4 % (measured within 1 %: no fattening or thinning; a 1 px rim would add ~40 % to a 2 px copy).
+mean of 0.11 (measured 0.06–0.09; jagged fills, as before sprites, are off by 0.23) and in total
+to 4 % (measured within 2 %: no fattening or thinning; a 1 px rim would add ~40 % to a 2 px copy).
+Copies of 2.5–8 px were triangles with a 1 px rim until sprites took them: against the same
+reference those are off by 0.30–0.40 on the edge pixels and by 16–97 % in total (the level of
+detail drops the motif's features at that size, and the rim fattens thin parts).
 """
 
 from __future__ import annotations
@@ -31,19 +34,20 @@ STYLE = Style(palette=("#000000",), disc_color="#ffffff", background="#ffffff", 
 SUB = 8
 
 
-def scatter(curves: list[np.ndarray], n: int, disc_px: float, seed: int) -> SimpleNamespace:
-    """Up to ``n`` copies of radius 1 … 2.45 px at random Möbius placements (half of them
-    mirrored), at least 4 px apart."""
+def scatter(curves: list[np.ndarray], n: int, disc_px: float, seed: int,
+            radii_px: tuple[float, float] = (1.0, lod.SPRITE_PX - 0.05)) -> SimpleNamespace:
+    """Up to ``n`` copies of radius ``radii_px`` (default 1 px to just under :data:`lod.SPRITE_PX`)
+    at random Möbius placements (half of them mirrored), at least 4 px apart."""
     rng = np.random.default_rng(seed)
     rho = max(float(np.max(np.abs(c))) for c in curves)
-    ds = np.linspace(0.5, 9.0, 300)
+    ds = np.linspace(0.3, 9.0, 400)
     maps = [disc.translation_matrix(d) for d in ds]
     sizes = np.array([lod.image_circles(m[:1, 0], m[:1, 1], rho)[1][0] for m in maps]) * disc_px
     chosen, centres, radii = [], [], []
     for _ in range(50 * n):
         if len(chosen) == n:
             break
-        d = np.interp(rng.uniform(1.0, 2.45), sizes[::-1], ds[::-1])
+        d = np.interp(rng.uniform(*radii_px), sizes[::-1], ds[::-1])
         m = disc.rotation_matrix(rng.uniform(0, 2 * np.pi)) @ disc.translation_matrix(d) @ disc.rotation_matrix(
             rng.uniform(0, 2 * np.pi))
         c, r = lod.image_circles(m[:1, 0], m[:1, 1], rho)
@@ -85,20 +89,44 @@ def renderer():
         yield r
 
 
-@pytest.mark.parametrize("name", ["plain_rose", "pentagram", "network_with_hole", "figure_eight"])
-def test_small_copies_match_supersampled_coverage(renderer, name):
-    curves = CASES[name]()
+def _errors(renderer, curves, tiles) -> tuple[float, float]:
+    """(mean |error| on the edge pixels, total coverage / the reference's) of one frame."""
     disc_px, centre = renderer.geometry(STYLE)
-    tiles = scatter(curves, 36, disc_px, seed=len(name))
     img = renderer.frame(curves, tiles, style=STYLE)
-    assert len(tiles.a) >= 30 and renderer.stats.sprites == len(tiles.a)
     got = 1.0 - img[..., :3].astype(float).mean(axis=-1) / 255.0
     want, near = supersampled(curves, tiles, disc_px, centre, renderer._motif.rho)
     assert np.all(got[~near] < 1 / 255)  # nothing drawn away from the copies
     edge = near & (((want > 0) & (want < 1)) | ((got > 0.02) & (got < 0.98)))
-    error = np.abs(got - want)[edge]
-    assert error.mean() <= 0.11, error.mean()
-    assert got[near].sum() / want[near].sum() == pytest.approx(1.0, abs=0.04)
+    return float(np.abs(got - want)[edge].mean()), float(got[near].sum() / want[near].sum())
+
+
+@pytest.mark.parametrize("name", ["plain_rose", "pentagram", "network_with_hole", "figure_eight"])
+def test_small_copies_match_supersampled_coverage(renderer, name):
+    curves = CASES[name]()
+    disc_px, _ = renderer.geometry(STYLE)
+    tiles = scatter(curves, 30, disc_px, seed=len(name))
+    error, total = _errors(renderer, curves, tiles)
+    assert len(tiles.a) >= 24 and renderer.stats.sprites == len(tiles.a)
+    assert error <= 0.11, error
+    assert total == pytest.approx(1.0, abs=0.04)
+
+
+@pytest.mark.parametrize("name", ["pentagram", "network_with_hole"])
+def test_sprites_beat_triangles_and_rim_below_sprite_px(monkeypatch, name):
+    """Why SPRITE_PX is 8 px and not RIM_PX: from 2.5 to 8 px a sprite is the truer picture."""
+    curves = CASES[name]()
+    with Renderer((SIZE, SIZE)) as renderer:
+        disc_px, _ = renderer.geometry(STYLE)
+        tiles = scatter(curves, 12, disc_px, seed=7, radii_px=(lod.RIM_PX, lod.SPRITE_PX - 0.05))
+        sprite_error, sprite_total = _errors(renderer, curves, tiles)
+        assert renderer.stats.sprites == len(tiles.a) >= 10
+    monkeypatch.setattr(lod, "SPRITE_PX", lod.RIM_PX)
+    with Renderer((SIZE, SIZE)) as renderer:
+        rim_error, rim_total = _errors(renderer, curves, tiles)
+        assert renderer.stats.sprites == 0 and sum(renderer._motif.rim_counts) == len(tiles.a)
+    assert sprite_error <= 0.11 and abs(sprite_total - 1.0) <= 0.04
+    assert sprite_error < 0.5 * rim_error, (sprite_error, rim_error)
+    assert abs(sprite_total - 1.0) < abs(rim_total - 1.0)
 
 
 def test_sprites_only_where_no_rim_or_outline_serves(renderer):

@@ -263,12 +263,14 @@ def test_gpu_circle_matches_the_analytic_size(ctx, name):
     assert np.allclose(got, want, atol=1.5 / R), (got, want)
 
 
-def test_model_path_draws_the_disc_like_the_disc_path(ctx):
+def test_model_path_draws_the_disc_like_the_disc_path(ctx, monkeypatch):
     tiles = standin_tiles(7, 3, 1 / 256)
+    # small copies are sprites on the plain disc only (tiler.render.coverage: the models' maps
+    # have no inverse in the shader); their squares are left out below, so as few as may be:
+    # sprites only where no rim can be drawn (under lod.RIM_PX, not lod.SPRITE_PX)
+    monkeypatch.setattr(lod, "SPRITE_PX", lod.RIM_PX)
     with Renderer((SIZE, SIZE), ctx=ctx) as r:
         plain = r.frame([rose(7, 0.25)], tiles, style=Style(edges=True)).astype(int)
-        # copies under 2.5 px are sprites on the plain disc only (tiler.render.coverage: the
-        # models' maps have no inverse in the shader); their squares are left out below
         sprites = r._motif.plan.sprites
         m = np.asarray(tiles.matrices)
         centre, radius = lod.image_circles(m[:, 0, 0], m[:, 0, 1], r._motif.rho)

@@ -161,7 +161,7 @@ def test_zero_phase_draws_the_plain_picture_in_every_style(ctx, style):
     loop = MotifLoop(frames)
     lag = np.zeros(len(tiles), np.int64)
     with Renderer(SIZE, ctx=ctx, style=Style(**style)) as r:
-        r._motif.sprite_prog = None  # a loop draws copies under 2.5 px as triangles: so does the plain path here
+        r._motif.sprite_prog = None  # a loop draws copies under lod.SPRITE_PX as triangles: so does the plain path here
         for step in range(3):
             assert np.array_equal(r.frame(loop.at(step, lag), tiles), r.frame(frames[step], tiles))
 
@@ -184,7 +184,7 @@ def test_zero_phase_draws_the_plain_picture(ctx):
     zero = np.zeros(len(tiles), np.int64)
     loop = MotifLoop(frames)
     with Renderer(SIZE, ctx=ctx) as r:
-        r._motif.sprite_prog = None  # a loop draws copies under 2.5 px as triangles: so does the plain path here
+        r._motif.sprite_prog = None  # a loop draws copies under lod.SPRITE_PX as triangles: so does the plain path here
         for step in range(k):
             assert np.array_equal(r.frame(loop.at(step, zero), tiles), r.frame(frames[step], tiles))
         # the same lag everywhere is zero phase too, shifted by that lag
@@ -194,6 +194,7 @@ def test_zero_phase_draws_the_plain_picture(ctx):
     view = plain.view(0.0)
     tiles = plain.tiles(view)
     with Renderer(SIZE, ctx=ctx, style=plain.style) as r:
+        r._motif.sprite_prog = None  # (as above: the loop's small copies are triangles)
         for s in (3 / 12, 7 / 12):  # loop steps (a ripple shows the nearest step)
             a = r.frame(rip.picture(s, tiles, view.matrix), tiles, view=view.matrix)
             b = r.frame(plain.picture(s, tiles, view.matrix), tiles, view=view.matrix)

@@ -1,11 +1,12 @@
-"""The motif's coverage texture: anti-aliased fills for copies too small for a rim.
+"""The motif's coverage texture: anti-aliased fills for small copies, without triangles or rim.
 
 A copy a few pixels across gets no anti-aliasing rim (a 1 px rim would add half a pixel all
-round); filled with triangles alone its edge is jagged. Such copies (:data:`tiler.render.lod.SPRITE_PX`)
-are drawn as *sprites* instead (``shaders/sprite.glsl``): one square per copy whose pixels look
+round, :data:`tiler.render.lod.RIM_PX`); filled with triangles alone its edge is jagged, and up
+to several pixels a triangulated copy with its rim is both slower and less exact than a sprite.
+Such copies (under :data:`tiler.render.lod.SPRITE_PX`) are drawn as *sprites* instead (``shaders/sprite.glsl``): one square per copy whose pixels look
 up, through the inverse of the copy's map, how much of them the motif covers. That lookup is
 this texture: the motif's even–odd interior (the fill's own triangles, at a level fine enough for
-segments of a tenth of the motif's radius) rendered once per motif into a :data:`SIZE` ² R8 texture
+segments of about a texel, :data:`SEGMENT`) rendered once per motif into a :data:`SIZE` ² R8 texture
 of the square ``|Re z|, |Im z| <= BOX·ρ``, with box-averaged mipmaps. A pixel samples the level
 whose texels are about half its footprint, so its value is the covered fraction of the pixel,
 near enough (the test measures it against 8×8 supersampling), and the sum over a copy is its area.
@@ -40,9 +41,9 @@ LEVELS = int(np.log2(SIZE)) - 2
 #: the coverage itself on tiler.render.renderer's _COVERAGE_UNIT).
 WHITE_UNIT = 6
 MARGIN = int(np.ceil(SPRITE_PX + 1.0)) + 1
-#: Segments of the level rendered, in units of the motif's bounding radius: 1/10 (a quarter of a
-#: pixel on the largest sprite).
-SEGMENT = 0.1
+#: Segments of the level rendered, in units of the motif's bounding radius: about a texel
+#: (``2 BOX / SIZE`` = 1/32), a quarter of a pixel on the largest sprite (:data:`SPRITE_PX`).
+SEGMENT = 0.03
 
 
 class Coverage:

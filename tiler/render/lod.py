@@ -20,12 +20,20 @@ import numpy as np
 from core.disc import compose_rows
 from numpy.typing import NDArray
 
-__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "SPRITE_PX"]
+__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "RIM_PX", "SPRITE_PX"]
 
-#: Copies under this radius in pixels get no anti-aliasing rim (a 1 px rim would fatten them
-#: visibly); on the disc they are drawn as sprites, anti-aliased by the motif's coverage texture
-#: (:mod:`tiler.render.coverage`), unless an outline of 1.2 px or more covers their edge.
-SPRITE_PX = 2.5
+#: Copies under this radius in pixels never get an anti-aliasing rim (a 1 px rim would fatten
+#: them visibly, by about 40 % at 2 px).
+RIM_PX = 2.5
+
+#: Copies under this radius in pixels are drawn on the disc as sprites, anti-aliased by the
+#: motif's coverage texture (:mod:`tiler.render.coverage`), unless an outline of 1.2 px or more
+#: covers their edge; layers that draw no sprites fill them with triangles (and a rim from
+#: :data:`RIM_PX` up). Up to 8 px a sprite is the more accurate picture: against an 8×8
+#: supersampled frame of {7,3} and {6,4} at 1024², the mean error in the outer ring of the disc
+#: fell from 12.0 to 10.0 and from 7.0 to 6.1 (of 255) going from 2.5 px to 8 px, and the frame
+#: takes 6-15 % less CPU (one point per copy instead of its triangles and rim).
+SPRITE_PX = 8.0
 
 
 def disc_geometry(size: tuple[int, int], margin_px: float) -> tuple[float, tuple[float, float]]:
@@ -105,9 +113,10 @@ def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: flo
 class Plan:
     """What to draw for each tile: ``level[i]`` (−1 = culled), ``lines[i]`` (outline visible),
     ``covered[i]`` (no anti-aliasing rim needed: an opaque outline >= 1.2 px wide hides the fill's
-    aliased edge, or the tile is under :data:`SPRITE_PX` in radius, where a rim would fatten it
-    visibly) and ``sprites[i]`` (filled as a sprite instead of triangles: under
-    :data:`SPRITE_PX`, not under such an outline, and on the disc)."""
+    aliased edge, or the tile is under :data:`RIM_PX` in radius, where a rim would fatten it
+    visibly) and ``sprites[i]`` (filled as a sprite instead of triangles, by the layers that
+    draw sprites: under :data:`SPRITE_PX`, not under such an outline, and on the disc; a sprite
+    needs no rim)."""
 
     level: NDArray[np.int64]
     lines: NDArray[np.bool_]
@@ -193,7 +202,7 @@ def plan(
     lines = visible & (width0 >= 0.2)
     hidden = width0 >= 1.2
     small = radius_px < SPRITE_PX
-    covered = visible & (hidden | small)
+    covered = visible & (hidden | (radius_px < RIM_PX))
     # sprites map pixels back through the inverse of the disc's Möbius maps: not in other models
     sprites = visible & small & ~hidden & (model is None or model.is_disc)
     return Plan(level=level.astype(np.int64), lines=lines, radius_px=radius_px, covered=covered, sprites=sprites)

@@ -3,8 +3,9 @@
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
 motif's filled interiors (even–odd, one triangulation per frame shared by every copy,
 :mod:`tiler.render.fill`) with anti-aliasing rims in the fill colour where no outline hides their
-aliased edge (1 px; copies under 2.5 px, which a rim would fatten visibly, are drawn as sprites
-anti-aliased by the motif's coverage texture instead, :mod:`tiler.render.coverage`), the tiling's
+aliased edge (1 px; copies under 8 px, for which a rim is slower and less exact and under 2.5 px
+fattens them visibly, are drawn as sprites anti-aliased by the motif's coverage texture instead,
+:mod:`tiler.render.coverage`), the tiling's
 edges, the motif's outlines and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
@@ -457,7 +458,7 @@ class Renderer:
             for layer in layers:
                 stats.triangles += layer.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
-            # copies under 2.5 px: sprites anti-aliased by the motif's coverage (no rim)
+            # copies under lod.SPRITE_PX: sprites anti-aliased by the motif's coverage (no rim)
             if self._motif in layers:  # (its plan has sprites on the disc only; not drawn: stale ones)
                 stats.sprites = sprites.draw(self._motif, self._coverage, self._progs["sprite"], fb, (0, 0, w, h),
                                              _COVERAGE_UNIT, dict(common, u_palette=0, u_palette_size=palette_size),
