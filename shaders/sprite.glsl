@@ -12,7 +12,9 @@
 // (no fattening). Points are clipped by their centre: the
 // renderer widens the viewport by u_margin pixels all round, so that a copy whose centre lies
 // just outside the framebuffer (a window of a larger image) still draws its part inside.
-// Disc only (the projection models' maps have no such inverse here).
+// Disc only (the projection models' maps have no such inverse here). Compiled with LOOP defined
+// (a ripple's loop of motifs, tiler.render.loop_layer): each sprite also carries its tile's lag
+// in steps, and samples layer (u_step - lag) mod u_frames of a texture array, its frame's coverage.
 
 uniform vec4 u_view;
 uniform vec2 u_center;
@@ -23,7 +25,13 @@ uniform float u_rho;          // the motif's bounding radius about 0
 uniform float u_box;          // the texture spans [-u_box, u_box]^2
 uniform float u_bias;         // mipmap level bias (< 0: texels smaller than the pixel)
 uniform float u_margin;       // the viewport reaches this many pixels beyond the framebuffer
+#if defined LOOP
+uniform sampler2DArray u_coverage;
+uniform int u_step;           // the loop's step drawn
+uniform int u_frames;         // frames in the loop (layers of u_coverage)
+#else
 uniform sampler2D u_coverage;
+#endif
 
 #if defined VERTEX_SHADER
 
@@ -33,6 +41,10 @@ in vec2 in_flags;    // x = 1 for a reflected copy, y = colour index
 flat out vec4 v_map;     // view * tile: A (xy), B (zw)
 flat out float v_reflected;
 flat out vec4 v_color;
+#if defined LOOP
+in float in_lag;         // the tile's lag, steps (0 .. u_frames - 1)
+flat out float v_layer;  // the frame it shows now
+#endif
 
 #include "complex.glsl"
 #include "palette.glsl"
@@ -49,6 +61,9 @@ void main() {
     v_map = vec4(A, B);
     v_reflected = in_flags.x;
     v_color = palette_color(in_flags.y);
+#if defined LOOP
+    v_layer = float((u_step - int(in_lag + 0.5) % u_frames + u_frames) % u_frames);
+#endif
     gl_Position = vec4((p + u_margin) / (u_viewport + 2.0 * u_margin) * 2.0 - 1.0, 0.0, 1.0);
 }
 
@@ -57,6 +72,9 @@ void main() {
 flat in vec4 v_map;
 flat in float v_reflected;
 flat in vec4 v_color;
+#if defined LOOP
+flat in float v_layer;
+#endif
 out vec4 f_color;
 
 #include "complex.glsl"
@@ -69,7 +87,11 @@ void main() {
     if (v_reflected > 0.5) z = cconj(z);  // a reflected copy is the map of conj(z)
     // texels per pixel here: the texture's texels per unit over the pixels per unit
     float texels = float(textureSize(u_coverage, 0).x) / (2.0 * u_box * u_radius * dot(d, d));
+#if defined LOOP
+    float coverage = textureLod(u_coverage, vec3(z * (0.5 / u_box) + 0.5, v_layer), log2(texels) + u_bias).r;
+#else
     float coverage = textureLod(u_coverage, z * (0.5 / u_box) + 0.5, log2(texels) + u_bias).r;
+#endif
     f_color = vec4(v_color.rgb, v_color.a * coverage);
 }
 

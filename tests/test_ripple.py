@@ -35,22 +35,35 @@ def scene(**kw) -> Scene:
 
 
 def read_instances(layer) -> list[np.ndarray]:
-    """Per level: the (n, 6) float32 instance rows as the GPU holds them."""
-    return [np.frombuffer(layer.levels[k]["inst"].read(), np.float32).reshape(-1, 6)[: n]
-            for k, (n, _) in enumerate(layer.counts)]
+    """Per level: the (n, 6) float32 instance rows as the GPU holds them (the filled tiles and the
+    outlined sprites, whose outlines are drawn from there)."""
+    return [np.frombuffer(lv["inst"].read(), np.float32)[: lv["inst"].size // 24 * 6].reshape(-1, 6)
+            for lv in layer.levels[: layer.n_levels]]
 
 
 def shown_frames(layer, rows: list[np.ndarray]) -> list[np.ndarray]:
-    """Per level: the frame each instance is drawn with, from the fill commands in the indirect buffer."""
+    """Per level: the frame each instance is drawn with, from the fill and outline commands in the
+    indirect buffer (where both draw an instance, they must agree)."""
     cmds = np.frombuffer(layer.indirect.read(), np.uint32).reshape(-1, 5).astype(np.int64)
     out = [np.full(len(r), -1) for r in rows]
-    for level, first, count in layer._draws["fill"]:
-        src = layer.levels[level]["coarse_of"] if layer._coarser else level
-        starts = layer._fill_cmd[src][:, 1]  # first index of each frame's triangles
-        for c in cmds[first:first + count]:
-            frame = int(np.flatnonzero(starts == c[2])[0])
-            out[level][c[4]:c[4] + c[1]] = frame
+    for kind, table in (("fill", layer._fill_cmd), ("line", layer._line_cmd)):
+        for level, first, count in layer._draws[kind]:
+            src = layer.levels[level]["coarse_of"] if (layer._coarser and kind == "fill") else level
+            starts = table[src][:, 1]  # first index of each frame's triangles (or strip)
+            for c in cmds[first:first + count]:
+                frame = int(np.flatnonzero(starts == c[2])[0])
+                seen = out[level][c[4]:c[4] + c[1]]
+                assert np.all((seen == -1) | (seen == frame))
+                seen[:] = frame
     return out
+
+
+def sprite_frames(layer) -> tuple[np.ndarray, np.ndarray]:
+    """The sprites' instance rows (n, 7: map, flags, lag) read back, and the frame each shows,
+    ``(step − lag) mod K`` as the LOOP sprite shader computes it from them."""
+    n = layer.sprite_counts[0][0]
+    rows = np.frombuffer(layer._sprite_vbo.read(), np.float32)[: 7 * n].reshape(-1, 7)
+    return rows, np.mod(layer.step - np.rint(rows[:, 6]).astype(np.int64), layer.n_frames)
 
 
 def test_per_tile_t_read_back_equals_the_phase_function(ctx):
@@ -100,6 +113,12 @@ def test_per_tile_t_read_back_equals_the_phase_function(ctx):
                     assert np.allclose(np.sort_complex(got), np.sort_complex(want.astype(np.complex64)), atol=1e-6)
                     checked.add(f)
         assert len(checked) >= 3, "the picture shows several phases"
+        # the small copies are sprites, each sampling the coverage of its own frame
+        rows, frame = sprite_frames(layer)
+        assert len(rows) > 20 and r.stats.sprites == len(rows)
+        z = (rows[:, 2] + 1j * rows[:, 3]) / np.conj(rows[:, 0] + 1j * rows[:, 1])
+        want_step = np.mod(5 - np.rint(2 * np.arctanh(np.abs(z)) / 3.0 * steps), steps)
+        assert np.array_equal(frame, want_step) and len(np.unique(frame)) >= 3
 
 
 @pytest.mark.parametrize("kind", ["ring", "angle", "spiral"])
@@ -161,7 +180,6 @@ def test_zero_phase_draws_the_plain_picture_in_every_style(ctx, style):
     loop = MotifLoop(frames)
     lag = np.zeros(len(tiles), np.int64)
     with Renderer(SIZE, ctx=ctx, style=Style(**style)) as r:
-        r._motif.sprite_prog = None  # a loop draws copies under lod.SPRITE_PX as triangles: so does the plain path here
         for step in range(3):
             assert np.array_equal(r.frame(loop.at(step, lag), tiles), r.frame(frames[step], tiles))
 
@@ -184,7 +202,6 @@ def test_zero_phase_draws_the_plain_picture(ctx):
     zero = np.zeros(len(tiles), np.int64)
     loop = MotifLoop(frames)
     with Renderer(SIZE, ctx=ctx) as r:
-        r._motif.sprite_prog = None  # a loop draws copies under lod.SPRITE_PX as triangles: so does the plain path here
         for step in range(k):
             assert np.array_equal(r.frame(loop.at(step, zero), tiles), r.frame(frames[step], tiles))
         # the same lag everywhere is zero phase too, shifted by that lag
@@ -194,7 +211,6 @@ def test_zero_phase_draws_the_plain_picture(ctx):
     view = plain.view(0.0)
     tiles = plain.tiles(view)
     with Renderer(SIZE, ctx=ctx, style=plain.style) as r:
-        r._motif.sprite_prog = None  # (as above: the loop's small copies are triangles)
         for s in (3 / 12, 7 / 12):  # loop steps (a ripple shows the nearest step)
             a = r.frame(rip.picture(s, tiles, view.matrix), tiles, view=view.matrix)
             b = r.frame(plain.picture(s, tiles, view.matrix), tiles, view=view.matrix)
@@ -348,9 +364,10 @@ def test_frames_with_different_numbers_of_curves(ctx):
     lag = np.arange(len(tiles)) % 3
     loop = MotifLoop(frames)
     with Renderer(SIZE, ctx=ctx, style=style) as r:
-        r._motif.sprite_prog = None  # (a loop's small copies are triangles, as above)
         for step in range(3):
-            assert np.array_equal(r.frame(loop.at(step, 0 * lag), tiles), r.frame(frames[step], tiles))
+            # (a sprite's coverage, read from a texture array, may differ by a rounding: 1 pixel by 2/255)
+            d = np.abs(r.frame(loop.at(step, 0 * lag), tiles).astype(int) - r.frame(frames[step], tiles)).max(axis=-1)
+            assert d.max() <= 2 and np.mean(d > 0) < 1e-3
         mixed = r.frame(loop.at(1, lag), tiles)
         assert not any(np.array_equal(mixed, r.frame(f, tiles)) for f in frames)
 
@@ -366,7 +383,10 @@ def test_without_indirect_draws_the_picture_is_the_same(ctx):
     pictures = []
     for indirect in (True, False):
         with Renderer(SIZE, ctx=ctx, style=anim.style) as r:
-            r._loop = LoopLayer(ctx, r._progs["line"], r._progs["fill"], indirect=indirect)
+            default = r._loop_layer()
+            r._loop = LoopLayer(ctx, r._progs["line"], r._progs["fill"], indirect=indirect,
+                                sprite_program=default.sprite_program)
+            default.release()
             pictures.append([r.frame(anim.picture(s, tiles, view.matrix), tiles, view=view.matrix, style=anim.style)
                              for s in (0.0, 0.5)])
     for a, b in zip(*pictures):

@@ -18,10 +18,10 @@ from typing import Any
 
 import numpy as np
 
-from tiler.render.layers import Layer
+from tiler.render.layers import Layer, write
 from tiler.render.lod import SPRITE_PX
 
-__all__ = ["Coverage", "draw", "SIZE", "BOX", "BIAS", "LEVELS"]
+__all__ = ["Coverage", "LoopCoverage", "draw", "fine_level", "SIZE", "BOX", "BIAS", "LEVELS"]
 
 #: Texels a side.
 SIZE = 128
@@ -35,15 +35,22 @@ BIAS = -1.0
 #: that would want coarser ones (the far side of a copy next to the rim, whose preimage is huge)
 #: sample empty texels instead of the motif's average.
 LEVELS = int(np.log2(SIZE)) - 2
-#: Pixels the viewport reaches beyond the framebuffer while sprites are drawn: more than a
-#: sprite's half side (the largest copy's radius plus a pixel).
 #: The texture unit of the white palette the coverage is drawn with (the renderer's palette is on 0,
 #: the coverage itself on tiler.render.renderer's _COVERAGE_UNIT).
 WHITE_UNIT = 6
+#: Pixels the viewport reaches beyond the framebuffer while sprites are drawn: more than a
+#: sprite's half side (the largest copy's radius plus a pixel).
 MARGIN = int(np.ceil(SPRITE_PX + 1.0)) + 1
 #: Segments of the level rendered, in units of the motif's bounding radius: about a texel
 #: (``2 BOX / SIZE`` = 1/32), a quarter of a pixel on the largest sprite (:data:`SPRITE_PX`).
 SEGMENT = 0.03
+
+
+def fine_level(vertex_counts: list[int], perimeter: float, rho: float) -> int:
+    """The coarsest level with segments of at most :data:`SEGMENT` ρ (else the finest)."""
+    counts = np.asarray(vertex_counts, dtype=np.float64)
+    needed = perimeter / max(rho, 1e-300) / SEGMENT
+    return max(int(np.searchsorted(-counts, -needed, side="right")) - 1, 0)
 
 
 class Coverage:
@@ -70,18 +77,27 @@ class Coverage:
         if redrawn. Leaves the coverage framebuffer bound: the caller binds its own again."""
         if layer.key == self.key:
             return False
-        counts = np.asarray(layer.vertex_counts, dtype=np.float64)
-        needed = layer.perimeter / max(layer.rho, 1e-300) / SEGMENT
-        # the coarsest level with at least that many vertices (else the finest)
-        k = max(int(np.searchsorted(-counts, -needed, side="right")) - 1, 0)
+        k = fine_level(layer.vertex_counts, layer.perimeter, layer.rho)
         count = layer._fill_level(k)
         vao = self._vaos.get(k)
         if vao is None:
             lv = layer.levels[k]
-            vao = self._vaos[k] = self.ctx.vertex_array(
-                self.fill_prog, [(lv["fill_vbo"], "2f", "in_pos"), (self._identity, "4f 2f/i", "in_ab", "in_flags")],
-                index_buffer=lv["fill_ibo"])
+            vao = self._vaos[k] = self.fill_vao(lv["fill_vbo"], lv["fill_ibo"])
         self.box = BOX * max(layer.rho, 1e-12)
+        self.draw_triangles(vao, count)
+        self.texture.build_mipmaps(max_level=LEVELS)
+        self.texture.filter = self._filter
+        self.key = layer.key
+        return True
+
+    def fill_vao(self, vbo: Any, ibo: Any) -> Any:
+        """A vertex array of the fill program over triangles ``vbo``/``ibo``, as the central tile (identity map)."""
+        return self.ctx.vertex_array(
+            self.fill_prog, [(vbo, "2f", "in_pos"), (self._identity, "4f 2f/i", "in_ab", "in_flags")], index_buffer=ibo)
+
+    def draw_triangles(self, vao: Any, count: int) -> None:
+        """Clear the texture (level 0) and draw ``count`` indices of ``vao`` (:meth:`fill_vao`) into
+        it, white on black, in the square of half side :attr:`box`; no mipmaps."""
         half = 0.5 * SIZE
         prog = self.fill_prog
         self._white.use(location=WHITE_UNIT)
@@ -96,10 +112,6 @@ class Coverage:
         ctx.disable(ctx.BLEND)  # (the caller enables what it needs again)
         if count:
             vao.render(vertices=count)
-        self.texture.build_mipmaps(max_level=LEVELS)
-        self.texture.filter = self._filter
-        self.key = layer.key
-        return True
 
     def release(self) -> None:
         """Free the texture, its framebuffer and vertex arrays."""
@@ -110,7 +122,59 @@ class Coverage:
             obj.release()
 
 
-def draw(layer: Layer, coverage: Coverage, prog: Any, fb: Any, viewport: tuple[int, int, int, int],
+class LoopCoverage:
+    """The coverage textures of a motif loop's K frames (:class:`tiler.render.loop_layer.LoopLayer`):
+    layer k of a texture array is frame k's, all in one square (the largest frame's, :attr:`box`),
+    so that a sprite samples its own frame's layer (``shaders/sprite.glsl`` compiled with ``LOOP``).
+    Each frame is drawn as :class:`Coverage` draws a motif, read back (16 KB) into its layer, and the
+    array's mipmaps built once per loop."""
+
+    def __init__(self, ctx: Any, fill_prog: Any) -> None:
+        import moderngl
+
+        self.ctx = ctx
+        self._scratch = Coverage(ctx, fill_prog)  # draws one frame at a time
+        self._vbo = ctx.buffer(reserve=16)
+        self._ibo = ctx.buffer(reserve=16)
+        self._vao = self._scratch.fill_vao(self._vbo, self._ibo)
+        self._filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
+        self.texture: Any = None
+        self.key: Any = None
+        self.box = 1.0
+
+    def update(self, layer: Any) -> bool:
+        """Redraw every frame's layer from ``layer`` (a LoopLayer) unless done for its loop already;
+        True if redrawn. Leaves the coverage framebuffer bound: the caller binds its own again."""
+        if layer.key == self.key:
+            return False
+        frames = layer.frames_for_coverage()
+        k = len(frames)
+        if self.texture is None or self.texture.size[2] != k:
+            if self.texture is not None:
+                self.texture.release()
+            self.texture = self.ctx.texture_array((SIZE, SIZE, k), 1, dtype="f1")
+            self.texture.repeat_x = self.texture.repeat_y = False
+        self.box = self._scratch.box = BOX * max(layer.rho, 1e-12)
+        for f, (pts, tris) in enumerate(frames):
+            write(self._vbo, pts)
+            write(self._ibo, tris)
+            self._scratch.draw_triangles(self._vao, len(tris))
+            self.texture.write(self._scratch.fbo.read(components=1, dtype="f1"), viewport=(0, 0, f, SIZE, SIZE, 1))
+        self.texture.build_mipmaps(max_level=LEVELS)
+        self.texture.filter = self._filter
+        self.key = layer.key
+        return True
+
+    def release(self) -> None:
+        """Free the texture array, the scratch texture and the buffers."""
+        self._vao.release()
+        for obj in (self._vbo, self._ibo, self.texture):
+            if obj is not None:
+                obj.release()
+        self._scratch.release()
+
+
+def draw(layer: Layer, coverage: "Coverage | LoopCoverage", prog: Any, fb: Any, viewport: tuple[int, int, int, int],
          unit: int, uniforms: dict, margin: bool = False) -> int:
     """Draw ``layer``'s sprites into ``fb`` with ``prog`` (``shaders/sprite.glsl``), redrawing the
     coverage texture first if the curves changed; returns the sprites drawn.

@@ -21,6 +21,12 @@ instance attributes re-bound at its first instance (the same picture, one draw c
 The level of detail is planned once for the whole loop, with the largest bounding radius and
 perimeter of the K frames (never culling a tile that some frame needs) and, per level, the
 smallest vertex count.
+
+Small copies without an outline are sprites, as on the plain path (:mod:`tiler.render.coverage`),
+when the layer is given the ``LOOP`` variant of the sprite program: one point each, carrying its
+tile's lag, that samples its frame's layer of a texture array of the K frames' coverages
+(:class:`tiler.render.coverage.LoopCoverage`); the step is a uniform, so here too nothing is done
+per tile per frame.
 """
 
 from __future__ import annotations
@@ -36,7 +42,7 @@ from tiler.render import lod
 from tiler.render.context import flush
 from tiler.render.fill import triangulate
 from tiler.render.inputs import as_curves
-from tiler.render.layers import _INSTANCE, _LINE, Layer, line_arrays, write
+from tiler.render.layers import _INSTANCE, _LINE, Layer, line_arrays, render, write
 
 __all__ = ["LoopFrame", "LoopLayer", "MotifLoop", "REQUIRED_GL"]
 
@@ -98,8 +104,17 @@ class LoopFrame:
 class LoopLayer(Layer):
     """The motif's :class:`~tiler.render.layers.Layer` for a :class:`MotifLoop` (module docstring)."""
 
-    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any, *, indirect: bool | None = None) -> None:
+    def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any, *, indirect: bool | None = None,
+                 sprite_program: Any = None) -> None:
         super().__init__(ctx, line_prog, fill_prog)
+        #: the sprite program compiled with ``LOOP`` (None: small copies are triangles too)
+        self.sprite_program = sprite_program
+        self._sprite_vbo = ctx.buffer(reserve=16) if sprite_program is not None else None
+        self._sprite_vaos: dict[int, Any] = {}
+        self._fills: list[tuple[NDArray[np.float32], NDArray[np.uint32]]] | None = None
+        self._frame_info: list[tuple[float, list[int]]] = []  # per frame: perimeter, vertex counts
+        #: the step drawn (reduced mod K), for the sprites' uniform
+        self.step = 0
         #: one glMultiDrawElementsIndirect per level and kind (else one draw per command)
         self.use_indirect = int(ctx.version_code) >= REQUIRED_GL if indirect is None else bool(indirect)
         self.indirect = ctx.buffer(reserve=4 * _COMMAND)
@@ -118,6 +133,8 @@ class LoopLayer(Layer):
         if loop.key == self.key:
             return False
         motifs = [lod.Motif.from_curves(f) for f in loop.frames]
+        self._frame_info = [(m.perimeter, m.vertex_counts) for m in motifs]
+        self._fills = None
         k = len(motifs)
         n_levels = max(len(m.levels) for m in motifs)
         self._frame_curves = [[m.levels[min(lv, len(m.levels) - 1)] for m in motifs] for lv in range(n_levels)]
@@ -175,28 +192,42 @@ class LoopLayer(Layer):
         k = self.n_frames
         lanes = np.arange(k)
         counts, rims, buckets = [], [], []
+        sprites = pl.sprites if self.sprite_program is not None else np.zeros(len(a), bool)
         for lv_index in range(self.n_levels):
-            sel = np.flatnonzero(pl.level == lv_index)
-            # by lag, and within a lag the outlined tiles first (outlines are drawn for a prefix)
-            sel = sel[np.lexsort((~pl.lines[sel], lag[sel]))]
+            # the level's tiles filled with triangles, and the outlined sprites (their outlines
+            # are drawn per lag from this buffer too): by lag, and within a lag first the outlined
+            # sprites, then the other outlined tiles (outlines are drawn for a prefix), then the rest
+            sel = np.flatnonzero((pl.level == lv_index) & (~sprites | pl.lines))
+            group = np.where(sprites[sel], 0, np.where(pl.lines[sel], 1, 2))
+            sel = sel[np.lexsort((group, lag[sel]))]
             lv = self.levels[lv_index]
             write(lv["inst"], data[sel])
             m = lag[sel]
-            rim = sel[~pl.covered[sel]]
+            filled = sel[~sprites[sel]]
+            rim = filled[~pl.covered[filled]]
             write(lv["rim_inst"], data[rim])
             rm = lag[rim]
             buckets.append({
                 "start": np.searchsorted(m, lanes),
                 "count": np.bincount(m, minlength=k),
                 "lines": np.bincount(m[pl.lines[sel]], minlength=k),
+                "sprites": np.bincount(m[sprites[sel]], minlength=k),  # the outlined sprites: no fill
                 "rim_start": np.searchsorted(rm, lanes),
                 "rim_count": np.bincount(rm, minlength=k),
             })
-            counts.append((len(sel), int(np.count_nonzero(pl.lines[sel]))))
+            counts.append((len(filled), int(np.count_nonzero(pl.lines[sel]))))
             rims.append(len(rim))
+        spr = np.flatnonzero(sprites)
+        if self._sprite_vbo is not None:
+            rows = np.empty((len(spr), 7), dtype=np.float32)
+            rows[:, :6] = data[spr]
+            rows[:, 6] = lag[spr]
+            write(self._sprite_vbo, rows)
+        per_level = np.bincount(pl.level[spr], minlength=self.n_levels) if len(spr) else np.zeros(self.n_levels, int)
+        self.sprite_counts = [(len(spr), 0)]
         self._buckets = buckets
         self.counts = counts
-        self.drawn = [n for n, _ in counts]  # (a loop draws no sprites: every copy as triangles)
+        self.drawn = [n + int(m) for (n, _), m in zip(counts, per_level)]
         self.rim_counts = rims
         self.plan = pl
         self.instance_key = key
@@ -226,6 +257,7 @@ class LoopLayer(Layer):
     def set_step(self, step: int, coarser: bool, fill: bool) -> None:
         """Write the indirect commands of every draw of the picture at ``step`` (one buffer write)."""
         key = (int(step) % max(self.n_frames, 1), coarser, fill)
+        self.step = key[0]
         if key == self._step_key:
             return
         k = self.n_frames
@@ -247,11 +279,11 @@ class LoopLayer(Layer):
             used += len(live)
 
         for lv_index, bk in enumerate(self._buckets):
-            if not self.counts[lv_index][0]:
+            if not (self.counts[lv_index][0] or self.counts[lv_index][1]):
                 continue
             src = self.levels[lv_index]["coarse_of"] if coarser else lv_index
             if fill:
-                add("fill", lv_index, self._fill_commands(src), bk["count"], bk["start"])
+                add("fill", lv_index, self._fill_commands(src), bk["count"] - bk["sprites"], bk["start"] + bk["sprites"])
                 add("rim", lv_index, self._line_cmd[src], bk["rim_count"], bk["rim_start"])
             add("line", lv_index, self._line_cmd[lv_index], bk["lines"], bk["start"])
         data = np.concatenate(blocks).astype(np.uint32) if blocks else np.zeros((0, _COMMAND), np.uint32)
@@ -301,7 +333,40 @@ class LoopLayer(Layer):
         """Outlines of the tiles whose outline is visible; returns segments drawn."""
         return self._render("line", "line") // 6
 
+    def frames_for_coverage(self) -> list[tuple[NDArray[np.float32], NDArray[np.uint32]]]:
+        """Each frame's fill triangles ``(points, indices)`` at the level its coverage texture is
+        drawn from (:func:`tiler.render.coverage.fine_level`, with the loop's common ρ)."""
+        if self._fills is None:
+            from tiler.render.coverage import fine_level
+
+            self._fills = []
+            for f, (perimeter, vertex_counts) in enumerate(self._frame_info):
+                lv = fine_level(vertex_counts, perimeter, self.rho)
+                levels = self._frame_curves
+                p, t = triangulate(levels[min(lv, len(levels) - 1)][f])
+                self._fills.append((p.astype(np.float32), t))
+        return self._fills
+
+    def draw_sprites(self) -> int:
+        """The sprites, one point each at its frame (the caller binds the coverage texture array and
+        sets the LOOP sprite program's uniforms, ``u_step`` = :attr:`step` among them)."""
+        n = self.sprite_counts[0][0] if self.sprite_counts else 0
+        if not n:
+            return 0
+        prog = self.sprite_program
+        vao = self._sprite_vaos.get(prog.glo)
+        if vao is None:
+            vao = self._sprite_vaos[prog.glo] = self.ctx.vertex_array(
+                prog, [(self._sprite_vbo, "4f 2f 1f", "in_ab", "in_flags", "in_lag")])
+        render(vao, mode=self.ctx.POINTS, vertices=n)
+        return n
+
     def release(self) -> None:
         """Free every buffer and vertex array, and the indirect command buffer."""
         super().release()
         self.indirect.release()
+        for vao in self._sprite_vaos.values():
+            vao.release()
+        self._sprite_vaos = {}
+        if self._sprite_vbo is not None:
+            self._sprite_vbo.release()

@@ -161,6 +161,7 @@ class Renderer:
         self._motif = Layer(ctx, self._progs["line"], self._progs["fill"], sprite_prog=self._progs["sprite"])
         self._coverage = sprites.Coverage(ctx, self._progs["fill"])
         self._loop: LoopLayer | None = None  # the motif of a MotifLoop (ripples), made on first use
+        self._loop_coverage: sprites.LoopCoverage | None = None  # its frames' coverage (sprites)
         self._edges = Layer(ctx, self._progs["line"], None, closed=False)
         # uniform tilings (tiler.render.uniform): a motif layer per further face group, an edge
         # layer per further edge length
@@ -207,7 +208,9 @@ class Renderer:
     def _loop_layer(self) -> LoopLayer:
         """The layer that draws a :class:`~tiler.render.loop_layer.MotifLoop` (indirect draws from GL 4.3)."""
         if self._loop is None:
-            self._loop = LoopLayer(self.ctx, self._progs["line"], self._progs["fill"])
+            self._progs["sprite_loop"] = self._program("sprite", ("LOOP",))
+            self._loop = LoopLayer(self.ctx, self._progs["line"], self._progs["fill"],
+                                   sprite_program=self._progs["sprite_loop"])
         return self._loop
 
     def samples(self, style: Style | None = None) -> int:
@@ -463,6 +466,15 @@ class Renderer:
                 stats.sprites = sprites.draw(self._motif, self._coverage, self._progs["sprite"], fb, (0, 0, w, h),
                                              _COVERAGE_UNIT, dict(common, u_palette=0, u_palette_size=palette_size),
                                              margin=self.window is not None)
+            elif self._loop is not None and self._loop in layers and self._loop.sprite_program is not None:
+                # a ripple: each sprite samples its own frame's coverage
+                if self._loop_coverage is None:
+                    self._loop_coverage = sprites.LoopCoverage(ctx, self._progs["fill"])
+                stats.sprites = sprites.draw(self._loop, self._loop_coverage, self._loop.sprite_program, fb,
+                                             (0, 0, w, h), _COVERAGE_UNIT,
+                                             dict(common, u_palette=0, u_palette_size=palette_size,
+                                                  u_step=self._loop.step, u_frames=self._loop.n_frames),
+                                             margin=self.window is not None)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
             self._uniforms(line, **common, u_width=1.0, u_hyperbolic=0, u_color_mode=1,
@@ -673,6 +685,8 @@ class Renderer:
                       *([self._loop] if self._loop else [])):
             layer.release()
         self._coverage.release()
+        if self._loop_coverage is not None:
+            self._loop_coverage.release()
         self._region_vao.release()
         self._region_vbo.release()
         self.resize((1, 1))
