@@ -327,6 +327,8 @@ def test_bench_ripple_puts_every_phase_on_screen():
     res = measure_ripple(frames=1, size=(192, 192), steps=12, n=64)
     assert res["phases_on_screen"] == 12
     assert res["ripple_fps"] > 0 and res["vs_plain"] > 0
+    assert all(0 < res[f"{name}_cpu_ms"] < 1e5 for name in ("ripple", "plain", "new_motif"))
+    assert "ms CPU" in report(res)
     json.dumps(res)
     assert "ripple / plain" in report(res)
 

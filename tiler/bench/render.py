@@ -251,11 +251,13 @@ def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = 
             calls["ripple"]()
         seen = len(np.unique(lag[renderer._loop.plan.visible]))
         times: dict[str, list[float]] = {name: [] for name in calls}
+        cpu: dict[str, list[float]] = {name: [] for name in calls}
         for _ in range(frames):
             for name, fn in calls.items():
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.process_time()
                 fn()
                 times[name].append(time.perf_counter() - start)
+                cpu[name].append(time.process_time() - start_cpu)  # all threads: llvmpipe's too
         stats = renderer.stats
     med = {name: float(np.median(v)) for name, v in times.items()}
     return {
@@ -263,6 +265,7 @@ def measure_ripple(frames: int = 30, size: tuple[int, int] = SIZE, steps: int = 
         "drawn": stats.drawn, "steps": steps, "phases_on_screen": seen, "wavelength": wavelength,
         **{f"{name}_fps": 1.0 / v for name, v in med.items()},
         **{f"{name}_best_fps": 1.0 / min(times[name]) for name in times},
+        **{f"{name}_cpu_ms": 1e3 * float(np.median(v)) for name, v in cpu.items()},
         "vs_plain": med["plain"] / med["ripple"], "vs_new_motif": med["new_motif"] / med["ripple"],
         "targets": {"ripple_fps": 30},
     }
@@ -274,10 +277,13 @@ def report_ripple(res: dict) -> str:
         f"ripple: {{{res['p']},{res['q']}}} at {res['size'][0]}x{res['size'][1]} on {res['info']['renderer']}, "
         f"{res['tiles']} tiles ({res['drawn']} drawn), a loop of {res['steps']} motifs, {res['phases_on_screen']} "
         f"distinct phases on screen (spiral, wavelength {res['wavelength']:.2f}); fps incl. read-back, "
-        f"median (best) of {res['frames']} frames, the three interleaved frame by frame:",
-        f"  ripple           {res['ripple_fps']:8.1f} ({res['ripple_best_fps']:.0f})",
-        f"  plain, one motif {res['plain_fps']:8.1f} ({res['plain_best_fps']:.0f})   ripple / plain: {res['vs_plain']:.2f}x",
-        f"  plain, new motif {res['new_motif_fps']:8.1f} ({res['new_motif_best_fps']:.0f})   ripple / new motif: {res['vs_new_motif']:.2f}x",
+        f"median (best) of {res['frames']} frames, the three interleaved frame by frame; CPU per frame "
+        f"(median, the process's threads, llvmpipe's included: steadier than fps on a shared machine):",
+        f"  ripple           {res['ripple_fps']:8.1f} ({res['ripple_best_fps']:.0f})   {res['ripple_cpu_ms']:6.1f} ms CPU",
+        f"  plain, one motif {res['plain_fps']:8.1f} ({res['plain_best_fps']:.0f})   {res['plain_cpu_ms']:6.1f} ms CPU"
+        f"   ripple / plain: {res['vs_plain']:.2f}x",
+        f"  plain, new motif {res['new_motif_fps']:8.1f} ({res['new_motif_best_fps']:.0f})   {res['new_motif_cpu_ms']:6.1f} ms CPU"
+        f"   ripple / new motif: {res['vs_new_motif']:.2f}x",
         f"target: ripple >= {res['targets']['ripple_fps']} fps: {'met' if res['ripple_fps'] >= res['targets']['ripple_fps'] else 'NOT met'}",
     ]
     return "\n".join(lines) + "\n"
