@@ -22,11 +22,12 @@ The level of detail is planned once for the whole loop, with the largest boundin
 perimeter of the K frames (never culling a tile that some frame needs) and, per level, the
 smallest vertex count.
 
-Small copies without an outline are sprites, as on the plain path (:mod:`tiler.render.coverage`),
-when the layer is given the ``LOOP`` variant of the sprite program: one point each, carrying its
-tile's lag, that samples its frame's layer of a texture array of the K frames' coverages
+Small copies are sprites, as on the plain path (:mod:`tiler.render.coverage`), when the layer is
+given the ``LOOP`` variant of the sprite program: one point each, carrying its tile's lag, that
+samples its frame's layer of a texture array of the K frames' coverages
 (:class:`tiler.render.coverage.LoopCoverage`); the step is a uniform, so here too nothing is done
-per tile per frame.
+per tile per frame. Sprites with a visible outline stay in their level's instance buffer, first
+in their lag's range, for the outline commands; the fill commands start after them.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ from numpy.typing import NDArray
 
 from tiler.render import lod
 from tiler.render.context import flush
+from tiler.render.coverage import fine_level
 from tiler.render.fill import triangulate
 from tiler.render.inputs import as_curves
 from tiler.render.layers import _INSTANCE, _LINE, Layer, line_arrays, render, write
@@ -337,8 +339,6 @@ class LoopLayer(Layer):
         """Each frame's fill triangles ``(points, indices)`` at the level its coverage texture is
         drawn from (:func:`tiler.render.coverage.fine_level`, with the loop's common ρ)."""
         if self._fills is None:
-            from tiler.render.coverage import fine_level
-
             self._fills = []
             for f, (perimeter, vertex_counts) in enumerate(self._frame_info):
                 lv = fine_level(vertex_counts, perimeter, self.rho)
