@@ -144,14 +144,21 @@ def test_sprites_only_where_no_rim_or_outline_serves(renderer):
     assert renderer.stats.sprites == 0 and renderer.stats.drawn > 0
 
 
-def test_sprites_meet_across_window_seams():
+@pytest.mark.parametrize("ripple", [False, True])
+def test_sprites_meet_across_window_seams(ripple):
     """A still drawn in windows is the whole image, also where small copies straddle a seam
-    (points are clipped by their centre: the renderer widens the viewport for them)."""
+    (points are clipped by their centre: the renderer widens the viewport for them); in a
+    ripple too, whose sprites each show their own frame of the loop."""
     from tiler.group.tiles import tiles as make_tiles
+    from tiler.render.loop_layer import MotifLoop
 
     curves = [moved(c * 0.45, 0.05) for c in CASES["plain_rose"]()]
     t = make_tiles(7, 3, min_size=1.0 / 200)
-    whole = render_large(curves, t, (SIZE, SIZE), style=STYLE, window=SIZE)
-    parts = render_large(curves, t, (SIZE, SIZE), style=STYLE, window=40)
+    motif = curves
+    if ripple:
+        loop = MotifLoop([[c * (0.6 + 0.4 * k / 3) for c in curves] for k in range(4)])
+        motif = loop.at(1, np.arange(len(t.a)) % 4)
+    whole = render_large(motif, t, (SIZE, SIZE), style=STYLE, window=SIZE)
+    parts = render_large(motif, t, (SIZE, SIZE), style=STYLE, window=40)
     diff = np.abs(whole.astype(int) - parts.astype(int)).max(axis=-1)
     assert diff.max() <= 2, np.argwhere(diff > 2)[:5]
