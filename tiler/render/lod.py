@@ -32,7 +32,7 @@ RIM_PX = 2.5
 #: :data:`RIM_PX` up). Up to 8 px a sprite is the more accurate picture: against an 8×8
 #: supersampled frame of {7,3} and {6,4} at 1024², the mean error in the outer ring of the disc
 #: fell from 12.0 to 10.0 and from 7.0 to 6.1 (of 255) going from 2.5 px to 8 px, and the frame
-#: takes 6-15 % less CPU (one point per copy instead of its triangles and rim).
+#: took 6-13 % less CPU (one point per copy instead of its triangles and rim).
 SPRITE_PX = 8.0
 
 

@@ -225,8 +225,9 @@ class LoopLayer(Layer):
             rows[:, :6] = data[spr]
             rows[:, 6] = lag[spr]
             write(self._sprite_vbo, rows)
-        per_level = np.bincount(pl.level[spr], minlength=self.n_levels) if len(spr) else np.zeros(self.n_levels, int)
-        self.sprite_counts = [(len(spr), 0)]
+        per_level = np.bincount(pl.level[spr], minlength=self.n_levels)
+        # (sprites, outlined sprites): one buffer for all levels; the outlines come from the levels'
+        self.sprite_counts = [(len(spr), int(np.count_nonzero(pl.lines[spr])))]
         self._buckets = buckets
         self.counts = counts
         self.drawn = [n + int(m) for (n, _), m in zip(counts, per_level)]
@@ -340,9 +341,9 @@ class LoopLayer(Layer):
         drawn from (:func:`tiler.render.coverage.fine_level`, with the loop's common ρ)."""
         if self._fills is None:
             self._fills = []
+            levels = self._frame_curves
             for f, (perimeter, vertex_counts) in enumerate(self._frame_info):
                 lv = fine_level(vertex_counts, perimeter, self.rho)
-                levels = self._frame_curves
                 p, t = triangulate(levels[min(lv, len(levels) - 1)][f])
                 self._fills.append((p.astype(np.float32), t))
         return self._fills

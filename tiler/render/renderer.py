@@ -462,18 +462,19 @@ class Renderer:
                 stats.triangles += layer.draw_fill(coarser=coarser)
             ctx.enable(ctx.BLEND)
             # copies under lod.SPRITE_PX: sprites anti-aliased by the motif's coverage (no rim)
+            source = None
             if self._motif in layers:  # (its plan has sprites on the disc only; not drawn: stale ones)
-                stats.sprites = sprites.draw(self._motif, self._coverage, self._progs["sprite"], fb, (0, 0, w, h),
-                                             _COVERAGE_UNIT, dict(common, u_palette=0, u_palette_size=palette_size),
-                                             margin=self.window is not None)
+                source = (self._motif, self._coverage, self._progs["sprite"], {})
             elif self._loop is not None and self._loop in layers and self._loop.sprite_program is not None:
                 # a ripple: each sprite samples its own frame's coverage
                 if self._loop_coverage is None:
                     self._loop_coverage = sprites.LoopCoverage(ctx, self._progs["fill"])
-                stats.sprites = sprites.draw(self._loop, self._loop_coverage, self._loop.sprite_program, fb,
-                                             (0, 0, w, h), _COVERAGE_UNIT,
-                                             dict(common, u_palette=0, u_palette_size=palette_size,
-                                                  u_step=self._loop.step, u_frames=self._loop.n_frames),
+                source = (self._loop, self._loop_coverage, self._loop.sprite_program,
+                          {"u_step": self._loop.step, "u_frames": self._loop.n_frames})
+            if source is not None:
+                layer, coverage, program, extra = source
+                stats.sprites = sprites.draw(layer, coverage, program, fb, (0, 0, w, h), _COVERAGE_UNIT,
+                                             dict(common, u_palette=0, u_palette_size=palette_size, **extra),
                                              margin=self.window is not None)
             # a 1 px rim in each tile's own colour anti-aliases the fill's edge wherever no
             # outline of at least 1.2 px covers it (thin outlines near the boundary, or none)
