@@ -323,7 +323,11 @@ def test_window_c_cycles_the_colourings(tmp_path):
         from tiler.animate.animation import Animation
 
         want = offscreen(scene, out["t"], Animation(scene, scene.size).view(0.0))
-        assert np.array_equal(np.load(tmp_path / f"{name}.npy"), want), name
+        # the window (GLX) and the offscreen framebuffer (EGL) may differ at a few isolated
+        # pixels where an outline's strip folds at a corner sharper than ~140° (one pixel here);
+        # a wrong colouring would change thousands
+        differ = np.abs(np.load(tmp_path / f"{name}.npy").astype(int) - want.astype(int)).max(axis=-1) > 0
+        assert differ.sum() <= 4, (name, int(differ.sum()))
 
 
 @pytest.mark.gl

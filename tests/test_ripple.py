@@ -20,7 +20,7 @@ import pytest
 from tiler.animate.animation import Animation
 from tiler.animate.scene import Scene
 from tiler.render.loop_layer import MotifLoop
-from tiler.render.lod import decimate
+from tiler.render.lod import Motif
 
 SIZE = (160, 160)
 TIMELINE = {"duration": 1.0, "fps": 12.0, "hold": 0.1}
@@ -107,7 +107,8 @@ def test_per_tile_t_read_back_equals_the_phase_function(ctx):
                 for c in cmds[first:first + count]:
                     f = int(frame[c[4]])
                     pts = vbo[ibo[c[2]:c[2] + c[0]], 2:4]
-                    want = np.concatenate(decimate(loop.frames[f])[min(level, len(decimate(loop.frames[f])) - 1)])
+                    levels = Motif.from_curves(loop.frames[f]).levels
+                    want = np.concatenate(levels[min(level, len(levels) - 1)])
                     got = np.unique(pts[:, 0] + 1j * pts[:, 1])
                     assert len(got) == len(want)
                     assert np.allclose(np.sort_complex(got), np.sort_complex(want.astype(np.complex64)), atol=1e-6)

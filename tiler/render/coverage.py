@@ -46,9 +46,10 @@ MARGIN = int(np.ceil(SPRITE_PX + 1.0)) + 1
 SEGMENT = 0.03
 
 
-def fine_level(vertex_counts: list[int], perimeter: float, rho: float) -> int:
-    """The coarsest level with segments of at most :data:`SEGMENT` ρ (else the finest)."""
-    counts = np.asarray(vertex_counts, dtype=np.float64)
+def fine_level(nominal_counts: list[int], perimeter: float, rho: float) -> int:
+    """The coarsest level whose nominal segments are at most :data:`SEGMENT` ρ long (else the
+    finest): its polygon is within ``lod.CHORD`` of that, far under a texel, of the finest one."""
+    counts = np.asarray(nominal_counts, dtype=np.float64)
     needed = perimeter / max(rho, 1e-300) / SEGMENT
     return max(int(np.searchsorted(-counts, -needed, side="right")) - 1, 0)
 
@@ -77,7 +78,7 @@ class Coverage:
         if redrawn. Leaves the coverage framebuffer bound: the caller binds its own again."""
         if layer.key == self.key:
             return False
-        k = fine_level(layer.vertex_counts, layer.perimeter, layer.rho)
+        k = fine_level(layer.nominal_counts, layer.perimeter, layer.rho)
         count = layer._fill_level(k)
         vao = self._vaos.get(k)
         if vao is None:

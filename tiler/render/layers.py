@@ -4,8 +4,8 @@ A :class:`Layer` holds each level of detail of its closed curves (or open polyli
 index buffers) and, for the motif, as filled triangles; plus per level one instance buffer of
 the tiles drawn at that level (and, for the motif, one of the small copies drawn as sprites,
 :mod:`tiler.render.coverage`). Uploads happen only when the curves (``set_curves``) or the
-tiles, view and size (``set_instances``) change (a level's fill triangles when it is first
-drawn after its curves changed); buffers are resized in place (same GL name),
+tiles, view and size (``set_instances``) change (a level's strip and fill triangles when it is
+first drawn after its curves changed); buffers are resized in place (same GL name),
 so the vertex arrays built on them once stay valid.
 """
 
@@ -100,8 +100,8 @@ class Layer:
         self.sprite_prog = sprite_prog
         self.rho = 0.0
         self.perimeter = 0.0
-        self.vertex_counts: list[int] = []
-        self.curves_by_level: list[list[NDArray[np.complex128]]] = []
+        self.nominal_counts: list[int] = []  # per level: its nominal vertex count (the plan's, lod.Motif)
+        self.motif: lod.Motif | None = None
         self.n_levels = 0
         self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
         self.rim_counts: list[int] = []  # per level: instances that get an anti-aliasing rim
@@ -161,27 +161,18 @@ class Layer:
         lv["bindings"][name] = binding
 
     def set_curves(self, curves: list[NDArray[np.complex128]], key: Any) -> bool:
-        """Upload the curves' LOD levels unless ``key`` is unchanged; True if uploaded."""
+        """Take new curves unless ``key`` is unchanged; True if taken. A level's strip is built and
+        uploaded when a plan first draws at it (:meth:`_upload`; its fill triangles when first filled)."""
         if key == self.key:
             return False
         motif = lod.Motif.from_curves(curves, closed=self.closed)
-        levels = motif.levels
-        self.curves_by_level = levels
-        self.vertex_counts = motif.vertex_counts
+        self.motif = motif
+        self.nominal_counts = motif.nominal_counts
         self.rho = motif.rho
         self.perimeter = motif.perimeter
-        for k, lv_curves in enumerate(levels):
-            lv = self._level(k)
-            verts, idx = line_arrays(lv_curves, closed=self.closed)
-            write(lv["line_vbo"], verts)
-            write(lv["line_ibo"], idx)
-            lv["segments"] = len(idx) // 6
-            if self.fill_prog is not None:
-                # triangulated when first drawn (:meth:`_fill_level`): a frame draws only a
-                # few levels, and the finest ones of a large motif rarely
-                lv["fill_curves"] = lv_curves
-                lv["fill_indices"] = None
-        self.n_levels = len(levels)
+        for k in range(motif.n_levels):
+            self._level(k)["stale"] = True
+        self.n_levels = motif.n_levels
         if self.fill_prog is not None:
             # fills one level coarser than the outlines drawn over them: the chord error of
             # segments twice as long stays under the outline, at half the triangles
@@ -200,6 +191,22 @@ class Layer:
         self.instance_key = None  # level structure changed: re-plan instances
         return True
 
+    def _upload(self, k: int) -> dict:
+        """Level ``k``'s buffers, its strip built and uploaded first if its curves changed since."""
+        lv = self.levels[k]
+        if lv.get("stale", False):
+            lv_curves = self.motif.level(k)
+            verts, idx = line_arrays(lv_curves, closed=self.closed)
+            write(lv["line_vbo"], verts)
+            write(lv["line_ibo"], idx)
+            lv["segments"] = len(idx) // 6
+            if self.fill_prog is not None:
+                # triangulated when first drawn (:meth:`_fill_level`)
+                lv["fill_curves"] = lv_curves
+                lv["fill_indices"] = None
+            lv["stale"] = False
+        return lv
+
     def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any) -> bool:
         """Cull, choose levels and upload per-level instance buffers unless ``key`` is unchanged."""
         if key == self.instance_key:
@@ -210,7 +217,7 @@ class Layer:
             view,
             rho=self.rho,
             perimeter=self.perimeter,
-            vertices=self.vertex_counts,
+            vertices=self.nominal_counts,
             **geometry,
         )
         data = np.empty((len(a), 6), dtype=np.float32)
@@ -255,7 +262,7 @@ class Layer:
     def _fill_level(self, k: int) -> int:
         """Index count of level k's fill triangles, triangulating and uploading them first if the
         curves changed since (one triangulation per level and motif, shared by all instances)."""
-        lv = self.levels[k]
+        lv = self._upload(k)
         if lv["fill_indices"] is None:
             pts, tri = triangulate(lv["fill_curves"])
             write(lv["fill_vbo"], pts.astype(np.float32))
@@ -286,10 +293,10 @@ class Layer:
             if n:
                 lv = self.levels[k]
                 if coarser:
-                    count = self.levels[lv["coarse_of"]]["segments"]
+                    count = self._upload(lv["coarse_of"])["segments"]
                     render(self._vao(lv, "rim"), vertices=6 * count, instances=n)
                 else:
-                    count = lv["segments"]
+                    count = self._upload(k)["segments"]
                     render(self._vao(lv, "rim_fine"), vertices=6 * count, instances=n)
                 segs += n * count
         return segs
@@ -311,7 +318,7 @@ class Layer:
             for k, (n, n_lines) in enumerate(counts):
                 count = n_lines if outlined_only else n
                 if count:
-                    lv = self.levels[k]
+                    lv = self._upload(k)
                     render(self._vao(lv, binding), vertices=6 * lv["segments"], instances=count)
                     segs += count * lv["segments"]
         return segs

@@ -1,8 +1,13 @@
 """Level of detail and culling, decided on the CPU per tile before drawing.
 
-A motif of ``n`` vertices per curve is kept at power-of-two decimations (every vertex, every
-2nd, every 4th, … down to ``min_vertices`` per curve). For each tile the renderer needs only
-one number: how large the tile's copy of the motif is on screen. The motif lies inside the
+A motif of ``n`` vertices per curve is kept at levels of detail, finest first. Level k stands
+for the power-of-two decimation that keeps every ``2^k``-th vertex (down to ``min_vertices`` per
+curve): its *nominal* vertex count ``n / 2^k`` is what the plan below reads. Closed curves do not
+keep those vertices, though, but the ones a polygon within a chord tolerance of the finest one
+needs (:mod:`tiler.render.simplify`): a copy drawn at level k departs from its motif by at most
+about ``lod_px / 12`` pixels (0.25 px by default) wherever it lies in the disc, with long chords
+on straight sides and every sharp corner kept. For each tile the renderer needs only one number:
+how large the tile's copy of the motif is on screen. The motif lies inside the
 Euclidean circle ``|z| ≤ ρ`` about the central tile's centre; an SU(1,1) map
 ``z ↦ (a z + b)/(conj(b) z + conj(a))`` sends that circle to a circle of radius
 ``ρ / (|a|² − |b|² ρ²)`` centred at ``a b (1 − ρ²) / (|a|² − |b|² ρ²)`` (exact, no sampling).
@@ -20,7 +25,8 @@ import numpy as np
 from core.disc import compose_rows
 from numpy.typing import NDArray
 
-__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "RIM_PX", "SPRITE_PX"]
+__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "CHORD", "RIM_PX",
+           "SPRITE_PX"]
 
 #: Copies under this radius in pixels never get an anti-aliasing rim (a 1 px rim would fatten
 #: them visibly, by about 40 % at 2 px).
@@ -74,31 +80,111 @@ def decimate(curves: list[NDArray[np.complex128]], min_vertices: int = 8) -> lis
         k += 1
 
 
-@dataclass
-class Motif:
-    """A motif's LOD levels and the two numbers the per-tile plan needs."""
+#: A closed curve's level k keeps a chord within this fraction of its nominal segment length
+#: (the motif's perimeter over the level's nominal vertex count) of the finest polygon: on a
+#: copy the plan draws at level k, that is at most ``lod_px`` × this many pixels.
+CHORD = 1.0 / 24.0
 
-    levels: list[list[NDArray[np.complex128]]]
-    vertex_counts: list[int]
-    rho: float  # Euclidean bounding radius about 0
-    perimeter: float  # total Euclidean length of the curves
+#: Level k is simplified from level k − BASE_STEP (:class:`Motif`).
+BASE_STEP = 3
+
+
+class Motif:
+    """A motif's LOD levels and the numbers the per-tile plan needs.
+
+    Level k of closed curves is, for the copies the plan draws at the nominal count of
+    :func:`decimate`'s level k, a polygon of the curves' own vertices within ``CHORD`` times the
+    nominal segment length ``λ`` of the finest one, with chords at most ``sqrt(4 CHORD λ)`` long
+    (what the Möbius maps' bending allows for the same error, :mod:`tiler.render.simplify`);
+    level 0 is the curves themselves. Open polylines (the tiling's edge arcs) keep every
+    ``2^k``-th vertex and both ends at every level, go down to 2 segments each, and their counts
+    count segments.
+
+    Levels are simplified when first asked for (:meth:`level`): a frame draws a few of them,
+    and the finest ones of a large motif rarely. Level k is simplified from level
+    ``k − BASE_STEP`` (from the curves themselves up to that), with the tolerance left after
+    that level's own: the distance to a chord is convex along a segment, so a chord within
+    ``δ`` of the base level's vertices is within ``δ`` of its polygon, and that polygon is within
+    its own tolerance (1/8 of level k's) of the curve. A curve keeps at least as many vertices
+    as :func:`decimate` keeps (8, or all it has).
+
+    Attributes
+    ----------
+    nominal_counts : list of int
+        Per level, the vertex count of its power-of-two decimation, which the plan compares
+        with a copy's perimeter in pixels.
+    rho, perimeter : float
+        Euclidean bounding radius about 0 and total Euclidean length of the curves.
+    """
+
+    def __init__(self, curves: list[NDArray[np.complex128]], closed: bool = True) -> None:
+        self.closed = closed
+        self.curves = list(curves)
+        seg = [np.abs(np.diff(c)) for c in curves]
+        self.perimeter = float(sum(np.sum(s) + closed * abs(c[0] - c[-1]) for c, s in zip(curves, seg)))
+        self.rho = float(max(np.max(np.abs(c)) for c in curves))
+        if closed:
+            self._uniform = decimate(curves)
+        else:
+            self._uniform = [[s if s[-1] == c[-1] else np.append(s, c[-1]) for c, s in zip(curves, lv)]
+                             for lv in decimate(curves, min_vertices=2)]
+        self.nominal_counts = [sum(len(c) - (not closed) for c in lv) for lv in self._uniform]
+        self.n_levels = len(self._uniform)
+        self._levels: list[list[NDArray[np.complex128]] | None] = [None] * self.n_levels
+        self._levels[0] = self.curves
+        self._orders: list[int] | None = None
+        # (curve, level) -> its polygon, the indices kept (a base for coarser levels), their tolerance
+        self._keeps: dict[tuple[int, int], tuple[NDArray[np.complex128], NDArray[np.int64], float]] = {}
 
     @classmethod
     def from_curves(cls, curves: list[NDArray[np.complex128]], closed: bool = True) -> "Motif":
-        """Levels of closed curves, or (``closed=False``) of open polylines: these keep both ends at
-        every level, go down to 2 segments each, and ``vertex_counts`` counts their segments."""
-        if closed:
-            levels = decimate(curves)
-        else:
-            levels = [[s if s[-1] == c[-1] else np.append(s, c[-1]) for c, s in zip(curves, lv)]
-                      for lv in decimate(curves, min_vertices=2)]
-        seg = [np.abs(np.diff(c)) for c in curves]
-        return cls(
-            levels=levels,
-            vertex_counts=[sum(len(c) - (not closed) for c in lv) for lv in levels],
-            rho=float(max(np.max(np.abs(c)) for c in curves)),
-            perimeter=float(sum(np.sum(s) + closed * abs(c[0] - c[-1]) for c, s in zip(curves, seg))),
-        )
+        """The levels of closed curves, or (``closed=False``) of open polylines."""
+        return cls(curves, closed)
+
+    def level(self, k: int) -> list[NDArray[np.complex128]]:
+        """Level ``k``'s curves (simplified on first use)."""
+        got = self._levels[k]
+        if got is None:
+            if not self.closed:
+                got = self._uniform[k]
+            else:
+                got = [self._simplified(j, k)[0] for j in range(len(self.curves))]
+            self._levels[k] = got
+        return got
+
+    @property
+    def levels(self) -> list[list[NDArray[np.complex128]]]:
+        """Every level's curves, finest first."""
+        return [self.level(k) for k in range(self.n_levels)]
+
+    @property
+    def vertex_counts(self) -> list[int]:
+        """Every level's vertex count (segments for open polylines)."""
+        return [sum(len(c) - (not self.closed) for c in lv) for lv in self.levels]
+
+    def _simplified(self, j: int, k: int) -> tuple[NDArray[np.complex128], NDArray[np.int64], float]:
+        """Curve j at level k: its polygon, the indices it keeps, and its tolerance."""
+        c = self.curves[j]
+        if k == 0:
+            return c, np.arange(len(c), dtype=np.int64), 0.0
+        got = self._keeps.get((j, k))
+        if got is None:
+            from tiler.render.fill import NOTICE
+            from tiler.render.simplify import rotational_order, simplify
+
+            NOTICE()  # (the simplifier's kernels are the renderer's, compiled with the fill's)
+            if self._orders is None:
+                self._orders = [rotational_order(x) for x in self.curves]
+            _, base_keep, base_tol = self._simplified(j, max(k - BASE_STEP, 0))
+            lam = self.perimeter / max(self.nominal_counts[k], 1)
+            tol = max(CHORD * lam, base_tol)
+            sub = simplify(c[base_keep], tol - base_tol, np.sqrt(4.0 * CHORD * lam), self._orders[j])
+            if len(sub) >= min(len(c), 8):
+                got = (c[base_keep[sub]], base_keep[sub], tol)
+            else:  # a curve small against the tolerance: decimate's minimum drawn, the base kept for finer work
+                got = (self._uniform[k][j], base_keep, base_tol)
+            self._keeps[(j, k)] = got
+        return got
 
 
 def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: float) -> tuple[NDArray, NDArray]:
@@ -156,7 +242,7 @@ def plan(
     rho, perimeter : float
         Euclidean bounding radius about 0 and total Euclidean length of the motif.
     vertices : list of int
-        Total vertex count at each level (finest first).
+        Each level's nominal vertex count, in all (finest first; :attr:`Motif.nominal_counts`).
     disc_px, center_px, size : float, (float, float), (int, int)
         Disc radius and centre in pixels, and the image size (for off-screen culling).
     min_px, lod_px, line_width : float

@@ -114,7 +114,7 @@ class LoopLayer(Layer):
         self._sprite_vbo = ctx.buffer(reserve=16) if sprite_program is not None else None
         self._sprite_vaos: dict[int, Any] = {}
         self._fills: list[tuple[NDArray[np.float32], NDArray[np.uint32]]] | None = None
-        self._frame_info: list[tuple[float, list[int]]] = []  # per frame: perimeter, vertex counts
+        self._frame_info: list[tuple[float, list[int]]] = []  # per frame: perimeter, nominal vertex counts
         #: the step drawn (reduced mod K), for the sprites' uniform
         self.step = 0
         #: one glMultiDrawElementsIndirect per level and kind (else one draw per command)
@@ -135,12 +135,12 @@ class LoopLayer(Layer):
         if loop.key == self.key:
             return False
         motifs = [lod.Motif.from_curves(f) for f in loop.frames]
-        self._frame_info = [(m.perimeter, m.vertex_counts) for m in motifs]
+        self._frame_info = [(m.perimeter, m.nominal_counts) for m in motifs]
         self._fills = None
         k = len(motifs)
         n_levels = max(len(m.levels) for m in motifs)
         self._frame_curves = [[m.levels[min(lv, len(m.levels) - 1)] for m in motifs] for lv in range(n_levels)]
-        self.vertex_counts = [min(m.vertex_counts[min(lv, len(m.levels) - 1)] for m in motifs) for lv in range(n_levels)]
+        self.nominal_counts = [min(m.nominal_counts[min(lv, len(m.levels) - 1)] for m in motifs) for lv in range(n_levels)]
         self.rho = max(m.rho for m in motifs)
         # the longest frame's perimeter: no frame is drawn coarser than its plain picture (on
         # bat -> butterfly this draws ~25% more segments than the loop's mean perimeter would)
@@ -186,7 +186,7 @@ class LoopLayer(Layer):
             raise ValueError(f"the loop's lag has {len(lag)} entries for {len(a)} tiles (one per tile)")
         if len(lag) and (lag.min() < 0 or lag.max() >= self.n_frames):
             raise ValueError(f"lags must lie in 0..{self.n_frames - 1} (steps of the loop); MotifLoop.at reduces them")
-        pl = lod.plan(a, b, view, rho=self.rho, perimeter=self.perimeter, vertices=self.vertex_counts, **geometry)
+        pl = lod.plan(a, b, view, rho=self.rho, perimeter=self.perimeter, vertices=self.nominal_counts, **geometry)
         data = np.empty((len(a), 6), dtype=np.float32)
         data[:, 0], data[:, 1] = a.real, a.imag
         data[:, 2], data[:, 3] = b.real, b.imag
@@ -342,8 +342,8 @@ class LoopLayer(Layer):
         if self._fills is None:
             self._fills = []
             levels = self._frame_curves
-            for f, (perimeter, vertex_counts) in enumerate(self._frame_info):
-                lv = fine_level(vertex_counts, perimeter, self.rho)
+            for f, (perimeter, nominal) in enumerate(self._frame_info):
+                lv = fine_level(nominal, perimeter, self.rho)
                 p, t = triangulate(levels[min(lv, len(levels) - 1)][f])
                 self._fills.append((p.astype(np.float32), t))
         return self._fills

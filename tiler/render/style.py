@@ -99,8 +99,11 @@ class Style:
         pixels are not drawn: as :func:`tiler.tiles` with ``min_size`` = 1 px over the disc's
         radius, which drops tiles whose circumradius is under a pixel.
     lod_px : float
-        Target length in pixels of one drawn segment: small tiles draw power-of-two
-        subsets of the motif's vertices so segments stay about this long.
+        Level of detail: a copy is drawn from a level whose segments would be about this many
+        pixels long if the motif's vertices were evenly spread; each level keeps, of the
+        motif's own vertices, those that stay within ``lod_px / 24`` px (0.125 px by default)
+        of its finest polygon, so straight sides take long chords and sharp corners are kept
+        (:mod:`tiler.render.simplify`). Smaller is finer and slower.
     margin_px : float
         Gap between the disc and the shorter side of the image.
     """

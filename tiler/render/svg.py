@@ -75,12 +75,13 @@ def _layer_paths(motif: lod.Motif, ta, tb, refl, view, options, radius, center, 
     With ``options["model"]`` the points are those of the model's screen, and the fifth entry is its
     local width scale at the instance's centre; tiles centred on the hemisphere's hidden side are left out."""
     model = options.get("model")
-    pl = lod.plan(ta, tb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.vertex_counts, **options)
+    pl = lod.plan(ta, tb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.nominal_counts, **options)
     out = []
-    for k, curves in enumerate(motif.levels):
+    for k in range(motif.n_levels):
         sel = np.flatnonzero(pl.level == k)
         if not len(sel):
             continue
+        curves = motif.level(k)
         z = np.concatenate(curves)
         splits = list(np.cumsum([0] + [len(c) for c in curves]))
         w = _mapped(ta[sel], tb[sel], refl[sel], z, view)

@@ -87,7 +87,7 @@ def edge_arc_paths(p: int, q: int, ea, eb, view, options: dict, radius_px: float
     :mod:`tiler.render.edge_arc`) as exact arcs: (instance, path data, |midpoint|, visible) for
     each edge the renderer would draw, culled by the same plan."""
     motif = edge_arc.edge_motif(p, q)
-    pl = lod.plan(ea, eb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.vertex_counts, **options)
+    pl = lod.plan(ea, eb, view, rho=motif.rho, perimeter=motif.perimeter, vertices=motif.nominal_counts, **options)
     sel = np.flatnonzero(pl.visible)
     if not len(sel):
         return []
