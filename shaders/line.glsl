@@ -9,7 +9,11 @@
 // quad of segment i -> j have a vertex of point j as their provoking (last) vertex, which hands
 // the segment's screen-space end points to the fragment shader as flat varyings: it measures the
 // exact distance to the segment and turns it into coverage, so no glLineWidth and no MSAA are
-// needed for smooth edges.
+// needed for smooth edges. Compiled with RIM defined, it also draws the fill's 1 px
+// anti-aliasing rim in the tile's palette colour under the outline, composited in one pass:
+// premultiplied output, blended with (ONE, ONE_MINUS_SRC_ALPHA), the same as the rim blended
+// first and the outline over it (the renderer uses it for copies whose thin outline does not
+// hide the fill's aliased edge).
 
 uniform vec4 u_view;         // view map: a (xy), b (zw)
 uniform vec2 u_center;       // disc centre, window pixels
@@ -95,7 +99,11 @@ void main() {
     v_seg = vec4(p0, p1);
 
     vec4 color = u_color;
+#if defined RIM
+    color = palette_color(in_flags.y);  // the rim's; the outline's is u_color
+#else
     if (u_color_mode == 1) color = palette_color(in_flags.y);
+#endif
     v_color = color;
     gl_Position = vec4(pos / u_viewport * 2.0 - 1.0, 0.0, 1.0);
 }
@@ -116,8 +124,15 @@ void main() {
 #endif
     vec2 p = gl_FragCoord.xy - v_seg.xy, d = v_seg.zw - v_seg.xy;
     float h = clamp(dot(p, d) / max(dot(d, d), 1e-12), 0.0, 1.0);
-    float coverage = clamp(v_width.x + 0.5 - length(p - d * h), 0.0, 1.0);
+    float dist = length(p - d * h);
+    float coverage = clamp(v_width.x + 0.5 - dist, 0.0, 1.0);
+#if defined RIM
+    float rim = v_color.a * clamp(1.0 - dist, 0.0, 1.0);  // a 1 px line's coverage
+    float line = u_color.a * v_width.y * coverage;
+    f_color = vec4(line * u_color.rgb + (1.0 - line) * rim * v_color.rgb, line + (1.0 - line) * rim);
+#else
     f_color = vec4(v_color.rgb, v_color.a * v_width.y * coverage);
+#endif
 }
 
 #endif

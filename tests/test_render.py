@@ -498,6 +498,26 @@ def test_joins_have_no_gaps_and_no_double_blending(renderer):
         assert patch.min() > 121 and patch.max() < 134, (sx, sy, patch)
 
 
+def test_rims_drawn_in_the_outline_pass_composite_as_rim_then_outline(ctx):
+    # outlines thinner than the 1.2 px that hides the fill's aliased edge get the fill's rim in
+    # their own pass (the RIM line program, premultiplied). With fills at the outline's level in
+    # both (line width < 1 px: no coarser fills) the picture must be the rim blended first and
+    # the outline over it, to the rounding of the intermediate 8-bit result; a translucent
+    # outline colour checks the compositing. Only where strips overlap (a tight bend's fold)
+    # does a later segment's rim now cover an earlier one's outline: 0.2 % of pixels here (on
+    # bat -> butterfly over {7,3} at 1024², 41 pixels off by more than 24/255)
+    style = Style(line_width=0.9, line_color=(0.1, 0.2, 0.7, 0.6))
+    tiles = standin_tiles(7, 3, 1.0 / 256)
+    motif = [rose(7, 0.25, n=512)]
+    with Renderer((256, 256), ctx=ctx) as on, Renderer((256, 256), ctx=ctx) as off:
+        off._motif.rim_line_prog = None  # rims with the other rims, outlines over them
+        one, two = on.frame(motif, tiles, style=style), off.frame(motif, tiles, style=style)
+        assert sum(on._motif.rimmed_counts) > 20 and sum(off._motif.rimmed_counts) == 0
+        assert on.stats.segments < 0.7 * off.stats.segments  # each such outline's rim is not drawn apart
+    diff = np.abs(one.astype(int) - two.astype(int)).max(axis=-1)
+    assert (diff > 2).mean() < 0.004 and (diff > 0).mean() < 0.15
+
+
 # ----------------------------------------------------------------------------- each tiling edge once
 def _distinct_edge_midpoints(p: int, q: int, matrices: np.ndarray) -> np.ndarray:
     """Midpoints of the distinct edges of the tiles ``matrices`` (one per tile), by brute force:

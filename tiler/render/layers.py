@@ -80,12 +80,18 @@ def write(buffer: Any, data: NDArray) -> None:
 class Layer:
     """One instanced geometry (motif, tiling edge, disc circle): its LOD levels in GPU buffers, with VAOs.
 
+    ``rim_line_prog``: the line program compiled with ``RIM`` (outlines with the fill's rim under
+    them, :meth:`draw_rimmed_lines`); without it those copies' rims are drawn with the others.
+
     ``closed=False``: the curves are open polylines (drawn as lines only, no fill).
     ``sprite_prog``: the program that fills the copies the plan marks as sprites (``shaders/sprite.glsl``).
     """
 
+    #: the rimmed outlined copies get instance buffers of their own (no baseInstance here)
+    _rimmed_buffers = True
+
     def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any | None, closed: bool = True,
-                 sprite_prog: Any | None = None) -> None:
+                 sprite_prog: Any | None = None, rim_line_prog: Any | None = None) -> None:
         if fill_prog is not None and not closed:
             raise ValueError("open polylines have no interior to fill")
         if sprite_prog is not None and fill_prog is None:
@@ -98,6 +104,9 @@ class Layer:
         self.line_prog = line_prog
         self.fill_prog = fill_prog
         self.sprite_prog = sprite_prog
+        #: the line program compiled with RIM: outlines with the fill's rim under them, one pass
+        #: (None: those copies' rims are drawn with the others, their fill coarser)
+        self.rim_line_prog = rim_line_prog
         self.rho = 0.0
         self.perimeter = 0.0
         self.nominal_counts: list[int] = []  # per level: its nominal vertex count (the plan's, lod.Motif)
@@ -105,16 +114,19 @@ class Layer:
         self.n_levels = 0
         self.counts: list[tuple[int, int]] = []  # per level: (instances, instances with outlines)
         self.rim_counts: list[int] = []  # per level: instances that get an anti-aliasing rim
+        self.rimmed_counts: list[int] = []  # per level: outlined instances with the rim in their outline pass
         self.sprite_counts: list[tuple[int, int]] = []  # per level: (sprites, sprites with outlines)
         self.drawn: list[int] = []  # per level: instances drawn (triangles and sprites)
         self.plan: lod.Plan | None = None
 
-    def use(self, line_prog: Any, fill_prog: Any | None = None) -> None:
+    def use(self, line_prog: Any, fill_prog: Any | None = None, rim_line_prog: Any | None = None) -> None:
         """Draw with these programs from now on (variants of the ones given at construction, with
         the same inputs: the renderer's plain-disc and projection-model programs)."""
         self.line_prog = line_prog
         if self.fill_prog is not None and fill_prog is not None:
             self.fill_prog = fill_prog
+        if self.rim_line_prog is not None and rim_line_prog is not None:
+            self.rim_line_prog = rim_line_prog
 
     def _level(self, k: int) -> dict:
         while len(self.levels) <= k:
@@ -135,6 +147,11 @@ class Layer:
                 lv["fill_vbo"] = ctx.buffer(reserve=16)
                 lv["fill_ibo"] = ctx.buffer(reserve=16)
                 lv["bindings"]["fill"] = ("fill", [(lv["fill_vbo"], "2f", "in_pos"), inst], lv["fill_ibo"])
+                if self.rim_line_prog is not None and self._rimmed_buffers:
+                    lv["rimmed_inst"] = ctx.buffer(reserve=16)
+                    rimmed = (lv["rimmed_inst"], *_INSTANCE)
+                    lv["bindings"]["fill_rimmed"] = ("fill", [(lv["fill_vbo"], "2f", "in_pos"), rimmed], lv["fill_ibo"])
+                    lv["bindings"]["line_rimmed"] = ("rim_line", [(lv["line_vbo"], *_LINE), rimmed], lv["line_ibo"])
             if self.sprite_prog is not None:
                 lv["sprite_inst"] = ctx.buffer(reserve=16)
                 # one point per sprite: the instance data read per vertex
@@ -147,7 +164,8 @@ class Layer:
     def _vao(self, lv: dict, name: str) -> Any:
         """Level ``lv``'s vertex array ``name`` for the current program of its kind."""
         kind, content, index = lv["bindings"][name]
-        prog = {"line": self.line_prog, "fill": self.fill_prog, "sprite": self.sprite_prog}[kind]
+        prog = {"line": self.line_prog, "fill": self.fill_prog, "sprite": self.sprite_prog,
+                "rim_line": self.rim_line_prog}[kind]
         key = (name, prog.glo)
         vao = lv["vaos"].get(key)
         if vao is None:
@@ -207,8 +225,12 @@ class Layer:
             lv["stale"] = False
         return lv
 
-    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any) -> bool:
-        """Cull, choose levels and upload per-level instance buffers unless ``key`` is unchanged."""
+    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any, with_rims: bool = True) -> bool:
+        """Cull, choose levels and upload per-level instance buffers unless ``key`` is unchanged.
+
+        ``with_rims``: the frame fills the motif with its anti-aliasing rims (so the outlined copies
+        that need one get it in their outline's pass, :meth:`draw_rimmed_lines`); the renderer
+        puts it in ``key``."""
         if key == self.instance_key:
             return False
         pl = lod.plan(
@@ -229,14 +251,18 @@ class Layer:
         data[:, 5] = colors
         counts = []
         rims = []
+        rimmed_counts = []
         sprite_counts = []
         sprites = pl.sprites if self.sprite_prog is not None else np.zeros(len(a), bool)
+        # outlined copies whose outline does not hide the fill's edge: their rim is drawn in
+        # their outline's pass (RIM), along the outline's polygon, so they are filled with it too
+        rimmed = pl.lines & ~pl.covered & ~sprites if (self.rim_line_prog is not None and with_rims) else np.zeros(len(a), bool)
         for k in range(self.n_levels):
             # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
-            # need an anti-aliasing rim, and those drawn as sprites, are copied to their own
-            # buffers (instanced draws here cannot start at an offset)
+            # need an anti-aliasing rim, the rimmed outlined ones and those drawn as sprites are
+            # copied to their own buffers (instanced draws here cannot start at an offset)
             at = pl.level == k
-            sel = np.flatnonzero(at & ~sprites)
+            sel = np.flatnonzero(at & ~sprites & ~rimmed)
             lin = pl.lines[sel]
             sel = np.concatenate([sel[lin], sel[~lin]])
             n_lines = int(np.count_nonzero(lin))
@@ -244,6 +270,10 @@ class Layer:
             rim = sel[~pl.covered[sel]]
             if "rim_inst" in self.levels[k]:
                 write(self.levels[k]["rim_inst"], data[rim])
+            if "rimmed_inst" in self.levels[k]:
+                rmd = np.flatnonzero(at & rimmed)
+                write(self.levels[k]["rimmed_inst"], data[rmd])
+                rimmed_counts.append(len(rmd))
             spr = np.flatnonzero(at & sprites)
             if "sprite_inst" in self.levels[k]:
                 spr_lin = pl.lines[spr]
@@ -253,8 +283,10 @@ class Layer:
             counts.append((len(sel), n_lines))
         self.counts = counts
         self.rim_counts = rims
+        self.rimmed_counts = rimmed_counts
         self.sprite_counts = sprite_counts
-        self.drawn = [n + (sprite_counts[k][0] if sprite_counts else 0) for k, (n, _) in enumerate(counts)]
+        self.drawn = [n + (sprite_counts[k][0] if sprite_counts else 0) + (rimmed_counts[k] if rimmed_counts else 0)
+                      for k, (n, _) in enumerate(counts)]
         self.plan = pl
         self.instance_key = key
         return True
@@ -282,6 +314,11 @@ class Layer:
                 else:
                     count = self._fill_level(k)
                     render(self._vao(lv, "fill"), vertices=count, instances=n)
+                tris += n * count // 3
+        for k, n in enumerate(self.rimmed_counts):
+            if n:  # along the outline's own polygon, which their rim traces
+                count = self._fill_level(k)
+                render(self._vao(self.levels[k], "fill_rimmed"), vertices=count, instances=n)
                 tris += n * count // 3
         return tris
 
@@ -321,6 +358,17 @@ class Layer:
                     lv = self._upload(k)
                     render(self._vao(lv, binding), vertices=6 * lv["segments"], instances=count)
                     segs += count * lv["segments"]
+        return segs
+
+    def draw_rimmed_lines(self) -> int:
+        """Outlines with the fill's rim under them (the RIM line program, premultiplied: the
+        caller sets its uniforms and the (ONE, ONE_MINUS_SRC_ALPHA) blend); returns segments drawn."""
+        segs = 0
+        for k, n in enumerate(self.rimmed_counts):
+            if n:
+                lv = self._upload(k)
+                render(self._vao(lv, "line_rimmed"), vertices=6 * lv["segments"], instances=n)
+                segs += n * lv["segments"]
         return segs
 
     def release(self) -> None:

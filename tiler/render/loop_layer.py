@@ -106,9 +106,12 @@ class LoopFrame:
 class LoopLayer(Layer):
     """The motif's :class:`~tiler.render.layers.Layer` for a :class:`MotifLoop` (module docstring)."""
 
+    #: (the rimmed outlined copies sit in the level's own instance buffer, in their lags' ranges)
+    _rimmed_buffers = False
+
     def __init__(self, ctx: Any, line_prog: Any, fill_prog: Any, *, indirect: bool | None = None,
-                 sprite_program: Any = None) -> None:
-        super().__init__(ctx, line_prog, fill_prog)
+                 sprite_program: Any = None, rim_line_program: Any = None) -> None:
+        super().__init__(ctx, line_prog, fill_prog, rim_line_prog=rim_line_program)
         #: the sprite program compiled with ``LOOP`` (None: small copies are triangles too)
         self.sprite_program = sprite_program
         self._sprite_vbo = ctx.buffer(reserve=16) if sprite_program is not None else None
@@ -168,6 +171,8 @@ class LoopLayer(Layer):
         for lv_index in range(n_levels):
             j = min(lv_index + 1, n_levels - 1)
             lv = self.levels[lv_index]
+            if self.rim_line_prog is not None and "line_rim" not in lv["bindings"]:
+                lv["bindings"]["line_rim"] = ("rim_line", [(lv["line_vbo"], *_LINE), (lv["inst"], *_INSTANCE)], lv["line_ibo"])
             if lv.get("coarse_of") != j:
                 src = self.levels[j]
                 self._bind(lv, "coarse", ("fill", [(src["fill_vbo"], "2f", "in_pos"), (lv["inst"], *_INSTANCE)], src["fill_ibo"]))
@@ -178,8 +183,10 @@ class LoopLayer(Layer):
         self._step_key = None
         return True
 
-    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any, *, lag: NDArray[np.int64]) -> bool:
-        """Cull, choose levels and upload each level's instances sorted by lag, unless ``key`` is unchanged."""
+    def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any, *, lag: NDArray[np.int64],
+                      with_rims: bool = True) -> bool:
+        """Cull, choose levels and upload each level's instances sorted by lag, unless ``key`` is
+        unchanged (``with_rims`` as :meth:`Layer.set_instances`)."""
         if key == self.instance_key:
             return False
         if len(lag) != len(a):
@@ -193,32 +200,37 @@ class LoopLayer(Layer):
         data[:, 4], data[:, 5] = reflected, colors
         k = self.n_frames
         lanes = np.arange(k)
-        counts, rims, buckets = [], [], []
+        counts, rims, buckets, rimmed_counts = [], [], [], []
         sprites = pl.sprites if self.sprite_program is not None else np.zeros(len(a), bool)
+        # outlined copies whose rim is drawn in their outline's pass (as Layer.set_instances)
+        rimmed = pl.lines & ~pl.covered & ~sprites if (self.rim_line_prog is not None and with_rims) else np.zeros(len(a), bool)
         for lv_index in range(self.n_levels):
             # the level's tiles filled with triangles, and the outlined sprites (their outlines
-            # are drawn per lag from this buffer too): by lag, and within a lag first the outlined
-            # sprites, then the other outlined tiles (outlines are drawn for a prefix), then the rest
+            # are drawn per lag from this buffer too): by lag, and within a lag first the rimmed
+            # outlined tiles, then the outlined sprites, then the other outlined tiles (so that
+            # each kind of draw takes one range of a lag), then the rest
             sel = np.flatnonzero((pl.level == lv_index) & (~sprites | pl.lines))
-            group = np.where(sprites[sel], 0, np.where(pl.lines[sel], 1, 2))
+            group = np.where(rimmed[sel], 0, np.where(sprites[sel], 1, np.where(pl.lines[sel], 2, 3)))
             sel = sel[np.lexsort((group, lag[sel]))]
             lv = self.levels[lv_index]
             write(lv["inst"], data[sel])
             m = lag[sel]
             filled = sel[~sprites[sel]]
-            rim = filled[~pl.covered[filled]]
+            rim = filled[~pl.covered[filled] & ~rimmed[filled]]
             write(lv["rim_inst"], data[rim])
             rm = lag[rim]
             buckets.append({
                 "start": np.searchsorted(m, lanes),
                 "count": np.bincount(m, minlength=k),
-                "lines": np.bincount(m[pl.lines[sel]], minlength=k),
+                "rimmed": np.bincount(m[rimmed[sel]], minlength=k),
+                "lines": np.bincount(m[pl.lines[sel] & ~rimmed[sel]], minlength=k),
                 "sprites": np.bincount(m[sprites[sel]], minlength=k),  # the outlined sprites: no fill
                 "rim_start": np.searchsorted(rm, lanes),
                 "rim_count": np.bincount(rm, minlength=k),
             })
             counts.append((len(filled), int(np.count_nonzero(pl.lines[sel]))))
             rims.append(len(rim))
+            rimmed_counts.append(int(np.count_nonzero(rimmed[sel])))
         spr = np.flatnonzero(sprites)
         if self._sprite_vbo is not None:
             rows = np.empty((len(spr), 7), dtype=np.float32)
@@ -229,6 +241,7 @@ class LoopLayer(Layer):
         # (sprites, outlined sprites): one buffer for all levels; the outlines come from the levels'
         self.sprite_counts = [(len(spr), int(np.count_nonzero(pl.lines[spr])))]
         self._buckets = buckets
+        self.rimmed_counts = rimmed_counts
         self.counts = counts
         self.drawn = [n + int(m) for (n, _), m in zip(counts, per_level)]
         self.rim_counts = rims
@@ -266,7 +279,8 @@ class LoopLayer(Layer):
         k = self.n_frames
         frame = np.mod(key[0] - np.arange(k), k)  # the frame each lag shows
         blocks: list[NDArray[np.int64]] = []
-        draws: dict[str, list[tuple[int, int, int]]] = {"fill": [], "rim": [], "line": []}
+        draws: dict[str, list[tuple[int, int, int]]] = {"fill": [], "fill_rimmed": [], "rim": [], "line": [],
+                                                         "line_rimmed": []}
         used = 0
 
         def add(kind: str, lv_index: int, geom: NDArray[np.int64], counts, starts) -> None:
@@ -285,10 +299,14 @@ class LoopLayer(Layer):
             if not (self.counts[lv_index][0] or self.counts[lv_index][1]):
                 continue
             src = self.levels[lv_index]["coarse_of"] if coarser else lv_index
+            # a lag's range: rimmed outlined, outlined sprites, other outlined, the rest
+            plain = bk["start"] + bk["rimmed"] + bk["sprites"]
             if fill:
-                add("fill", lv_index, self._fill_commands(src), bk["count"] - bk["sprites"], bk["start"] + bk["sprites"])
+                add("fill", lv_index, self._fill_commands(src), bk["count"] - bk["rimmed"] - bk["sprites"], plain)
+                add("fill_rimmed", lv_index, self._fill_commands(lv_index), bk["rimmed"], bk["start"])
                 add("rim", lv_index, self._line_cmd[src], bk["rim_count"], bk["rim_start"])
-            add("line", lv_index, self._line_cmd[lv_index], bk["lines"], bk["start"])
+            add("line", lv_index, self._line_cmd[lv_index], bk["lines"], bk["start"] + bk["rimmed"])
+            add("line_rimmed", lv_index, self._line_cmd[lv_index], bk["rimmed"], bk["start"])
         data = np.concatenate(blocks).astype(np.uint32) if blocks else np.zeros((0, _COMMAND), np.uint32)
         write(self.indirect, data)
         self._commands = data
@@ -306,8 +324,9 @@ class LoopLayer(Layer):
             if self.use_indirect:
                 vao.render_indirect(self.indirect, count=count, first=first)
             else:
+                prog = {"fill": self.fill_prog, "fill_rimmed": self.fill_prog, "line_rimmed": self.rim_line_prog}
                 self._render_each(vao, lv["rim_inst"] if vao_name.startswith("rim") else lv["inst"],
-                                  self.line_prog if kind != "fill" else self.fill_prog, cmds)
+                                  prog.get(kind, self.line_prog), cmds)
             flush()  # (as tiler.render.layers.render: rasterized while the next level is binned)
             total += int(np.sum(cmds[:, 0] * cmds[:, 1]))
         return total
@@ -325,16 +344,21 @@ class LoopLayer(Layer):
     # The draws of Layer's interface; ``coarser`` was fixed by :meth:`set_step`, and outlines are
     # always those of the outlined tiles.
     def draw_fill(self, coarser: bool = False) -> int:
-        """Fill every visible tile with its frame's triangles; returns triangles drawn."""
-        return self._render("fill", "coarse" if self._coarser else "fill") // 3
+        """Fill every visible tile with its frame's triangles (the rimmed outlined ones with their
+        outline's); returns triangles drawn."""
+        return (self._render("fill", "coarse" if self._coarser else "fill") + self._render("fill_rimmed", "fill")) // 3
 
     def draw_rims(self, coarser: bool = False) -> int:
         """The anti-aliasing rims of the tiles that need one; returns segments drawn."""
         return self._render("rim", "rim" if self._coarser else "rim_fine") // 6
 
     def draw_lines(self, outlined_only: bool = True) -> int:
-        """Outlines of the tiles whose outline is visible; returns segments drawn."""
+        """Outlines of the tiles whose outline is visible (but for the rimmed ones); returns segments drawn."""
         return self._render("line", "line") // 6
+
+    def draw_rimmed_lines(self) -> int:
+        """The rimmed outlined tiles' outlines with their rims (the RIM line program); returns segments drawn."""
+        return self._render("line_rimmed", "line_rim") // 6
 
     def frames_for_coverage(self) -> list[tuple[NDArray[np.float32], NDArray[np.uint32]]]:
         """Each frame's fill triangles ``(points, indices)`` at the level its coverage texture is

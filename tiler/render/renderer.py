@@ -6,7 +6,8 @@ motif's filled interiors (even–odd, one triangulation per frame shared by ever
 aliased edge (1 px; copies under 8 px, for which a rim is slower and less exact and under 2.5 px
 fattens them visibly, are drawn as sprites anti-aliased by the motif's coverage texture instead,
 :mod:`tiler.render.coverage`), the tiling's
-edges, the motif's outlines and
+edges, the motif's outlines (a thin outline, which does not hide the fill's edge, with that
+rim under it in one pass: the line program compiled with ``RIM``) and
 the disc's boundary circle. Motif and edges are drawn *instanced*: the curves of the current
 frame sit once in a vertex buffer, and each instance carries one tile's SU(1,1) map (``a``,
 ``b`` as a vec4), a reflection flag and a colour index; the vertex shader applies the tile map
@@ -151,6 +152,8 @@ class Renderer:
         self.target = framebuffer
         self.stats = FrameStats()
         self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "sprite")}
+        # outlines with the fill's anti-aliasing rim under them, in one pass (shaders/line.glsl)
+        self._progs["rim_line"] = self._program("line", ("RIM",))
         # the line and fill programs with the projection models compiled in (MODELS defined),
         # built when a model other than the disc is first drawn: the disc's programs carry none
         # of that code (its branches and the hemisphere's discard cost llvmpipe ~14% of a frame)
@@ -158,7 +161,8 @@ class Renderer:
         self._disc_vbo = ctx.buffer(reserve=16)
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
-        self._motif = Layer(ctx, self._progs["line"], self._progs["fill"], sprite_prog=self._progs["sprite"])
+        self._motif = Layer(ctx, self._progs["line"], self._progs["fill"], sprite_prog=self._progs["sprite"],
+                            rim_line_prog=self._progs["rim_line"])
         self._coverage = sprites.Coverage(ctx, self._progs["fill"])
         self._loop: LoopLayer | None = None  # the motif of a MotifLoop (ripples), made on first use
         self._loop_coverage: sprites.LoopCoverage | None = None  # its frames' coverage (sprites)
@@ -196,21 +200,22 @@ class Renderer:
         src = shaders.stage_sources(name, defines=defines)
         return self.ctx.program(vertex_shader=src["VERTEX_SHADER"], fragment_shader=src["FRAGMENT_SHADER"])
 
-    def _programs(self, model: projection.Model) -> tuple[Any, Any]:
-        """The line and fill programs that draw ``model``: the plain ones for the disc, else
-        their MODELS variants (compiled on first use)."""
+    def _programs(self, model: projection.Model) -> tuple[Any, Any, Any]:
+        """The line, fill and rimmed-line programs that draw ``model``: the plain ones for the
+        disc, else their MODELS variants (compiled on first use)."""
         if model.is_disc:
-            return self._progs["line"], self._progs["fill"]
+            return self._progs["line"], self._progs["fill"], self._progs["rim_line"]
         if not self._model_progs:
             self._model_progs = {name: self._program(name, ("MODELS",)) for name in ("line", "fill")}
-        return self._model_progs["line"], self._model_progs["fill"]
+            self._model_progs["rim_line"] = self._program("line", ("MODELS", "RIM"))
+        return self._model_progs["line"], self._model_progs["fill"], self._model_progs["rim_line"]
 
     def _loop_layer(self) -> LoopLayer:
         """The layer that draws a :class:`~tiler.render.loop_layer.MotifLoop` (indirect draws from GL 4.3)."""
         if self._loop is None:
             self._progs["sprite_loop"] = self._program("sprite", ("LOOP",))
             self._loop = LoopLayer(self.ctx, self._progs["line"], self._progs["fill"],
-                                   sprite_program=self._progs["sprite_loop"])
+                                   sprite_program=self._progs["sprite_loop"], rim_line_program=self._progs["rim_line"])
         return self._loop
 
     def samples(self, style: Style | None = None) -> int:
@@ -409,7 +414,7 @@ class Renderer:
         if not model.is_disc:
             common.update(projection.uniforms(model))
         palette_size, opaque_fill = self._palette(style.palette, n_colors) if style.fill else (1, True)
-        line, fill = self._programs(model)
+        line, fill, rim_line = self._programs(model)
         disc_p = self._progs["disc"]
         for layer in (self._edges, *self._more_edges):
             layer.use(line)
@@ -430,7 +435,7 @@ class Renderer:
             geom["model"] = model
         layers = []
         for layer, curves, ta_k, tb_k, refl_k, cols_k in parts:
-            layer.use(line, fill)
+            layer.use(line, fill, rim_line)
             tiles_key = (ta_k.tobytes(), tb_k.tobytes(), refl_k.tobytes(), cols_k.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
             if isinstance(curves, LoopFrame):
                 # a loop of motifs, each tile at its own frame (tiler.render.loop_layer)
@@ -439,14 +444,15 @@ class Renderer:
                     self._motif_uploads += 1
                 if len(loop.lag) != len(ta_k):
                     raise ValueError(f"the loop's lag has {len(loop.lag)} entries for {len(ta_k)} tiles (one per tile)")
-                if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, (tiles_key, loop.lag.tobytes()), lag=loop.lag):
+                if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, (tiles_key, loop.lag.tobytes(), style.fill),
+                                       lag=loop.lag, with_rims=style.fill):
                     self._instance_uploads += 1
                 layer.set_step(loop.step, coarser=style.outlines and style.line_width >= 1.0, fill=style.fill)
             else:
                 key = tuple(c.tobytes() for c in curves)
                 if layer.set_curves(curves, key):
                     self._motif_uploads += 1
-                if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, tiles_key):
+                if layer.set_instances(ta_k, tb_k, refl_k, cols_k, view, geom, (tiles_key, style.fill), with_rims=style.fill):
                     self._instance_uploads += 1
             layers.append(layer)
         counts = [layer.drawn for layer in layers]  # per layer and level: copies drawn, as triangles or sprites
@@ -492,6 +498,15 @@ class Renderer:
             self._uniforms(line, **common, u_width=style.line_width, u_hyperbolic=1, u_color_mode=0, u_color=style.line_color)
             for layer in layers:
                 stats.segments += layer.draw_lines(outlined_only=True)
+            if any(n for layer in layers for n in layer.rimmed_counts):
+                # thin outlines with the fill's rim under them, one premultiplied pass (the rim
+                # is then drawn after the tiling's edges: they meet only where a motif touches them)
+                self._uniforms(rim_line, **common, u_width=style.line_width, u_hyperbolic=1, u_color=style.line_color,
+                               u_palette=0, u_palette_size=palette_size)
+                ctx.blend_func = ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA, ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
+                for layer in layers:
+                    stats.segments += layer.draw_rimmed_lines()
+                ctx.blend_func = ctx.SRC_ALPHA, ctx.ONE_MINUS_SRC_ALPHA, ctx.ONE, ctx.ONE_MINUS_SRC_ALPHA
         if style.boundary and style.boundary_width > 0:
             self._uniforms(line, u_color=style.boundary_color)
             if model.is_disc:
