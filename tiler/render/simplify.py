@@ -30,6 +30,23 @@ from numpy.typing import NDArray
 __all__ = ["simplify", "chord_error", "rotational_order"]
 
 
+@njit(cache=True, inline="always")
+def _distance2(x, y, k, ax, ay, dx, dy, inv):
+    """Squared distance of vertex ``k`` (mod n) to the segment from ``(ax, ay)`` by ``(dx, dy)``
+    (``inv`` = 1 / its squared length, 0 for a point)."""
+    n = x.size
+    px = x[k % n] - ax
+    py = y[k % n] - ay
+    h = (px * dx + py * dy) * inv
+    if h < 0.0:
+        h = 0.0
+    elif h > 1.0:
+        h = 1.0
+    ex = px - h * dx
+    ey = py - h * dy
+    return ex * ex + ey * ey
+
+
 @njit(cache=True)
 def _chord_ok(x, y, i, j, tol2, lmax2):
     """Whether the chord from vertex ``i`` to vertex ``j`` (indices mod n, i < j) stays within
@@ -44,16 +61,7 @@ def _chord_ok(x, y, i, j, tol2, lmax2):
         return False
     inv = 1.0 / length2 if length2 > 0.0 else 0.0
     for k in range(i + 1, j):
-        px = x[k % n] - ax
-        py = y[k % n] - ay
-        h = (px * dx + py * dy) * inv
-        if h < 0.0:
-            h = 0.0
-        elif h > 1.0:
-            h = 1.0
-        ex = px - h * dx
-        ey = py - h * dy
-        if ex * ex + ey * ey > tol2:
+        if _distance2(x, y, k, ax, ay, dx, dy, inv) > tol2:
             return False
     return True
 
@@ -113,18 +121,7 @@ def _chord_error(x, y, keep):
         length2 = dx * dx + dy * dy
         inv = 1.0 / length2 if length2 > 0.0 else 0.0
         for k in range(i + 1, j):
-            px = x[k % n] - ax
-            py = y[k % n] - ay
-            h = (px * dx + py * dy) * inv
-            if h < 0.0:
-                h = 0.0
-            elif h > 1.0:
-                h = 1.0
-            ex = px - h * dx
-            ey = py - h * dy
-            e = ex * ex + ey * ey
-            if e > worst:
-                worst = e
+            worst = max(worst, _distance2(x, y, k, ax, ay, dx, dy, inv))
     return np.sqrt(worst)
 
 
