@@ -6,8 +6,9 @@ On screen, each drawn copy's level polygon is compared with the copy's finest po
 mapped by the copy's own Möbius map, on curves of the kinds users bring (jagged traces, sharp
 star polygons, smooth Fourier curves, each moved off-centre by a Möbius map) at random tile
 placements near and far from the rim. Against the power-of-two strides the levels used to be,
-on the same copies, measured (seeds 0 and 1, 18,000 copies): the largest distance per copy was
-0.11-0.15 px on average against 0.17-1.08 px, and at most 0.80 px against 5.05 px.
+on the same copies, measured on 8,920 copies of 30 such curves: the largest distance per copy
+was 0.11-0.15 px on average (by kind of curve) against 0.17-1.08 px, and at most 0.80 px
+against 5.05 px.
 """
 
 from __future__ import annotations
