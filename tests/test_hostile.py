@@ -164,16 +164,14 @@ def test_sigint_while_loading_bezier_shapes_exits_130(tmp_path):
     heavy = bezier_svg(tmp_path / "heavy.svg", 60, 400)
     out = tmp_path / "o.svg"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    # each subpath's sampling is held back 20 ms, so that the loading lasts past the signal
-    # (sent 0.3 s after the first) however fast the machine samples the 60 paths
+    # (Ctrl-C as in a terminal: a suite started in the background by a shell without job
+    # control inherits SIGINT ignored, and so would the child)
     code = (
-        "import sys, time, core.svg as s\n"
+        "import signal; signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import sys, core.svg as s\n"
         "orig = s._sample_subpath\n"
-        "said = []\n"
         "def marked(*a, **k):\n"
-        "    if not said:\n"
-        "        sys.stdout.write('loading\\n'); sys.stdout.flush(); said.append(1)\n"
-        "    time.sleep(0.02)\n"
+        "    sys.stdout.write('loading\\n'); sys.stdout.flush(); s._sample_subpath = orig\n"
         "    return orig(*a, **k)\n"
         "s._sample_subpath = marked\n"
         "from tiler.cli import main\n"
