@@ -254,9 +254,9 @@ class Layer:
         rimmed_counts = []
         sprite_counts = []
         sprites = pl.sprites if self.sprite_prog is not None else np.zeros(len(a), bool)
-        # outlined copies whose outline does not hide the fill's edge: their rim is drawn in
-        # their outline's pass (RIM), along the outline's polygon, so they are filled with it too
-        rimmed = pl.lines & ~pl.covered & ~sprites if (self.rim_line_prog is not None and with_rims) else np.zeros(len(a), bool)
+        # their rim is drawn in their outline's pass (RIM), along the outline's polygon, so they
+        # are filled with that polygon too
+        rimmed = self._rimmed(pl, sprites, with_rims)
         for k in range(self.n_levels):
             # outlined tiles first: outlines are drawn for a prefix of the buffer; the tiles that
             # need an anti-aliasing rim, the rimmed outlined ones and those drawn as sprites are
@@ -290,6 +290,13 @@ class Layer:
         self.plan = pl
         self.instance_key = key
         return True
+
+    def _rimmed(self, pl: lod.Plan, sprites: NDArray[np.bool_], with_rims: bool) -> NDArray[np.bool_]:
+        """The copies whose rim is drawn in their outline's pass: outlined, but not by an outline
+        that hides the fill's edge, and not sprites (none without the RIM program or rims)."""
+        if self.rim_line_prog is None or not with_rims:
+            return np.zeros(len(pl.level), bool)
+        return pl.lines & ~pl.covered & ~sprites
 
     def _fill_level(self, k: int) -> int:
         """Index count of level k's fill triangles, triangulating and uploading them first if the

@@ -4,8 +4,10 @@ A motif of ``n`` vertices per curve is kept at levels of detail, finest first. L
 for the power-of-two decimation that keeps every ``2^k``-th vertex (down to ``min_vertices`` per
 curve): its *nominal* vertex count ``n / 2^k`` is what the plan below reads. Closed curves do not
 keep those vertices, though, but the ones a polygon within a chord tolerance of the finest one
-needs (:mod:`tiler.render.simplify`): a copy drawn at level k departs from its motif by at most
-about ``lod_px / 12`` pixels (0.25 px by default) wherever it lies in the disc, with long chords
+needs (:mod:`tiler.render.simplify`): a copy drawn at level k departs from its motif by about
+``lod_px / 24`` pixels (0.125 px by default) at the scale the plan reads from its size; a copy
+near the rim draws the side facing the centre up to ~3× larger, and its error with it (at most
+0.8 px on random placements, tests/test_simplify.py), with long chords
 on straight sides and every sharp corner kept. For each tile the renderer needs only one number:
 how large the tile's copy of the motif is on screen. The motif lies inside the
 Euclidean circle ``|z| ≤ ρ`` about the central tile's centre; an SU(1,1) map
@@ -156,11 +158,6 @@ class Motif:
     def levels(self) -> list[list[NDArray[np.complex128]]]:
         """Every level's curves, finest first."""
         return [self.level(k) for k in range(self.n_levels)]
-
-    @property
-    def vertex_counts(self) -> list[int]:
-        """Every level's vertex count (segments for open polylines)."""
-        return [sum(len(c) - (not self.closed) for c in lv) for lv in self.levels]
 
     def _simplified(self, j: int, k: int) -> tuple[NDArray[np.complex128], NDArray[np.int64], float]:
         """Curve j at level k: its polygon, the indices it keeps, and its tolerance."""

@@ -202,8 +202,7 @@ class LoopLayer(Layer):
         lanes = np.arange(k)
         counts, rims, buckets, rimmed_counts = [], [], [], []
         sprites = pl.sprites if self.sprite_program is not None else np.zeros(len(a), bool)
-        # outlined copies whose rim is drawn in their outline's pass (as Layer.set_instances)
-        rimmed = pl.lines & ~pl.covered & ~sprites if (self.rim_line_prog is not None and with_rims) else np.zeros(len(a), bool)
+        rimmed = self._rimmed(pl, sprites, with_rims)
         for lv_index in range(self.n_levels):
             # the level's tiles filled with triangles, and the outlined sprites (their outlines
             # are drawn per lag from this buffer too): by lag, and within a lag first the rimmed
