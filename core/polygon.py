@@ -26,6 +26,7 @@ from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from core import disc
+from core.trig import half_angle_rotations
 
 __all__ = [
     "Invariants",
@@ -96,12 +97,14 @@ def _walk_invariants(z):
     outs = np.empty(n, dtype=np.complex128)
     incs = np.empty(n, dtype=np.complex128)
     for k in range(n):
-        r = abs(z[k])
+        x = z[k].real
+        y = z[k].imag
+        r = np.sqrt(x * x + y * y)  # (|z| < 1: no overflow; an underflow leaves h = 1 exactly anyway)
         h[k] = (1.0 - r) * (1.0 + r)
     zero = -1
     big = 0.0
     for k in range(n):
-        j = (k + 1) % n
+        j = k + 1 if k + 1 < n else 0  # (no integer division: a third of this kernel's time)
         e = abs(z[k] - z[j])
         if e > big:
             big = e
@@ -115,7 +118,7 @@ def _walk_invariants(z):
         scale = 2.0 ** (-np.floor(np.log2(big)))
     for k in range(n):
         p = z[k]
-        nxt = z[(k + 1) % n]
+        nxt = z[k + 1] if k + 1 < n else z[0]
         prv = z[k - 1]
         # only directions matter: multiply by the conjugate denominators instead of dividing
         outs[k] = ((nxt - p) * scale) * np.conj(h[k] + np.conj(p) * (p - nxt))
@@ -128,7 +131,7 @@ def _walk_invariants(z):
     # Only the sum's multiple of 2π is used, so small β (short arcs) take a series for atan.
     total = 0.0
     for k in range(n):
-        v = incs[(k + 1) % n] * np.conj(outs[k])
+        v = (incs[k + 1] if k + 1 < n else incs[0]) * np.conj(outs[k])
         if v.real > 0.0 and abs(v.imag) <= 0.2 * v.real:
             x = v.imag / v.real
             x2 = x * x
@@ -247,15 +250,15 @@ def prefix_into(theta, ch, sh, pa, pb):
     ``(a_k, b_k)`` of ``P_k``, with ``P_0 = I`` and ``P_n = S``.
     """
     n = theta.size
+    ma = np.empty(n, dtype=np.complex128)
+    mb = np.empty(n, dtype=np.complex128)
+    half_angle_rotations(theta, ch, sh, ma, mb)  # (vectorized; the recursion below cannot be)
     a = 1.0 + 0.0j
     b = 0.0 + 0.0j
     pa[0] = a
     pb[0] = b
     for k in range(n):
-        r = complex(np.cos(0.5 * theta[k]), np.sin(0.5 * theta[k]))
-        ma = r * ch[k]
-        mb = r * sh[k]
-        a, b = a * ma + b * np.conj(mb), a * mb + b * np.conj(ma)
+        a, b = a * ma[k] + b * np.conj(mb[k]), a * mb[k] + b * np.conj(ma[k])
         pa[k + 1] = a
         pb[k + 1] = b
 
