@@ -48,6 +48,7 @@ from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
 from tiler.render import palettes
+from tiler.render.context import is_software, keep_freed_memory
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, render, write
 from tiler.render.loop_layer import LoopFrame, LoopLayer
@@ -151,6 +152,8 @@ class Renderer:
         self.ctx = ctx
         self.target = framebuffer
         self.stats = FrameStats()
+        if is_software(ctx):
+            keep_freed_memory()  # llvmpipe's per-draw buffers: no page faults every frame
         self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "sprite")}
         # outlines with the fill's anti-aliasing rim under them, in one pass (shaders/line.glsl)
         self._progs["rim_line"] = self._program("line", ("RIM",))
