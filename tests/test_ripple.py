@@ -50,7 +50,7 @@ def shown_frames(layer, rows: list[np.ndarray]) -> list[np.ndarray]:
     kinds = (("fill", layer._fill_cmd), ("fill_rimmed", layer._fill_cmd), ("line", layer._line_cmd),
              ("line_rimmed", layer._line_cmd))
     for kind, table in kinds:
-        for level, first, count in layer._draws[kind]:
+        for level, first, count, _ in layer._draws[kind]:
             src = layer.levels[level]["coarse_of"] if (layer._coarser and kind == "fill") else level
             starts = table[src][:, 1]  # first index of each frame's triangles (or strip)
             for c in cmds[first:first + count]:
@@ -104,7 +104,7 @@ def test_per_tile_t_read_back_equals_the_phase_function(ctx):
             cmds = np.frombuffer(layer.indirect.read(), np.uint32).reshape(-1, 5).astype(np.int64)
             vbo = np.frombuffer(layer.levels[level]["line_vbo"].read(), np.float32).reshape(-1, 7)
             ibo = np.frombuffer(layer.levels[level]["line_ibo"].read(), np.uint32)
-            for lv, first, count in layer._draws["line"]:
+            for lv, first, count, _ in layer._draws["line"]:
                 if lv != level:
                     continue
                 for c in cmds[first:first + count]:
@@ -398,6 +398,34 @@ def test_without_indirect_draws_the_picture_is_the_same(ctx):
     for a, b in zip(*pictures):
         assert np.array_equal(a, b)
     assert not np.array_equal(*pictures[0])
+
+
+def test_steps_drawn_again_reuse_their_commands_and_draw_the_same(ctx):
+    """A loop repeats its steps: the second time round each step's indirect commands come from
+    LoopLayer's cache (no numpy work per frame) and must draw the picture the first pass drew,
+    with outlines and without; new instances (another style's plan, other lags) drop the cache."""
+    from tiler.render.renderer import Renderer
+    from tiler.render.style import Style
+
+    anim = Animation(scene(ripple="spiral"), SIZE)
+    view = anim.view(0.0)
+    tiles = anim.tiles(view)
+    loop = anim.loop()
+    lag = anim.lags(tiles, view.matrix)
+    steps = [0, 3, 7, 3]
+    with Renderer(SIZE, ctx=ctx) as r:
+        for style in (Style(), Style(outlines=False)):
+            first = [r.frame(loop.at(s, lag), tiles, style=style) for s in steps]
+            layer = r._loop
+            cached = dict(layer._step_cache)
+            assert len(cached) == len(set(steps))
+            again = [r.frame(loop.at(s, lag), tiles, style=style) for s in steps]
+            assert all(layer._step_cache[k][0] is cached[k][0] for k in cached)  # reused, not rebuilt
+            for a, b in zip(first, again):
+                assert np.array_equal(a, b)
+            assert not np.array_equal(first[0], first[1])
+        r.frame(loop.at(0, np.roll(lag, 1)), tiles)  # other lags: other instances
+        assert len(layer._step_cache) == 1
 
 
 def test_a_loop_too_large_for_the_gpu_is_one_clear_error(capsys, tmp_path, monkeypatch):

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from tiler.render.layers import Layer, write
+from tiler.render.layers import Layer, set_uniforms, write
 from tiler.render.lod import SPRITE_PX
 
 __all__ = ["Coverage", "LoopCoverage", "draw", "fine_level", "SIZE", "BOX", "BIAS", "LEVELS"]
@@ -203,9 +203,7 @@ def draw(layer: Layer, coverage: "Coverage | LoopCoverage", prog: Any, fb: Any, 
     coverage.texture.use(location=unit)
     values = dict(uniforms, u_rho=float(layer.rho), u_box=float(coverage.box), u_bias=BIAS, u_coverage=unit,
                   u_margin=float(pad))
-    for name, value in values.items():
-        if name in prog:
-            prog[name].value = value
+    set_uniforms(prog, values)
     drawn = layer.draw_sprites()
     ctx.disable(moderngl.PROGRAM_POINT_SIZE)
     if pad:

@@ -67,6 +67,16 @@ def render(vao: Any, **kwargs: Any) -> None:
     flush()
 
 
+def set_uniforms(prog: Any, values: dict[str, Any]) -> None:
+    """Set those of ``values`` that ``prog`` declares; the others are skipped (one dict of a
+    frame's common uniforms serves every program). Looked up with ``Program.get``: ``name in
+    prog`` has no ``__contains__`` and walks every member, hundreds of times a frame."""
+    for name, value in values.items():
+        member = prog.get(name, None)
+        if member is not None:
+            member.value = value
+
+
 def write(buffer: Any, data: NDArray) -> None:
     """Write ``data`` into ``buffer``, reallocating (same GL name, so VAOs stay valid) if needed."""
     data = np.ascontiguousarray(data)

@@ -128,10 +128,12 @@ class LoopLayer(Layer):
         self._fill_cmd: list[NDArray[np.int64] | None] = []
         self._frame_curves: list[list[list[NDArray[np.complex128]]]] = []  # per level, per frame
         self._buckets: list[dict] = []  # per level: instance ranges of each lag
-        self._draws: dict[str, list[tuple[int, int, int]]] = {}  # kind -> (level, first, count) commands
+        self._draws: dict[str, list[tuple[int, int, int, int]]] = {}  # kind -> (level, first, count, vertices)
         self._commands = np.zeros((0, _COMMAND), np.uint32)  # what the indirect buffer holds
         self._coarser = False
         self._step_key: Any = None
+        #: the commands of every step drawn since the instances last changed: a loop repeats its steps
+        self._step_cache: dict[Any, tuple[NDArray[np.uint32], dict]] = {}
 
     def set_loop(self, loop: MotifLoop) -> bool:
         """Upload every frame's strips at every level unless the loop is unchanged; True if uploaded."""
@@ -181,6 +183,7 @@ class LoopLayer(Layer):
         self.key = loop.key
         self.instance_key = None
         self._step_key = None
+        self._step_cache = {}
         return True
 
     def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any, *, lag: NDArray[np.int64],
@@ -247,6 +250,7 @@ class LoopLayer(Layer):
         self.plan = pl
         self.instance_key = key
         self._step_key = None
+        self._step_cache = {}
         return True
 
     def _fill_commands(self, lv_index: int) -> NDArray[np.int64]:
@@ -275,10 +279,15 @@ class LoopLayer(Layer):
         self.step = key[0]
         if key == self._step_key:
             return
+        if key in self._step_cache:
+            data, draws = self._step_cache[key]
+            write(self.indirect, data)
+            self._commands, self._draws, self._coarser, self._step_key = data, draws, coarser, key
+            return
         k = self.n_frames
         frame = np.mod(key[0] - np.arange(k), k)  # the frame each lag shows
         blocks: list[NDArray[np.int64]] = []
-        draws: dict[str, list[tuple[int, int, int]]] = {"fill": [], "fill_rimmed": [], "rim": [], "line": [],
+        draws: dict[str, list[tuple[int, int, int, int]]] = {"fill": [], "fill_rimmed": [], "rim": [], "line": [],
                                                          "line_rimmed": []}
         used = 0
 
@@ -291,7 +300,7 @@ class LoopLayer(Layer):
             block = np.zeros((len(live), _COMMAND), np.int64)
             block[:, 0], block[:, 1], block[:, 2], block[:, 4] = g[:, 0], counts[live], g[:, 1], starts[live]
             blocks.append(block)
-            draws[kind].append((lv_index, used, len(live)))
+            draws[kind].append((lv_index, used, len(live), int(np.sum(block[:, 0] * block[:, 1]))))
             used += len(live)
 
         for lv_index, bk in enumerate(self._buckets):
@@ -310,24 +319,24 @@ class LoopLayer(Layer):
         write(self.indirect, data)
         self._commands = data
         self._draws = draws
+        self._step_cache[key] = (data, draws)
         self._coarser = coarser
         self._step_key = key
 
     def _render(self, kind: str, vao_name: str) -> int:
         """Issue the ``kind`` commands of :meth:`set_step`; returns the primitives' vertex count times instances."""
         total = 0
-        for lv_index, first, count in self._draws.get(kind, ()):
+        for lv_index, first, count, vertices in self._draws.get(kind, ()):
             lv = self.levels[lv_index]
             vao = self._vao(lv, vao_name)
-            cmds = self._commands[first:first + count].astype(np.int64)
             if self.use_indirect:
                 vao.render_indirect(self.indirect, count=count, first=first)
             else:
                 prog = {"fill": self.fill_prog, "fill_rimmed": self.fill_prog, "line_rimmed": self.rim_line_prog}
                 self._render_each(vao, lv["rim_inst"] if vao_name.startswith("rim") else lv["inst"],
-                                  prog.get(kind, self.line_prog), cmds)
+                                  prog.get(kind, self.line_prog), self._commands[first:first + count].astype(np.int64))
             flush()  # (as tiler.render.layers.render: rasterized while the next level is binned)
-            total += int(np.sum(cmds[:, 0] * cmds[:, 1]))
+            total += vertices
         return total
 
     @staticmethod

@@ -50,7 +50,7 @@ from tiler.render import models as projection
 from tiler.render import palettes
 from tiler.render.context import is_software, keep_freed_memory
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
-from tiler.render.layers import Layer, render, write
+from tiler.render.layers import Layer, render, set_uniforms, write
 from tiler.render.loop_layer import LoopFrame, LoopLayer
 from tiler.render.style import Style
 
@@ -666,10 +666,7 @@ class Renderer:
 
     @staticmethod
     def _uniforms(prog: Any, **values: Any) -> None:
-        for name, value in values.items():
-            if name not in prog:
-                continue
-            prog[name].value = value
+        set_uniforms(prog, values)
 
     def _palette(self, palette: Any, n_colors: int) -> tuple[int, bool]:
         """Bind the palette's colour table (uploaded when it changes) to texture unit 0; its
