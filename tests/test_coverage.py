@@ -1,4 +1,4 @@
-"""Copies under lod.SPRITE_PX (8 px) drawn as sprites: anti-aliased without MSAA and without fattening.
+"""Copies under lod.SPRITE_PX (16 px) drawn as sprites: anti-aliased without MSAA and without fattening.
 
 The reference is independent of the renderer: every pixel near a copy is cut into 8×8
 subpixels, each mapped back into the motif's coordinates by the inverse of the copy's map (of
@@ -7,9 +7,9 @@ curves (:func:`test_fill.parity`); a pixel's reference grey level is the share o
 inside. The renderer's grey levels (black motif on white) must match it on the edge pixels to a
 mean of 0.11 (measured 0.06–0.09; jagged fills, as before sprites, are off by 0.23) and in total
 to 4 % (measured within 2 %: no fattening or thinning; a 1 px rim would add ~40 % to a 2 px copy).
-Copies of 2.5–8 px were triangles with a 1 px rim until sprites took them: against the same
-reference those are off by 0.30–0.40 on the edge pixels and by 16–97 % in total (the level of
-detail drops the motif's features at that size, and the rim fattens thin parts).
+Copies of 2.5–16 px were triangles with a 1 px rim until sprites took them (8 px, then 16 px):
+against the same reference those are off by 0.29–0.40 on the edge pixels and by 9–97 % in total
+(the level of detail drops the motif's features at that size, and the rim fattens thin parts).
 """
 
 from __future__ import annotations
@@ -111,13 +111,16 @@ def test_small_copies_match_supersampled_coverage(renderer, name):
     assert total == pytest.approx(1.0, abs=0.04)
 
 
+@pytest.mark.parametrize("band", [(lod.RIM_PX, 8.0), (8.0, lod.SPRITE_PX - 0.05)], ids=["2.5-8px", "8-16px"])
 @pytest.mark.parametrize("name", ["pentagram", "network_with_hole"])
-def test_sprites_beat_triangles_and_rim_below_sprite_px(monkeypatch, name):
-    """Why SPRITE_PX is 8 px and not RIM_PX: from 2.5 to 8 px a sprite is the truer picture."""
+def test_sprites_beat_triangles_and_rim_below_sprite_px(monkeypatch, name, band):
+    """Why SPRITE_PX is 16 px and not RIM_PX: from 2.5 to 16 px a sprite is the truer picture
+    (measured from 8 to 16 px: edge pixels 0.07-0.09 off against 0.29-0.36 with triangles and
+    rims, total coverage within 1 % against 9-59 % over)."""
     curves = CASES[name]()
     with Renderer((SIZE, SIZE)) as renderer:
         disc_px, _ = renderer.geometry(STYLE)
-        tiles = scatter(curves, 12, disc_px, seed=7, radii_px=(lod.RIM_PX, lod.SPRITE_PX - 0.05))
+        tiles = scatter(curves, 12, disc_px, seed=7, radii_px=band)
         sprite_error, sprite_total = _errors(renderer, curves, tiles)
         assert renderer.stats.sprites == len(tiles.a) >= 10
     monkeypatch.setattr(lod, "SPRITE_PX", lod.RIM_PX)

@@ -507,9 +507,9 @@ def test_rims_drawn_in_the_outline_pass_composite_as_rim_then_outline(ctx):
     # does a later segment's rim now cover an earlier one's outline: 0.2 % of pixels here (on
     # bat -> butterfly over {7,3} at 1024², 41 pixels off by more than 24/255)
     style = Style(line_width=0.9, line_color=(0.1, 0.2, 0.7, 0.6))
-    tiles = standin_tiles(7, 3, 1.0 / 256)
+    tiles = standin_tiles(7, 3, 1.0 / 512)
     motif = [rose(7, 0.25, n=512)]
-    with Renderer((256, 256), ctx=ctx) as on, Renderer((256, 256), ctx=ctx) as off:
+    with Renderer((512, 512), ctx=ctx) as on, Renderer((512, 512), ctx=ctx) as off:
         off._motif.rim_line_prog = None  # rims with the other rims, outlines over them
         one, two = on.frame(motif, tiles, style=style), off.frame(motif, tiles, style=style)
         assert sum(on._motif.rimmed_counts) > 20 and sum(off._motif.rimmed_counts) == 0

@@ -23,8 +23,11 @@ from tiler.render.lod import SPRITE_PX
 
 __all__ = ["Coverage", "LoopCoverage", "draw", "fine_level", "SIZE", "BOX", "BIAS", "LEVELS"]
 
-#: Texels a side.
-SIZE = 128
+#: Texels a side: a texel is a quarter of a pixel on the largest sprite (:data:`SPRITE_PX`), whose
+#: pixels sample level 0 (at 128², copies of 8-16 px were off by 0.09-0.12 of a pixel's coverage
+#: on their edge pixels and drew tails of up to 0.14 beyond 1.5 px from their bounding circle; at
+#: 256², 0.07-0.09 and none: tests/test_coverage.py)
+SIZE = 256
 #: The texture spans the motif's bounding radius times this (a margin of empty texels, so that
 #: the coarse mipmap levels that sub-pixel copies sample stay empty outside the motif).
 BOX = 2.0
@@ -42,8 +45,8 @@ WHITE_UNIT = 6
 #: sprite's half side (the largest copy's radius plus a pixel).
 MARGIN = int(np.ceil(SPRITE_PX + 1.0)) + 1
 #: Segments of the level rendered, in units of the motif's bounding radius: about a texel
-#: (``2 BOX / SIZE`` = 1/32), a quarter of a pixel on the largest sprite (:data:`SPRITE_PX`).
-SEGMENT = 0.03
+#: (``2 BOX / SIZE`` = 1/64), a quarter of a pixel on the largest sprite (:data:`SPRITE_PX`).
+SEGMENT = 0.015
 
 
 def fine_level(nominal_counts: list[int], perimeter: float, rho: float) -> int:

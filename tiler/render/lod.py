@@ -37,11 +37,14 @@ RIM_PX = 2.5
 #: Copies under this radius in pixels are drawn on the disc as sprites, anti-aliased by the
 #: motif's coverage texture (:mod:`tiler.render.coverage`), unless an outline of 1.2 px or more
 #: covers their edge; layers that draw no sprites fill them with triangles (and a rim from
-#: :data:`RIM_PX` up). Up to 8 px a sprite is the more accurate picture: against an 8×8
+#: :data:`RIM_PX` up). Up to 16 px a sprite is the more accurate picture: against an 8×8
 #: supersampled frame of {7,3} and {6,4} at 1024², the mean error in the outer ring of the disc
-#: fell from 12.0 to 10.0 and from 7.0 to 6.1 (of 255) going from 2.5 px to 8 px, and the frame
-#: took 6-13 % less CPU (one point per copy instead of its triangles and rim).
-SPRITE_PX = 8.0
+#: fell from 12.0 to 10.0 and from 7.0 to 6.1 (of 255) going from 2.5 px to 8 px, and from 8 px
+#: to 16 px (with the coverage texture at 256², :mod:`tiler.render.coverage`) the mean error in
+#: the ring 0.85-1 of the radius from 3.35-5.33 to 3.12-4.21 ({7,3}, bat → butterfly) and from
+#: 2.51 to 2.24 ({6,4}); each step took 6-13 % less CPU (one point per copy instead of its
+#: triangles and rim; a {7,3} ripple at 1024²: 8-10 % less, two renderers in one process).
+SPRITE_PX = 16.0
 
 
 def disc_geometry(size: tuple[int, int], margin_px: float) -> tuple[float, tuple[float, float]]:

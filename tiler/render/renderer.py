@@ -3,7 +3,7 @@
 Per frame the renderer draws, in order: the disc (a clear) and the background outside it, the
 motif's filled interiors (even–odd, one triangulation per frame shared by every copy,
 :mod:`tiler.render.fill`) with anti-aliasing rims in the fill colour where no outline hides their
-aliased edge (1 px; copies under 8 px, for which a rim is slower and less exact and under 2.5 px
+aliased edge (1 px; copies under 16 px, for which a rim is slower and less exact and under 2.5 px
 fattens them visibly, are drawn as sprites anti-aliased by the motif's coverage texture instead,
 :mod:`tiler.render.coverage`), the tiling's
 edges, the motif's outlines (a thin outline, which does not hide the fill's edge, with that
