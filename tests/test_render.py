@@ -361,6 +361,25 @@ def test_each_frame_is_its_own_array(renderer):
     assert renderer.frame([rose(5, 0.3)], tiles).shape == (96, 128, 4)
 
 
+def test_a_picture_nothing_holds_is_reused_and_a_held_one_never_written(renderer):
+    """Frames come in arrays reused once their holders let go (no fresh 4 MB mapping per frame):
+    a dropped picture's memory serves a later frame, while one still named, or kept alive only
+    through a view, is never written again."""
+    tiles = standin_tiles(7, 3, 1.0 / 128)
+    motifs = [[rose(7, 0.25)], [rose(5, 0.3)], [rose(6, 0.2)]]
+    import weakref
+
+    first = weakref.ref(renderer.frame(motifs[0], tiles))  # dropped at once
+    held = renderer.frame(motifs[1], tiles)  # (the loop keeps this one while it asks for the next)
+    again = renderer.frame(motifs[2], tiles)
+    assert held is first() and not np.shares_memory(again, held)
+    band = renderer.frame(motifs[0], tiles)[40:60]  # only a view of this picture is kept
+    want_held, want_band = held.copy(), band.copy()
+    later = [renderer.frame(m, tiles) for m in motifs * 2]
+    assert np.array_equal(held, want_held) and np.array_equal(band, want_band)
+    assert not any(np.shares_memory(x, y) for x in later for y in (held, band))
+
+
 # ----------------------------------------------------------------------------- MSAA, targets, errors
 def test_msaa_is_clamped_and_close_to_shader_antialiasing(renderer, ctx):
     assert renderer.samples(Style(msaa=64)) == min(64, ctx.max_samples)

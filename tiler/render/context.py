@@ -13,7 +13,7 @@ import functools
 import sys
 from typing import Any, Callable
 
-__all__ = ["create_context", "flush", "is_software", "keep_freed_memory", "INSTALL_HINT"]
+__all__ = ["create_context", "flush", "INSTALL_HINT"]
 
 #: What to install when no OpenGL driver answers; part of every "no context" error.
 INSTALL_HINT = (
@@ -64,46 +64,6 @@ def flush() -> bool:
         return False
     function()
     return True
-
-
-#: glibc's ``mallopt`` parameters and the values :func:`keep_freed_memory` sets: blocks of up to
-#: 32 MiB (glibc's largest mmap threshold) come from the heap, and up to 256 MiB freed at its top
-#: stay mapped
-_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
-_MMAP_THRESHOLD = 32 << 20
-_TRIM_THRESHOLD = 256 << 20
-
-
-@functools.lru_cache(maxsize=1)
-def keep_freed_memory() -> bool:
-    """Let glibc's malloc reuse the large blocks a software rasterizer frees every frame (once per process).
-
-    Mesa's llvmpipe allocates its vertex and binning buffers per draw and frees them after the
-    frame. With glibc's default thresholds each block over 128 KiB (adjusted upwards as blocks
-    are freed) is a fresh ``mmap`` and the freed top of the heap is handed back, so the next
-    frame faults every page in again and the kernel zeroes it: on a {7,3} ripple at 1024², about
-    340 page faults and 2-10 ms of system time per frame, on the calling thread, while the
-    rasterizer threads wait. Raising the mmap threshold to 32 MiB and the trim threshold to
-    256 MiB keeps those blocks in the heap (about 30 faults a frame; the process keeps up to
-    256 MiB of freed memory mapped instead of returning it). Process-wide, so the renderer calls
-    it only on a software rasterizer. Returns whether both were set (False where there is no
-    glibc ``mallopt``, e.g. macOS, Windows, musl).
-    """
-    if not sys.platform.startswith("linux"):
-        return False
-    try:
-        mallopt = ctypes.CDLL(None).mallopt
-    except (OSError, AttributeError):
-        return False
-    mallopt.restype = ctypes.c_int
-    mallopt.argtypes = [ctypes.c_int, ctypes.c_int]
-    return bool(mallopt(_M_MMAP_THRESHOLD, _MMAP_THRESHOLD)) and bool(mallopt(_M_TRIM_THRESHOLD, _TRIM_THRESHOLD))
-
-
-def is_software(ctx: Any) -> bool:
-    """Whether ``ctx`` renders on the CPU (Mesa's llvmpipe, softpipe or swrast)."""
-    name = str(ctx.info.get("GL_RENDERER", "")).lower()
-    return any(word in name for word in ("llvmpipe", "softpipe", "swrast"))
 
 
 def _backend() -> str | None:

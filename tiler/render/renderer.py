@@ -33,6 +33,7 @@ SVG output use float64 throughout.
 from __future__ import annotations
 
 import functools
+import sys
 import warnings
 from dataclasses import dataclass, field
 from typing import Any
@@ -48,13 +49,16 @@ from tiler.render import edge_arc
 from tiler.render import lod
 from tiler.render import models as projection
 from tiler.render import palettes
-from tiler.render.context import is_software, keep_freed_memory
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
 from tiler.render.layers import Layer, render, set_uniforms, write
 from tiler.render.loop_layer import LoopFrame, LoopLayer
 from tiler.render.style import Style
 
 __all__ = ["Renderer", "Style", "as_curves"]
+
+#: Pictures :meth:`Renderer.frame` keeps for reuse once their holders let go (the one a caller
+#: keeps while asking for the next, and one more).
+_PICTURES = 3
 
 #: Views with |a| above this (a translation by more than ~2.6) are composed with the tiles on the CPU.
 _FOLD_VIEW = 2.0
@@ -152,8 +156,6 @@ class Renderer:
         self.ctx = ctx
         self.target = framebuffer
         self.stats = FrameStats()
-        if is_software(ctx):
-            keep_freed_memory()  # llvmpipe's per-draw buffers: no page faults every frame
         self._progs = {name: self._program(name) for name in ("line", "fill", "disc", "sprite")}
         # outlines with the fill's anti-aliasing rim under them, in one pass (shaders/line.glsl)
         self._progs["rim_line"] = self._program("line", ("RIM",))
@@ -182,6 +184,8 @@ class Renderer:
         #: the read-back's landing buffer, kept across frames (a fresh 4 MB one each frame cost
         #: ~5 ms of page faults at 1024²; each frame still returns its own array)
         self._readback: NDArray[np.uint8] | None = None
+        #: the pictures returned last (:meth:`_picture`): reused once nothing else holds them
+        self._pictures: list[NDArray[np.uint8]] = []
         self._region_vbo = ctx.buffer(reserve=16)
         self._region_vao = ctx.vertex_array(self._progs["disc"], [(self._region_vbo, "2f", "in_pos")])
         self._region_key: Any = None
@@ -261,6 +265,7 @@ class Renderer:
                     fb.release()
             self._fbos = {}
             self._readback = None
+            self._pictures = []
             self.size = (w, h)
 
     def _outside_strip(self, radius: float, center: tuple[float, float]) -> int:
@@ -342,7 +347,30 @@ class Renderer:
         if self._readback is None or self._readback.shape != (h, w, 4):
             self._readback = np.empty((h, w, 4), dtype=np.uint8)
         plain.read_into(self._readback, components=4, alignment=1)
-        return self._readback[::-1].copy()
+        picture = self._picture((h, w, 4))
+        np.copyto(picture, self._readback[::-1])
+        return picture
+
+    def _picture(self, shape: tuple[int, int, int]) -> NDArray[np.uint8]:
+        """The array a frame is returned in: one returned before that nothing holds any more (no
+        name, no view: a view keeps its base alive), else a new one.
+
+        A loop that keeps the last frame while it asks for the next (``img = r.frame(...)``, a
+        video writer) frees each 4 MB picture only after the next is allocated; glibc then maps
+        every one afresh and the kernel faults and zeroes its pages (75-190 page faults and ~1-4 ms
+        of system time a frame at 1024², on the thread that binning needs), where a reused one
+        costs none. Up to :data:`_PICTURES` are kept.
+        """
+        for i in range(len(self._pictures)):
+            # references: the list's and getrefcount's own argument (no loop variable holds it);
+            # any other is a holder
+            if self._pictures[i].shape == shape and sys.getrefcount(self._pictures[i]) == 2:
+                picture = self._pictures.pop(i)
+                self._pictures.append(picture)  # most recently returned last
+                return picture
+        picture = np.empty(shape, dtype=np.uint8)
+        self._pictures = self._pictures[-(_PICTURES - 1):] + [picture]
+        return picture
 
     @_made_current
     def draw(
