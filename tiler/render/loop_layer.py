@@ -279,13 +279,17 @@ class LoopLayer(Layer):
         self.step = key[0]
         if key == self._step_key:
             return
-        if key in self._step_cache:
-            data, draws = self._step_cache[key]
-            write(self.indirect, data)
-            self._commands, self._draws, self._coarser, self._step_key = data, draws, coarser, key
-            return
+        if key not in self._step_cache:
+            self._step_cache[key] = self._step_commands(key[0], coarser, fill)
+        data, draws = self._step_cache[key]
+        write(self.indirect, data)
+        self._commands, self._draws, self._coarser, self._step_key = data, draws, coarser, key
+
+    def _step_commands(self, step: int, coarser: bool, fill: bool) -> tuple[NDArray[np.uint32], dict]:
+        """The indirect commands of the picture at ``step`` and, per kind of draw, its ranges of
+        them: ``(level, first, count, vertices)``."""
         k = self.n_frames
-        frame = np.mod(key[0] - np.arange(k), k)  # the frame each lag shows
+        frame = np.mod(step - np.arange(k), k)  # the frame each lag shows
         blocks: list[NDArray[np.int64]] = []
         draws: dict[str, list[tuple[int, int, int, int]]] = {"fill": [], "fill_rimmed": [], "rim": [], "line": [],
                                                          "line_rimmed": []}
@@ -316,12 +320,7 @@ class LoopLayer(Layer):
             add("line", lv_index, self._line_cmd[lv_index], bk["lines"], bk["start"] + bk["rimmed"])
             add("line_rimmed", lv_index, self._line_cmd[lv_index], bk["rimmed"], bk["start"])
         data = np.concatenate(blocks).astype(np.uint32) if blocks else np.zeros((0, _COMMAND), np.uint32)
-        write(self.indirect, data)
-        self._commands = data
-        self._draws = draws
-        self._step_cache[key] = (data, draws)
-        self._coarser = coarser
-        self._step_key = key
+        return data, draws
 
     def _render(self, kind: str, vao_name: str) -> int:
         """Issue the ``kind`` commands of :meth:`set_step`; returns the primitives' vertex count times instances."""

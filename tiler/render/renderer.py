@@ -357,8 +357,8 @@ class Renderer:
 
         A loop that keeps the last frame while it asks for the next (``img = r.frame(...)``, a
         video writer) frees each 4 MB picture only after the next is allocated; glibc then maps
-        every one afresh and the kernel faults and zeroes its pages (75-190 page faults and ~1-4 ms
-        of system time a frame at 1024², on the thread that binning needs), where a reused one
+        every one afresh and the kernel faults and zeroes its pages (75-241 page faults and 1.7-2.7 ms
+        of system time a frame on a {7,3} ripple at 1024², on the thread that bins), where a reused one
         costs none. Up to :data:`_PICTURES` are kept.
         """
         for i in range(len(self._pictures)):
