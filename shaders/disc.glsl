@@ -1,8 +1,10 @@
 #version 330
 // The background outside the disc. The renderer clears to the disc's colour and then draws
-// only the region outside the circle (a strip from just inside the circle out to the image's
-// border, in window pixels), so the cost is ~1/5 of a full-screen pass; the circle's edge is
-// anti-aliased by each pixel's distance from the centre.
+// only the region outside the circle, in window pixels (tiler.render.background): a thin ring
+// about the circle, whose edge is anti-aliased by each pixel's distance from the centre, and,
+// compiled with OUTSIDE defined, flat rectangles further out in the background colour (no
+// arithmetic per pixel: on llvmpipe the distance costs ~3.5x a constant colour). A projection
+// model's outside is drawn flat too.
 
 uniform vec2 u_center;       // disc centre, window pixels
 uniform float u_radius;      // disc radius, pixels
@@ -23,9 +25,13 @@ void main() {
 out vec4 f_color;
 
 void main() {
+#if defined OUTSIDE
+    f_color = u_background;
+#else
     float r = length(gl_FragCoord.xy - u_center);
     float inside = clamp(u_radius - r + 0.5, 0.0, 1.0);
     f_color = mix(u_background, u_disc, inside);
+#endif
 }
 
 #endif

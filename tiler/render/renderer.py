@@ -44,6 +44,7 @@ from numpy.typing import NDArray
 
 import shaders
 from tiler.group import adjacency
+from tiler.render import background
 from tiler.render import coverage as sprites
 from tiler.render import edge_arc
 from tiler.render import lod
@@ -163,9 +164,14 @@ class Renderer:
         # built when a model other than the disc is first drawn: the disc's programs carry none
         # of that code (its branches and the hemisphere's discard cost llvmpipe ~14% of a frame)
         self._model_progs: dict[str, Any] = {}
+        # the outside of the disc: a ring by the disc shader, flat rectangles beyond it (tiler.render.background)
+        self._progs["outside"] = self._program("disc", ("OUTSIDE",))
         self._disc_vbo = ctx.buffer(reserve=16)
         self._disc_vao = ctx.vertex_array(self._progs["disc"], [(self._disc_vbo, "2f", "in_pos")])
+        self._outside_vbo = ctx.buffer(reserve=16)
+        self._outside_vao = ctx.vertex_array(self._progs["outside"], [(self._outside_vbo, "2f", "in_pos")])
         self._disc_key: Any = None
+        self._disc_counts = (0, 0)
         self._motif = Layer(ctx, self._progs["line"], self._progs["fill"], sprite_prog=self._progs["sprite"],
                             rim_line_prog=self._progs["rim_line"])
         self._coverage = sprites.Coverage(ctx, self._progs["fill"])
@@ -187,7 +193,7 @@ class Renderer:
         #: the pictures returned last (:meth:`_picture`): reused once nothing else holds them
         self._pictures: list[NDArray[np.uint8]] = []
         self._region_vbo = ctx.buffer(reserve=16)
-        self._region_vao = ctx.vertex_array(self._progs["disc"], [(self._region_vbo, "2f", "in_pos")])
+        self._region_vao = ctx.vertex_array(self._progs["outside"], [(self._region_vbo, "2f", "in_pos")])
         self._region_key: Any = None
         self._bounds = (Layer(ctx, self._progs["line"], None), Layer(ctx, self._progs["line"], None, closed=False))
         self._bounds_key: Any = None
@@ -268,30 +274,17 @@ class Renderer:
             self._pictures = []
             self.size = (w, h)
 
-    def _outside_strip(self, radius: float, center: tuple[float, float]) -> int:
-        """Upload (once per size) a triangle strip covering the image outside radius − 2 px.
-
-        Its inner edge is a 32-gon inscribed in that circle (at most 2.4 px further in at 1024²,
-        where the disc shader gives exactly the disc's colour): llvmpipe's cost is in the strip's
-        long slivers, and 32 of them draw the same pixels ~5% of a default frame faster than 256.
-        """
+    def _outside(self, radius: float, center: tuple[float, float]) -> tuple[int, int]:
+        """Upload (once per size) the outside of the disc (:func:`tiler.render.background.outside_disc`):
+        flat rectangles and the ring about the circle; returns their vertex counts."""
         key = (self.size, radius, center, self.window)
         if key != self._disc_key:
-            n = 32
-            ang = 2 * np.pi * np.arange(n + 1) / n
-            d = np.exp(1j * ang)
-            inner = (radius - 2.0) * d
-            w, h = self._image_size()
-            # out along each direction to (beyond) the image border
-            reach = np.minimum(w / np.maximum(np.abs(d.real), 1e-9), h / np.maximum(np.abs(d.imag), 1e-9))
-            outer = (reach + 2.0) * d
-            strip = np.empty((2 * (n + 1), 2), dtype=np.float32)
-            strip[0::2] = np.column_stack([center[0] + inner.real, center[1] + inner.imag])
-            strip[1::2] = np.column_stack([center[0] + outer.real, center[1] + outer.imag])
-            write(self._disc_vbo, strip)
+            rects, ring = background.outside_disc(radius, center, self.size)
+            write(self._outside_vbo, rects)
+            write(self._disc_vbo, ring)
             self._disc_key = key
-            self._disc_count = len(strip)
-        return self._disc_count
+            self._disc_counts = (len(rects), len(ring))
+        return self._disc_counts
 
     def geometry(self, style: Style | None = None) -> tuple[float, tuple[float, float]]:
         """Disc radius and centre in pixels for the current size and ``style.margin_px``
@@ -451,10 +444,14 @@ class Renderer:
             layer.use(line)
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
+        self._uniforms(self._progs["outside"], u_viewport=(float(w), float(h)), u_background=style.background)
         if model.is_disc:
             fb.clear(*style.disc_color)
             ctx.disable(ctx.BLEND)  # the background replaces what is there: no read of the old pixels
-            render(self._disc_vao, mode=ctx.TRIANGLE_STRIP, vertices=self._outside_strip(radius, center))
+            n_rects, n_ring = self._outside(radius, center)
+            if n_rects:
+                render(self._outside_vao, vertices=n_rects)
+            render(self._disc_vao, vertices=n_ring)
             ctx.enable(ctx.BLEND)
         else:
             self._draw_region(model, radius, center, flip, style, fb)
@@ -665,7 +662,6 @@ class Renderer:
                 self._region_count = len(data)
             self._region_key = key
         if self._region_count:
-            self._uniforms(self._progs["disc"], u_radius=-1e9)  # every pixel of the strip is "outside"
             ctx.disable(ctx.BLEND)
             self._region_vao.render(mode=ctx.TRIANGLE_STRIP, vertices=self._region_count)
             ctx.enable(ctx.BLEND)
@@ -736,6 +732,8 @@ class Renderer:
         self.resize((1, 1))
         self._disc_vao.release()
         self._disc_vbo.release()
+        self._outside_vao.release()
+        self._outside_vbo.release()
         for prog in (*self._progs.values(), *self._model_progs.values()):
             prog.release()
         if self._palette_tex is not None:
