@@ -165,3 +165,61 @@ def test_sprites_meet_across_window_seams(ripple):
     parts = render_large(motif, t, (SIZE, SIZE), style=STYLE, window=40)
     diff = np.abs(whole.astype(int) - parts.astype(int)).max(axis=-1)
     assert diff.max() <= 2, np.argwhere(diff > 2)[:5]
+
+
+def test_off_centre_motif_is_whole_in_its_smaller_sprites(renderer):
+    """A motif far from the tile's centre: its sprites are squares over the image of its own
+    smallest enclosing circle (lod.enclosing_circle), a fraction of the circle |z| <= ρ about 0,
+    and still hold every pixel it covers, mirrored copies included."""
+    curves = [moved(c * 0.35, 0.3 - 0.25j) for c in CASES["pentagram"]()]
+    centre, radius = lod.enclosing_circle(np.concatenate(curves))
+    rho = max(float(np.max(np.abs(c))) for c in curves)
+    assert radius < 0.4 * rho
+    disc_px, _ = renderer.geometry(STYLE)
+    tiles = scatter(curves, 30, disc_px, seed=11)
+    error, total = _errors(renderer, curves, tiles)
+    assert renderer.stats.sprites == len(tiles.a) >= 24
+    assert error <= 0.11, error
+    assert total == pytest.approx(1.0, abs=0.04)
+
+
+def test_each_ripple_frame_sprites_over_its_own_circle(ctx):
+    """Frames that carry the motif to different places: with no lag, every sprite of a ripple is
+    its frame's plain sprite (the frame's circle is read from the loop's table by frame index)."""
+    from tiler.render.loop_layer import MotifLoop
+
+    shape = [c * 0.3 for c in CASES["plain_rose"]()]
+    frames = [[moved(c, 0.3 * np.exp(2j * np.pi * f / 5)) for c in shape] for f in range(5)]
+    circles = [lod.enclosing_circle(np.concatenate(f)) for f in frames]
+    assert min(abs(a[0] - b[0]) for a, b in zip(circles, circles[1:])) > 2 * circles[0][1]
+    with Renderer((SIZE, SIZE), ctx=ctx, style=STYLE) as r:
+        disc_px, _ = r.geometry(STYLE)
+        t = scatter(frames[0], 30, disc_px, seed=5)
+        zero = np.zeros(len(t.a), np.int64)
+        loop = MotifLoop(frames)
+        for step in range(5):
+            ripple = r.frame(loop.at(step, zero), t)
+            assert r.stats.sprites == len(t.a) >= 24
+            plain = r.frame(frames[step], t)
+            assert r.stats.sprites == len(t.a)
+            d = np.abs(ripple.astype(int) - plain.astype(int)).max(axis=-1)
+            # (coverage read from a texture array may differ by a rounding: 1/255 here and there)
+            assert d.max() <= 2 and np.mean(d > 0) < 2e-3, (step, d.max(), np.mean(d > 0))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_enclosing_circle_is_the_smallest_and_holds_every_point(seed):
+    """Against an independent minimisation of the largest distance (Nelder–Mead from the mean),
+    on random clouds, thin ones and degenerate ones (one point, duplicates, collinear)."""
+    from scipy.optimize import minimize
+
+    rng = np.random.default_rng(seed)
+    clouds = [rng.normal(size=n) + 1j * rng.normal(size=n) * s for n, s in ((7, 1.0), (300, 1.0), (200, 0.01))]
+    clouds += [np.array([0.3 - 0.2j]), np.array([0.1, 0.1, 0.5j, 0.5j]), np.linspace(-1, 2, 9) * (1 + 1j)]
+    for z in clouds:
+        centre, radius = lod.enclosing_circle(z)
+        assert np.all(np.abs(z - centre) <= radius)
+        far = lambda p: np.max(np.abs(z - (p[0] + 1j * p[1])))  # noqa: E731
+        best = minimize(far, [z.mean().real, z.mean().imag], method="Nelder-Mead",
+                        options={"xatol": 1e-12, "fatol": 1e-13, "maxiter": 20000}).fun
+        assert radius <= best * (1 + 1e-9) + 1e-15

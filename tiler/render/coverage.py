@@ -3,7 +3,8 @@
 A copy a few pixels across gets no anti-aliasing rim (a 1 px rim would add half a pixel all
 round, :data:`tiler.render.lod.RIM_PX`); filled with triangles alone its edge is jagged, and up
 to several pixels a triangulated copy with its rim is both slower and less exact than a sprite.
-Such copies (under :data:`tiler.render.lod.SPRITE_PX`) are drawn as *sprites* instead (``shaders/sprite.glsl``): one square per copy whose pixels look
+Such copies (under :data:`tiler.render.lod.SPRITE_PX`) are drawn as *sprites* instead (``shaders/sprite.glsl``): one square per copy, over the image
+of the smallest circle that holds the motif (:func:`tiler.render.lod.enclosing_circle`), whose pixels look
 up, through the inverse of the copy's map, how much of them the motif covers. That lookup is
 this texture: the motif's even–odd interior (the fill's own triangles, at a level fine enough for
 segments of about a texel, :data:`SEGMENT`) rendered once per motif into a :data:`SIZE` ² R8 texture
@@ -21,7 +22,7 @@ import numpy as np
 from tiler.render.layers import Layer, set_uniforms, write
 from tiler.render.lod import SPRITE_PX
 
-__all__ = ["Coverage", "LoopCoverage", "draw", "fine_level", "SIZE", "BOX", "BIAS", "LEVELS"]
+__all__ = ["Coverage", "LoopCoverage", "draw", "fine_level", "SIZE", "BOX", "BIAS", "LEVELS", "CIRCLES_UNIT"]
 
 #: Texels a side: a texel is a quarter of a pixel on the largest sprite (:data:`SPRITE_PX`), whose
 #: pixels sample level 0 (at 128², copies of 8-16 px were off by 0.09-0.12 of a pixel's coverage
@@ -41,6 +42,8 @@ LEVELS = int(np.log2(SIZE)) - 2
 #: The texture unit of the white palette the coverage is drawn with (the renderer's palette is on 0,
 #: the coverage itself on tiler.render.renderer's _COVERAGE_UNIT).
 WHITE_UNIT = 6
+#: The texture unit of a loop's per-frame enclosing circles (:attr:`LoopCoverage.circles`).
+CIRCLES_UNIT = 5
 #: Pixels the viewport reaches beyond the framebuffer while sprites are drawn: more than a
 #: sprite's half side (the largest copy's radius plus a pixel).
 MARGIN = int(np.ceil(SPRITE_PX + 1.0)) + 1
@@ -143,6 +146,9 @@ class LoopCoverage:
         self._vao = self._scratch.fill_vao(self._vbo, self._ibo)
         self._filter = (moderngl.LINEAR_MIPMAP_NEAREST, moderngl.LINEAR)
         self.texture: Any = None
+        #: K × 1 float32 RGBA: frame k's smallest enclosing circle (centre, radius), which its
+        #: sprites are drawn over
+        self.circles: Any = None
         self.key: Any = None
         self.box = 1.0
 
@@ -151,6 +157,8 @@ class LoopCoverage:
         True if redrawn. Leaves the coverage framebuffer bound: the caller binds its own again."""
         if layer.key == self.key:
             return False
+        import moderngl
+
         frames = layer.frames_for_coverage()
         k = len(frames)
         if self.texture is None or self.texture.size[2] != k:
@@ -158,6 +166,15 @@ class LoopCoverage:
                 self.texture.release()
             self.texture = self.ctx.texture_array((SIZE, SIZE, k), 1, dtype="f1")
             self.texture.repeat_x = self.texture.repeat_y = False
+        if self.circles is None or self.circles.width != k:
+            if self.circles is not None:
+                self.circles.release()
+            self.circles = self.ctx.texture((k, 1), 4, dtype="f4")
+            self.circles.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        rows = np.zeros((k, 4), np.float32)
+        for f, (centre, radius) in enumerate(layer.circles):
+            rows[f, :3] = centre.real, centre.imag, radius
+        self.circles.write(rows.tobytes())
         self.box = self._scratch.box = BOX * max(layer.rho, 1e-12)
         for f, (pts, tris) in enumerate(frames):
             write(self._vbo, pts)
@@ -172,7 +189,7 @@ class LoopCoverage:
     def release(self) -> None:
         """Free the texture array, the scratch texture and the buffers."""
         self._vao.release()
-        for obj in (self._vbo, self._ibo, self.texture):
+        for obj in (self._vbo, self._ibo, self.texture, self.circles):
             if obj is not None:
                 obj.release()
         self._scratch.release()
@@ -204,8 +221,13 @@ def draw(layer: Layer, coverage: "Coverage | LoopCoverage", prog: Any, fb: Any, 
         ctx.viewport = (x - pad, y - pad, w + 2 * pad, h + 2 * pad)
     ctx.enable(ctx.BLEND | moderngl.PROGRAM_POINT_SIZE)  # sprites blend their coverage over what is drawn
     coverage.texture.use(location=unit)
-    values = dict(uniforms, u_rho=float(layer.rho), u_box=float(coverage.box), u_bias=BIAS, u_coverage=unit,
-                  u_margin=float(pad))
+    values = dict(uniforms, u_box=float(coverage.box), u_bias=BIAS, u_coverage=unit, u_margin=float(pad))
+    if isinstance(coverage, LoopCoverage):
+        coverage.circles.use(location=CIRCLES_UNIT)
+        values["u_circles"] = CIRCLES_UNIT
+    else:
+        centre, radius = layer.circle
+        values["u_circle"] = (centre.real, centre.imag, radius)
     set_uniforms(prog, values)
     drawn = layer.draw_sprites()
     ctx.disable(moderngl.PROGRAM_POINT_SIZE)

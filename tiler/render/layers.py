@@ -118,6 +118,8 @@ class Layer:
         #: (None: those copies' rims are drawn with the others, their fill coarser)
         self.rim_line_prog = rim_line_prog
         self.rho = 0.0
+        #: the smallest circle holding the motif's vertices, ``(centre, radius)`` (its sprites' bound)
+        self.circle: tuple[complex, float] = (0j, 0.0)
         self.perimeter = 0.0
         self.nominal_counts: list[int] = []  # per level: its nominal vertex count (the plan's, lod.Motif)
         self.motif: lod.Motif | None = None
@@ -197,6 +199,7 @@ class Layer:
         self.motif = motif
         self.nominal_counts = motif.nominal_counts
         self.rho = motif.rho
+        self.circle = motif.circle
         self.perimeter = motif.perimeter
         for k in range(motif.n_levels):
             self._level(k)["stale"] = True

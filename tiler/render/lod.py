@@ -27,7 +27,7 @@ import numpy as np
 from core.disc import compose_rows
 from numpy.typing import NDArray
 
-__all__ = ["decimate", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "CHORD", "RIM_PX",
+__all__ = ["decimate", "enclosing_circle", "image_circles", "Motif", "Plan", "plan", "disc_geometry", "CHORD", "RIM_PX",
            "SPRITE_PX"]
 
 #: Copies under this radius in pixels never get an anti-aliasing rim (a 1 px rim would fatten
@@ -120,6 +120,8 @@ class Motif:
         with a copy's perimeter in pixels.
     rho, perimeter : float
         Euclidean bounding radius about 0 and total Euclidean length of the curves.
+    circle : (complex, float)
+        The smallest circle holding every vertex (:func:`enclosing_circle`).
     """
 
     def __init__(self, curves: list[NDArray[np.complex128]], closed: bool = True) -> None:
@@ -128,6 +130,8 @@ class Motif:
         seg = [np.abs(np.diff(c)) for c in curves]
         self.perimeter = float(sum(np.sum(s) + closed * abs(c[0] - c[-1]) for c, s in zip(curves, seg)))
         self.rho = float(max(np.max(np.abs(c)) for c in curves))
+        #: the smallest circle holding every vertex, ``(centre, radius)`` (sprites are drawn over its image)
+        self.circle = enclosing_circle(np.concatenate(curves))
         if closed:
             self._uniform = decimate(curves)
         else:
@@ -185,6 +189,60 @@ class Motif:
                 got = (self._uniform[k][j], base_keep, base_tol)
             self._keeps[(j, k)] = got
         return got
+
+
+def enclosing_circle(points: NDArray[np.complex128]) -> tuple[complex, float]:
+    """The smallest circle that holds ``points``: ``(centre, radius)``.
+
+    Welzl's incremental construction over the points' convex hull, in a fixed shuffled order
+    (deterministic); the radius returned is then the largest distance from that centre to any
+    of the points, so every point is inside whatever the rounding. Sprites are drawn over the
+    image of this circle (:mod:`tiler.render.coverage`): a motif whose bounding circle about 0 is
+    much larger than the motif (one off centre, or long and thin) draws far fewer empty pixels.
+    """
+    pts = np.unique(np.asarray(points, dtype=np.complex128).ravel())
+    if len(pts) == 0:
+        return 0j, 0.0
+    if len(pts) > 3:
+        from scipy.spatial import ConvexHull, QhullError
+
+        try:
+            pts = pts[ConvexHull(np.column_stack([pts.real, pts.imag])).vertices]
+        except QhullError:  # collinear: the two extreme points decide
+            far = np.abs(pts - pts[0])
+            end = pts[int(np.argmax(far))]
+            pts = np.array([end, pts[int(np.argmax(np.abs(pts - end)))]])
+    pts = pts[np.random.default_rng(0).permutation(len(pts))].tolist()
+
+    def outside(z: complex, c: complex, r: float) -> bool:
+        return abs(z - c) > r * (1.0 + 1e-12) + 1e-300
+
+    def through(z1: complex, z2: complex, z3: complex) -> tuple[complex, float]:
+        # circumcircle; for (nearly) collinear points the widest pair's diametral circle
+        b, c = z2 - z1, z3 - z1
+        d = 2.0 * (b.real * c.imag - b.imag * c.real)
+        if abs(d) <= 1e-14 * max(abs(b), abs(c)) ** 2:
+            pair = max(((z1, z2), (z1, z3), (z2, z3)), key=lambda q: abs(q[0] - q[1]))
+            return 0.5 * (pair[0] + pair[1]), 0.5 * abs(pair[0] - pair[1])
+        bb, cc = abs(b) ** 2, abs(c) ** 2
+        o = complex(c.imag * bb - b.imag * cc, b.real * cc - c.real * bb) / d
+        return z1 + o, abs(o)
+
+    centre, radius = pts[0], 0.0
+    for i, zi in enumerate(pts):
+        if not outside(zi, centre, radius):
+            continue
+        centre, radius = zi, 0.0
+        for j in range(i):
+            zj = pts[j]
+            if not outside(zj, centre, radius):
+                continue
+            centre, radius = 0.5 * (zi + zj), 0.5 * abs(zi - zj)
+            for k in range(j):
+                if outside(pts[k], centre, radius):
+                    centre, radius = through(zi, zj, pts[k])
+    every = np.asarray(points, dtype=np.complex128).ravel()
+    return complex(centre), float(np.max(np.abs(every - centre)))
 
 
 def image_circles(a: NDArray[np.complex128], b: NDArray[np.complex128], rho: float) -> tuple[NDArray, NDArray]:

@@ -24,8 +24,8 @@ smallest vertex count.
 
 Small copies are sprites, as on the plain path (:mod:`tiler.render.coverage`), when the layer is
 given the ``LOOP`` variant of the sprite program: one point each, carrying its tile's lag, that
-samples its frame's layer of a texture array of the K frames' coverages
-(:class:`tiler.render.coverage.LoopCoverage`); the step is a uniform, so here too nothing is done
+samples its frame's layer of a texture array of the K frames' coverages, over its frame's own
+enclosing circle (:class:`tiler.render.coverage.LoopCoverage`); the step is a uniform, so here too nothing is done
 per tile per frame. Sprites with a visible outline stay in their level's instance buffer, first
 in their lag's range, for the outline commands; the fill commands start after them.
 """
@@ -118,6 +118,7 @@ class LoopLayer(Layer):
         self._sprite_vaos: dict[int, Any] = {}
         self._fills: list[tuple[NDArray[np.float32], NDArray[np.uint32]]] | None = None
         self._frame_info: list[tuple[float, list[int]]] = []  # per frame: perimeter, nominal vertex counts
+        self.circles: list[tuple[complex, float]] = []  # per frame: its smallest enclosing circle
         #: the step drawn (reduced mod K), for the sprites' uniform
         self.step = 0
         #: one glMultiDrawElementsIndirect per level and kind (else one draw per command)
@@ -141,6 +142,8 @@ class LoopLayer(Layer):
             return False
         motifs = [lod.Motif.from_curves(f) for f in loop.frames]
         self._frame_info = [(m.perimeter, m.nominal_counts) for m in motifs]
+        #: per frame, the smallest circle holding its vertices (its sprites' bound)
+        self.circles = [m.circle for m in motifs]
         self._fills = None
         k = len(motifs)
         n_levels = max(len(m.levels) for m in motifs)
