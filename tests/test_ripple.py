@@ -102,14 +102,14 @@ def test_per_tile_t_read_back_equals_the_phase_function(ctx):
             assert np.all(np.abs(t_drawn - t_exact) <= slope * 0.5 * tl.duration / steps + 1e-12)
             # the vertices those index ranges select are that frame's curves at this level
             cmds = np.frombuffer(layer.indirect.read(), np.uint32).reshape(-1, 5).astype(np.int64)
-            vbo = np.frombuffer(layer.levels[level]["line_vbo"].read(), np.float32).reshape(-1, 7)
+            vbo = np.frombuffer(layer.levels[level]["line_vbo"].read(), np.float32).reshape(-1, 15)
             ibo = np.frombuffer(layer.levels[level]["line_ibo"].read(), np.uint32)
             for lv, first, count, _ in layer._draws["line"]:
                 if lv != level:
                     continue
                 for c in cmds[first:first + count]:
                     f = int(frame[c[4]])
-                    pts = vbo[ibo[c[2]:c[2] + c[0]], 2:4]
+                    pts = vbo[ibo[c[2]:c[2] + c[0]], 6:14].reshape(-1, 2)  # each quad's points
                     levels = Motif.from_curves(loop.frames[f]).levels
                     want = np.concatenate(levels[min(level, len(levels) - 1)])
                     got = np.unique(pts[:, 0] + 1j * pts[:, 1])

@@ -22,38 +22,109 @@ from tiler.render.fill import triangulate
 
 __all__ = ["Layer", "line_arrays", "render", "write"]
 
-_LINE = ("4f 2f 1f", "in_prev_cur", "in_next", "in_side")
+_LINE = ("4f 2f 4f 4f 1f", "in_prev_cur", "in_next", "in_quad01", "in_quad23", "in_side")
 _INSTANCE = ("4f 2f/i", "in_ab", "in_flags")
 
+#: Points a quad of a strip carries (``shaders/line.glsl`` reads them from ``in_quad01`` and
+#: ``in_quad23``): a quad draws up to one segment fewer.
+QUAD_POINTS = 4
+#: Segments of a curve one quad of its strip draws at most, by default (:meth:`Layer.use`).
+CHUNK = QUAD_POINTS - 1
+#: A quad's segments turn by at most this much in all (radians), so that its sides stay close to
+#: its chord.
+CHUNK_TURN = 1.0
+#: A segment at a joint that turns by more than this (radians) is a quad of its own.
+SHARP_TURN = 1.0
 
-def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True) -> tuple[NDArray[np.float32], NDArray[np.uint32]]:
-    """Strip vertices and indices for closed curves (or open polylines): two vertices per point,
-    two triangles per segment.
 
-    Vertex ``2 i + s`` of a curve is point i with its neighbours and side ``±1``
-    (``prev.xy, cur.xy, next.xy, side``); segment i → i+1 is the quad of points i and i+1. An
-    open polyline has no segment from its last point back to its first; its end points get a
-    neighbour continuing the end segment straight on, so the strip ends square at each end point.
+def _quads(d: NDArray[np.complex128], closed: bool, chunk: int = CHUNK) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """First segment and segment count of each quad, for segments ``d`` (differences of a curve's
+    points): greedy, at most :data:`CHUNK` segments turning by at most :data:`CHUNK_TURN` in all,
+    and a segment at a joint sharper than that alone in its quad. (At a sharp joint the miter is
+    limited, and a quad's side, straight from its far corner to the limited one, would cut the
+    band of every segment of the quad, not only of the one beside the joint.)"""
+    n = len(d)
+    turn = np.abs(np.angle(d * np.conj(np.roll(d, 1))))  # turn[j]: at the joint before segment j
+    if not closed:
+        turn[0] = 0.0
+    sharp = turn > SHARP_TURN
+    alone = (sharp | np.roll(sharp, -1)).tolist()  # a sharp joint at either end
+    if not closed:
+        alone[-1] = bool(sharp[-1])
+    turn = turn.tolist()
+    starts, counts = [], []
+    j = 0
+    while j < n:
+        starts.append(j)
+        k, bent = 1, 0.0
+        if not alone[j]:
+            while k < chunk and j + k < n and not alone[j + k]:
+                bent += turn[j + k]
+                if bent > CHUNK_TURN:
+                    break
+                k += 1
+        counts.append(k)
+        j += k
+    return np.asarray(starts, np.int64), np.asarray(counts, np.int64)
+
+
+def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True,
+                chunk: int = CHUNK) -> tuple[NDArray[np.float32], NDArray[np.uint32], int]:
+    """Strip vertices and indices for closed curves (or open polylines): one quad of four
+    vertices per run of up to ``chunk`` (at most ``QUAD_POINTS − 1``) segments, two triangles each.
+
+    Each vertex is a corner of its quad: the quad's first or last point with its two neighbours
+    on the curve (``prev.xy, cur.xy, next.xy``, for the miter), the quad's :data:`QUAD_POINTS` points
+    (the last one repeated where it has fewer segments) and its side ``±1``. The shader measures
+    a pixel's distance to the nearest of the quad's segments, and pushes the corners out by that
+    much beyond the points' deviation from the quad's chord, so that a quad covers its segments'
+    band. Consecutive quads share the miter line at their joint: no gap, no overlap. An open
+    polyline's end points get a neighbour continuing the end segment straight on, so the strip
+    ends square there.
+
+    Returns
+    -------
+    vertices : (4 Q, 15) float32
+    indices : (6 Q,) uint32
+    segments : int
+        The curves' segments (what the quads draw).
     """
-    verts, idx, base = [], [], 0
+    verts, idx, base, segments = [], [], 0, 0
     for c in curves:
+        c = np.asarray(c, dtype=np.complex128)
         m = len(c)
-        prev, nxt = np.roll(c, 1), np.roll(c, -1)
-        if not closed:
-            prev[0] = 2 * c[0] - c[1]
-            nxt[-1] = 2 * c[-1] - c[-2]
-        v = np.empty((m, 2, 7), dtype=np.float32)
-        v[:, :, 0], v[:, :, 1] = prev.real[:, None], prev.imag[:, None]
-        v[:, :, 2], v[:, :, 3] = c.real[:, None], c.imag[:, None]
-        v[:, :, 4], v[:, :, 5] = nxt.real[:, None], nxt.imag[:, None]
-        v[:, 0, 6], v[:, 1, 6] = -1.0, 1.0
-        verts.append(v.reshape(-1, 7))
-        i = np.arange(m if closed else m - 1, dtype=np.uint32)
-        j = (i + 1) % m
-        quad = np.stack([2 * i, 2 * i + 1, 2 * j, 2 * j, 2 * i + 1, 2 * j + 1], axis=1) + base
-        idx.append(quad.ravel().astype(np.uint32))
-        base += 2 * m
-    return np.concatenate(verts), np.concatenate(idx)
+        if m < (1 if closed else 2):
+            continue
+        # the points with a neighbour before the first and after the last (index + 1)
+        if closed:
+            ext = np.concatenate([c[-1:], c, c[np.arange(2) % m]])  # (point m is point 0 again)
+            d = np.roll(c, -1) - c
+        else:
+            ext = np.concatenate([[2 * c[0] - c[1]], c, [2 * c[-1] - c[-2]]])
+            d = np.diff(c)
+        first, count = _quads(d, closed, max(1, min(chunk, QUAD_POINTS - 1)))
+        end = first + count
+        pts = np.minimum(first[:, None] + np.arange(QUAD_POINTS)[None, :], end[:, None]) + 1  # (Q, QUAD_POINTS)
+        q = len(first)
+        v = np.empty((q, 4, 15), dtype=np.float32)
+        for corner, at in ((0, first + 1), (2, end + 1)):
+            for k, off in enumerate((-1, 0, 1)):
+                z = ext[at + off]
+                v[:, corner:corner + 2, 2 * k] = z.real[:, None]
+                v[:, corner:corner + 2, 2 * k + 1] = z.imag[:, None]
+        for k in range(QUAD_POINTS):
+            z = ext[pts[:, k]]
+            v[:, :, 6 + 2 * k] = z.real[:, None]
+            v[:, :, 7 + 2 * k] = z.imag[:, None]
+        v[:, 0::2, 14], v[:, 1::2, 14] = -1.0, 1.0
+        verts.append(v.reshape(-1, 15))
+        quad = 4 * np.arange(q, dtype=np.uint32)[:, None] + np.array([0, 1, 2, 2, 1, 3], dtype=np.uint32) + base
+        idx.append(quad.ravel())
+        base += 4 * q
+        segments += len(d)
+    if not verts:
+        return np.zeros((0, 15), np.float32), np.zeros(0, np.uint32), 0
+    return np.concatenate(verts), np.concatenate(idx), segments
 
 
 def render(vao: Any, **kwargs: Any) -> None:
@@ -114,6 +185,8 @@ class Layer:
         self.line_prog = line_prog
         self.fill_prog = fill_prog
         self.sprite_prog = sprite_prog
+        #: segments a quad of the strips at most (:meth:`use`)
+        self.chunk = CHUNK
         #: the line program compiled with RIM: outlines with the fill's rim under them, one pass
         #: (None: those copies' rims are drawn with the others, their fill coarser)
         self.rim_line_prog = rim_line_prog
@@ -131,9 +204,19 @@ class Layer:
         self.drawn: list[int] = []  # per level: instances drawn (triangles and sprites)
         self.plan: lod.Plan | None = None
 
-    def use(self, line_prog: Any, fill_prog: Any | None = None, rim_line_prog: Any | None = None) -> None:
+    def use(self, line_prog: Any, fill_prog: Any | None = None, rim_line_prog: Any | None = None,
+            chunk: int = CHUNK) -> None:
         """Draw with these programs from now on (variants of the ones given at construction, with
-        the same inputs: the renderer's plain-disc and projection-model programs)."""
+        the same inputs: the renderer's plain-disc and projection-model programs), with strips of
+        up to ``chunk`` segments a quad (:func:`line_arrays`; the strips are rebuilt when it changes).
+
+        A projection model other than the disc wants ``chunk=1``: its map is not conformal (the
+        Klein model squeezes a copy at the rim radially to nothing), so a run of segments that
+        turns gently on the disc may fold on the screen, where a quad over it would cut its band.
+        """
+        if chunk != self.chunk:
+            self.chunk = chunk
+            self._chunk_changed()
         self.line_prog = line_prog
         if self.fill_prog is not None and fill_prog is not None:
             self.fill_prog = fill_prog
@@ -222,16 +305,24 @@ class Layer:
         self.instance_key = None  # level structure changed: re-plan instances
         return True
 
+    def _chunk_changed(self) -> None:
+        """The strips' quads changed size: rebuild each level's strip when next drawn."""
+        for lv in self.levels:
+            lv["line_chunk"] = None
+
     def _upload(self, k: int) -> dict:
-        """Level ``k``'s buffers, its strip built and uploaded first if its curves changed since."""
+        """Level ``k``'s buffers, its strip built and uploaded first if its curves (or the
+        segments a quad, :attr:`chunk`) changed since."""
         lv = self.levels[k]
-        if lv.get("stale", False):
+        if lv.get("stale", False) or lv.get("line_chunk") != self.chunk:
             lv_curves = self.motif.level(k)
-            verts, idx = line_arrays(lv_curves, closed=self.closed)
+            verts, idx, segments = line_arrays(lv_curves, closed=self.closed, chunk=self.chunk)
             write(lv["line_vbo"], verts)
             write(lv["line_ibo"], idx)
-            lv["segments"] = len(idx) // 6
-            if self.fill_prog is not None:
+            lv["segments"] = segments  # (what the stats count)
+            lv["line_indices"] = len(idx)
+            lv["line_chunk"] = self.chunk
+            if self.fill_prog is not None and lv.get("stale", False):
                 # triangulated when first drawn (:meth:`_fill_level`)
                 lv["fill_curves"] = lv_curves
                 lv["fill_indices"] = None
@@ -349,13 +440,9 @@ class Layer:
         for k, n in enumerate(self.rim_counts):
             if n:
                 lv = self.levels[k]
-                if coarser:
-                    count = self._upload(lv["coarse_of"])["segments"]
-                    render(self._vao(lv, "rim"), vertices=6 * count, instances=n)
-                else:
-                    count = self._upload(k)["segments"]
-                    render(self._vao(lv, "rim_fine"), vertices=6 * count, instances=n)
-                segs += n * count
+                src = self._upload(lv["coarse_of"] if coarser else k)
+                render(self._vao(lv, "rim" if coarser else "rim_fine"), vertices=src["line_indices"], instances=n)
+                segs += n * src["segments"]
         return segs
 
     def draw_sprites(self) -> int:
@@ -376,7 +463,7 @@ class Layer:
                 count = n_lines if outlined_only else n
                 if count:
                     lv = self._upload(k)
-                    render(self._vao(lv, binding), vertices=6 * lv["segments"], instances=count)
+                    render(self._vao(lv, binding), vertices=lv["line_indices"], instances=count)
                     segs += count * lv["segments"]
         return segs
 
@@ -387,7 +474,7 @@ class Layer:
         for k, n in enumerate(self.rimmed_counts):
             if n:
                 lv = self._upload(k)
-                render(self._vao(lv, "line_rimmed"), vertices=6 * lv["segments"], instances=n)
+                render(self._vao(lv, "line_rimmed"), vertices=lv["line_indices"], instances=n)
                 segs += n * lv["segments"]
         return segs
 

@@ -126,10 +126,11 @@ class LoopLayer(Layer):
         self.indirect = ctx.buffer(reserve=4 * _COMMAND)
         self.n_frames = 0
         self._line_cmd: list[NDArray[np.int64]] = []  # per level: (K, 2) index count, first index of each frame
+        self._line_segments: list[NDArray[np.int64]] = []  # per level: (K,) each frame's segments
         self._fill_cmd: list[NDArray[np.int64] | None] = []
         self._frame_curves: list[list[list[NDArray[np.complex128]]]] = []  # per level, per frame
         self._buckets: list[dict] = []  # per level: instance ranges of each lag
-        self._draws: dict[str, list[tuple[int, int, int, int]]] = {}  # kind -> (level, first, count, vertices)
+        self._draws: dict[str, list[tuple[int, int, int, int]]] = {}  # kind -> (level, first, count, drawn)
         self._commands = np.zeros((0, _COMMAND), np.uint32)  # what the indirect buffer holds
         self._coarser = False
         self._step_key: Any = None
@@ -153,23 +154,7 @@ class LoopLayer(Layer):
         # the longest frame's perimeter: no frame is drawn coarser than its plain picture (on
         # bat -> butterfly this draws ~25% more segments than the loop's mean perimeter would)
         self.perimeter = max(m.perimeter for m in motifs)
-        self._line_cmd = []
-        for lv_index, frames in enumerate(self._frame_curves):
-            lv = self._level(lv_index)
-            verts, idx = [], []
-            cmd = np.empty((k, 2), np.int64)
-            base = first = 0
-            for f, curves in enumerate(frames):
-                v, i = line_arrays(curves)
-                verts.append(v)
-                idx.append(i + np.uint32(base))  # global indices: baseVertex stays 0
-                cmd[f] = (len(i), first)
-                base += len(v)
-                first += len(i)
-            write(lv["line_vbo"], np.concatenate(verts))
-            write(lv["line_ibo"], np.concatenate(idx))
-            lv["segments"] = int(cmd[:, 0].max()) // 6
-            self._line_cmd.append(cmd)
+        self._build_lines()
         self._fill_cmd = [None] * n_levels
         self.n_levels = n_levels
         self.n_frames = k
@@ -188,6 +173,38 @@ class LoopLayer(Layer):
         self._step_key = None
         self._step_cache = {}
         return True
+
+    def _build_lines(self) -> None:
+        """Every level's strips of every frame, one after another, with quads of up to
+        :attr:`chunk` segments (tiler.render.layers.line_arrays)."""
+        k = len(self._frame_info)
+        self._line_cmd = []
+        self._line_segments = []
+        for lv_index, frames in enumerate(self._frame_curves):
+            lv = self._level(lv_index)
+            verts, idx = [], []
+            cmd = np.empty((k, 2), np.int64)
+            segments = np.empty(k, np.int64)
+            base = first = 0
+            for f, curves in enumerate(frames):
+                v, i, segments[f] = line_arrays(curves, chunk=self.chunk)
+                verts.append(v)
+                idx.append(i + np.uint32(base))  # global indices: baseVertex stays 0
+                cmd[f] = (len(i), first)
+                base += len(v)
+                first += len(i)
+            write(lv["line_vbo"], np.concatenate(verts))
+            write(lv["line_ibo"], np.concatenate(idx))
+            lv["segments"] = int(segments.max())
+            self._line_cmd.append(cmd)
+            self._line_segments.append(segments)
+
+    def _chunk_changed(self) -> None:
+        """The strips' quads changed size: rebuild them now, and the indirect commands that index them."""
+        if self._frame_curves:
+            self._build_lines()
+        self._step_key = None
+        self._step_cache = {}
 
     def set_instances(self, a, b, reflected, colors, view, geometry: dict, key: Any, *, lag: NDArray[np.int64],
                       with_rims: bool = True) -> bool:
@@ -290,7 +307,7 @@ class LoopLayer(Layer):
 
     def _step_commands(self, step: int, coarser: bool, fill: bool) -> tuple[NDArray[np.uint32], dict]:
         """The indirect commands of the picture at ``step`` and, per kind of draw, its ranges of
-        them: ``(level, first, count, vertices)``."""
+        them: ``(level, first, count, drawn)`` (drawn: triangles or segments, for the stats)."""
         k = self.n_frames
         frame = np.mod(step - np.arange(k), k)  # the frame each lag shows
         blocks: list[NDArray[np.int64]] = []
@@ -298,7 +315,8 @@ class LoopLayer(Layer):
                                                          "line_rimmed": []}
         used = 0
 
-        def add(kind: str, lv_index: int, geom: NDArray[np.int64], counts, starts) -> None:
+        def add(kind: str, lv_index: int, geom: NDArray[np.int64], per_frame: NDArray[np.int64], counts, starts) -> None:
+            # per_frame: what one copy of each frame draws (triangles, or segments), for the stats
             nonlocal used
             live = np.flatnonzero(counts)
             if not len(live):
@@ -307,7 +325,7 @@ class LoopLayer(Layer):
             block = np.zeros((len(live), _COMMAND), np.int64)
             block[:, 0], block[:, 1], block[:, 2], block[:, 4] = g[:, 0], counts[live], g[:, 1], starts[live]
             blocks.append(block)
-            draws[kind].append((lv_index, used, len(live), int(np.sum(block[:, 0] * block[:, 1]))))
+            draws[kind].append((lv_index, used, len(live), int(np.sum(per_frame[frame[live]] * block[:, 1]))))
             used += len(live)
 
         for lv_index, bk in enumerate(self._buckets):
@@ -317,18 +335,21 @@ class LoopLayer(Layer):
             # a lag's range: rimmed outlined, outlined sprites, other outlined, the rest
             plain = bk["start"] + bk["rimmed"] + bk["sprites"]
             if fill:
-                add("fill", lv_index, self._fill_commands(src), bk["count"] - bk["rimmed"] - bk["sprites"], plain)
-                add("fill_rimmed", lv_index, self._fill_commands(lv_index), bk["rimmed"], bk["start"])
-                add("rim", lv_index, self._line_cmd[src], bk["rim_count"], bk["rim_start"])
-            add("line", lv_index, self._line_cmd[lv_index], bk["lines"], bk["start"] + bk["rimmed"])
-            add("line_rimmed", lv_index, self._line_cmd[lv_index], bk["rimmed"], bk["start"])
+                fills, own = self._fill_commands(src), self._fill_commands(lv_index)
+                add("fill", lv_index, fills, fills[:, 0] // 3, bk["count"] - bk["rimmed"] - bk["sprites"], plain)
+                add("fill_rimmed", lv_index, own, own[:, 0] // 3, bk["rimmed"], bk["start"])
+                add("rim", lv_index, self._line_cmd[src], self._line_segments[src], bk["rim_count"], bk["rim_start"])
+            lines, segments = self._line_cmd[lv_index], self._line_segments[lv_index]
+            add("line", lv_index, lines, segments, bk["lines"], bk["start"] + bk["rimmed"])
+            add("line_rimmed", lv_index, lines, segments, bk["rimmed"], bk["start"])
         data = np.concatenate(blocks).astype(np.uint32) if blocks else np.zeros((0, _COMMAND), np.uint32)
         return data, draws
 
     def _render(self, kind: str, vao_name: str) -> int:
-        """Issue the ``kind`` commands of :meth:`set_step`; returns the primitives' vertex count times instances."""
+        """Issue the ``kind`` commands of :meth:`set_step`; returns the triangles (fills) or segments
+        (lines) drawn."""
         total = 0
-        for lv_index, first, count, vertices in self._draws.get(kind, ()):
+        for lv_index, first, count, drawn in self._draws.get(kind, ()):
             lv = self.levels[lv_index]
             vao = self._vao(lv, vao_name)
             if self.use_indirect:
@@ -338,7 +359,7 @@ class LoopLayer(Layer):
                 self._render_each(vao, lv["rim_inst"] if vao_name.startswith("rim") else lv["inst"],
                                   prog.get(kind, self.line_prog), self._commands[first:first + count].astype(np.int64))
             flush()  # (as tiler.render.layers.render: rasterized while the next level is binned)
-            total += vertices
+            total += drawn
         return total
 
     @staticmethod
@@ -356,19 +377,19 @@ class LoopLayer(Layer):
     def draw_fill(self, coarser: bool = False) -> int:
         """Fill every visible tile with its frame's triangles (the rimmed outlined ones with their
         outline's); returns triangles drawn."""
-        return (self._render("fill", "coarse" if self._coarser else "fill") + self._render("fill_rimmed", "fill")) // 3
+        return self._render("fill", "coarse" if self._coarser else "fill") + self._render("fill_rimmed", "fill")
 
     def draw_rims(self, coarser: bool = False) -> int:
         """The anti-aliasing rims of the tiles that need one; returns segments drawn."""
-        return self._render("rim", "rim" if self._coarser else "rim_fine") // 6
+        return self._render("rim", "rim" if self._coarser else "rim_fine")
 
     def draw_lines(self, outlined_only: bool = True) -> int:
         """Outlines of the tiles whose outline is visible (but for the rimmed ones); returns segments drawn."""
-        return self._render("line", "line") // 6
+        return self._render("line", "line")
 
     def draw_rimmed_lines(self) -> int:
         """The rimmed outlined tiles' outlines with their rims (the RIM line program); returns segments drawn."""
-        return self._render("line_rimmed", "line_rim") // 6
+        return self._render("line_rimmed", "line_rim")
 
     def frames_for_coverage(self) -> list[tuple[NDArray[np.float32], NDArray[np.uint32]]]:
         """Each frame's fill triangles ``(points, indices)`` at the level its coverage texture is

@@ -51,7 +51,7 @@ from tiler.render import lod
 from tiler.render import models as projection
 from tiler.render import palettes
 from tiler.render.inputs import IDENTITY, as_curves, as_view, plan_options, tile_fields
-from tiler.render.layers import Layer, render, set_uniforms, write
+from tiler.render.layers import CHUNK, Layer, render, set_uniforms, write
 from tiler.render.loop_layer import LoopFrame, LoopLayer
 from tiler.render.style import Style
 
@@ -440,8 +440,10 @@ class Renderer:
         palette_size, opaque_fill = self._palette(style.palette, n_colors) if style.fill else (1, True)
         line, fill, rim_line = self._programs(model)
         disc_p = self._progs["disc"]
+        # quads of several segments only where the map is conformal (Layer.use)
+        chunk = CHUNK if model.is_disc else 1
         for layer in (self._edges, *self._more_edges):
-            layer.use(line)
+            layer.use(line, chunk=chunk)
         self._uniforms(disc_p, u_center=center, u_radius=radius, u_viewport=(float(w), float(h)),
                        u_background=style.background, u_disc=style.disc_color)
         self._uniforms(self._progs["outside"], u_viewport=(float(w), float(h)), u_background=style.background)
@@ -463,7 +465,7 @@ class Renderer:
             geom["model"] = model
         layers = []
         for layer, curves, ta_k, tb_k, refl_k, cols_k in parts:
-            layer.use(line, fill, rim_line)
+            layer.use(line, fill, rim_line, chunk=chunk)
             tiles_key = (ta_k.tobytes(), tb_k.tobytes(), refl_k.tobytes(), cols_k.tobytes(), view.tobytes(), tuple(sorted(geom.items())))
             if isinstance(curves, LoopFrame):
                 # a loop of motifs, each tile at its own frame (tiler.render.loop_layer)
