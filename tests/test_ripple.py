@@ -46,9 +46,8 @@ def shown_frames(layer, rows: list[np.ndarray]) -> list[np.ndarray]:
     indirect buffer (where several draw an instance, they must agree)."""
     cmds = np.frombuffer(layer.indirect.read(), np.uint32).reshape(-1, 5).astype(np.int64)
     out = [np.full(len(r), -1) for r in rows]
-    # (the rimmed outlined tiles are filled at their own level and outlined with their rims)
-    kinds = (("fill", layer._fill_cmd), ("fill_rimmed", layer._fill_cmd), ("line", layer._line_cmd),
-             ("line_rimmed", layer._line_cmd))
+    # (the rimmed outlined tiles are filled with the others and outlined with their rims)
+    kinds = (("fill", layer._fill_cmd), ("line", layer._line_cmd), ("line_rimmed", layer._line_cmd))
     for kind, table in kinds:
         for level, first, count, _ in layer._draws[kind]:
             src = layer.levels[level]["coarse_of"] if (layer._coarser and kind == "fill") else level

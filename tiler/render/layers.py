@@ -300,6 +300,9 @@ class Layer:
                     # rims trace the edge of the coarse fill they anti-alias
                     self._bind(lv, "rim", (
                         "line", [(src["line_vbo"], *_LINE), (lv["rim_inst"], *_INSTANCE)], src["line_ibo"]))
+                    if "rimmed_inst" in lv:
+                        self._bind(lv, "fill_rimmed_coarse", (
+                            "fill", [(src["fill_vbo"], "2f", "in_pos"), (lv["rimmed_inst"], *_INSTANCE)], src["fill_ibo"]))
                     lv["coarse_of"] = j
         self.key = key
         self.instance_key = None  # level structure changed: re-plan instances
@@ -427,9 +430,17 @@ class Layer:
                     render(self._vao(lv, "fill"), vertices=count, instances=n)
                 tris += n * count // 3
         for k, n in enumerate(self.rimmed_counts):
-            if n:  # along the outline's own polygon, which their rim traces
-                count = self._fill_level(k)
-                render(self._vao(self.levels[k], "fill_rimmed"), vertices=count, instances=n)
+            if n:
+                # under a thin outline and its rim (traced along the outline's own polygon): with
+                # ``coarser`` one level coarser too, the chord error of its edges (~1/4 px) under
+                # that rim (an 8x8 supersampled {7,3} frame measures no change in the error)
+                lv = self.levels[k]
+                if coarser:
+                    count = self._fill_level(lv["coarse_of"])
+                    render(self._vao(lv, "fill_rimmed_coarse"), vertices=count, instances=n)
+                else:
+                    count = self._fill_level(k)
+                    render(self._vao(lv, "fill_rimmed"), vertices=count, instances=n)
                 tris += n * count // 3
         return tris
 

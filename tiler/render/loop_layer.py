@@ -26,8 +26,8 @@ Small copies are sprites, as on the plain path (:mod:`tiler.render.coverage`), w
 given the ``LOOP`` variant of the sprite program: one point each, carrying its tile's lag, that
 samples its frame's layer of a texture array of the K frames' coverages, over its frame's own
 enclosing circle (:class:`tiler.render.coverage.LoopCoverage`); the step is a uniform, so here too nothing is done
-per tile per frame. Sprites with a visible outline stay in their level's instance buffer, first
-in their lag's range, for the outline commands; the fill commands start after them.
+per tile per frame. Sprites with a visible outline stay in their level's instance buffer, last
+in their lag's range, for the outline commands; the fill commands end before them.
 """
 
 from __future__ import annotations
@@ -229,10 +229,11 @@ class LoopLayer(Layer):
         for lv_index in range(self.n_levels):
             # the level's tiles filled with triangles, and the outlined sprites (their outlines
             # are drawn per lag from this buffer too): by lag, and within a lag first the rimmed
-            # outlined tiles, then the outlined sprites, then the other outlined tiles (so that
-            # each kind of draw takes one range of a lag), then the rest
+            # outlined tiles, then the tiles without an outline, then the other outlined tiles,
+            # then the outlined sprites, so that each kind of draw takes one range of a lag (the
+            # fills the first three, the rimmed outlines the first, the other outlines the last two)
             sel = np.flatnonzero((pl.level == lv_index) & (~sprites | pl.lines))
-            group = np.where(rimmed[sel], 0, np.where(sprites[sel], 1, np.where(pl.lines[sel], 2, 3)))
+            group = np.where(rimmed[sel], 0, np.where(~pl.lines[sel], 1, np.where(~sprites[sel], 2, 3)))
             sel = sel[np.lexsort((group, lag[sel]))]
             lv = self.levels[lv_index]
             write(lv["inst"], data[sel])
@@ -311,7 +312,7 @@ class LoopLayer(Layer):
         k = self.n_frames
         frame = np.mod(step - np.arange(k), k)  # the frame each lag shows
         blocks: list[NDArray[np.int64]] = []
-        draws: dict[str, list[tuple[int, int, int, int]]] = {"fill": [], "fill_rimmed": [], "rim": [], "line": [],
+        draws: dict[str, list[tuple[int, int, int, int]]] = {"fill": [], "rim": [], "line": [],
                                                          "line_rimmed": []}
         used = 0
 
@@ -332,15 +333,14 @@ class LoopLayer(Layer):
             if not (self.counts[lv_index][0] or self.counts[lv_index][1]):
                 continue
             src = self.levels[lv_index]["coarse_of"] if coarser else lv_index
-            # a lag's range: rimmed outlined, outlined sprites, other outlined, the rest
-            plain = bk["start"] + bk["rimmed"] + bk["sprites"]
+            # a lag's range: rimmed outlined, not outlined, other outlined, outlined sprites
             if fill:
-                fills, own = self._fill_commands(src), self._fill_commands(lv_index)
-                add("fill", lv_index, fills, fills[:, 0] // 3, bk["count"] - bk["rimmed"] - bk["sprites"], plain)
-                add("fill_rimmed", lv_index, own, own[:, 0] // 3, bk["rimmed"], bk["start"])
+                # (the rimmed outlined ones coarser too, under their rim: Layer.draw_fill)
+                fills = self._fill_commands(src)
+                add("fill", lv_index, fills, fills[:, 0] // 3, bk["count"] - bk["sprites"], bk["start"])
                 add("rim", lv_index, self._line_cmd[src], self._line_segments[src], bk["rim_count"], bk["rim_start"])
             lines, segments = self._line_cmd[lv_index], self._line_segments[lv_index]
-            add("line", lv_index, lines, segments, bk["lines"], bk["start"] + bk["rimmed"])
+            add("line", lv_index, lines, segments, bk["lines"], bk["start"] + bk["count"] - bk["lines"])
             add("line_rimmed", lv_index, lines, segments, bk["rimmed"], bk["start"])
         data = np.concatenate(blocks).astype(np.uint32) if blocks else np.zeros((0, _COMMAND), np.uint32)
         return data, draws
@@ -355,7 +355,7 @@ class LoopLayer(Layer):
             if self.use_indirect:
                 vao.render_indirect(self.indirect, count=count, first=first)
             else:
-                prog = {"fill": self.fill_prog, "fill_rimmed": self.fill_prog, "line_rimmed": self.rim_line_prog}
+                prog = {"fill": self.fill_prog, "line_rimmed": self.rim_line_prog}
                 self._render_each(vao, lv["rim_inst"] if vao_name.startswith("rim") else lv["inst"],
                                   prog.get(kind, self.line_prog), self._commands[first:first + count].astype(np.int64))
             flush()  # (as tiler.render.layers.render: rasterized while the next level is binned)
@@ -375,9 +375,9 @@ class LoopLayer(Layer):
     # The draws of Layer's interface; ``coarser`` was fixed by :meth:`set_step`, and outlines are
     # always those of the outlined tiles.
     def draw_fill(self, coarser: bool = False) -> int:
-        """Fill every visible tile with its frame's triangles (the rimmed outlined ones with their
-        outline's); returns triangles drawn."""
-        return self._render("fill", "coarse" if self._coarser else "fill") + self._render("fill_rimmed", "fill")
+        """Fill every visible tile with its frame's triangles (with ``coarser``, fixed by
+        :meth:`set_step`, the next level's, as :meth:`Layer.draw_fill`); returns triangles drawn."""
+        return self._render("fill", "coarse" if self._coarser else "fill")
 
     def draw_rims(self, coarser: bool = False) -> int:
         """The anti-aliasing rims of the tiles that need one; returns segments drawn."""
