@@ -14,11 +14,12 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from tiler.render import lod
 from tiler.render.context import flush
-from tiler.render.fill import triangulate
+from tiler.render.fill import NOTICE, triangulate
 
 __all__ = ["Layer", "line_arrays", "render", "write"]
 
@@ -39,33 +40,62 @@ SHARP_TURN = 1.0
 
 def _quads(d: NDArray[np.complex128], closed: bool, chunk: int = CHUNK) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """First segment and segment count of each quad, for segments ``d`` (differences of a curve's
-    points): greedy, at most :data:`CHUNK` segments turning by at most :data:`CHUNK_TURN` in all,
-    and a segment at a joint sharper than that alone in its quad. (At a sharp joint the miter is
-    limited, and a quad's side, straight from its far corner to the limited one, would cut the
-    band of every segment of the quad, not only of the one beside the joint.)"""
-    n = len(d)
+    points): greedy, at most ``chunk`` segments turning by at most :data:`CHUNK_TURN` in all,
+    and a segment at a joint sharper than :data:`SHARP_TURN` alone in its quad. (At a sharp joint
+    the miter is limited, and a quad's side, straight from its far corner to the limited one,
+    would cut the band of every segment of the quad, not only of the one beside the joint.)"""
     turn = np.abs(np.angle(d * np.conj(np.roll(d, 1))))  # turn[j]: at the joint before segment j
-    if not closed:
-        turn[0] = 0.0
-    sharp = turn > SHARP_TURN
-    alone = (sharp | np.roll(sharp, -1)).tolist()  # a sharp joint at either end
-    if not closed:
-        alone[-1] = bool(sharp[-1])
-    turn = turn.tolist()
-    starts, counts = [], []
-    j = 0
+    return _runs(turn, bool(closed), max(1, min(int(chunk), QUAD_POINTS - 1)), CHUNK_TURN, SHARP_TURN)
+
+
+@njit(cache=True)
+def _runs(turn: NDArray[np.float64], closed: bool, chunk: int, most: float,
+          sharp: float) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """:func:`_quads`' greedy pass (numba: one step a segment; an open polyline has no joint
+    before its first segment or after its last)."""
+    n = len(turn)
+    alone = np.zeros(n, np.bool_)
+    for j in range(n):
+        before = turn[j] > sharp and (closed or j > 0)
+        after = turn[j + 1] > sharp if j + 1 < n else (closed and turn[0] > sharp)
+        alone[j] = before or after
+    first = np.empty(n, np.int64)
+    count = np.empty(n, np.int64)
+    q = j = 0
     while j < n:
-        starts.append(j)
         k, bent = 1, 0.0
         if not alone[j]:
             while k < chunk and j + k < n and not alone[j + k]:
                 bent += turn[j + k]
-                if bent > CHUNK_TURN:
+                if bent > most:
                     break
                 k += 1
-        counts.append(k)
+        first[q], count[q] = j, k
+        q += 1
         j += k
-    return np.asarray(starts, np.int64), np.asarray(counts, np.int64)
+    return first[:q], count[:q]
+
+
+@njit(cache=True)
+def _vertices(ext: NDArray[np.complex128], first: NDArray[np.int64], count: NDArray[np.int64],
+              out: NDArray[np.float32]) -> None:
+    """Fill ``out`` (Q, 4, 15): per quad, two vertices at each end (sides −1, +1), each with its
+    corner's previous point, the corner and the next point, then the quad's QUAD_POINTS points
+    (the last repeated), then the side. ``ext``: the points with one before the first (index + 1)."""
+    for i in range(len(first)):
+        for end in range(2):
+            at = first[i] + end * count[i]  # the corner, at ext[at + 1]
+            for s in range(2):
+                row = out[i, 2 * end + s]
+                for k in range(3):
+                    z = ext[at + k]
+                    row[2 * k] = z.real
+                    row[2 * k + 1] = z.imag
+                for k in range(QUAD_POINTS):
+                    z = ext[first[i] + 1 + min(k, count[i])]
+                    row[6 + 2 * k] = z.real
+                    row[7 + 2 * k] = z.imag
+                row[14] = 2.0 * s - 1.0
 
 
 def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True,
@@ -89,6 +119,7 @@ def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True,
     segments : int
         The curves' segments (what the quads draw).
     """
+    NOTICE()  # (this module's two kernels are the renderer's, compiled with the fill's)
     verts, idx, base, segments = [], [], 0, 0
     for c in curves:
         c = np.asarray(c, dtype=np.complex128)
@@ -102,21 +133,10 @@ def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True,
         else:
             ext = np.concatenate([[2 * c[0] - c[1]], c, [2 * c[-1] - c[-2]]])
             d = np.diff(c)
-        first, count = _quads(d, closed, max(1, min(chunk, QUAD_POINTS - 1)))
-        end = first + count
-        pts = np.minimum(first[:, None] + np.arange(QUAD_POINTS)[None, :], end[:, None]) + 1  # (Q, QUAD_POINTS)
+        first, count = _quads(d, closed, chunk)
         q = len(first)
         v = np.empty((q, 4, 15), dtype=np.float32)
-        for corner, at in ((0, first + 1), (2, end + 1)):
-            for k, off in enumerate((-1, 0, 1)):
-                z = ext[at + off]
-                v[:, corner:corner + 2, 2 * k] = z.real[:, None]
-                v[:, corner:corner + 2, 2 * k + 1] = z.imag[:, None]
-        for k in range(QUAD_POINTS):
-            z = ext[pts[:, k]]
-            v[:, :, 6 + 2 * k] = z.real[:, None]
-            v[:, :, 7 + 2 * k] = z.imag[:, None]
-        v[:, 0::2, 14], v[:, 1::2, 14] = -1.0, 1.0
+        _vertices(ext, first, count, v)
         verts.append(v.reshape(-1, 15))
         quad = 4 * np.arange(q, dtype=np.uint32)[:, None] + np.array([0, 1, 2, 2, 1, 3], dtype=np.uint32) + base
         idx.append(quad.ravel())

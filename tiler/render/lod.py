@@ -191,18 +191,28 @@ class Motif:
         return got
 
 
+#: :func:`enclosing_circle` finds the circle of at most this many of the points (evenly taken).
+ENCLOSING_POINTS = 512
+
+
 def enclosing_circle(points: NDArray[np.complex128]) -> tuple[complex, float]:
     """The smallest circle that holds ``points``: ``(centre, radius)``.
 
     Welzl's incremental construction over the points' convex hull, in a fixed shuffled order
     (deterministic); the radius returned is then the largest distance from that centre to any
-    of the points, so every point is inside whatever the rounding. Sprites are drawn over the
+    of the points, so every point is inside whatever the rounding. Of more than
+    :data:`ENCLOSING_POINTS` points every k-th is taken for the construction (a curve of 65,536
+    points would take ~50 ms in the hull alone, each time a motif changes; 512 take ~1 ms); the circle is then
+    at most a sampling step wider than the smallest. Sprites are drawn over the
     image of this circle (:mod:`tiler.render.coverage`): a motif whose bounding circle about 0 is
     much larger than the motif (one off centre, or long and thin) draws far fewer empty pixels.
     """
-    pts = np.unique(np.asarray(points, dtype=np.complex128).ravel())
-    if len(pts) == 0:
+    every = np.asarray(points, dtype=np.complex128).ravel()
+    if len(every) == 0:
         return 0j, 0.0
+    # a dense curve: the circle of every k-th point (at most ENCLOSING_POINTS), then widened to
+    # hold them all (its centre is within a sampling step of the smallest circle's)
+    pts = every[:: max(1, -(-len(every) // ENCLOSING_POINTS))]
     if len(pts) > 3:
         from scipy.spatial import ConvexHull, QhullError
 
@@ -241,7 +251,6 @@ def enclosing_circle(points: NDArray[np.complex128]) -> tuple[complex, float]:
             for k in range(j):
                 if outside(pts[k], centre, radius):
                     centre, radius = through(zi, zj, pts[k])
-    every = np.asarray(points, dtype=np.complex128).ravel()
     return complex(centre), float(np.max(np.abs(every - centre)))
 
 
