@@ -437,31 +437,20 @@ class Layer:
         return lv["fill_indices"]
 
     def draw_fill(self, coarser: bool = False) -> int:
-        """Fill every visible tile; ``coarser``: with the next level's triangles (under outlines)."""
+        """Fill every visible tile; ``coarser``: with the next level's triangles (under outlines).
+
+        The copies under a thin outline and its rim (traced along the outline's own polygon) too:
+        the coarser polygon's chord error (~1/4 px) stays under that rim (an 8x8 supersampled
+        {7,3} frame measures no change in the error)."""
         tris = 0
-        for k, (n, _) in enumerate(self.counts):
-            if n:
-                lv = self.levels[k]
-                if coarser:
-                    count = self._fill_level(lv["coarse_of"])
-                    render(self._vao(lv, "coarse"), vertices=count, instances=n)
-                else:
-                    count = self._fill_level(k)
-                    render(self._vao(lv, "fill"), vertices=count, instances=n)
-                tris += n * count // 3
-        for k, n in enumerate(self.rimmed_counts):
-            if n:
-                # under a thin outline and its rim (traced along the outline's own polygon): with
-                # ``coarser`` one level coarser too, the chord error of its edges (~1/4 px) under
-                # that rim (an 8x8 supersampled {7,3} frame measures no change in the error)
-                lv = self.levels[k]
-                if coarser:
-                    count = self._fill_level(lv["coarse_of"])
-                    render(self._vao(lv, "fill_rimmed_coarse"), vertices=count, instances=n)
-                else:
-                    count = self._fill_level(k)
-                    render(self._vao(lv, "fill_rimmed"), vertices=count, instances=n)
-                tris += n * count // 3
+        kinds = (([n for n, _ in self.counts], "fill", "coarse"), (self.rimmed_counts, "fill_rimmed", "fill_rimmed_coarse"))
+        for counts, fine, coarse in kinds:
+            for k, n in enumerate(counts):
+                if n:
+                    lv = self.levels[k]
+                    count = self._fill_level(lv["coarse_of"] if coarser else k)
+                    render(self._vao(lv, coarse if coarser else fine), vertices=count, instances=n)
+                    tris += n * count // 3
         return tris
 
     def draw_rims(self, coarser: bool) -> int:
