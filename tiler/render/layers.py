@@ -106,9 +106,9 @@ def line_arrays(curves: list[NDArray[np.complex128]], closed: bool = True,
     Each vertex is a corner of its quad: the quad's first or last point with its two neighbours
     on the curve (``prev.xy, cur.xy, next.xy``, for the miter), the quad's :data:`QUAD_POINTS` points
     (the last one repeated where it has fewer segments) and its side ``±1``. The shader measures
-    a pixel's distance to the nearest of the quad's segments, and pushes the corners out by that
-    much beyond the points' deviation from the quad's chord, so that a quad covers its segments'
-    band. Consecutive quads share the miter line at their joint: no gap, no overlap. An open
+    a pixel's distance to the nearest of the quad's segments, and pushes the corners out by the
+    half width and ramp plus the points' deviation from the quad's chord, so that a quad covers
+    its segments' band. Consecutive quads meet on the miter line at their joint: no gap, no overlap. An open
     polyline's end points get a neighbour continuing the end segment straight on, so the strip
     ends square there.
 
@@ -211,8 +211,6 @@ class Layer:
         #: (None: those copies' rims are drawn with the others, their fill coarser)
         self.rim_line_prog = rim_line_prog
         self.rho = 0.0
-        #: the smallest circle holding the motif's vertices, ``(centre, radius)`` (its sprites' bound)
-        self.circle: tuple[complex, float] = (0j, 0.0)
         self.perimeter = 0.0
         self.nominal_counts: list[int] = []  # per level: its nominal vertex count (the plan's, lod.Motif)
         self.motif: lod.Motif | None = None
@@ -302,7 +300,6 @@ class Layer:
         self.motif = motif
         self.nominal_counts = motif.nominal_counts
         self.rho = motif.rho
-        self.circle = motif.circle
         self.perimeter = motif.perimeter
         for k in range(motif.n_levels):
             self._level(k)["stale"] = True
@@ -327,6 +324,11 @@ class Layer:
         self.key = key
         self.instance_key = None  # level structure changed: re-plan instances
         return True
+
+    @property
+    def circle(self) -> tuple[complex, float]:
+        """The smallest circle holding the motif's vertices, ``(centre, radius)`` (its sprites' bound)."""
+        return self.motif.circle if self.motif is not None else (0j, 0.0)
 
     def _chunk_changed(self) -> None:
         """The strips' quads changed size: rebuild each level's strip when next drawn."""

@@ -20,6 +20,7 @@ So the segments drawn per frame grow with the pixels the tiles cover, not with t
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Any
 
@@ -130,8 +131,6 @@ class Motif:
         seg = [np.abs(np.diff(c)) for c in curves]
         self.perimeter = float(sum(np.sum(s) + closed * abs(c[0] - c[-1]) for c, s in zip(curves, seg)))
         self.rho = float(max(np.max(np.abs(c)) for c in curves))
-        #: the smallest circle holding every vertex, ``(centre, radius)`` (sprites are drawn over its image)
-        self.circle = enclosing_circle(np.concatenate(curves))
         if closed:
             self._uniform = decimate(curves)
         else:
@@ -144,6 +143,12 @@ class Motif:
         self._orders: list[int] | None = None
         # (curve, level) -> its polygon, the indices kept (a base for coarser levels), their tolerance
         self._keeps: dict[tuple[int, int], tuple[NDArray[np.complex128], NDArray[np.int64], float]] = {}
+
+    @functools.cached_property
+    def circle(self) -> tuple[complex, float]:
+        """The smallest circle holding every vertex, ``(centre, radius)``: sprites are drawn over
+        its image. Found when first asked for (edges and outlines-only frames never ask)."""
+        return enclosing_circle(np.concatenate(self.curves))
 
     @classmethod
     def from_curves(cls, curves: list[NDArray[np.complex128]], closed: bool = True) -> "Motif":
