@@ -308,8 +308,8 @@ def test_window_c_cycles_the_colourings(tmp_path):
     import json
     import shutil
 
-    if shutil.which("xvfb-run") is None:
-        pytest.skip("xvfb-run is not installed")
+    if shutil.which("Xvfb") is None:
+        pytest.skip("Xvfb is not installed")
     from test_window import offscreen, xvfb
     from tiler.animate.scene import Scene
 

@@ -47,11 +47,14 @@ def test_wheel_installs_and_runs_from_outside_the_tree(tmp_path: Path) -> None:
     (wheel,) = dist.glob("hyperblend_tiler-*.whl")
     shutil.rmtree(src)  # nothing may come from the sources any more
     env_dir = tmp_path / "venv"
-    venv.EnvBuilder(with_pip=True).create(env_dir)
+    # The venv gets no pip of its own (ensurepip took 9-10 s): this pip installs into it
+    # (``--python``, pip >= 22.3), resolving the wheel's dependencies the same way. Byte-compiling
+    # numpy's and scipy's thousands of files took another ~30 s and tests nothing of ours.
+    venv.EnvBuilder(with_pip=False).create(env_dir)
     bindir = env_dir / ("Scripts" if os.name == "nt" else "bin")
     python = bindir / "python"
-    subprocess.run([str(python), "-m", "pip", "install", "-q", "--disable-pip-version-check", str(wheel)],
-                   check=True, cwd=tmp_path, timeout=600)
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "-q", "--no-compile",
+                    "--disable-pip-version-check", str(wheel)], check=True, cwd=tmp_path, timeout=600)
     work = tmp_path / "elsewhere"
     work.mkdir()
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}

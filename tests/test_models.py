@@ -369,14 +369,14 @@ print(json.dumps(out))
 """
 
 
-@pytest.mark.skipif(__import__("shutil").which("xvfb-run") is None, reason="xvfb-run is not installed")
+@pytest.mark.skipif(__import__("shutil").which("Xvfb") is None, reason="Xvfb is not installed")
 def test_window_m_keys_cycle_models_with_a_transition(tmp_path):
     import json
-    import subprocess
     import sys
 
-    proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 640x480x24", sys.executable, "-c", MODEL_DRIVER],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=120, check=False)
+    from test_window import xvfb
+
+    proc = xvfb([sys.executable, "-c", MODEL_DRIVER], cwd=tmp_path, screen="640x480x24")
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     assert out["mid"][0] == "disc" and out["mid"][1] == "half-plane" and 0 < out["mid"][2] < 1

@@ -9,9 +9,7 @@ picture; scenes, flags, stills, videos and the window take ripples.
 from __future__ import annotations
 
 import math
-import os
 import shutil
-import subprocess
 import textwrap
 
 import numpy as np
@@ -287,7 +285,7 @@ def test_svg_still_with_a_ripple_is_refused(tmp_path, capsys):
     assert len(err) == 1 and "ripple" in err[0] and ".png" in err[0]
 
 
-@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="xvfb-run is not installed")
+@pytest.mark.skipif(shutil.which("Xvfb") is None, reason="Xvfb is not installed")
 def test_window_draws_the_ripple(tmp_path):
     import imageio.v3 as iio
 
@@ -302,10 +300,10 @@ def test_window_draws_the_ripple(tmp_path):
         hold = {TIMELINE['hold']}
         """))
     shot = tmp_path / "x.png"
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    proc = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 640x480x24", "tiler", "window", "--scene", "s.toml",
-                           "--size", f"{SIZE[0]}x{SIZE[1]}", "--frames", "8", "--screenshot", str(shot)],
-                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    from test_window import xvfb
+
+    proc = xvfb(["tiler", "window", "--scene", "s.toml", "--size", f"{SIZE[0]}x{SIZE[1]}", "--frames", "8",
+                 "--screenshot", str(shot)], cwd=tmp_path, screen="640x480x24")
     assert proc.returncode == 0, proc.stderr
     from tiler.animate.scene import load_scene
     from tiler.render.renderer import Renderer

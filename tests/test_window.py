@@ -22,15 +22,33 @@ import pytest
 from core import disc
 from tiler.animate.window import pan_transform, screen_to_disc
 
-XVFB = shutil.which("xvfb-run")
-needs_xvfb = pytest.mark.skipif(XVFB is None, reason="xvfb-run is not installed (.ci/run installs it)")
+XVFB_SERVER = shutil.which("Xvfb")
+needs_xvfb = pytest.mark.skipif(XVFB_SERVER is None, reason="Xvfb is not installed (.ci/run installs it)")
 SIZE = 256
 
 
-def xvfb(args: list[str], cwd: Path, timeout: float = 120) -> subprocess.CompletedProcess:
-    cmd = [XVFB, "-a", "-s", "-screen 0 1280x1024x24"] + args
-    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
-    return subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+def xvfb(args: list[str], cwd: Path, timeout: float = 120, screen: str = "1280x1024x24") -> subprocess.CompletedProcess:
+    """Run ``args`` on a fresh Xvfb display (GLX through Mesa), with no display of our own.
+
+    Xvfb picks a free display number itself (``-displayfd``) and is waited for after the command.
+    ``xvfb-run -a`` does neither: two runs at once (pytest-xdist workers) can both take :99, and a
+    run right after another can find the last server still shutting down; either way the command
+    started with no server ("Failed to open display").
+    """
+    read_end, write_end = os.pipe()
+    server = subprocess.Popen([XVFB_SERVER or "Xvfb", "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp"],
+                              pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write_end)
+    try:
+        with os.fdopen(read_end) as ready:
+            number = ready.readline().strip()  # written once the server accepts connections
+        assert number.isdigit(), f"Xvfb did not start: {server.communicate(timeout=10)[1]!r}"
+        env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "XAUTHORITY")}
+        env["DISPLAY"] = f":{number}"
+        return subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
+    finally:
+        server.terminate()
+        server.communicate(timeout=30)
 
 
 def assert_same_image(a: np.ndarray, b: np.ndarray) -> None:
