@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import json
 import os
+import select
 import shutil
 import subprocess
 import sys
+import tempfile
 import textwrap
 from pathlib import Path
 
@@ -36,19 +38,27 @@ def xvfb(args: list[str], cwd: Path, timeout: float = 120, screen: str = "1280x1
     started with no server ("Failed to open display").
     """
     read_end, write_end = os.pipe()
+    log = tempfile.TemporaryFile()  # the server's messages (a pipe nobody reads could fill and stall it)
     server = subprocess.Popen([XVFB_SERVER or "Xvfb", "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp"],
-                              pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+                              pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=log)
     os.close(write_end)
     try:
         with os.fdopen(read_end) as ready:
-            number = ready.readline().strip()  # written once the server accepts connections
-        assert number.isdigit(), f"Xvfb did not start: {server.communicate(timeout=10)[1]!r}"
+            # the number is written once the server accepts connections; nothing if it fails
+            number = ready.readline().strip() if select.select([ready], [], [], 60)[0] else ""
+        if not number.isdigit():
+            server.kill()
+            server.wait(timeout=10)
+            log.seek(0)
+            pytest.fail(f"Xvfb did not start: {log.read().decode(errors='replace')[-2000:]}")
         env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "XAUTHORITY")}
         env["DISPLAY"] = f":{number}"
         return subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
     finally:
-        server.terminate()
-        server.communicate(timeout=30)
+        if server.poll() is None:
+            server.terminate()
+            server.wait(timeout=30)
+        log.close()
 
 
 def assert_same_image(a: np.ndarray, b: np.ndarray) -> None:
