@@ -331,9 +331,8 @@ class Layer:
         return self.motif.circle if self.motif is not None else (0j, 0.0)
 
     def _chunk_changed(self) -> None:
-        """The strips' quads changed size: rebuild each level's strip when next drawn."""
-        for lv in self.levels:
-            lv["line_chunk"] = None
+        """The strips' quads changed size. Nothing to do here: :meth:`_upload` rebuilds a level's
+        strip when it was built for another :attr:`chunk` (a loop layer rebuilds its own now)."""
 
     def _upload(self, k: int) -> dict:
         """Level ``k``'s buffers, its strip built and uploaded first if its curves (or the
