@@ -197,7 +197,7 @@ def _turning_word(m: int) -> str:
 #: The first blend in a fresh install compiles the solver's numba kernels (34-43 s of CPU on the
 #: 2-core build machine, 73-80 s before each kernel was compiled for one signature only, under
 #: the same load): said once on stderr (core.compiling).
-SOLVER_NOTICE = compiling.Notice("the closing solver", "15-40 s", lambda: closure._newton)
+SOLVER_NOTICE = compiling.Notice("the closing solver", "15-40 s", lambda: closure._leg)
 
 
 class _Pair:
@@ -218,11 +218,13 @@ class _Pair:
                 "of them, or pass both through core.correspond, which turns both counterclockwise"
             )
         self.turning = (m0, m1)
-        size = max(float(np.sum(inv0.lengths)), float(np.sum(inv1.lengths)))
+        #: the start vertices z_0 of both curves, as Python complex (eq. 17)
+        self.start0, self.start1 = complex(self.z0[0]), complex(self.z1[0])
+        size = max(polygon.perimeter(inv0.lengths), polygon.perimeter(inv1.lengths))
         # tiny curves: solve the twin problem with lengths scaled up to perimeter TINY
         self.scale = TINY / size if size < TINY else 1.0
-        self.d0 = inv0.lengths * self.scale
-        self.d1 = inv1.lengths * self.scale
+        self.d0 = inv0.lengths * self.scale if self.scale != 1.0 else inv0.lengths
+        self.d1 = inv1.lengths * self.scale if self.scale != 1.0 else inv1.lengths
         if self.method == "angle":
             self.x0, self.x1 = inv0.angles, inv1.angles
         elif self.scale == 1.0:
@@ -237,7 +239,7 @@ class _Pair:
     def direction(self, t: float, p: complex) -> float:
         if self.start == "paper":
             return self.alpha0 + t * self.turn  # eq. 18
-        return _transport_direction(complex(self.z0[0]), complex(self.z1[0]), p, self.alpha0, self.alpha1, t)
+        return _transport_direction(self.start0, self.start1, p, self.alpha0, self.alpha1, t)
 
     def finish(self, t: float, res: closure.ClosureResult, better: float | None = None) -> Blend:
         if not res.converged:
@@ -248,22 +250,22 @@ class _Pair:
                 f"does not close it (closure residual {residual:.3g} after {res.iterations} iterations)"
             )
         theta = res.angles + res.correction
-        start = _start_vertex(complex(self.z0[0]), complex(self.z1[0]), t)
+        start = _start_vertex(self.start0, self.start1, t)
         direction = self.direction(t, start)
-        size = float(np.sum(res.lengths))
         if self.scale == 1.0:
-            z, err, cmax = polygon.walk(theta, res.lengths, start, direction)
+            z, err, cmax, size, finite = polygon.walk(theta, res.lengths, start, direction)
         else:
             # the twin at 0, scaled back down and moved to the start vertex (an isometry)
-            w, err, cmax = polygon.walk(theta, res.lengths, 0j, direction)
+            w, err, cmax, size, finite = polygon.walk(theta, res.lengths, 0j, direction)
             w = w / self.scale
             z = (w + start) / (1.0 + np.conj(start) * w)
+            finite = bool(np.all(np.isfinite(z)))
         if not err <= _closure_tolerance(theta.size, cmax, size):
             raise BlendError(
                 f"the in-between polygon at t = {t} did not close: closure error {err / self.scale:.3g} "
                 f"for a perimeter of {size / self.scale:.3g}"
             )
-        if not np.all(np.isfinite(z)):
+        if not finite:
             raise BlendError(f"the in-between polygon at t = {t} could not be placed in the disc")
         if self.scale != 1.0 and np.any(z == np.roll(z, -1)):
             raise BlendError(

@@ -40,13 +40,14 @@ runs in numba-compiled kernels, a few calls per blend.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from core.polygon import prefix_into, prefix_products
+from core.polygon import half_cosh_sinh_into, prefix_into
 
 __all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"]
 
@@ -54,6 +55,11 @@ __all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"
 # every kernel's module re-optimises the kernels it calls. So every call passes all arguments, with
 # the same types (an omitted default or a literal True/False is one more signature, a full compile of
 # everything below it), and small helpers with one caller are inlined (``inline="always"``).
+# The kernels may contract a * b + c into one fused multiply-add (``fastmath={"contract"}``, a fresh
+# set per decorator: numba rejects a shared one): one rounding instead of two, and the KKT
+# recursion's running sums take 0.6x the time. No other fast-math licence (NaN, inf and signed
+# zeros keep their IEEE meaning; the sincos of core.trig, whose argument reduction needs exact
+# products, is compiled without it).
 
 ANGLE = 0
 CURVATURE = 1
@@ -77,22 +83,7 @@ _DENSE_CMAX = 2e3
 _DENSE_MAX_N = 512
 
 
-@njit(cache=True)
-def _half_cosh_sinh(d):
-    """``cosh(d/2), sinh(d/2)`` from one ``expm1`` per length (numba's array cosh and sinh cost
-    twice that, 1.5 ms at n = 10,000); both to an ulp or two, small lengths included."""
-    n = d.size
-    ch = np.empty(n)
-    sh = np.empty(n)
-    for k in range(n):
-        m = math.expm1(0.5 * d[k])
-        q = m / (1.0 + m)  # 1 − e^{−d/2}
-        sh[k] = 0.5 * (m + q)
-        ch[k] = 1.0 + 0.5 * m * q
-    return ch, sh
-
-
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _problem(d0, d1, x0, x1, method, tau, d, delta, w):
     """Fill lengths ``d``, angles ``δ`` and weights ``w`` of the problem at homotopy time ``tau``."""
     n = d0.size
@@ -108,17 +99,17 @@ def _problem(d0, d1, x0, x1, method, tau, d, delta, w):
         w[k] = 4.0 / (dsum * dsum)
 
 
-@njit(cache=True)
-def _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F):
+@njit(cache=True, fastmath={"contract"})
+def _evaluate(ch, sh, delta, eps, theta, pa, pb, ma, mb, J, U, F):
     """Closure residual ``F``, its Jacobian ``J`` (3, n) and the su(1,1) coordinates ``U`` (n, 3) of ``Y_k``.
 
-    ``ch, sh = cosh(d/2), sinh(d/2)``; ``theta, pa, pb`` are work arrays. Returns
+    ``ch, sh = cosh(d/2), sinh(d/2)``; ``theta, pa, pb, ma, mb`` are work arrays. Returns
     ``(s1, s2, cmax)``: the entries of S and ``max_k |P_k|²`` (the scale of rounding in S).
     """
     n = delta.size
     for k in range(n):
         theta[k] = delta[k] + eps[k]
-    prefix_into(theta, ch, sh, pa, pb)
+    prefix_into(theta, ch, sh, pa, pb, ma, mb)
     s1 = pa[n]
     s2 = pb[n]
     F[0] = s2.real
@@ -207,7 +198,7 @@ def _abs_max(A):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _solve_small(A, B):
     """Solve ``A X = B`` for a 3×3 ``A`` by Gaussian elimination with partial pivoting.
 
@@ -246,7 +237,7 @@ def _solve_small(A, B):
     return X, True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _hessian_solve(U, w, C, R):
     """Solve ``(W + T) X = R`` (R of shape (n, 4)) for the semiseparable Lagrangian Hessian in O(n).
 
@@ -257,7 +248,7 @@ def _hessian_solve(U, w, C, R):
     return X, ok
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _hessian_solve_det(U, w, C, R):
     """As :func:`_hessian_solve`, also returning ``det(I − B_n)``: ``det(W + T) = Π w_j · det(I − B_n)``."""
     X = R.copy()
@@ -265,7 +256,7 @@ def _hessian_solve_det(U, w, C, R):
     return X, ok, det
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _hessian_solve_into(U, w, C, R, eta):
     """Solve ``(W + T) X = R`` in place (R of shape (n, 4) becomes X; ``eta`` (n, 3) is work).
 
@@ -409,7 +400,7 @@ def _residuals(F, J, w, eps, lam, sigma):
     return rf, rg
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _kkt_solve_dense(U, w, J, C, G, F, rho, de, dl):
     """:func:`_kkt_solve`'s system assembled as a dense (n + 3)² matrix and solved by LU with
     partial pivoting and one step of iterative refinement; same outputs.
@@ -523,7 +514,7 @@ def _kkt_solve_dense(U, w, J, C, G, F, rho, de, dl):
     return True, -sign
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, de, dl):
     """Solve the KKT system ``[[H, Jᵀ], [J, 0]] (Δε, Δλ) = −(G, F)`` with the exact Lagrangian Hessian H.
 
@@ -626,7 +617,7 @@ _LOOSE = 1e-2
 _NODE_TOL = 1e-7
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=_LOOSE, reach=np.inf):
     """Newton's method (exact Lagrangian Hessian) on the KKT system from ``(eps, lam)``, in place.
 
@@ -639,20 +630,54 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
     residual ``max(|Re s2|, |Im s2|, |Im s1|)`` exceeds ``reach`` is refused untried (``_FAR``).
     """
     n = d.size
-    J = np.empty((3, n))
-    U = np.empty((n, 3))
-    F = np.empty(3)
-    R = np.empty((n, 4))
-    eta = np.empty((n, 3))
-    G = np.empty(n)
-    e_new = np.empty(n)
+    return _corrector(d, delta, w, eps, lam, maxit, loose, check, jump, floor, reach, np.empty((3, n)),
+                      np.empty((n, 3)), np.empty(3), np.empty(2, dtype=np.complex128), np.empty(_CORRECTOR_ROWS * n),
+                      np.empty(_COMPLEX_ROWS * n + 2, dtype=np.complex128))
+
+
+#: rows of n floats (and of n complex, plus 2) of scratch that each kernel carves its work
+#: arrays from (:func:`scratch`)
+_CORRECTOR_ROWS = 12
+_EVALUATED_ROWS = 12
+_TANGENT_ROWS = _EVALUATED_ROWS + 8
+_LEG_ROWS = 10 + max(_CORRECTOR_ROWS, _TANGENT_ROWS)
+_END_TANGENT_ROWS = _EVALUATED_ROWS + 1
+_SCRATCH_ROWS = max(_LEG_ROWS, _END_TANGENT_ROWS)
+_COMPLEX_ROWS = 4
+
+
+@njit(cache=True, inline="always")
+def _rows(work, first, count, n):
+    """Rows ``first … first + count − 1`` of ``n`` entries of the flat scratch ``work``, a view."""
+    return work[first * n:(first + count) * n]
+
+
+@njit(cache=True, inline="always")
+def _complex_work(cwork, n):
+    """``pa, pb`` (n + 1) and ``ma, mb`` (n) of a prefix product, views of the complex scratch."""
+    return cwork[0:n + 1], cwork[n + 1:2 * n + 2], cwork[2 * n + 2:3 * n + 2], cwork[3 * n + 2:4 * n + 2]
+
+
+@njit(cache=True, fastmath={"contract"})
+def _corrector(d, delta, w, eps, lam, maxit, loose, check, jump, floor, reach, J, U, F, S, work, cwork):
+    """:func:`_newton` with its last evaluation left in ``J, U, F`` and ``S = (s1, s2)``, at the
+    returned ``eps`` (for the tangent there, :func:`_tangent_at`); its work arrays are carved from
+    ``work`` (:data:`_CORRECTOR_ROWS` rows of n) and ``cwork`` (complex, ``4 n + 2``)."""
+    n = d.size
+    R = _rows(work, 0, 4, n).reshape((n, 4))
+    eta = _rows(work, 4, 3, n).reshape((n, 3))
+    G = _rows(work, 7, 1, n)
+    e_new = _rows(work, 8, 1, n)
     l_new = np.empty(3)
-    ch, sh = _half_cosh_sinh(d)
-    theta = np.empty(n)
-    pa = np.empty(n + 1, dtype=np.complex128)
-    pb = np.empty(n + 1, dtype=np.complex128)
+    ch = _rows(work, 9, 1, n)
+    sh = _rows(work, 10, 1, n)
+    half_cosh_sinh_into(d, ch, sh)
+    theta = _rows(work, 11, 1, n)
+    pa, pb, ma, mb = _complex_work(cwork, n)
     sigma = min(1.0, np.sum(d))
-    s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, ma, mb, J, U, F)
+    S[0] = s1
+    S[1] = s2
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
     far = max(abs(F[0]), abs(F[1]), abs(F[2]))
     if far > reach:
@@ -695,7 +720,9 @@ def _newton(d, delta, w, eps, lam, maxit, loose, check=True, jump=np.inf, floor=
             eps[k] = e_new[k]
         for i in range(3):
             lam[i] = l_new[i]
-        s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+        s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, ma, mb, J, U, F)
+        S[0] = s1
+        S[1] = s2
         rf, rg = _residuals(F, J, w, eps, lam, sigma)
         if not (np.isfinite(rf) and np.isfinite(rg)):
             return _FAILED, it, rf
@@ -720,26 +747,27 @@ _DTAU = 1e-7
 
 
 @njit(cache=True, inline="always")
-def _evaluated(d0, d1, x0, x1, method, tau, eps):
-    """The problem at τ (:func:`_problem`) evaluated at ``eps`` (:func:`_evaluate`), in fresh arrays:
-    ``(d, w, J, U, F, pa, pb, s1, s2)``."""
+def _evaluated(d0, d1, x0, x1, method, tau, eps, work, cwork):
+    """The problem at τ (:func:`_problem`) evaluated at ``eps`` (:func:`_evaluate`), in arrays carved
+    from ``work`` (:data:`_EVALUATED_ROWS` rows of n) and ``cwork``: ``(d, w, J, U, F, pa, pb, s1, s2)``."""
     n = d0.size
-    d = np.empty(n)
-    delta = np.empty(n)
-    w = np.empty(n)
+    d = _rows(work, 0, 1, n)
+    delta = _rows(work, 1, 1, n)
+    w = _rows(work, 2, 1, n)
     _problem(d0, d1, x0, x1, method, tau, d, delta, w)
-    J = np.empty((3, n))
-    U = np.empty((n, 3))
+    J = _rows(work, 3, 3, n).reshape((3, n))
+    U = _rows(work, 6, 3, n).reshape((n, 3))
     F = np.empty(3)
-    theta = np.empty(n)
-    pa = np.empty(n + 1, dtype=np.complex128)
-    pb = np.empty(n + 1, dtype=np.complex128)
-    ch, sh = _half_cosh_sinh(d)
-    s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, J, U, F)
+    ch = _rows(work, 9, 1, n)
+    sh = _rows(work, 10, 1, n)
+    half_cosh_sinh_into(d, ch, sh)
+    theta = _rows(work, 11, 1, n)
+    pa, pb, ma, mb = _complex_work(cwork, n)
+    s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, ma, mb, J, U, F)
     return d, w, J, U, F, pa, pb, s1, s2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
     """The tangent ``(dε/dτ, dλ/dτ)`` of the solution branch through a KKT point ``(ε, λ)`` of τ.
 
@@ -751,17 +779,31 @@ def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
     tangent finite (at a turning point K is singular: the branch ends there).
     """
     n = d0.size
-    _, wp, Jp, _, Fp, _, _, _, _ = _evaluated(d0, d1, x0, x1, method, tau + _DTAU, eps)
-    _, w, J, U, F, _, _, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, eps)
+    work = np.empty((_EVALUATED_ROWS + _TANGENT_ROWS) * n)
+    cwork = np.empty(_COMPLEX_ROWS * n + 2, dtype=np.complex128)
+    _, w, J, U, F, _, _, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, eps, work, cwork)
+    return _tangent_at(d0, d1, x0, x1, method, tau, eps, lam, w, J, U, F, s1, s2, ve, vl,
+                       work[_EVALUATED_ROWS * n:], cwork)
+
+
+@njit(cache=True, fastmath={"contract"})
+def _tangent_at(d0, d1, x0, x1, method, tau, eps, lam, w, J, U, F, s1, s2, ve, vl, work, cwork):
+    """:func:`_tangent` from the problem's evaluation at ``(τ, ε)`` (weights ``w``, ``J, U, F``,
+    ``s1, s2``), as a corrector leaves it (:func:`_corrector`): one evaluation fewer. Work arrays
+    from ``work`` (:data:`_TANGENT_ROWS` rows of n) and ``cwork``."""
+    n = d0.size
+    _, wp, Jp, _, Fp, _, _, _, _ = _evaluated(d0, d1, x0, x1, method, tau + _DTAU, eps, work, cwork)
     inv = 1.0 / _DTAU
-    Gp = np.empty(n)  # ∂G/∂τ, with G = W ε + Jᵀ λ at the fixed (ε, λ)
+    Gp = _rows(work, _EVALUATED_ROWS, 1, n)  # ∂G/∂τ, with G = W ε + Jᵀ λ at the fixed (ε, λ)
     for k in range(n):
         gp = wp[k] * eps[k] + Jp[0, k] * lam[0] + Jp[1, k] * lam[1] + Jp[2, k] * lam[2]
         g = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
         Gp[k] = (gp - g) * inv
     for i in range(3):
         Fp[i] = (Fp[i] - F[i]) * inv
-    ok, _ = _kkt_solve(U, w, J, s1, s2, lam, Gp, Fp, np.empty((n, 4)), np.empty((n, 3)), ve, vl)
+    R = _rows(work, _EVALUATED_ROWS + 1, 4, n).reshape((n, 4))
+    eta = _rows(work, _EVALUATED_ROWS + 5, 3, n).reshape((n, 3))
+    ok, _ = _kkt_solve(U, w, J, s1, s2, lam, Gp, Fp, R, eta, ve, vl)
     if not ok:
         return False
     for k in range(n):
@@ -770,18 +812,22 @@ def _tangent(d0, d1, x0, x1, method, tau, eps, lam, ve, vl):
     return np.isfinite(vl[0]) and np.isfinite(vl[1]) and np.isfinite(vl[2])
 
 
-@njit(cache=True)
-def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
+@njit(cache=True, fastmath={"contract"})
+def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl, work, cwork):
     """:func:`_tangent` at an end, where ``ε = 0, λ = 0`` solve the problem: in closed form.
 
     There ``G = W ε + Jᵀ λ`` vanishes for every τ, so ``∂G/∂τ = 0``, and T = 0: the tangent is
     the least-norm ``ε' = −W⁻¹ Jᵀ μ``, ``(J W⁻¹ Jᵀ) μ = ∂F/∂τ``, ``λ' = μ``. ``∂F/∂τ`` is exact:
     ``Σ_k J_k δ'_k + Σ_k J^d_k d'_k`` with ``∂S/∂d_k = P_{k+1} X_d P_{k+1}⁻¹ S``,
     ``X_d = [[0, 1], [1, 0]] / 2`` (``L'(d) = L(d) X_d``), which as a pair is
-    ``(i Im(b ā), (a² − b²) / 2)`` for ``P_{k+1} = (a, b)``.
+    ``(i Im(b ā), (a² − b²) / 2)`` for ``P_{k+1} = (a, b)``. ``work`` (:data:`_END_TANGENT_ROWS`
+    rows of n) and ``cwork`` are scratch.
     """
     n = d0.size
-    d, w, J, _, _, pa, pb, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, np.zeros(n))
+    zero = _rows(work, _EVALUATED_ROWS, 1, n)
+    for k in range(n):
+        zero[k] = 0.0
+    d, w, J, _, _, pa, pb, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, zero, work, cwork)
     cs1 = np.conj(s1)
     cs2 = np.conj(s2)
     f0, f1, f2 = 0.0, 0.0, 0.0  # ∂F/∂τ and J W⁻¹ Jᵀ as scalars, so that they stay in registers
@@ -839,8 +885,9 @@ def _end_tangent(d0, d1, x0, x1, method, tau, ve, vl):
     return True
 
 
-@njit(cache=True)
-def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxit, check, beta, node=False):
+@njit(cache=True, fastmath={"contract"})
+def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxit, check, beta, node, ve_out, vl_out,
+         work, cwork):
     """From the branch point ``(ε, λ)`` = ``(e0, l0)`` of ``tau0`` with tangent ``(ve, vl)`` to t.
 
     Predictor ``(e0, l0) + h (ve, vl) + h²/2 (ae, al)`` with ``h = t − tau0`` (``(ae, al)``: the
@@ -855,8 +902,12 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
     tangent's alone is tried (near a fold the tangent changes by orders of magnitude between
     nodes and the difference quotient is no estimate of ε''), then the node itself. Writes
     ``eps, lam``; returns
-    ``(status, iterations, closure residual)``; ``_FAR`` with the first-order prediction's
-    ``max |F|`` when every prediction was beyond the corrector's reach.
+    ``(status, iterations, closure residual, tangent)``; ``_FAR`` with the first-order prediction's
+    ``max |F|`` when every prediction was beyond the corrector's reach. For a ``node`` that
+    converged, the branch's tangent there is written into ``ve_out, vl_out`` (:func:`_tangent_at`,
+    from the corrector's last evaluation) and ``tangent`` says whether it is regular; otherwise
+    ``tangent`` is False and they are untouched. ``work`` (:data:`_LEG_ROWS` rows of n) and
+    ``cwork`` (complex, ``4 n + 2``) are scratch (:func:`scratch`).
     """
     n = d0.size
     h = t - tau0
@@ -865,11 +916,16 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
         if ae[k] != 0.0:
             curved = True
             break
-    d = np.empty(n)
-    delta = np.empty(n)
-    w = np.empty(n)
+    d = _rows(work, 0, 1, n)
+    delta = _rows(work, 1, 1, n)
+    w = _rows(work, 2, 1, n)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
-    pred = np.empty(n)
+    pred = _rows(work, 3, 1, n)
+    J = _rows(work, 4, 3, n).reshape((3, n))
+    U = _rows(work, 7, 3, n).reshape((n, 3))
+    F = np.empty(3)
+    S = np.empty(2, dtype=np.complex128)
+    rest = work[10 * n:]  # the corrector's, then the tangent's
     iters = 0
     rf = np.inf
     jump = _MOVE_FLOOR
@@ -887,16 +943,18 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
         for i in range(3):
             lam[i] = l0[i] + h * vl[i] + hh * al[i]
         jump = max(beta * change, _MOVE_FLOOR)
-        status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH)
+        status, more, rf = _corrector(d, delta, w, eps, lam, maxit, node, check, jump, _NODE_TOL, _REACH, J, U, F, S,
+                                      rest, cwork)
         iters += more
         if status == _OK:
-            return status, iters, rf
+            return status, iters, rf, node and _tangent_at(d0, d1, x0, x1, method, t, eps, lam, w, J, U, F, S[0], S[1],
+                                                           ve_out, vl_out, rest, cwork)
     if status == _FAR:
         # a failed corrector costs as much as one that converges: the march shortens the step
         # without trying it (and without the node's own start point below)
-        return _FAR, iters, rf
+        return _FAR, iters, rf, False
     if change <= _MOVE_FLOOR:
-        return _FAILED, iters, rf
+        return _FAILED, iters, rf, False
     # where ε(τ) bends hard (the tangent overshoots: star → heart at t = 1/4), the classical
     # predictor, the node itself, may still converge; the point it reaches must then lie as near
     # the tangent's prediction as the corrector from there may move (another KKT point reached
@@ -905,14 +963,18 @@ def _leg(d0, d1, x0, x1, method, tau0, e0, l0, ve, vl, ae, al, t, eps, lam, maxi
         eps[k] = e0[k]
     for i in range(3):
         lam[i] = l0[i]
-    status, more, rf = _newton(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * change, _NODE_TOL, math.inf)
+    status, more, rf = _corrector(d, delta, w, eps, lam, maxit, node, check, (1.0 + beta) * change, _NODE_TOL, math.inf,
+                                  J, U, F, S, rest, cwork)
     if status == _OK:
         off = 0.0
         for k in range(n):
             off += abs(eps[k] - pred[k])
         if off > jump:
             status = _FAILED
-    return status, iters + more, rf
+    if status != _OK:
+        return status, iters + more, rf, False
+    return status, iters + more, rf, node and _tangent_at(d0, d1, x0, x1, method, t, eps, lam, w, J, U, F, S[0], S[1],
+                                                          ve_out, vl_out, rest, cwork)
 
 
 #: largest closure residual ``max(|Re s2|, |Im s2|, |Im s1|)`` of a tangent prediction that a
@@ -967,6 +1029,42 @@ def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float
     return d, delta, w
 
 
+#: largest n whose scratch is kept between solves (about 300 n bytes: 30 MB here)
+_KEEP_SCRATCH_N = 100_000
+
+_scratch_kept = threading.local()
+
+
+def scratch(n: int) -> tuple[NDArray[np.float64], NDArray[np.complex128]]:
+    """Work memory for the kernels of one n: ``(work, cwork)``, :data:`_SCRATCH_ROWS` rows of n
+    floats and ``4 n + 2`` complex numbers.
+
+    Kept per thread (up to n = :data:`_KEEP_SCRATCH_N`) and shared by every :class:`Path` of that
+    thread: the kernels use it only while they run and leave nothing in it between calls. Memory
+    allocated afresh in every kernel call cost more than the arithmetic at large n: glibc hands
+    the freed megabytes back to the system and the next call faults them in again (a cold blend
+    at n = 10,000: 2,522 page faults, 10 ms of system time in 33 ms).
+    """
+    need_work = _SCRATCH_ROWS * n
+    need_complex = _COMPLEX_ROWS * n + 2
+    kept = getattr(_scratch_kept, "arrays", None)
+    if kept is not None and kept[0].size >= need_work:
+        return kept[0][:need_work], kept[1][:need_complex]
+    arrays = (np.empty(need_work), np.empty(need_complex, dtype=np.complex128))
+    if n <= _KEEP_SCRATCH_N:
+        _scratch_kept.arrays = arrays
+    return arrays
+
+
+@njit(cache=True, fastmath={"contract"})
+def _l1_norm(x):
+    """``Σ_k |x_k|`` (compiled: numpy's two calls cost ten times this on a few hundred entries)."""
+    total = 0.0
+    for k in range(x.size):
+        total += abs(x[k])
+    return total
+
+
 class _Branch:
     """One solution branch (from an end, or seeded in a gap), followed by continuation in τ.
 
@@ -987,13 +1085,15 @@ class _Branch:
         """The branch from ``end`` (ε = 0 there), or from ``seed = (ε, λ)`` at τ = ``end`` toward ``toward``."""
         self.path = path
         self.end = end
+        #: stands in for the tangent's out arrays on legs that are not to a node
+        self._no_tangent = np.empty(0)
         self.far = (1.0 - end) if toward is None else toward
         self.sign = 1.0 if self.far > end else -1.0
         n = path.args[0].size
         ve, vl = np.empty(n), np.empty(3)
         if seed is None:
             e, l = np.zeros(n), np.zeros(3)
-            ok = _end_tangent(*path.args, end, ve, vl)
+            ok = _end_tangent(*path.args, end, ve, vl, *path.scratch)
         else:
             e, l = seed
             ok = _tangent(*path.args, end, e, l, ve, vl)
@@ -1009,7 +1109,7 @@ class _Branch:
         self.work = 0
 
     def _trial(self, ve, limit: float) -> float:
-        v1 = float(np.sum(np.abs(ve)))
+        v1 = _l1_norm(ve)
         h = Path.CHANGE / v1 if v1 > 0.0 else math.inf
         return min(h, limit, abs(self.far - self.end), 1.0)
 
@@ -1025,14 +1125,14 @@ class _Branch:
             t_new = self.far if h >= rest else tau + self.sign * h
             h = min(h, rest)
             eps, lam = np.empty(n), np.empty(3)
+            ve, vl = np.empty(n), np.empty(3)
             ae0, al0 = self.accel[-1]
-            status, iters, rf = _leg(*path.args, tau, e0, l0, ve0, vl0, ae0, al0, t_new, eps, lam, path.maxit,
-                                     path.check_saddle, path.beta, True)
+            status, iters, rf, tangent = _leg(*path.args, tau, e0, l0, ve0, vl0, ae0, al0, t_new, eps, lam, path.maxit,
+                                              path.check_saddle, path.beta, True, ve, vl, *path.scratch)
             path.work += int(iters)
             self.work += int(iters)
             if status == _OK:
-                ve, vl = np.empty(n), np.empty(3)
-                if _tangent(*path.args, t_new, eps, lam, ve, vl):
+                if tangent:
                     self.nodes.append((t_new, eps, lam, ve, vl, float(rf)))
                     dt = t_new - tau
                     self.accel.append(((ve - ve0) / dt, (vl - vl0) / dt))
@@ -1056,8 +1156,8 @@ class _Branch:
         ae, al = self.accel[i]
         n = e0.size
         eps, lam = np.empty(n), np.empty(3)
-        status, iters, rf = _leg(*path.args, tau, e0, l0, ve, vl, ae, al, t, eps, lam, path.maxit, path.check_saddle,
-                                 path.beta, False)
+        status, iters, rf, _ = _leg(*path.args, tau, e0, l0, ve, vl, ae, al, t, eps, lam, path.maxit, path.check_saddle,
+                                    path.beta, False, self._no_tangent, self._no_tangent, *path.scratch)  # (not a node)
         path.work += int(iters)
         return status == _OK, eps, lam, float(rf)
 
@@ -1144,6 +1244,8 @@ class Path:
             int(method),
         )
         self.maxit = int(maxit)
+        #: the kernels' scratch (:func:`scratch`)
+        self.scratch = scratch(self.args[0].size)
         #: refuse saddles (docs/solver.md §7); False only for the last-resort path of :meth:`solve`
         self.check_saddle = bool(check_saddle)
         #: the corrector's move allowance (:attr:`BETA`; the last-resort path has no guard)
@@ -1290,11 +1392,12 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
     ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
     J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
     theta, pa, pb = np.empty(n), np.empty(n + 1, dtype=np.complex128), np.empty(n + 1, dtype=np.complex128)
+    ma, mb = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
     sigma = min(1.0, float(np.sum(d)))
     row = np.array([1.0 / sigma, 1.0 / sigma, 1.0])
 
     def evaluate(e):
-        _, _, cmax = _evaluate(ch, sh, delta, e, theta, pa, pb, J, U, F)
+        _, _, cmax = _evaluate(ch, sh, delta, e, theta, pa, pb, ma, mb, J, U, F)
         return F * row, J * row[:, None], cmax
 
     eps = np.zeros(n)

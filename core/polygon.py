@@ -19,6 +19,7 @@ products of such pairs keep that form exactly, so no rounding drift leaves the g
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -39,6 +40,7 @@ __all__ = [
     "invariants_and_direction",
     "describe",
     "turning_number",
+    "perimeter",
     "HAIRPIN",
 ]
 
@@ -180,6 +182,15 @@ def _resolve_hairpins(delta):
             delta[k] = -np.pi if s > HAIRPIN else np.pi
 
 
+@njit(cache=True)
+def perimeter(lengths: Real) -> float:
+    """``Σ_k d_k`` in a compiled loop (a tenth of ``np.sum``'s call overhead on small arrays)."""
+    total = 0.0
+    for k in range(lengths.size):
+        total += lengths[k]
+    return total
+
+
 def describe(z: Complex) -> tuple[Invariants, float, int]:
     """:func:`invariants`, :func:`start_direction` and :func:`turning_number` of an already validated polygon.
 
@@ -242,16 +253,35 @@ def start_direction(z: ArrayLike) -> float:
     return float(np.angle(disc.to_origin(z[1], z[0])))
 
 
+@njit(cache=True, fastmath={"contract"})
+def half_cosh_sinh_into(d, ch, sh):
+    """``cosh(d/2), sinh(d/2)`` into ``ch, sh``, from one ``expm1`` per length (numba's array cosh
+    and sinh cost twice that, 1.5 ms at n = 10,000); both to an ulp or two, small lengths included."""
+    for k in range(d.size):
+        m = math.expm1(0.5 * d[k])
+        q = m / (1.0 + m)  # 1 − e^{−d/2}
+        sh[k] = 0.5 * (m + q)
+        ch[k] = 1.0 + 0.5 * m * q
+
+
 @njit(cache=True)
-def prefix_into(theta, ch, sh, pa, pb):
+def half_cosh_sinh(d):
+    """:func:`half_cosh_sinh_into` in fresh arrays: ``(ch, sh)``."""
+    ch = np.empty(d.size)
+    sh = np.empty(d.size)
+    half_cosh_sinh_into(d, ch, sh)
+    return ch, sh
+
+
+@njit(cache=True, fastmath={"contract"})
+def prefix_into(theta, ch, sh, pa, pb, ma, mb):
     """Prefix products ``P_k = M_0 … M_{k−1}``, ``M_k = R(θ_k) L(d_k)``, written into ``pa, pb``.
 
     ``ch, sh`` are ``cosh(d_k / 2), sinh(d_k / 2)``; ``pa, pb`` (length n + 1) receive the pairs
-    ``(a_k, b_k)`` of ``P_k``, with ``P_0 = I`` and ``P_n = S``.
+    ``(a_k, b_k)`` of ``P_k``, with ``P_0 = I`` and ``P_n = S``; ``ma, mb`` (complex, length n)
+    are work arrays (the factors ``M_k``).
     """
     n = theta.size
-    ma = np.empty(n, dtype=np.complex128)
-    mb = np.empty(n, dtype=np.complex128)
     half_angle_rotations(theta, ch, sh, ma, mb)  # (vectorized; the recursion below cannot be)
     a = 1.0 + 0.0j
     b = 0.0 + 0.0j
@@ -272,7 +302,8 @@ def prefix_products(theta, lengths):
     n = theta.size
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
-    prefix_into(theta, np.cosh(0.5 * lengths), np.sinh(0.5 * lengths), pa, pb)
+    ch, sh = half_cosh_sinh(lengths)
+    prefix_into(theta, ch, sh, pa, pb, np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128))
     return pa, pb
 
 
@@ -308,8 +339,9 @@ def is_closed(lengths: ArrayLike, angles: ArrayLike, tol: float = 1e-10) -> bool
 
 
 @njit(cache=True, inline="always")
-def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> np.ndarray:
-    """Vertices ``H P_k · 0`` with ``H = T(start) R(phi)``; kept strictly inside the disc."""
+def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> tuple[np.ndarray, bool]:
+    """Vertices ``H P_k · 0`` with ``H = T(start) R(phi)``, kept strictly inside the disc, and
+    whether all of them are finite."""
     n = pa.size - 1
     out = np.empty(n, dtype=np.complex128)
     r0 = abs(start)
@@ -317,36 +349,51 @@ def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> np.nda
     ha = s * np.exp(0.5j * phi)
     hb = s * start * np.exp(-0.5j * phi)
     inside = np.nextafter(1.0, 0.0)
+    finite = True
     for k in range(n):
         ga = ha * pa[k] + hb * np.conj(pb[k])
         gb = ha * pb[k] + hb * np.conj(pa[k])
-        z = gb / np.conj(ga)
-        m = abs(z)
-        if m >= inside:  # rounding past |z| = 1: only possible within an ulp of the circle
-            z = z * (inside / m)
+        g2 = ga.real * ga.real + ga.imag * ga.imag
+        # gb / conj(ga) as gb ga / |ga|²: a third of the time of a complex division (|ga|² is
+        # the conformal factor's scale, far from overflow on any walk that closed)
+        z = (gb * ga) / g2 if 0.0 < g2 < 1e300 else gb / np.conj(ga)
+        if z.real * z.real + z.imag * z.imag > 0.999:  # (hypot only near the circle)
+            m = abs(z)
+            if m >= inside:  # rounding past |z| = 1: only possible within an ulp of the circle
+                z = z * (inside / m)
+        if not (np.isfinite(z.real) and np.isfinite(z.imag)):
+            finite = False
         out[k] = z
-    return out
+    return out, finite
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def walk(theta, lengths, start, direction):
-    """Rebuild and measure in one pass: ``(vertices, closure_error, c)``.
+    """Rebuild and measure in one pass: ``(vertices, closure_error, c, perimeter, finite)``.
 
     ``closure_error = d(z_n, z_0) = 2 asinh |s2|`` (H is an isometry, so it is read off
     ``S = P_n`` without the rounding of the final placement); ``c = max_k |P_k|²`` is the scale
-    by which the walk amplifies rounding (~e^{d(z_0, z_k)}).
+    by which the walk amplifies rounding (~e^{d(z_0, z_k)}); ``perimeter = Σ_k d_k``; ``finite``
+    whether every vertex is finite.
     """
     n = theta.size
     pa = np.empty(n + 1, dtype=np.complex128)
     pb = np.empty(n + 1, dtype=np.complex128)
-    prefix_into(theta, np.cosh(0.5 * lengths), np.sinh(0.5 * lengths), pa, pb)
+    ch, sh = half_cosh_sinh(lengths)
+    prefix_into(theta, ch, sh, pa, pb, np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128))
     c = 0.0
     for k in range(n + 1):
-        ck = abs(pa[k]) ** 2 + abs(pb[k]) ** 2
+        a = pa[k]
+        b = pb[k]
+        ck = a.real * a.real + a.imag * a.imag + b.real * b.real + b.imag * b.imag
         if ck > c:
             c = ck
+    perimeter = 0.0
+    for k in range(n):
+        perimeter += lengths[k]
     err = 2.0 * np.arcsinh(abs(pb[n]))
-    return _place(pa, pb, start, direction - theta[0]), err, c
+    z, finite = _place(pa, pb, start, direction - theta[0])
+    return z, err, c, perimeter, finite
 
 
 def rebuild(start: complex, direction: float, lengths: ArrayLike, angles: ArrayLike) -> Complex:

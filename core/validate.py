@@ -31,7 +31,7 @@ def polygon(z: ArrayLike, name: str = "polygon") -> NDArray[np.complex128]:
         raise ValueError(f"{name} must be a 1-D array of complex vertices: {exc}") from None
     if arr.ndim != 1:
         raise ValueError(f"{name} must be a 1-D array of complex vertices, got an array of shape {arr.shape}")
-    if not np.issubdtype(arr.dtype, np.number):
+    if arr.dtype != np.complex128 and not np.issubdtype(arr.dtype, np.number):  # (the common case first: fast)
         raise ValueError(f"{name} must hold complex numbers, got dtype {arr.dtype}")
     if arr.size < 3:
         raise ValueError(f"{name} has {arr.size} vertices; a closed polygon needs at least 3")
@@ -75,7 +75,7 @@ def _first_problem(z):
         v = z[k]
         if nonfinite < 0 and not (np.isfinite(v.real) and np.isfinite(v.imag)):
             nonfinite = k
-        elif outside < 0 and abs(v) >= 1.0:
+        elif outside < 0 and v.real * v.real + v.imag * v.imag >= 0.999 and abs(v) >= 1.0:  # (hypot only near 1)
             outside = k
         if k > 0:
             if v != z[0]:

@@ -41,7 +41,8 @@ def test_independent_sqp_and_dense_hessian_agree_with_the_solver():
     n = d.size
     J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
     s1, s2, _ = closure._evaluate(np.cosh(d / 2), np.sinh(d / 2), delta, res.correction, np.empty(n),
-                                  np.empty(n + 1, complex), np.empty(n + 1, complex), J, U, F)
+                                  np.empty(n + 1, complex), np.empty(n + 1, complex), np.empty(n, complex),
+                                  np.empty(n, complex), J, U, F)
     rhs = np.random.default_rng(0).standard_normal((n, 4))
     x, ok = closure._hessian_solve(U, w, closure._curvature_matrix(s1, s2, res.multipliers), rhs)
     assert ok

@@ -37,7 +37,8 @@ def _evaluate(d, delta, eps):
     n = d.size
     J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
     pa, pb = np.empty(n + 1, complex), np.empty(n + 1, complex)
-    s1, s2, _ = closure._evaluate(np.cosh(d / 2), np.sinh(d / 2), delta, eps, np.empty(n), pa, pb, J, U, F)
+    s1, s2, _ = closure._evaluate(np.cosh(d / 2), np.sinh(d / 2), delta, eps, np.empty(n), pa, pb,
+                                  np.empty(n, complex), np.empty(n, complex), J, U, F)
     return J, U, F, s1, s2
 
 

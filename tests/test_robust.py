@@ -394,7 +394,7 @@ def test_tangent_at_an_end_is_the_derivative_of_the_branch():
     for method in METHODS:
         p = _Pair(z0, z1, method)
         ve, vl = np.empty(40), np.empty(3)
-        assert closure._end_tangent(p.d0, p.d1, p.x0, p.x1, p.code, 0.0, ve, vl)
+        assert closure._end_tangent(p.d0, p.d1, p.x0, p.x1, p.code, 0.0, ve, vl, *closure.scratch(40))
         h = 1e-4
         path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
         e1 = path.along(0.0, h)[1]

@@ -56,7 +56,7 @@ def test_prefix_products_match_the_matrix_product(n):
     d = rng.uniform(0.0, 0.5, n)
     ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
     pa, pb = np.empty(n + 1, np.complex128), np.empty(n + 1, np.complex128)
-    prefix_into(theta, ch, sh, pa, pb)
+    prefix_into(theta, ch, sh, pa, pb, np.empty(n, np.complex128), np.empty(n, np.complex128))
     p = np.eye(2, dtype=np.complex128)
     for k in range(n):
         r = np.diag([np.exp(0.5j * theta[k]), np.exp(-0.5j * theta[k])])
