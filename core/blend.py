@@ -252,11 +252,12 @@ class _Pair:
         theta = res.angles + res.correction
         start = _start_vertex(self.start0, self.start1, t)
         direction = self.direction(t, start)
+        work, cwork = closure.scratch(theta.size)
         if self.scale == 1.0:
-            z, err, cmax, size, finite = polygon.walk(theta, res.lengths, start, direction)
+            z, err, cmax, size, finite = polygon.walk_into(theta, res.lengths, start, direction, work, cwork)
         else:
             # the twin at 0, scaled back down and moved to the start vertex (an isometry)
-            w, err, cmax, size, finite = polygon.walk(theta, res.lengths, 0j, direction)
+            w, err, cmax, size, finite = polygon.walk_into(theta, res.lengths, 0j, direction, work, cwork)
             w = w / self.scale
             z = (w + start) / (1.0 + np.conj(start) * w)
             finite = bool(np.all(np.isfinite(z)))

@@ -1039,8 +1039,9 @@ def scratch(n: int) -> tuple[NDArray[np.float64], NDArray[np.complex128]]:
     """Work memory for the kernels of one n: ``(work, cwork)``, :data:`_SCRATCH_ROWS` rows of n
     floats and ``4 n + 2`` complex numbers.
 
-    Kept per thread (up to n = :data:`_KEEP_SCRATCH_N`) and shared by every :class:`Path` of that
-    thread: the kernels use it only while they run and leave nothing in it between calls. Memory
+    Kept per thread (up to n = :data:`_KEEP_SCRATCH_N`) and shared by every :class:`Path` made in
+    that thread: the kernels use it only while they run and leave nothing in it between calls, and
+    they hold the GIL (no ``nogil``), so no two of them ever run on one scratch at once. Memory
     allocated afresh in every kernel call cost more than the arithmetic at large n: glibc hands
     the freed megabytes back to the system and the next call faults them in again (a cold blend
     at n = 10,000: 2,522 page faults, 10 ms of system time in 33 ms).

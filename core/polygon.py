@@ -367,7 +367,7 @@ def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> tuple[
     return out, finite
 
 
-@njit(cache=True, fastmath={"contract"})
+@njit(cache=True)
 def walk(theta, lengths, start, direction):
     """Rebuild and measure in one pass: ``(vertices, closure_error, c, perimeter, finite)``.
 
@@ -377,10 +377,21 @@ def walk(theta, lengths, start, direction):
     whether every vertex is finite.
     """
     n = theta.size
-    pa = np.empty(n + 1, dtype=np.complex128)
-    pb = np.empty(n + 1, dtype=np.complex128)
-    ch, sh = half_cosh_sinh(lengths)
-    prefix_into(theta, ch, sh, pa, pb, np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128))
+    return walk_into(theta, lengths, start, direction, np.empty(2 * n), np.empty(4 * n + 2, dtype=np.complex128))
+
+
+@njit(cache=True, fastmath={"contract"})
+def walk_into(theta, lengths, start, direction, work, cwork):
+    """:func:`walk` with its work arrays carved from ``work`` (at least 2 n floats) and ``cwork``
+    (at least 4 n + 2 complex numbers), e.g. :func:`core.closure.scratch`'s; only the vertices
+    are new memory."""
+    n = theta.size
+    ch = work[0:n]
+    sh = work[n:2 * n]
+    half_cosh_sinh_into(lengths, ch, sh)
+    pa = cwork[0:n + 1]
+    pb = cwork[n + 1:2 * n + 2]
+    prefix_into(theta, ch, sh, pa, pb, cwork[2 * n + 2:3 * n + 2], cwork[3 * n + 2:4 * n + 2])
     c = 0.0
     for k in range(n + 1):
         a = pa[k]

@@ -177,3 +177,33 @@ def test_a_large_curve_that_the_recursion_could_not_close():
         d, delta, w = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, t)
         assert np.max(np.abs(_residual(d, delta + b.correction))) < 1e-8
         assert _reduced_hessian_min(d, delta, w, b.correction) > 1e-4
+
+
+def test_scratch_is_kept_per_thread_and_leaves_no_state_between_solves():
+    """Blenders of different pairs that share one thread's scratch give, interleaved, bit for bit
+    what each gives alone (the kernels keep nothing in it between calls); small n reuse the same
+    memory, and an n above the kept size gets memory of its own."""
+    import threading
+
+    pairs = [examples.pair(name, 300) for name in ("star-heart", "ellipse-blob")]
+    ts = [0.1, 0.37, 0.5, 0.81, 0.93]
+    alone = [[core.Blender(*pair, method="curvature").at(t).vertices for t in ts] for pair in pairs]
+    blenders = [core.Blender(*pair, method="curvature") for pair in pairs]
+    for i, t in enumerate(ts):
+        for j, b in enumerate(blenders):
+            assert np.array_equal(b.at(t).vertices, alone[j][i])
+            assert np.array_equal(core.blend(*pairs[1 - j], t, method="curvature").vertices, alone[1 - j][i])
+
+    w1, c1 = closure.scratch(50)
+    w2, c2 = closure.scratch(40)
+    assert w1.size == closure._SCRATCH_ROWS * 50 and c1.size == closure._COMPLEX_ROWS * 50 + 2
+    assert np.shares_memory(w1, w2) and np.shares_memory(c1, c2)
+    other = {}
+    thread = threading.Thread(target=lambda: other.update(arrays=closure.scratch(40)))
+    thread.start()
+    thread.join()
+    assert not np.shares_memory(other["arrays"][0], w2)
+    big = closure._KEEP_SCRATCH_N + 1
+    wb, _ = closure.scratch(big)
+    assert wb.size == closure._SCRATCH_ROWS * big
+    assert np.shares_memory(closure.scratch(40)[0], w2)  # the big one was not kept
