@@ -107,7 +107,9 @@ def _walk_invariants(z):
     big = 0.0
     for k in range(n):
         j = k + 1 if k + 1 < n else 0  # (no integer division: a third of this kernel's time)
-        e = abs(z[k] - z[j])
+        dz = z[k] - z[j]
+        e2 = dz.real * dz.real + dz.imag * dz.imag
+        e = np.sqrt(e2) if e2 > 1e-200 else abs(dz)  # (hypot, 0.15 of this kernel, only where e² underflows)
         if e > big:
             big = e
         d[k] = 2.0 * np.arcsinh(e / np.sqrt(h[k] * h[j]))
