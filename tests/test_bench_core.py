@@ -49,3 +49,18 @@ def test_bench_core_robust_is_wired_to_the_robustness_benchmark(monkeypatch, cap
     assert capsys.readouterr().out == "table of ['marker']\n"
     assert cli.main(["bench", "core", "--robust", "--json", "--pairs", "2"]) == 0
     assert json.loads(capsys.readouterr().out) == {"marker": 1}
+
+
+def test_bench_core_says_whether_each_target_is_met(monkeypatch, capsys):
+    """The target lines compare the slowest row's median with the limit: a limit no blend can
+    meet reads NOT met, a generous one met."""
+    monkeypatch.setattr(bench_core, "SIZES", (24,))
+    monkeypatch.setattr(bench_core, "REFERENCE_SIZES", (12,))
+    monkeypatch.setattr(bench_core, "TARGETS_MS", {24: 1e9, 529: 1.0})
+    assert cli.main(["bench", "core", "--json", "--repeat", "1"]) == 0
+    (met,) = json.loads(capsys.readouterr().out)["targets"]
+    assert met["n"] == 24 and met["met"] and met["rows_met"] == met["rows"] == 4
+    monkeypatch.setattr(bench_core, "TARGETS_MS", {24: 0.0})
+    assert cli.main(["bench", "core", "--repeat", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "target: cold blend <= 0 ms at n = 24: NOT met (0 of 4 rows; slowest" in out

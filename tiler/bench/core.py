@@ -4,9 +4,10 @@ Median time of one cold ``core.blend`` (validation, invariants, solve, rebuild) 
 529, 2000 and 10,000 for both methods on core's benchmark pairs (core.examples: a smooth
 ellipse → blob and a sharp star → heart), SLSQP in the same run at n = 101 (and 353 with
 ``--full``) with the speed ratio, and the share of t = 0, 0.05, …, 1 at which each method
-converged, cold and in a Blender sweep. JIT compilation is excluded by a warm-up call. SLSQP
-runs once per pair and method; where it does not converge (iteration limit) it says so, and its
-time is then a lower bound.
+converged, cold and in a Blender sweep, and whether the slowest row meets the targets of
+:data:`TARGETS_MS` (1 ms at n = 529, 20 ms at n = 10,000). JIT compilation is excluded by a
+warm-up call. SLSQP runs once per pair and method; where it does not converge (iteration limit)
+it says so, and its time is then a lower bound.
 """
 
 from __future__ import annotations
@@ -20,6 +21,9 @@ SIZES = (353, 529, 2000, 10000)
 REFERENCE_SIZES = (101,)
 FULL_REFERENCE_SIZES = (101, 353)
 TIMED_T = (0.25, 0.5, 0.75)
+
+#: issue 10's targets: the slowest row's median cold blend at each n, ms
+TARGETS_MS = {529: 1.0, 10000: 20.0}
 
 
 def _median_time(fn, repeat: int) -> float:
@@ -102,7 +106,18 @@ def measure(*, repeat: int = 7, full: bool = False) -> dict:
                     "objective_rel_diff": abs(mine.objective / ref.objective - 1) if ref is not None else None,
                 })
 
-    return {"timing": timing, "reference": reference, "convergence": convergence}
+    return {"timing": timing, "reference": reference, "convergence": convergence, "targets": targets(timing)}
+
+
+def targets(timing: list[dict]) -> list[dict]:
+    """Each :data:`TARGETS_MS` size that was timed: the limit, the slowest row's median and whether it is met."""
+    out = []
+    for n, limit in TARGETS_MS.items():
+        rows = [r["median_ms"] for r in timing if r["n"] == n]
+        if rows:
+            out.append({"n": n, "limit_ms": limit, "slowest_ms": max(rows), "rows": len(rows),
+                        "rows_met": sum(v <= limit for v in rows), "met": max(rows) <= limit})
+    return out
 
 
 def report(result: dict) -> str:
@@ -116,6 +131,9 @@ def _print_tables(result: dict) -> None:
     print(f"{'n':>6} {'pair':<13} {'method':<10} {'median ms':>10} {'max ms':>8}  iterations")
     for r in timing:
         print(f"{r['n']:>6} {r['pair']:<13} {r['method']:<10} {r['median_ms']:>10.3f} {r['max_ms']:>8.3f}  {r['iterations']}")
+    for g in result.get("targets", []):
+        print(f"target: cold blend <= {g['limit_ms']:g} ms at n = {g['n']}: {'met' if g['met'] else 'NOT met'} "
+              f"({g['rows_met']} of {g['rows']} rows; slowest {g['slowest_ms']:.3f} ms)")
     print("\nSLSQP reference (scipy, finite-difference constraint Jacobian), same run, t = 0.5")
     print(f"{'n':>6} {'pair':<13} {'method':<10} {'SLSQP s':>8} {'its':>5} {'closed':>6} {'sqp ms':>7} {'ratio':>9}  objective rel. diff")
     for r in reference:
