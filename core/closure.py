@@ -58,8 +58,10 @@ __all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"
 # The kernels may contract a * b + c into one fused multiply-add (``fastmath={"contract"}``, a fresh
 # set per decorator: numba rejects a shared one): one rounding instead of two, and the KKT
 # recursion's running sums take 0.6x the time. No other fast-math licence (NaN, inf and signed
-# zeros keep their IEEE meaning; the sincos of core.trig, whose argument reduction needs exact
-# products, is compiled without it).
+# zeros keep their IEEE meaning). Compiled without it: the sincos of core.trig, whose argument
+# reduction needs exact products, and core.polygon's invariants, which it made measurably rounder
+# for curves at |z| = 1 - 1e-9 (docs/solver.md §4). Contracting only the innermost kernels was
+# 1.2x slower than contracting them all.
 
 ANGLE = 0
 CURVATURE = 1
