@@ -47,7 +47,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from core.polygon import half_cosh_sinh_into, prefix_into
+from core.polygon import half_cosh_sinh_into, prefix_into, prefix_work
 
 __all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"]
 
@@ -654,12 +654,6 @@ def _rows(work, first, count, n):
     return work[first * n:(first + count) * n]
 
 
-@njit(cache=True, inline="always")
-def _complex_work(cwork, n):
-    """``pa, pb`` (n + 1) and ``ma, mb`` (n) of a prefix product, views of the complex scratch."""
-    return cwork[0:n + 1], cwork[n + 1:2 * n + 2], cwork[2 * n + 2:3 * n + 2], cwork[3 * n + 2:4 * n + 2]
-
-
 @njit(cache=True, fastmath={"contract"})
 def _corrector(d, delta, w, eps, lam, maxit, loose, check, jump, floor, reach, J, U, F, S, work, cwork):
     """:func:`_newton` with its last evaluation left in ``J, U, F`` and ``S = (s1, s2)``, at the
@@ -675,7 +669,7 @@ def _corrector(d, delta, w, eps, lam, maxit, loose, check, jump, floor, reach, J
     sh = _rows(work, 10, 1, n)
     half_cosh_sinh_into(d, ch, sh)
     theta = _rows(work, 11, 1, n)
-    pa, pb, ma, mb = _complex_work(cwork, n)
+    pa, pb, ma, mb = prefix_work(cwork, n)
     sigma = min(1.0, np.sum(d))
     s1, s2, cmax = _evaluate(ch, sh, delta, eps, theta, pa, pb, ma, mb, J, U, F)
     S[0] = s1
@@ -764,7 +758,7 @@ def _evaluated(d0, d1, x0, x1, method, tau, eps, work, cwork):
     sh = _rows(work, 10, 1, n)
     half_cosh_sinh_into(d, ch, sh)
     theta = _rows(work, 11, 1, n)
-    pa, pb, ma, mb = _complex_work(cwork, n)
+    pa, pb, ma, mb = prefix_work(cwork, n)
     s1, s2, _ = _evaluate(ch, sh, delta, eps, theta, pa, pb, ma, mb, J, U, F)
     return d, w, J, U, F, pa, pb, s1, s2
 

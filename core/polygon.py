@@ -295,6 +295,13 @@ def prefix_into(theta, ch, sh, pa, pb, ma, mb):
         pb[k + 1] = b
 
 
+@njit(cache=True, inline="always")
+def prefix_work(cwork, n):
+    """``pa, pb`` (n + 1) and ``ma, mb`` (n) for :func:`prefix_into`, views of a complex work
+    array of at least 4 n + 2 entries (:func:`walk_into`, :func:`core.closure.scratch`)."""
+    return cwork[0:n + 1], cwork[n + 1:2 * n + 2], cwork[2 * n + 2:3 * n + 2], cwork[3 * n + 2:4 * n + 2]
+
+
 @njit(cache=True)
 def prefix_products(theta, lengths):
     """Prefix products ``P_k = M_0 … M_{k−1}``, ``M_k = R(θ_k) L(d_k)``, as pairs ``(a_k, b_k)``.
@@ -391,9 +398,8 @@ def walk_into(theta, lengths, start, direction, work, cwork):
     ch = work[0:n]
     sh = work[n:2 * n]
     half_cosh_sinh_into(lengths, ch, sh)
-    pa = cwork[0:n + 1]
-    pb = cwork[n + 1:2 * n + 2]
-    prefix_into(theta, ch, sh, pa, pb, cwork[2 * n + 2:3 * n + 2], cwork[3 * n + 2:4 * n + 2])
+    pa, pb, ma, mb = prefix_work(cwork, n)
+    prefix_into(theta, ch, sh, pa, pb, ma, mb)
     c = 0.0
     for k in range(n + 1):
         a = pa[k]
@@ -401,12 +407,9 @@ def walk_into(theta, lengths, start, direction, work, cwork):
         ck = a.real * a.real + a.imag * a.imag + b.real * b.real + b.imag * b.imag
         if ck > c:
             c = ck
-    perimeter = 0.0
-    for k in range(n):
-        perimeter += lengths[k]
     err = 2.0 * np.arcsinh(abs(pb[n]))
     z, finite = _place(pa, pb, start, direction - theta[0])
-    return z, err, c, perimeter, finite
+    return z, err, c, perimeter(lengths), finite
 
 
 def rebuild(start: complex, direction: float, lengths: ArrayLike, angles: ArrayLike) -> Complex:
