@@ -10,6 +10,9 @@ Rows (medians over ``--repeat`` runs, all in this process except the window):
 - ``render mp4 pipe`` and ``tiler render``: the whole default render (4 s, 30 fps, 1280×720,
   bat → butterfly on {7,3}) through the pipe and through PyAV; target <= 10 s, i.e. >= 12
   encoded frames per second, and PyAV within 10 % of the pipe;
+- ``render sequence``: the same render of a 3-motif sequence (``tiler render --sequence
+  bat,butterfly,fish``: bat → butterfly → fish → butterfly → bat, each segment its own
+  warm-started Blender), alternating with ``tiler render`` run by run; target <= 1.2× its time;
 - ``window``: the median frame time of ``tiler window --frames`` at 1024×1024 (vsync off), under
   Xvfb when DISPLAY is unset and ``xvfb-run`` exists; otherwise "not measured".
 """
@@ -28,6 +31,10 @@ from pathlib import Path
 from tiler.bench.timing import printed, time_calls
 
 TARGET_SECONDS = 10.0
+#: the 3-motif sequence's render over the default render's, at most
+SEQUENCE_RATIO = 1.2
+#: the sequence of the ``render sequence`` row
+SEQUENCE = ("bat", "butterfly", "fish")
 
 
 def _cpu_seconds() -> float:
@@ -104,29 +111,40 @@ def measure(
                 for t in tl.frame_t():
                     renderer.frame(anim.motif(t), tiles, view=view.matrix)
 
-        def full(backend: str):
-            return lambda: render_video(scene, tmp / "render.mp4", progress=False, backend=backend)
+        def full(backend: str, which: Scene = scene):
+            return lambda: render_video(which, tmp / "render.mp4", progress=False, backend=backend)
 
+        sequence = scene.with_overrides(sequence=",".join(SEQUENCE))
         full("av")()  # warm-up: JIT compilation, shader compilation, caches
+        full("av", sequence)()
         rows = [("encode mp4 pipe", _median_time(encode_only(".mp4", "pipe"), repeat))]
         rows += [(f"encode {suffix}", _median_time(encode_only(suffix), repeat)) for suffix in formats]
         rows.append(("solve + draw", _median_time(solve_draw, repeat)))
         # Alternate the two full renders so that load drifting over the run hits both alike.
-        timed: dict[str, list[tuple[float, float]]] = {"pipe": [], "av": []}
+        runs = {"pipe": full("pipe"), "av": full("av"), "sequence": full("av", sequence)}
+        timed: dict[str, list[tuple[float, float]]] = {name: [] for name in runs}
         for k in range(repeat):
-            for backend in ("pipe", "av") if k % 2 == 0 else ("av", "pipe"):
-                timed[backend].append(_timed(full(backend), 1))
-        for name, backend in (("render mp4 pipe", "pipe"), ("tiler render", "av")):
-            rows.append((name, (statistics.median(t[0] for t in timed[backend]), statistics.median(t[1] for t in timed[backend]))))
+            for name in ("pipe", "av", "sequence") if k % 2 == 0 else ("sequence", "av", "pipe"):
+                timed[name].append(_timed(runs[name], 1))
+        for label, name in (("render mp4 pipe", "pipe"), ("tiler render", "av"), ("render sequence", "sequence")):
+            rows.append((label, (statistics.median(t[0] for t in timed[name]), statistics.median(t[1] for t in timed[name]))))
         results["rows"] = [
             {"name": name, "seconds": s, "cpu_seconds": c, "frames_per_s": n / s} for name, (s, c) in rows
         ]
-        results["render_seconds"] = rows[-1][1][0]
-        results["pipe_render_seconds"] = rows[-2][1][0]
-        results["av_over_pipe"] = rows[-1][1][0] / rows[-2][1][0]
-        results["av_over_pipe_cpu"] = rows[-1][1][1] / rows[-2][1][1]
+        seq, av, pipe = rows[-1][1], rows[-2][1], rows[-3][1]
+        results["render_seconds"] = av[0]
+        results["pipe_render_seconds"] = pipe[0]
+        results["av_over_pipe"] = av[0] / pipe[0]
+        results["av_over_pipe_cpu"] = av[1] / pipe[1]
         results["target_seconds"] = TARGET_SECONDS
-        results["meets_target"] = rows[-1][1][0] <= TARGET_SECONDS
+        results["meets_target"] = av[0] <= TARGET_SECONDS
+        results["sequence"] = list(SEQUENCE)
+        results["sequence_seconds"] = seq[0]
+        # the ratio of the medians of runs taken in alternation (the same phases of the machine's load)
+        results["sequence_over_render"] = seq[0] / av[0]
+        results["sequence_over_render_cpu"] = seq[1] / av[1]
+        results["sequence_target_ratio"] = SEQUENCE_RATIO
+        results["meets_sequence_target"] = seq[0] / av[0] <= SEQUENCE_RATIO
         results["window"] = _window_frame_time(window_frames, tmp) if window else {"measured": False, "reason": "--no-window"}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -181,6 +199,11 @@ def _print_table(results: dict) -> None:
         ratio = results["av_over_pipe"]
         print(f"PyAV render / ffmpeg pipe render: {ratio:.2f} wall ({'within' if ratio <= 1.1 else 'OUTSIDE'} 10 %), "
               f"{results['av_over_pipe_cpu']:.2f} CPU")
+    if "sequence_over_render" in results:
+        ratio = results["sequence_over_render"]
+        print(f"sequence {' -> '.join(results['sequence'])} / tiler render: {ratio:.2f} wall, "
+              f"{results['sequence_over_render_cpu']:.2f} CPU (target <= {results['sequence_target_ratio']:g}: "
+              f"{'meets' if results['meets_sequence_target'] else 'MISSES'})")
     win = results["window"]
     if win["measured"]:
         fw, fh = win["framebuffer_size"]
