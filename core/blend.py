@@ -191,6 +191,8 @@ def _objective(eps, d):
 def _turning_word(m: int) -> str:
     if m > 0:
         return f"counterclockwise (turning number {m})"
+    if m == 0:
+        return "as a figure eight (turning number 0)"
     return f"clockwise (turning number {m})"
 
 
@@ -242,6 +244,13 @@ class _Pair:
         return _transport_direction(self.start0, self.start1, p, self.alpha0, self.alpha1, t)
 
     def finish(self, t: float, res: closure.ClosureResult, better: float | None = None) -> Blend:
+        if not res.converged and res.turning is not None:
+            raise BlendError(
+                f"could not close the in-between polygon at t = {t} ({self.method} blending): neither the "
+                f"solution branch from t = 0 nor the one from t = 1 reaches it, and the only closed polygon "
+                f"found turns {_turning_word(res.turning)}, where the source turns {_turning_word(self.turning[0])} "
+                f"and the target {_turning_word(self.turning[1])}: another curve, not an in-between"
+            )
         if not res.converged:
             residual = res.residual if math.isfinite(res.residual) else float("inf")
             raise BlendError(

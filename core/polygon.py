@@ -40,6 +40,7 @@ __all__ = [
     "invariants_and_direction",
     "describe",
     "turning_number",
+    "turning_from",
     "perimeter",
     "HAIRPIN",
 ]
@@ -220,6 +221,30 @@ def turning_number(z: ArrayLike) -> int:
     the (signed) enclosed area, A > 0 for a simple counterclockwise polygon.
     """
     return int(_walk_invariants(_as_polygon(z))[5])
+
+
+def turning_from(lengths: ArrayLike, angles: ArrayLike) -> int | None:
+    """Turning number of the closed polygon with these side lengths and (unwrapped) exterior angles.
+
+    The angles may lie outside ``(−π, π]`` (a closing solver's ``δ + ε``, or Alg. 2's
+    curvatures turned back into angles): each full turn beyond that range is a turn of the
+    tangent that the vertices alone cannot show. The polygon is walked from 0, its vertex turning
+    number taken (:func:`turning_number`), and every ``2π`` by which ``Σ angles`` exceeds the
+    vertices' own exterior angles added. Along a continuous family of closed polygons (a
+    solution branch in t) this number cannot change, so a closed polygon whose turning number
+    differs from both ends' is another curve, not an in-between. ``None`` where the walk
+    cannot be placed in the disc (vertices rounding onto the circle, curves of hyperbolic size
+    in the hundreds) or has a zero-length edge.
+    """
+    d = np.ascontiguousarray(lengths, dtype=np.float64)
+    th = np.ascontiguousarray(angles, dtype=np.float64)
+    z, _, _, _, finite = walk(th, d, 0j, 0.0)
+    if not finite or not np.all(np.abs(z) < 1.0):
+        return None
+    _, delta, _, _, zero, m = _walk_invariants(z)
+    if zero >= 0:
+        return None
+    return int(m) + int(round((float(np.sum(th)) - float(np.sum(delta))) / (2.0 * math.pi)))
 
 
 def _invariants(z: Complex) -> Invariants:

@@ -70,11 +70,14 @@ def test_fit_keeps_aspect_and_radius():
 
 
 def test_fit_by_box_and_extent():
-    tri = np.array([0, 2, 1 + 2j])
-    ext = fit_to_disc(tri, 1.5)
-    box = fit_to_disc(tri, 1.5, by="box")
-    assert disc.dist(0, ext).max() == pytest.approx(1.5, rel=1e-12)
-    assert disc.dist(0, box).max() < 1.5
+    """A diamond touches its bounding box only at the sides' midpoints: by extent its vertices
+    land on the circle of radius 1.5, by box the corners do, and the vertices, at 1/√2 of the
+    corners' Euclidean distance from the centre, lie at 2 atanh(tanh(0.75)/√2)."""
+    diamond = np.array([1, 2 + 1j, 1 + 2j, 1j])
+    ext = fit_to_disc(diamond, 1.5)
+    box = fit_to_disc(diamond, 1.5, by="box")
+    assert disc.dist(0, ext) == pytest.approx(np.full(4, 1.5), rel=1e-12)
+    assert disc.dist(0, box) == pytest.approx(np.full(4, 2 * np.arctanh(np.tanh(0.75) / np.sqrt(2))), rel=1e-12)
 
 
 def test_fit_network_moved_by_isometry():

@@ -309,6 +309,62 @@ def test_blend_error_message_has_no_nan(monkeypatch):
     assert "branch" in str(info.value)
 
 
+def test_turning_from_counts_the_turns_the_vertices_cannot_show():
+    """Known curves: a circle winds once, a doubly wound one twice, a figure eight not at all; a
+    full turn added to one angle leaves the vertices as they are (R(θ + 2π) = −R(θ)) but is one
+    more turn of the tangent; a walk that cannot be placed in the disc is unknown."""
+    s = np.linspace(0, 2 * np.pi, 96, endpoint=False)
+    rng = np.random.default_rng(5)
+    curves = {1: 0.4 * np.exp(1j * s), 2: 0.3 * np.exp(2j * s) * (1 + 0.2 * np.cos(s)),
+              0: 0.5 * np.sin(s) + 0.3j * np.sin(2 * s) + 0.05, -1: 0.4 * np.exp(-1j * s)}
+    for m, z in curves.items():
+        for _ in range(3):  # anywhere in the disc
+            a = 0.8 * rng.random() * np.exp(2j * np.pi * rng.random())
+            inv = polygon.invariants((z + a) / (1 + np.conj(a) * z))
+            assert polygon.turning_from(inv.lengths, inv.angles) == m
+            for k, turns in ((0, 1), (17, -1), (50, 2)):
+                theta = inv.angles.copy()
+                theta[k] += 2 * np.pi * turns
+                np.testing.assert_allclose(polygon.rebuild(0j, 0.0, inv.lengths, theta),
+                                           polygon.rebuild(0j, 0.0, inv.lengths, inv.angles), atol=1e-12)
+                assert polygon.turning_from(inv.lengths, theta) == m + turns
+    assert polygon.turning_from(np.full(8, 400.0), np.full(8, 0.1)) is None
+
+
+def test_last_resorts_refuse_a_closed_polygon_of_another_turning_number(monkeypatch):
+    """A closed polygon whose turning number neither end has is another curve: where every last
+    resort lands on one, the blend raises, naming it, instead of returning it."""
+    z0, z1 = examples.pair("star-heart", 40)
+    good = core.blend(z0, z1, 0.3)
+    twice = good.correction.copy()
+    twice[7] += 2 * np.pi  # the same vertices, S = +I: closed, and one more turn
+    monkeypatch.setattr(closure.Path, "along", lambda self, end, t: (False, np.zeros(40), np.zeros(3), float("nan")))
+    monkeypatch.setattr(closure, "_from_zero", lambda *a, **k: (True, twice.copy(), np.zeros(3), 1e-15, 3))
+    with pytest.raises(BlendError, match=r"turns counterclockwise \(turning number 2\).*another curve"):
+        core.blend(z0, z1, 0.3)
+    monkeypatch.setattr(closure, "_from_zero", lambda *a, **k: (True, good.correction.copy(), np.zeros(3), 1e-15, 3))
+    assert np.max(np.abs(core.blend(z0, z1, 0.3).vertices - good.vertices)) < 1e-12
+
+
+def test_a_real_last_resort_of_another_turning_number_is_refused():
+    """Held-out pair (seed 0 of the robustness benchmark, jagged -> jagged, n = 1370, Alg. 2): no
+    branch reaches t = 0.3, and the SQP from ε = 0 closes the polygon only as a curve winding
+    another number of times than the two inputs (counted independently from the vertices)."""
+    from tiler.bench import robust
+
+    rng = np.random.default_rng(0)
+    pairs = {label: (a, b) for label, a, b in (robust._pair(rng, 2000) for _ in range(40))}
+    z0, z1 = pairs["jagged->jagged n=1370"]
+    p = _Pair(z0, z1, "curvature")
+    ok, eps, _, _, _ = closure._from_zero(p.d0, p.d1, p.x0, p.x1, p.code, 0.3)
+    d, delta, w = robust._problem(z0, z1, "curvature", 0.3)
+    m = robust._turning(d, delta + eps)
+    ends = (polygon.turning_number(z0), polygon.turning_number(z1))
+    assert ok and m is not None and m not in ends
+    with pytest.raises(BlendError, match="another curve"):
+        core.blend(z0, z1, 0.3, method="curvature")
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_no_folds_means_continuous_in_t(method):
     z0, z1 = examples.pair("ellipse-blob", 60)

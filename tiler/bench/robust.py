@@ -9,7 +9,11 @@ is swept over a grid of t, and
   to Δt = 1e−6 (a jump > 1e−3 in the disc); it counts as *unlisted* unless it lies within 1e−6 of
   one of the Blender's ``folds``;
 - a **false failure** is a ``BlendError`` at a t where an independent SQP started at ε = 0
-  (written here in plain numpy, sharing no solver code) closes the polygon;
+  (written here in plain numpy, sharing no solver code) closes the polygon with the turning
+  number of an end (a closed polygon that winds another number of times is another curve, not
+  an in-between, and the solver refuses it);
+- a **wrong turning** is a returned blend whose turning number (of its vertices, every full turn
+  of an angle ``δ_k + ε_k`` beyond ``(−π, π]`` added) neither input curve has;
 - a **non-minimum** is a returned correction whose reduced Hessian (the Lagrangian's Hessian on
   the tangent space of the closure constraints, built densely here) has an eigenvalue
   ≤ 1e−9 of its largest (checked for n ≤ 200);
@@ -184,6 +188,29 @@ def _sqp_from_zero(d, delta, w, iterations: int = 80) -> tuple[bool, NDArray[np.
     return bool(r < 1e-9), eps
 
 
+def _turning(d, theta) -> int | None:
+    """Turning number of the closed polygon with lengths ``d`` and unwrapped angles ``theta``:
+    its vertices ``P_k · 0`` from :func:`_frames`, their turning number, and one more for every
+    ``2π`` by which ``Σ θ`` exceeds the vertices' own exterior angles (None if it cannot be placed)."""
+    from core import polygon
+
+    fr = _frames(d, theta)[:-1]
+    z = fr[:, 0, 1] / np.conj(fr[:, 0, 0])
+    if not np.all(np.isfinite(z)) or np.any(np.abs(z) >= 1.0):
+        return None
+    try:
+        inv = polygon.invariants(z)
+    except ValueError:
+        return None
+    return polygon.turning_number(z) + int(round((float(np.sum(theta)) - float(np.sum(inv.angles))) / (2 * math.pi)))
+
+
+def _closes_as_ends(d, delta, w, ends) -> bool:
+    """Whether the independent SQP from ε = 0 closes the polygon with one of the ends' turning numbers."""
+    closed, eps = _sqp_from_zero(d, delta, w)
+    return closed and _turning(d, delta + eps) in ends
+
+
 def _reduced_hessian_min(d, delta, w, eps) -> float:
     """Smallest eigenvalue of the Lagrangian Hessian on the constraints' tangent space, over its largest."""
     fr = _frames(d, delta + eps)
@@ -279,6 +306,7 @@ def measure(
         showed something, and ``seconds``.
     """
     import core
+    from core import polygon
 
     if quick:
         pairs, n_max, grid, second_order_n = min(pairs, 4), min(n_max, 60), 9, min(second_order_n, 60)
@@ -290,7 +318,7 @@ def measure(
     cases: list[dict[str, Any]] = []
     for method in methods:
         stats = {"pairs": 0, "with_unlisted_jump": 0, "with_folds": 0, "blends": 0, "errors": 0,
-                 "false_errors": 0, "checked_second_order": 0, "not_strict_minimum": 0,
+                 "false_errors": 0, "wrong_turning": 0, "checked_second_order": 0, "not_strict_minimum": 0,
                  "compared": 0, "worse_than_other": 0}
         for label, z0, z1 in drawn:
             blender = core.Blender(z0, z1, method=method)
@@ -310,11 +338,20 @@ def measure(
                 if tj is not None and not any(abs(tj - f) <= 2 * DT for f in folds):
                     unlisted.append(tj)
             stats["with_unlisted_jump"] += bool(unlisted)
+            ends = (polygon.turning_number(z0), polygon.turning_number(z1))
             for t, r in res.items():
                 stats["blends"] += 1
+                if r is not None and 0.0 < t < 1.0:
+                    d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, t)
+                    m = _turning(d, delta + r.correction)
+                    if m is not None and m not in ends:
+                        stats["wrong_turning"] += 1
+                        cases.append({"pair": label, "method": method, "t": t, "what": f"turning number {m}, ends {ends}"})
                 if 0.0 < t < 1.0 and (r is None or small):
                     d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, t)
                     closed, e_ref = _sqp_from_zero(d, delta, w) if small or r is None else (False, None)
+                    # a closure that winds another number of times is another curve, not a solution
+                    closed = closed and _turning(d, delta + e_ref) in ends
                     if r is None:
                         stats["errors"] += 1
                         if closed:
@@ -344,6 +381,7 @@ def measure(
         stats["share_unlisted_jump"] = stats["with_unlisted_jump"] / p
         stats["share_folds"] = stats["with_folds"] / p
         stats["share_false_errors"] = stats["false_errors"] / max(stats["blends"], 1)
+        stats["share_wrong_turning"] = stats["wrong_turning"] / max(stats["blends"], 1)
         stats["share_not_strict_minimum"] = stats["not_strict_minimum"] / max(stats["checked_second_order"], 1)
         stats["share_worse"] = stats["worse_than_other"] / max(stats["compared"], 1)
         per_method[method] = stats
@@ -365,34 +403,40 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     """Curves of large hyperbolic size: :data:`LARGE_PAIRS` at each radius, n vertices, ``grid`` values of t.
 
     A **failure** is a ``BlendError``; it is *false* where the independent SQP from ε = 0 of this
-    module closes the polygon (the issue's target: none). Every closed blend strictly between the
-    ends is checked densely (:func:`_reduced_hessian_min`): ``not_strict_minimum`` counts those
-    whose reduced Hessian has a negative eigenvalue (last-resort results, ``Blend.branch`` NaN,
-    where no branch of minima reaches t), out of ``checked``.
+    module closes the polygon with an end's turning number (the issue's target: none). Every
+    closed blend strictly between the ends is checked densely (:func:`_reduced_hessian_min`):
+    ``not_strict_minimum`` counts those whose reduced Hessian has a negative eigenvalue
+    (last-resort results, ``Blend.branch`` NaN, where no branch of minima reaches t), out of
+    ``checked``; ``wrong_turning`` those whose turning number neither end has (:func:`_turning`).
     """
     import core
-    from core import shapes
+    from core import polygon, shapes
 
     start = time.perf_counter()
     rows = []
     for radius in radii:
         for method in methods:
-            fails = false = checked = saddles = 0
+            fails = false = checked = saddles = wrong = 0
             for a, b in LARGE_PAIRS:
-                blender = core.Blender(shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius), method=method)
+                z0, z1 = shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius)
+                ends = (polygon.turning_number(z0), polygon.turning_number(z1))
+                blender = core.Blender(z0, z1, method=method)
                 for t in np.linspace(0.0, 1.0, grid):
                     d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, float(t))
                     try:
                         res = blender.at(float(t))
                     except core.BlendError:
                         fails += 1
-                        false += bool(_sqp_from_zero(d, delta, w)[0])
+                        false += _closes_as_ends(d, delta, w, ends)
                         continue
                     if 0.0 < t < 1.0:
                         checked += 1
                         saddles += _reduced_hessian_min(d, delta, w, res.correction) < -1e-9
+                        m = _turning(d, delta + res.correction)
+                        wrong += m is not None and m not in ends
             rows.append({"radius": radius, "method": method, "blends": len(LARGE_PAIRS) * grid, "failures": fails,
-                         "false_failures": false, "checked": checked, "not_strict_minimum": int(saddles)})
+                         "false_failures": int(false), "checked": checked, "not_strict_minimum": int(saddles),
+                         "wrong_turning": int(wrong)})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
@@ -402,17 +446,17 @@ def format_table(result: dict[str, Any]) -> str:
         f"held-out robustness: {result['pairs']} random pairs (seed {result['seed']}, n 3-{result['n_max']}), "
         f"{result['grid']} values of t, {result['seconds']:.0f} s",
         f"{'method':<10} {'unlisted jumps':>15} {'with folds':>11} {'false errors':>13} "
-        f"{'not strict min':>15} {'> 1.001x other':>15}",
+        f"{'wrong turning':>14} {'not strict min':>15} {'> 1.001x other':>15}",
     ]
     for method, s in result["per_method"].items():
         lines.append(
             f"{method:<10} {100 * s['share_unlisted_jump']:>14.1f}% {100 * s['share_folds']:>10.1f}% "
-            f"{100 * s['share_false_errors']:>12.2f}% {100 * s['share_not_strict_minimum']:>14.2f}% "
-            f"{100 * s['share_worse']:>14.2f}%"
+            f"{100 * s['share_false_errors']:>12.2f}% {100 * s['share_wrong_turning']:>13.2f}% "
+            f"{100 * s['share_not_strict_minimum']:>14.2f}% {100 * s['share_worse']:>14.2f}%"
         )
         lines.append(
             f"{'':<10} ({s['with_unlisted_jump']}/{s['pairs']} pairs, {s['with_folds']}/{s['pairs']} pairs, "
-            f"{s['false_errors']}/{s['blends']} blends ({s['errors']} errors), "
+            f"{s['false_errors']}/{s['blends']} blends ({s['errors']} errors), {s['wrong_turning']}/{s['blends']}, "
             f"{s['not_strict_minimum']}/{s['checked_second_order']}, {s['worse_than_other']}/{s['compared']})"
         )
     for c in result["cases"][:40]:
@@ -421,10 +465,10 @@ def format_table(result: dict[str, Any]) -> str:
         lines.append(f"large curves ({', '.join(a + '->' + b for a, b in LARGE_PAIRS)}; n = 256, 21 t), "
                      f"{result['seconds_large']:.0f} s")
         lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (independent SQP closes)':>31} "
-                     f"{'not strict min':>15}")
+                     f"{'not strict min':>15} {'wrong turning':>14}")
         for r in result["large"]:
             lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {r['false_failures']:>31} "
-                         f"{r['not_strict_minimum']:>8}/{r['checked']:<6}")
+                         f"{r['not_strict_minimum']:>8}/{r['checked']:<6} {r['wrong_turning']:>14}")
     return "\n".join(lines)
 
 
