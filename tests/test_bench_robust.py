@@ -17,9 +17,11 @@ def test_quick_run_reports_every_share_and_formats():
     assert set(result["per_method"]) == {"angle", "curvature"}
     for stats in result["per_method"].values():
         assert stats["pairs"] == 4 and stats["blends"] == 4 * 9
-        for key in ("share_unlisted_jump", "share_folds", "share_false_errors", "share_not_strict_minimum", "share_worse"):
+        for key in ("share_unlisted_jump", "share_folds", "share_false_errors", "share_wrong_turning",
+                    "share_not_strict_minimum", "share_worse"):
             assert 0.0 <= stats[key] <= 1.0
         assert stats["share_unlisted_jump"] == 0.0  # a jump not at a listed fold is a bug
+        assert stats["wrong_turning"] == 0  # no blend is another curve
     table = robust.format_table(result)
     assert "unlisted jumps" in table and "curvature" in table
     assert "argparse" not in inspect.getsource(robust)
@@ -78,3 +80,24 @@ def test_large_curve_check_counts_failures_against_the_independent_sqp(monkeypat
     # at radius 0.5 plain SQP from ε = 0 closes every one of them (at t = 0 and 1, ε = 0 itself)
     assert row["false_failures"] == row["blends"] and row["checked"] == 0
     assert "large curves" in robust.format_table({**robust.measure(quick=True, pairs=1), **result})
+
+
+def test_a_blend_that_winds_once_more_is_counted_as_another_curve(monkeypatch):
+    """A correction with one angle turned by a further 2π places the same vertices (and closes),
+    but winds once more: every interior blend of the large-curve check made so reads as a wrong
+    turning number, and a BlendError there is false only if the independent SQP closes with an
+    end's turning number."""
+    at = core.Blender.at
+
+    def once_more(self, t):
+        b = at(self, t)
+        eps = b.correction.copy()
+        eps[3] += 2 * np.pi
+        return core.Blend(b.vertices, eps, b.objective, b.closure_error, b.iterations, b.branch)
+
+    monkeypatch.setattr(core.Blender, "at", once_more)
+    (row,) = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))["large"]
+    assert row["wrong_turning"] == row["checked"] == len(robust.LARGE_PAIRS)
+    z0, z1 = examples.pair("star-heart", 24)
+    d, delta, w = robust._problem(z0, z1, "angle", 0.5)
+    assert robust._closes_as_ends(d, delta, w, (1, 1)) and not robust._closes_as_ends(d, delta, w, (2, 3))

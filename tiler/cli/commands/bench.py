@@ -22,7 +22,7 @@ def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dic
     g = parser.add_argument_group("robustness (instead of speed)")
     g.add_argument("--robust", action="store_true",
                    help="held-out random pairs (Fourier, star, jagged, non-convex; random Moebius placements; n 3-2000): "
-                        "unlisted jumps in t, folds, false failures, non-minima, worse than another closed solution")
+                        "unlisted jumps in t, folds, false failures, curves of another turning number, non-minima, worse than another closed solution")
     g.add_argument("--pairs", type=int, default=40, metavar="K", help="with --robust: random pairs (default: 40)")
     g.add_argument("--seed", type=int, default=0, metavar="S", help="with --robust: random seed (default: 0)")
     g.add_argument("--quick", action="store_true", help="with --robust: a few small pairs (seconds)")
