@@ -1379,11 +1379,10 @@ class Path:
             before = self._free.work
             res = self._free.solve(t)
             self.work += self._free.work - before
-            if res.converged:
-                other = self._wrong_turning(res.correction, t)
-                if other is None:
-                    return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
-                wrong = other if wrong is None else wrong
+            other = self._wrong_turning(res.correction, t) if res.converged else res.turning
+            if res.converged and other is None:
+                return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
+            wrong = other if wrong is None else wrong
         return ClosureResult(eps, lam, d, delta, ok, self.work - work, rf, turning=wrong)
 
     def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
