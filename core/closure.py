@@ -1351,9 +1351,9 @@ class Path:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
         else the middle branch of the gap between their folds (:meth:`_middle`), else an SQP
         started at ε = 0 (:func:`_from_zero`), else the branches followed past their folds
-        without the saddle test (``branch`` NaN for the last three). A closed polygon from the last
-        two whose turning number neither end has is another curve and is refused (the result's
-        ``turning`` says which, where nothing else closed)."""
+        without the saddle test (``branch`` NaN for the last three). A closed polygon from one of
+        those three whose turning number neither end has is another curve and is refused (the
+        result's ``turning`` says how it winds, where nothing else closed)."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
