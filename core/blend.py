@@ -196,10 +196,10 @@ def _turning_word(m: int) -> str:
     return f"clockwise (turning number {m})"
 
 
-#: The first blend in a fresh install compiles the solver's numba kernels (34-43 s of CPU on the
-#: 2-core build machine, 73-80 s before each kernel was compiled for one signature only, under
-#: the same load): said once on stderr (core.compiling).
-SOLVER_NOTICE = compiling.Notice("the closing solver", "15-40 s", lambda: closure._leg)
+#: The first blend in a fresh install compiles the solver's numba kernels (34-51 s of CPU, up to
+#: 52 s wall, on the 2-core build machine, 73-80 s before each kernel was compiled for one
+#: signature only): said once on stderr (core.compiling).
+SOLVER_NOTICE = compiling.Notice("the closing solver", "20-60 s", lambda: closure._leg)
 
 
 class _Pair:
