@@ -1068,6 +1068,30 @@ def _l1_norm(x):
     return total
 
 
+def end_turnings(d0, d1, x0, x1, method: int) -> tuple[int | None, int | None]:
+    """Turning numbers of the source and the target, from their invariants (:func:`core.polygon.turning_from`)."""
+    return (polygon.turning_from(d0, interpolate(d0, d1, x0, x1, method, 0.0)[1]),
+            polygon.turning_from(d1, interpolate(d0, d1, x0, x1, method, 1.0)[1]))
+
+
+def other_curve(ends: tuple[int | None, int | None], lengths, angles) -> int | None:
+    """The turning number of the closed polygon ``(lengths, angles)`` where neither end has it, else None.
+
+    A followed branch keeps its end's turning number (it is continuous along a family of closed
+    polygons), but the last resorts of :meth:`Path.solve` (branches seeded by an SQP from ε = 0,
+    the SQP itself, the branches followed past their folds without a guard) and SLSQP can land on
+    a closed polygon that winds another number of times: on the held-out benchmark's seed 0
+    (jagged → jagged, n = 1370, and star → jagged, n = 1564, Alg. 2) 28 of 1680 blends were such
+    curves, winding −1, 0, 3 or 5 times between ends that wind once, and at hyperbolic radius 4–5
+    several built-in pairs gave curves winding twice. Unknown (None) where a walk cannot be
+    placed in the disc.
+    """
+    if ends[0] is None or ends[1] is None:
+        return None
+    m = polygon.turning_from(lengths, angles)
+    return m if m is not None and m not in ends else None
+
+
 class _Branch:
     """One solution branch (from an end, or seeded in a gap), followed by continuation in τ.
 
@@ -1263,31 +1287,10 @@ class Path:
 
     @property
     def turning(self) -> tuple[int | None, int | None]:
-        """Turning numbers of the two ends (:func:`core.polygon.turning_from`; computed on first use)."""
+        """Turning numbers of the two ends (:func:`end_turnings`; computed on first use)."""
         if self._turning is None:
-            d0, d1 = self.args[0], self.args[1]
-            self._turning = (polygon.turning_from(d0, interpolate(*self.args, 0.0)[1]),
-                             polygon.turning_from(d1, interpolate(*self.args, 1.0)[1]))
+            self._turning = end_turnings(*self.args)
         return self._turning
-
-    def _wrong_turning(self, eps: NDArray[np.float64], t: float) -> int | None:
-        """The turning number of the closed polygon ``δ(t) + ε`` if it is neither end's, else None.
-
-        A followed branch keeps its end's turning number (it is continuous along a family of
-        closed polygons), but the last resorts of :meth:`solve` (branches seeded by an SQP from
-        ε = 0, the SQP itself, the branches followed past their folds without a guard) can land on
-        a closed polygon that winds another number of times: on the held-out benchmark's seed 0
-        (jagged → jagged, n = 1370, and star → jagged, n = 1564, Alg. 2) 28 of 1680 blends were
-        such curves, winding −1, 0, 3 or 5 times between ends that wind once, and at hyperbolic
-        radius 4–5 several built-in pairs gave curves winding twice. Unknown (None) where the walk
-        cannot be placed in the disc.
-        """
-        ends = self.turning
-        if ends[0] is None or ends[1] is None:
-            return None
-        d, delta, _ = interpolate(*self.args, t)
-        m = polygon.turning_from(d, delta + eps)
-        return m if m is not None and m not in ends else None
 
     def branch(self, end: float) -> _Branch:
         """The branch from ``end`` (0.0 or 1.0), created on first use."""
@@ -1324,7 +1327,7 @@ class Path:
         s_hi = hi if s_hi is None else s_hi
         # a branch keeps its seed's turning number: one seeded on another curve serves nothing,
         # but where it ends still bounds the gaps seeded next
-        if self._wrong_turning(e, tm) is None:
+        if other_curve(self.turning, d, delta + e) is None:
             out.append((s_lo, tm, down))
             out.append((tm, s_hi, up))
         self._seeded(lo, s_lo, depth + 1, out)
@@ -1367,7 +1370,7 @@ class Path:
                     return ClosureResult(eps, lam, d, delta, True, self.work - work, rf)
         ok, eps, lam, rf, iters = _from_zero(*self.args, float(t), self.maxit)
         self.work += iters
-        wrong = self._wrong_turning(eps, t) if ok else None
+        wrong = other_curve(self.turning, d, delta + eps) if ok else None
         if wrong is not None:
             ok = False
         if not ok and self.check_saddle:
@@ -1379,7 +1382,7 @@ class Path:
             before = self._free.work
             res = self._free.solve(t)
             self.work += self._free.work - before
-            other = self._wrong_turning(res.correction, t) if res.converged else res.turning
+            other = other_curve(self.turning, d, delta + res.correction) if res.converged else res.turning
             if res.converged and other is None:
                 return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
             wrong = other if wrong is None else wrong

@@ -13,8 +13,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import minimize
 
-from core import disc, polygon
-from core.closure import ANGLE, ClosureResult
+from core import disc
+from core.closure import ANGLE, ClosureResult, end_turnings, other_curve
 
 __all__ = ["solve"]
 
@@ -65,12 +65,8 @@ def solve(d0, d1, x0, x1, method: int, t: float, maxiter: int = 500, tol: float 
     # or "rank-deficient equality constraint subproblem" (7, its finite-difference Jacobian being
     # noise there); those count when the closure holds. The iteration limit (9) does not.
     converged = bool(np.all(np.isfinite(eps)) and resid <= tol and res.status in (0, 7, 8))
-    wrong = None
-    if converged:
-        # a closed polygon winding another number of times than either end is another curve
-        ends = (polygon.turning_from(d0, _interpolate(d0, d1, x0, x1, method, 0.0)[1]),
-                polygon.turning_from(d1, _interpolate(d0, d1, x0, x1, method, 1.0)[1]))
-        m = polygon.turning_from(d, delta + eps)
-        if None not in ends and m is not None and m not in ends:
-            converged, wrong = False, m
+    # a closed polygon winding another number of times than either end is another curve
+    wrong = other_curve(end_turnings(d0, d1, x0, x1, method), d, delta + eps) if converged else None
+    if wrong is not None:
+        converged = False
     return ClosureResult(eps, np.full(3, np.nan), d, delta, converged, int(res.nit), resid, turning=wrong)

@@ -100,4 +100,4 @@ def test_a_blend_that_winds_once_more_is_counted_as_another_curve(monkeypatch):
     assert row["wrong_turning"] == row["checked"] == len(robust.LARGE_PAIRS)
     z0, z1 = examples.pair("star-heart", 24)
     d, delta, w = robust._problem(z0, z1, "angle", 0.5)
-    assert robust._closes_as_ends(d, delta, w, (1, 1)) and not robust._closes_as_ends(d, delta, w, (2, 3))
+    assert robust._closes_as_ends(d, delta, w, (1, 1))[0] and not robust._closes_as_ends(d, delta, w, (2, 3))[0]

@@ -205,10 +205,11 @@ def _turning(d, theta) -> int | None:
     return polygon.turning_number(z) + int(round((float(np.sum(theta)) - float(np.sum(inv.angles))) / (2 * math.pi)))
 
 
-def _closes_as_ends(d, delta, w, ends) -> bool:
-    """Whether the independent SQP from ε = 0 closes the polygon with one of the ends' turning numbers."""
+def _closes_as_ends(d, delta, w, ends) -> tuple[bool, NDArray[np.float64]]:
+    """The independent SQP from ε = 0: ``(closed, ε)``, closed only with one of the ends' turning
+    numbers (a closure that winds another number of times is another curve, not a solution)."""
     closed, eps = _sqp_from_zero(d, delta, w)
-    return closed and _turning(d, delta + eps) in ends
+    return closed and _turning(d, delta + eps) in ends, eps
 
 
 def _reduced_hessian_min(d, delta, w, eps) -> float:
@@ -341,17 +342,17 @@ def measure(
             ends = (polygon.turning_number(z0), polygon.turning_number(z1))
             for t, r in res.items():
                 stats["blends"] += 1
-                if r is not None and 0.0 < t < 1.0:
-                    d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, t)
+                if not 0.0 < t < 1.0:
+                    stats["errors"] += r is None
+                    continue
+                d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, t)
+                if r is not None:
                     m = _turning(d, delta + r.correction)
                     if m is not None and m not in ends:
                         stats["wrong_turning"] += 1
                         cases.append({"pair": label, "method": method, "t": t, "what": f"turning number {m}, ends {ends}"})
-                if 0.0 < t < 1.0 and (r is None or small):
-                    d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, t)
-                    closed, e_ref = _sqp_from_zero(d, delta, w) if small or r is None else (False, None)
-                    # a closure that winds another number of times is another curve, not a solution
-                    closed = closed and _turning(d, delta + e_ref) in ends
+                if r is None or small:
+                    closed, e_ref = _closes_as_ends(d, delta, w, ends)
                     if r is None:
                         stats["errors"] += 1
                         if closed:
@@ -373,8 +374,6 @@ def measure(
                             stats["worse_than_other"] += 1
                             cases.append({"pair": label, "method": method, "t": t,
                                           "what": f"objective {r.objective:.4g} > best other {min(others):.4g}"})
-                elif r is None:
-                    stats["errors"] += 1
             if unlisted or folds:
                 cases.append({"pair": label, "method": method, "folds": list(folds), "unlisted_jumps": unlisted})
         p = max(stats["pairs"], 1)
@@ -427,7 +426,7 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                         res = blender.at(float(t))
                     except core.BlendError:
                         fails += 1
-                        false += _closes_as_ends(d, delta, w, ends)
+                        false += _closes_as_ends(d, delta, w, ends)[0]
                         continue
                     if 0.0 < t < 1.0:
                         checked += 1

@@ -144,7 +144,7 @@ def measure(
         results["sequence_over_render"] = seq[0] / av[0]
         results["sequence_over_render_cpu"] = seq[1] / av[1]
         results["sequence_target_ratio"] = SEQUENCE_RATIO
-        results["meets_sequence_target"] = seq[0] / av[0] <= SEQUENCE_RATIO
+        results["meets_sequence_target"] = results["sequence_over_render"] <= SEQUENCE_RATIO
         results["window"] = _window_frame_time(window_frames, tmp) if window else {"measured": False, "reason": "--no-window"}
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
