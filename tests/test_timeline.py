@@ -174,9 +174,33 @@ def test_unclosable_frames_hold_the_last_closed_motif(flaky):
             np.testing.assert_array_equal(curve, held)
     np.testing.assert_allclose(motifs[5][0], 0.5 * src[0] + 0.5 * tgt[0])
     assert track.failures == [0.3, 0.4]
-    assert len(messages) == 2 and "t = 0.3000" in messages[0]
+    # one run of failed frames, told once at its first frame
+    assert len(messages) == 1 and "t = 0.3000" in messages[0] and "until a frame closes again" in messages[0]
     summary = track.summary(total=len(ts))
     assert summary.startswith("2 of 6 frames could not be closed (t = 0.300, 0.400)")
+
+
+def test_a_failed_t_is_not_solved_again_and_each_run_is_told_once(flaky):
+    src, tgt = flaky
+    messages: list[str] = []
+    track = BlendTrack(src, tgt, warn=messages.append)
+    there_and_back = [0.2, 0.3, 0.4, 0.5, 0.4, 0.3, 0.2, 0.3]
+    motifs = [track.at(t) for t in there_and_back]
+    calls = track._blenders[0].calls
+    assert sorted(round(t, 6) for t in calls) == [0.2, 0.3, 0.4, 0.5]  # each t solved once
+    assert track.failures == [0.3, 0.4, 0.4, 0.3, 0.3]
+    # three runs of failed frames (0.3-0.4 there, 0.4-0.3 back, 0.3 again): three lines, each at the run's first t
+    assert [m.split(":")[0] for m in messages] == ["t = 0.3000", "t = 0.4000", "t = 0.3000"]
+    for k in (4, 5):  # on the way back the held motif is t = 0.5's
+        for curve, held in zip(motifs[k], motifs[3]):
+            np.testing.assert_array_equal(curve, held)
+    for curve, held in zip(motifs[7], motifs[6]):  # and then t = 0.2's
+        np.testing.assert_array_equal(curve, held)
+    strict = BlendTrack(src, tgt, strict=True)
+    strict.at(0.2)
+    for _ in range(2):  # the second time from the record of the first
+        with pytest.raises(BlendFailure, match=r"t = 0\.3 cannot be closed \(closure residual"):
+            strict.at(0.3)
 
 
 def test_strict_stops_naming_t(flaky):
@@ -230,8 +254,10 @@ def test_cli_holds_warns_and_counts_or_stops_with_strict(flaky, tmp_path, capsys
     assert main([*args, "--out", f"{tmp_path}/a/"]) == 0
     err = capsys.readouterr().err
     # Linear ping-pong at 10 fps over 2 s: t = 0, 0.1, ..., 1, 0.9, ..., 0.1 — t = 0.3 and 0.4 come up
-    # on the way there and back: four frames, a warning each, and the count at the end.
-    assert err.count("tiler: warning: t = 0.3000") == 2 and err.count("tiler: warning: t = 0.4000") == 2
+    # on the way there and back: four frames in two runs, a warning at each run's first frame, and
+    # the count at the end.
+    assert err.count("tiler: warning: t = 0.3000") == 1 and err.count("tiler: warning: t = 0.4000") == 1
+    assert err.index("t = 0.3000") < err.index("t = 0.4000")
     assert "4 of 20 frames could not be closed (t = 0.300, 0.400)" in err
     frames = [iio.imread(tmp_path / "a" / f"frame-{k:05d}.png") for k in range(20)]
     np.testing.assert_array_equal(frames[3], frames[2])  # t = 0.3 shows t = 0.2's motif

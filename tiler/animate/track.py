@@ -2,7 +2,9 @@
 
 A :class:`BlendTrack` solves the in-between motif for each t (warm-started frame to frame) and,
 where a frame cannot be closed, holds the last closed motif. The same sequence of t always gives
-the same motifs.
+the same motifs. A run of frames that cannot be closed is told once, at its first frame, and a t
+that failed is not solved again (a ping-pong loop comes back to it; the solve gives the same
+answer whatever came before, and failures are the slowest solves).
 """
 
 from __future__ import annotations
@@ -33,7 +35,8 @@ class BlendTrack:
         Raise :class:`BlendFailure` naming t when a frame cannot be closed, instead of holding the
         last closed motif.
     warn : callable, optional
-        Called with a message for each frame that could not be closed (default: ``warnings.warn``).
+        Called with a message at the first frame of each run of frames that could not be closed
+        (default: ``warnings.warn``); :meth:`summary` counts them all.
 
     Notes
     -----
@@ -67,6 +70,10 @@ class BlendTrack:
         self._blend_error = core.BlendError
         self._blenders = [core.Blender(s, t, method=method) for s, t in zip(source_curves, target_curves)]
         self._cache: dict[float, list[np.ndarray]] = {}
+        #: why each t (rounded) that failed could not be closed
+        self._failed: dict[float, str] = {}
+        #: whether the last frame asked for was one that could not be closed
+        self._failing = False
         self._cache_size = cache_size
         self._last: list[np.ndarray] | None = None
         #: t of every frame that could not be closed (and showed the last closed motif instead).
@@ -101,19 +108,30 @@ class BlendTrack:
         cached = self._cache.get(key)
         if cached is not None:
             self._last = cached
+            self._failing = False
             return cached
-        try:
-            motif = [np.asarray(b.at(t).vertices) for b in self._blenders]
-        except self._blend_error as exc:
-            if self.strict:
-                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({exc})") from exc
+        reason = self._failed.get(key)
+        if reason is None:
+            try:
+                motif = [np.asarray(b.at(t).vertices) for b in self._blenders]
+            except self._blend_error as exc:
+                reason = str(exc)
+                if len(self._failed) < self._cache_size:
+                    self._failed[key] = reason
+                if self.strict:
+                    raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({reason})") from exc
+        if reason is not None:
+            if self.strict:  # (a t that failed before)
+                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({reason})")
             self.failures.append(t)
             if self._last is None:
-                raise BlendFailure(
-                    f"the in-between motif at t = {t:.6g} cannot be closed and no earlier frame was ({exc})"
-                ) from exc
-            self._warn(f"t = {t:.4f}: the in-between motif cannot be closed ({exc}); holding the last closed motif")
+                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed and no earlier frame was ({reason})")
+            if not self._failing:
+                self._warn(f"t = {t:.4f}: the in-between motif cannot be closed ({reason}); holding the last closed "
+                           "motif until a frame closes again")
+            self._failing = True
             return self._last
+        self._failing = False
         if len(self._cache) < self._cache_size:
             self._cache[key] = motif
         self._last = motif
