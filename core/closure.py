@@ -1134,6 +1134,8 @@ class _Branch:
         #: Newton iterations spent marching (legs to asked-for times not counted: they depend on
         #: what was asked, and the march must not)
         self.work = 0
+        #: whether the branch stopped at a cap on its nodes or work rather than at a fold
+        self.capped = False
 
     def _trial(self, ve, limit: float) -> float:
         v1 = _l1_norm(ve)
@@ -1175,6 +1177,7 @@ class _Branch:
             halved = True
             if h < Path.H_MIN or len(self.nodes) >= Path.MAX_NODES or self.work > Path.MAX_WORK:
                 self.stop = tau
+                self.capped = h >= Path.H_MIN  # stopped by a cap, not at a fold
                 return
 
     def _leg(self, i: int, t: float):
@@ -1261,6 +1264,9 @@ class Path:
     #: gaps between folds are filled by seeded branches at most this many levels deep
     MAX_SEEDS = 3
 
+    #: from each end, at most this many branches found in a row around folds (:mod:`core.fold`)
+    MAX_AROUND = 8
+
     def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True,
                  beta: float | None = None) -> None:
         self.args = (
@@ -1333,20 +1339,75 @@ class Path:
         self._seeded(lo, s_lo, depth + 1, out)
         self._seeded(s_hi, hi, depth + 1, out)
 
+    def _around(self, lo: float, hi: float, out: list) -> tuple[float, float]:
+        """Fill the gap ``(lo, hi)`` between the ends' folds from its edges, around the folds.
+
+        From the branch that ends at ``lo`` (the one from 0), :func:`core.fold.around` follows
+        the family of KKT points past its fold, along the saddles, to the next strict minimum
+        beyond a second turning point; that point, confirmed by the corrector's own strict-minimum
+        test and winding as the ends do, starts a branch toward ``hi`` (and back to ``lo`` if it
+        lies beyond it), which serves the gap from ``lo`` to where it ends; from there the same
+        again, at most :attr:`MAX_AROUND` times. Then the same from the branch that ends at ``hi``
+        (the one from 1) toward ``lo``. Appends ``(lo, hi, branch)`` entries to ``out``; returns
+        the gap that is left.
+        """
+        from core import fold
+
+        for end in (0.0, 1.0):
+            b = self.branch(end)
+            for _ in range(self.MAX_AROUND):
+                if not hi - lo > 2.0 * self.H_MIN or b.stop is None or b.capped:
+                    break
+                tau, e, l, ve, vl, _ = b.nodes[-1]
+                point, work = fold.around(self.args, (tau, e, l, ve, vl), b.sign)
+                self.work += work
+                if point is None:
+                    break
+                ts, es, ls = point
+                d, delta, w = interpolate(*self.args, ts)
+                status, iters, _ = _newton(d, delta, w, es, ls, max(self.maxit, 20), False, True, math.inf, _LOOSE,
+                                           math.inf)
+                self.work += int(iters)
+                if status != _OK or other_curve(self.turning, d, delta + es) is not None:
+                    break
+                edge, toward = (lo, hi) if end == 0.0 else (hi, lo)
+                if (ts - edge) * b.sign > 0.0:  # the minimum was found beyond the edge: serve back to it
+                    back = _Branch(self, ts, (es.copy(), ls.copy()), edge)
+                    if back.extent(edge) is not None:
+                        break
+                    out.append((min(edge, ts), max(edge, ts), back))
+                nb = _Branch(self, ts, (es, ls), toward)
+                s = nb.extent(toward)
+                s = toward if s is None else s
+                # a branch that ends short of the edge serves nothing, but around its own fold
+                # the march goes on
+                if end == 0.0 and s - max(edge, ts) > self.H_MIN:
+                    out.append((max(edge, ts), s, nb))
+                    lo = s
+                elif end == 1.0 and min(edge, ts) - s > self.H_MIN:
+                    out.append((s, min(edge, ts), nb))
+                    hi = s
+                b = nb
+        return lo, hi
+
     def _middle(self) -> list:
         """Branches of minima in the gap that neither end's branch covers: ``[(lo, hi, branch)]``.
 
-        Where the branch from 0 ends at f0 and the one from 1 at f1 > f0, an SQP from ε = 0
-        (:func:`_from_zero`) at ``(f0 + f1) / 2`` seeds a branch followed by the same continuation
-        toward both sides; where those end short of f0 or f1, the gaps left are seeded the same
-        way (at most :attr:`MAX_SEEDS` deep). The gap is then served by a few continuous families
-        that jump only where one ends (all listed in :meth:`folds`). Computed once, as a whole.
+        Where the branch from 0 ends at f0 and the one from 1 at f1 > f0, the gap is first filled
+        from its edges by the branches of minima found around their folds (:meth:`_around`). What
+        is left, ``(g0, g1)``, is seeded by an SQP from ε = 0 (:func:`_from_zero`) at
+        ``(g0 + g1) / 2``: a branch followed by the same continuation toward both sides; where
+        those end short of g0 or g1, the gaps left are seeded the same way (at most
+        :attr:`MAX_SEEDS` deep). The gap is then served by a few continuous families that jump
+        only where one ends (all listed in :meth:`folds`). Computed once, as a whole.
         """
         if self._mids is None:
             self._mids = []
             f0 = self.branch(0.0).extent(1.0)
             f1 = self.branch(1.0).extent(0.0)
             if f0 is not None and f1 is not None and f0 < f1:
+                if self.check_saddle:  # (the last-resort path follows its branches through saddles anyway)
+                    f0, f1 = self._around(f0, f1, self._mids)
                 self._seeded(f0, f1, 0, self._mids)
         return self._mids
 

@@ -346,10 +346,12 @@ def test_last_resorts_refuse_a_closed_polygon_of_another_turning_number(monkeypa
     assert np.max(np.abs(core.blend(z0, z1, 0.3).vertices - good.vertices)) < 1e-12
 
 
-def test_a_real_last_resort_of_another_turning_number_is_refused():
-    """Held-out pair (seed 0 of the robustness benchmark, jagged -> jagged, n = 1370, Alg. 2): no
-    branch reaches t = 0.3, and the SQP from ε = 0 closes the polygon only as a curve winding
-    another number of times than the two inputs (counted independently from the vertices)."""
+def test_a_real_last_resort_of_another_turning_number_is_refused(monkeypatch):
+    """Held-out pair (seed 0 of the robustness benchmark, jagged -> jagged, n = 1370, Alg. 2):
+    neither end's branch reaches t = 0.3, and the SQP from ε = 0 closes the polygon only as a
+    curve winding another number of times than the two inputs (counted independently from the
+    vertices). A branch found around a fold (core.fold) closes it as the inputs wind; without
+    those branches the last resorts alone give only the other curve, and the blend raises."""
     from tiler.bench import robust
 
     rng = np.random.default_rng(0)
@@ -361,6 +363,9 @@ def test_a_real_last_resort_of_another_turning_number_is_refused():
     m = robust._turning(d, delta + eps)
     ends = (polygon.turning_number(z0), polygon.turning_number(z1))
     assert ok and m is not None and m not in ends
+    res = core.blend(z0, z1, 0.3, method="curvature")
+    assert robust._turning(d, delta + res.correction) in ends and res.closure_error < 1e-9
+    monkeypatch.setattr(closure.Path, "_around", lambda self, lo, hi, out: (lo, hi))
     with pytest.raises(BlendError, match="another curve"):
         core.blend(z0, z1, 0.3, method="curvature")
 
