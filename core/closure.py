@@ -1191,6 +1191,43 @@ class _Branch:
         path.work += int(iters)
         return status == _OK, eps, lam, float(rf)
 
+    #: intermediate points :meth:`_legs` may place between a node and t
+    SUB_LEGS = 4
+
+    def _legs(self, i: int, t: float):
+        """From node i to t by way of intermediate points, each halfway from the last to t.
+
+        Where the branch bends hard between two nodes, the legs from both may fail even though
+        the march passed between them (the corrector's move allowance grows with the step, the
+        prediction's error faster): held-out seed 2, jagged → jagged, n = 1020, Alg. 2, failed
+        in (0.9248, 0.9258) between nodes at 0.9225 and 0.9270, and the blend there jumped to
+        another solution. Each intermediate point is solved like a node (with its tangent, the
+        second derivative from the last point's); the rule depends on i and t only, so a cold
+        solve and a warm one still agree. Nothing is kept.
+        """
+        path = self.path
+        tau, e, l, ve, vl, _ = self.nodes[i]
+        ae, al = self.accel[i]
+        n = e.size
+        for _ in range(self.SUB_LEGS):
+            m = tau + 0.5 * (t - tau)
+            eps, lam, ve_m, vl_m = np.empty(n), np.empty(3), np.empty(n), np.empty(3)
+            status, iters, _, tangent = _leg(*path.args, tau, e, l, ve, vl, ae, al, m, eps, lam, path.maxit,
+                                             path.check_saddle, path.beta, True, ve_m, vl_m, *path.scratch)
+            path.work += int(iters)
+            if status != _OK or not tangent:
+                break
+            ae, al = (ve_m - ve) / (m - tau), (vl_m - vl) / (m - tau)
+            tau, e, l, ve, vl = m, eps, lam, ve_m, vl_m
+            out, out_l = np.empty(n), np.empty(3)
+            status, iters, rf, _ = _leg(*path.args, tau, e, l, ve, vl, ae, al, t, out, out_l, path.maxit,
+                                        path.check_saddle, path.beta, False, self._no_tangent, self._no_tangent,
+                                        *path.scratch)
+            path.work += int(iters)
+            if status == _OK:
+                return True, out, out_l, float(rf)
+        return False, np.zeros(n), np.zeros(3), float("nan")
+
     def reach(self, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:
         """The branch at t: ``(ok, ε, λ, closure residual)``, from the first node whose trial step covers t.
 
@@ -1213,8 +1250,9 @@ class _Branch:
             if i + 1 < len(self.nodes):
                 if dist > 0.0 and (self.nodes[i + 1][0] - t) * self.sign > 0.0:
                     # t lies before the next node, but the leg from node i did not converge on the
-                    # branch: come back from node i + 1
-                    return self._leg(i + 1, t)
+                    # branch: come back from node i + 1, else go from node i in shorter legs
+                    res = self._leg(i + 1, t)
+                    return res if res[0] else self._legs(i, t)
                 i += 1
                 continue
             if self.stop is not None or dist <= 0.0:

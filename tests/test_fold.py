@@ -107,6 +107,25 @@ def test_around_turns_back_past_the_fold_to_a_second_minimum(gap_pair):
     assert ok and np.max(np.abs(e_end - es)) > 1e-3  # two minima at one τ: the branch from 0 and this one
 
 
+def test_a_hard_bend_between_two_nodes_is_crossed_in_shorter_legs():
+    """Held-out seed 2 (jagged -> jagged, n = 1020, Alg. 2): a branch found around a fold bends so
+    hard between two of its nodes (near t = 0.925) that the legs from both failed there and the
+    blend jumped to another solution; legs by way of intermediate points keep it continuous."""
+    rng = np.random.default_rng(2)
+    pairs = {label: (a, b) for label, a, b in (robust._pair(rng, 2000) for _ in range(40))}
+    z0, z1 = pairs["jagged->jagged n=1020"]
+    blender = core.Blender(z0, z1, method="curvature")
+    folds = blender.folds
+    a, b = 0.9240, 0.9262
+    assert not any(a <= f <= b for f in folds)
+    ts = np.linspace(a, b, 23)
+    res = [blender.at(float(t)) for t in ts]
+    assert all(r.closure_error < 1e-9 for r in res)
+    verts = [r.vertices for r in res]
+    for ta, tb, va, vb in zip(ts[:-1], ts[1:], verts[:-1], verts[1:]):
+        assert _jump(blender, float(ta), float(tb), va, vb) is None
+
+
 def test_the_first_march_around_a_fold_says_once_that_it_compiles(gap_pair, monkeypatch, capsys):
     from core import compiling
 
