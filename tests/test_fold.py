@@ -1,4 +1,4 @@
-"""Branches of minima found around folds (core.fold): the gap between the ends' folds is closed.
+"""Branches of minima found around folds (core.closure.around_fold): the gap between the ends' folds is closed.
 
 The pair is held out: drawn by the robustness benchmark's generator (seed 140, the third pair of
 at most 300 vertices: a jagged trace into a deep non-convex outline, n = 247, placed by random
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import core
-from core import closure, fold, polygon
+from core import closure, polygon
 from core.blend import _Pair
 from tiler.bench import robust
 
@@ -87,7 +87,7 @@ def test_the_blend_jumps_only_at_listed_folds(gap_pair):
 
 
 def test_around_turns_back_past_the_fold_to_a_second_minimum(gap_pair):
-    """The point :func:`core.fold.around` finds lies below the fold in τ (the family turned back
+    """The point :func:`core.closure.around_fold` finds lies below the fold in τ (the family turned back
     and forward again, an S), where the end's own branch is a different strict minimum."""
     z0, z1 = gap_pair
     p = _Pair(z0, z1, "curvature")
@@ -95,7 +95,7 @@ def test_around_turns_back_past_the_fold_to_a_second_minimum(gap_pair):
     b = path.branch(0.0)
     f0 = b.extent(1.0)
     tau, e, l, ve, vl, _ = b.nodes[-1]
-    point, work = fold.around(path.args, (tau, e, l, ve, vl), b.sign)
+    point, work = closure.around_fold(path.args, (tau, e, l, ve, vl), b.sign)
     assert point is not None and work > 0
     ts, es, ls = point
     assert 0.0 < ts < f0
@@ -130,10 +130,10 @@ def test_the_first_march_around_a_fold_says_once_that_it_compiles(gap_pair, monk
     from core import compiling
 
     z0, z1 = gap_pair
-    monkeypatch.setattr(fold.NOTICE, "announced", False)
-    monkeypatch.setattr(fold.NOTICE, "cache_is_empty", lambda: True)
+    monkeypatch.setattr(closure.FOLD_NOTICE, "announced", False)
+    monkeypatch.setattr(closure.FOLD_NOTICE, "cache_is_empty", lambda: True)
     for _ in range(2):
         assert core.Blender(z0, z1, method="curvature").folds  # (the gap is filled around the folds)
     err = capsys.readouterr().err
     assert err.count("compiling the fold continuation (first run only, usually") == 1
-    assert compiling.cache_is_empty(fold._arc_parts) is False  # the notice reads the real kernel's cache
+    assert compiling.cache_is_empty(closure._arc_parts) is False  # the notice reads the real kernel's cache

@@ -350,7 +350,7 @@ def test_a_real_last_resort_of_another_turning_number_is_refused(monkeypatch):
     """Held-out pair (seed 0 of the robustness benchmark, jagged -> jagged, n = 1370, Alg. 2):
     neither end's branch reaches t = 0.3, and the SQP from ε = 0 closes the polygon only as a
     curve winding another number of times than the two inputs (counted independently from the
-    vertices). A branch found around a fold (core.fold) closes it as the inputs wind; without
+    vertices). A branch found around a fold (core.closure.around_fold) closes it as the inputs wind; without
     those branches the last resorts alone give only the other curve, and the blend raises."""
     from tiler.bench import robust
 
