@@ -1652,14 +1652,20 @@ ARC_DS_MIN = 1e-9
 #: closure residual and stationarity (radians) to which the points of the march are solved
 ARC_TOL = 1e-9
 
+#: no march from a fold where ``max_k |P_k|²`` exceeds this: on the curves of hyperbolic radius
+#: 4–5 of ``tiler bench core --robust --large`` (3e3–1.2e4 at their folds) the marches found no
+#: branch of minima and cost up to 27 s a pair (dense KKT solves), where held-out pairs of
+#: ordinary size, whose marches do find them, read 1–26
+ARC_CMAX = 1e3
+
 
 @njit(cache=True, fastmath={"contract"})
 def _arc_parts(d0, d1, x0, x1, method, tau, eps, lam, y1e, y1l, y2e, y2l):
     """At ``(ε, λ)`` of τ: the Newton step ``y₁ = −K⁻¹ (G, F)`` at fixed τ and ``y₂ = −K⁻¹ ∂(G, F)/∂τ``.
 
-    Writes ``y1e, y1l, y2e, y2l``; returns ``(ok, closure residual, stationarity, curv)`` with the
-    residuals of :func:`core.closure._residuals` and ``curv`` the inertia sign of
-    :func:`_kkt_solve` (positive at a strict local minimum).
+    Writes ``y1e, y1l, y2e, y2l``; returns ``(ok, closure residual, stationarity, curv, cmax)`` with
+    the residuals of :func:`_residuals`, ``curv`` the inertia sign of :func:`_kkt_solve` (positive
+    at a strict local minimum) and ``cmax = max_k |P_k|²`` (the scale of rounding in S).
     """
     n = d0.size
     base = _EVALUATED_ROWS + _TANGENT_ROWS
@@ -1668,6 +1674,10 @@ def _arc_parts(d0, d1, x0, x1, method, tau, eps, lam, y1e, y1l, y2e, y2l):
     d, w, J, U, F, _, _, s1, s2 = _evaluated(d0, d1, x0, x1, method, tau, eps, work, cwork)
     sigma = min(1.0, np.sum(d))
     rf, rg = _residuals(F, J, w, eps, lam, sigma)
+    cmax = 1.0
+    for k in range(n):
+        if 2.0 * U[k, 0] > cmax:  # (U[k, 0] is half of |P_k|²)
+            cmax = 2.0 * U[k, 0]
     G = work[base * n:(base + 1) * n]
     for k in range(n):
         G[k] = w[k] * eps[k] + J[0, k] * lam[0] + J[1, k] * lam[1] + J[2, k] * lam[2]
@@ -1675,10 +1685,10 @@ def _arc_parts(d0, d1, x0, x1, method, tau, eps, lam, y1e, y1l, y2e, y2l):
     eta = work[(base + 5) * n:(base + 8) * n].reshape((n, 3))
     ok, curv = _kkt_solve(U, w, J, s1, s2, lam, G, F, R, eta, y1e, y1l)
     if not ok:
-        return False, rf, rg, 0.0
+        return False, rf, rg, 0.0, cmax
     ok = _tangent_at(d0, d1, x0, x1, method, tau, eps, lam, w, J, U, F, s1, s2, y2e, y2l,
                      work[_EVALUATED_ROWS * n:base * n], cwork)
-    return ok and np.isfinite(rf) and np.isfinite(rg), rf, rg, curv
+    return ok and np.isfinite(rf) and np.isfinite(rg), rf, rg, curv, cmax
 
 
 def _unit(ve: NDArray[np.float64], vl: NDArray[np.float64], vt: float, scale: float) -> NDArray[np.float64]:
@@ -1709,7 +1719,8 @@ def around_fold(args: tuple, start: tuple[float, NDArray[np.float64], NDArray[np
     point : (τ, ε, λ) or None
         The first point of the family past its next turning point with a strict minimum's inertia
         (to be confirmed and followed by the caller), or None where the family leaves ``[0, 1]``,
-        the march stalls, or ``steps`` run out.
+        the march stalls, ``steps`` run out, or the walk at the start is too large to be worth it
+        (``max_k |P_k|² > ARC_CMAX``).
     work : int
         KKT solves spent (two per Newton step).
     """
@@ -1721,6 +1732,8 @@ def around_fold(args: tuple, start: tuple[float, NDArray[np.float64], NDArray[np
     a = _unit(ve * sign, vl * sign, sign, scale)  # forward, past the branch's end
     x = np.concatenate([e, l, [tau]])
     y1e, y1l, y2e, y2l = np.empty(n), np.empty(3), np.empty(n), np.empty(3)
+    if _arc_parts(*args, float(tau), e, l, y1e, y1l, y2e, y2l)[4] > ARC_CMAX:
+        return None, 2
     ds = 1e-3  # (grown by half after every easy step)
     turns = 0  # turning points passed (changes of the sign of dτ/ds against ``sign``)
     forward = True
@@ -1731,11 +1744,13 @@ def around_fold(args: tuple, start: tuple[float, NDArray[np.float64], NDArray[np
         ok = False
         moved = 0.0
         for _it in range(8):
-            good, rf, rg, curv = _arc_parts(*args, float(y[-1]), y[:n], y[n:n + 3], y1e, y1l, y2e, y2l)
+            good, rf, rg, curv, cmax = _arc_parts(*args, float(y[-1]), y[:n], y[n:n + 3], y1e, y1l, y2e, y2l)
             work += 2
             if not good:
                 break
-            if rf <= ARC_TOL and rg <= ARC_TOL:
+            # (as the corrector: rounding in S grows with max_k |P_k|², ask no more than it allows)
+            tol = max(ARC_TOL, min(1e-14 + 2e-15 * math.sqrt(n) * cmax, _TOL_CAP))
+            if rf <= tol and rg <= tol:
                 ok = True
                 break
             # bordering: Δ(ε, λ) = y₁ + Δτ y₂, Δτ from aᵀ M (x − pred + Δx) = 0

@@ -137,3 +137,18 @@ def test_the_first_march_around_a_fold_says_once_that_it_compiles(gap_pair, monk
     err = capsys.readouterr().err
     assert err.count("compiling the fold continuation (first run only, usually") == 1
     assert compiling.cache_is_empty(closure._arc_parts) is False  # the notice reads the real kernel's cache
+
+
+def test_no_march_where_the_walk_is_large(gap_pair, monkeypatch):
+    """Above ARC_CMAX (max_k |P_k|² at the fold) no march is tried: one evaluation, and the gap is
+    left to the seeds, as before the march existed (here they close nothing in it)."""
+    z0, z1 = gap_pair
+    p = _Pair(z0, z1, "curvature")
+    path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
+    b = path.branch(0.0)
+    b.extent(1.0)
+    tau, e, l, ve, vl, _ = b.nodes[-1]
+    monkeypatch.setattr(closure, "ARC_CMAX", 0.5)  # (every walk has max_k |P_k|² >= 1)
+    assert closure.around_fold(path.args, (tau, e, l, ve, vl), b.sign) == (None, 2)
+    with pytest.raises(core.BlendError):
+        core.blend(z0, z1, 0.55, method="curvature")
