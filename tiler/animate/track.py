@@ -111,21 +111,20 @@ class BlendTrack:
             self._failing = False
             return cached
         reason = self._failed.get(key)
+        error = None  # (the solver's error, where this call met it; a t that failed before has none)
         if reason is None:
             try:
                 motif = [np.asarray(b.at(t).vertices) for b in self._blenders]
             except self._blend_error as exc:
-                reason = str(exc)
+                error, reason = exc, str(exc)
                 if len(self._failed) < self._cache_size:
                     self._failed[key] = reason
-                if self.strict:
-                    raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({reason})") from exc
         if reason is not None:
-            if self.strict:  # (a t that failed before)
-                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({reason})")
+            if self.strict:
+                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed ({reason})") from error
             self.failures.append(t)
             if self._last is None:
-                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed and no earlier frame was ({reason})")
+                raise BlendFailure(f"the in-between motif at t = {t:.6g} cannot be closed and no earlier frame was ({reason})") from error
             if not self._failing:
                 self._warn(f"t = {t:.4f}: the in-between motif cannot be closed ({reason}); holding the last closed "
                            "motif until a frame closes again")
