@@ -1181,9 +1181,12 @@ class _Branch:
                 return
 
     def _leg(self, i: int, t: float):
-        path = self.path
         tau, e0, l0, ve, vl, _ = self.nodes[i]
-        ae, al = self.accel[i]
+        return self._leg_from(tau, e0, l0, ve, vl, *self.accel[i], t)
+
+    def _leg_from(self, tau, e0, l0, ve, vl, ae, al, t: float):
+        """The leg (not a node) from the branch point ``(e0, l0)`` of τ to t: ``(ok, ε, λ, residual)``."""
+        path = self.path
         n = e0.size
         eps, lam = np.empty(n), np.empty(3)
         status, iters, rf, _ = _leg(*path.args, tau, e0, l0, ve, vl, ae, al, t, eps, lam, path.maxit, path.check_saddle,
@@ -1219,13 +1222,9 @@ class _Branch:
                 break
             ae, al = (ve_m - ve) / (m - tau), (vl_m - vl) / (m - tau)
             tau, e, l, ve, vl = m, eps, lam, ve_m, vl_m
-            out, out_l = np.empty(n), np.empty(3)
-            status, iters, rf, _ = _leg(*path.args, tau, e, l, ve, vl, ae, al, t, out, out_l, path.maxit,
-                                        path.check_saddle, path.beta, False, self._no_tangent, self._no_tangent,
-                                        *path.scratch)
-            path.work += int(iters)
-            if status == _OK:
-                return True, out, out_l, float(rf)
+            res = self._leg_from(tau, e, l, ve, vl, ae, al, t)
+            if res[0]:
+                return res
         return False, np.zeros(n), np.zeros(3), float("nan")
 
     def reach(self, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:
@@ -1346,6 +1345,14 @@ class Path:
         """Follow the branch from ``end`` to ``t``: ``(ok, eps, lam, closure residual)``."""
         return self.branch(end).reach(float(t))
 
+    def _strict_minimum(self, tau: float, e, l):
+        """Polish a gap's seed ``(e, l)`` of τ in place: ``(strict minimum by the corrector's test, d, δ)``."""
+        d, delta, w = interpolate(*self.args, tau)
+        status, iters, _ = _newton(d, delta, w, e, l, max(self.maxit, 20), False, self.check_saddle, math.inf, _LOOSE,
+                                   math.inf)
+        self.work += int(iters)
+        return status == _OK, d, delta
+
     def _seeded(self, lo: float, hi: float, depth: int, out: list) -> None:
         """Fill ``(lo, hi)``, a gap no branch covers, with branches seeded at its middle (see :meth:`_middle`)."""
         if not hi - lo > 2.0 * self.H_MIN or depth > self.MAX_SEEDS:
@@ -1355,13 +1362,9 @@ class Path:
         self.work += iters
         if not ok:
             return
-        # the seed must be a strict minimum by the corrector's own test
-        d, delta, w = interpolate(*self.args, tm)
         e, l = eps.copy(), lam.copy()
-        status, iters, _ = _newton(d, delta, w, e, l, max(self.maxit, 20), False, self.check_saddle, math.inf, _LOOSE,
-                                   math.inf)
-        self.work += int(iters)
-        if status != _OK:
+        strict, d, delta = self._strict_minimum(tm, e, l)
+        if not strict:
             return
         down = _Branch(self, tm, (e, l), lo)
         up = _Branch(self, tm, (e.copy(), l.copy()), hi)
@@ -1400,11 +1403,8 @@ class Path:
                 if point is None:
                     break
                 ts, es, ls = point
-                d, delta, w = interpolate(*self.args, ts)
-                status, iters, _ = _newton(d, delta, w, es, ls, max(self.maxit, 20), False, True, math.inf, _LOOSE,
-                                           math.inf)
-                self.work += int(iters)
-                if status != _OK or other_curve(self.turning, d, delta + es) is not None:
+                strict, d, delta = self._strict_minimum(ts, es, ls)
+                if not strict or other_curve(self.turning, d, delta + es) is not None:
                     break
                 edge, toward = (lo, hi) if end == 0.0 else (hi, lo)
                 if (ts - edge) * b.sign > 0.0:  # the minimum was found beyond the edge: serve back to it
