@@ -33,6 +33,7 @@ __all__ = [
     "translation_matrix",
     "to_origin",
     "centroid",
+    "enclosing_centre",
 ]
 
 Complex = NDArray[np.complex128]
@@ -252,4 +253,46 @@ def centroid(curve: ArrayLike) -> complex:
     xv = np.mean(2.0 * w / den)
     norm = np.sqrt((x0 - abs(xv)) * (x0 + abs(xv)))
     c = (xv / norm) / (1.0 + x0 / norm)
+    return complex(mobius(translation(base), c))
+
+
+def enclosing_centre(points: ArrayLike) -> complex:
+    """Centre of the smallest hyperbolic disc that holds every point.
+
+    It minimises ``max_k cosh d(c, z_k)``; on the hyperboloid ``cosh d(c, z) = −⟨c, z⟩`` (Minkowski
+    product) is linear in c, so this is a convex problem in the hyperboloid's coordinates (a linear
+    objective r under ``−⟨c, z_k⟩ ≤ r`` on the sheet), with a unique solution, solved by scipy's
+    SLSQP in the two spatial coordinates of c about the points' :func:`centroid` (where the
+    coordinates are moderate; they are divided by their largest). The result is equivariant under
+    isometries to the solver's tolerance (about 1e−15 on the tests' point sets); the centroid is returned
+    where SLSQP does not converge.
+    """
+    from scipy.optimize import minimize
+
+    z = np.asarray(points, dtype=np.complex128).ravel()
+    base = centroid(z)
+    w = to_origin(z, base)
+    den = one_minus_abs2(w)
+    cols = np.stack([(1.0 + np.abs(w) ** 2) / den, 2.0 * w.real / den, 2.0 * w.imag / den], axis=1)
+    cols /= np.max(cols[:, 0])
+
+    def margin(v: Real) -> Real:
+        x0 = np.sqrt(1.0 + v[0] ** 2 + v[1] ** 2)
+        return v[2] - (x0 * cols[:, 0] - v[0] * cols[:, 1] - v[1] * cols[:, 2])
+
+    def margin_jac(v: Real) -> Real:
+        x0 = np.sqrt(1.0 + v[0] ** 2 + v[1] ** 2)
+        jac = np.empty((cols.shape[0], 3))
+        jac[:, 0] = cols[:, 1] - v[0] / x0 * cols[:, 0]
+        jac[:, 1] = cols[:, 2] - v[1] / x0 * cols[:, 0]
+        jac[:, 2] = 1.0
+        return jac
+
+    res = minimize(lambda v: v[2], np.array([0.0, 0.0, 1.0]), jac=lambda v: np.array([0.0, 0.0, 1.0]),
+                   constraints=[{"type": "ineq", "fun": margin, "jac": margin_jac}], method="SLSQP",
+                   options={"ftol": 1e-15, "maxiter": 200})
+    if not np.all(np.isfinite(res.x)) or np.min(margin(res.x)) < -1e-9:
+        return base
+    x1, x2 = res.x[:2]
+    c = complex(x1, x2) / (1.0 + np.sqrt(1.0 + x1 * x1 + x2 * x2))
     return complex(mobius(translation(base), c))

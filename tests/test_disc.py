@@ -83,3 +83,26 @@ def test_renormalize_removes_drift():
     a, b = r[0, 0], r[0, 1]
     assert abs(abs(a) ** 2 - abs(b) ** 2 - 1) < 1e-14
     assert r[1, 1] == np.conj(a) and r[1, 0] == np.conj(b)
+
+
+def test_enclosing_centre_against_known_discs_and_a_brute_force_search():
+    """Two points: the midpoint of their geodesic. A regular polygon about p: p. Random points:
+    the max distance at the centre is no more than at any point of a fine grid around it (a
+    second method), and the centre moves with the points under an isometry."""
+    a, b = 0.7 - 0.2j, -0.4 + 0.6j
+    mid = disc.geodesic(a, b, 0.5)
+    assert abs(disc.enclosing_centre([a, b]) - mid) < 1e-10
+    p = 0.35 + 0.5j
+    ring = disc.mobius(disc.translation(p), 0.8 * np.exp(2j * np.pi * np.arange(7) / 7))
+    assert abs(disc.enclosing_centre(np.append(ring, p)) - p) < 1e-10
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        z = disc.mobius(disc.translation(0.6 * rng.uniform(-1, 1) + 0.6j * rng.uniform(-1, 1)),
+                        0.95 * np.sqrt(rng.uniform(0, 1, 40)) * np.exp(2j * np.pi * rng.uniform(0, 1, 40)))
+        c = disc.enclosing_centre(z)
+        best = float(np.max(disc.dist(c, z)))
+        grid = disc.mobius(disc.translation(c), 0.05 * (np.linspace(-1, 1, 41)[:, None] + 1j * np.linspace(-1, 1, 41)))
+        others = np.max(disc.dist(grid[..., None], z), axis=-1)
+        assert best <= others.min() + 1e-9
+        m = disc.compose(disc.translation(0.4 - 0.5j), disc.rotation_matrix(2.0))
+        assert abs(disc.enclosing_centre(disc.mobius(m, z)) - disc.mobius(m, c)) < 1e-10
