@@ -35,7 +35,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from core import closure, compiling, polygon, validate
+from core import closure, compiling, growth, polygon, validate
 
 __all__ = ["Blend", "BlendError", "blend", "Blender", "STARTS", "TINY"]
 
@@ -237,6 +237,8 @@ class _Pair:
         self.alpha0 = alpha0
         self.alpha1 = alpha1
         self.turn = _wrap(alpha1 - alpha0)
+        #: the solver's last resort for curves of large size (:mod:`core.growth`; tiny curves are never large)
+        self.grow = growth.Growth(self.z0, self.z1, (self.d0, self.d1, self.x0, self.x1, self.code)) if self.scale == 1.0 else None
 
     def direction(self, t: float, p: complex) -> float:
         if self.start == "paper":
@@ -253,10 +255,11 @@ class _Pair:
             )
         if not res.converged:
             residual = res.residual if math.isfinite(res.residual) else float("inf")
+            grown = ", nor does growing both curves from smaller copies" if self.grow is not None and self.grow.useful else ""
             raise BlendError(
                 f"could not close the in-between polygon at t = {t} ({self.method} blending): neither the "
                 f"solution branch from t = 0 nor the one from t = 1 reaches it, and an SQP started at ε = 0 "
-                f"does not close it (closure residual {residual:.3g} after {res.iterations} iterations)"
+                f"does not close it (closure residual {residual:.3g} after {res.iterations} iterations){grown}"
             )
         theta = res.angles + res.correction
         start = _start_vertex(self.start0, self.start1, t)
@@ -335,7 +338,7 @@ def blend(
     solver = validate.solver(solver)
     pair = _Pair(source, target, method, start)
     if solver == "sqp":
-        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t)
+        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, grow=pair.grow)
     else:
         from core import reference
 
@@ -363,7 +366,7 @@ class Blender:
     def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle", start: str = "transport") -> None:
         self._pair = _Pair(source, target, method, start)
         p = self._pair
-        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code)
+        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code, grow=p.grow)
         self._folds: tuple[float, ...] | None = None
 
     @property

@@ -1305,7 +1305,7 @@ class Path:
     MAX_AROUND = 8
 
     def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True,
-                 beta: float | None = None) -> None:
+                 beta: float | None = None, grow=None) -> None:
         self.args = (
             np.ascontiguousarray(d0, dtype=np.float64),
             np.ascontiguousarray(d1, dtype=np.float64),
@@ -1327,6 +1327,8 @@ class Path:
         #: the gap between the two ends' folds, and its middle branches (see :meth:`_middle`)
         self._mids: list | None = None
         self._turning: tuple[int | None, int | None] | None = None
+        #: the very last resort, t -> (ok, ε, λ, residual, iterations) (``core.growth.Growth``) or None
+        self.grow = grow
 
     @property
     def turning(self) -> tuple[int | None, int | None]:
@@ -1450,9 +1452,9 @@ class Path:
     def solve(self, t: float) -> ClosureResult:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
         else the middle branch of the gap between their folds (:meth:`_middle`), else an SQP
-        started at ε = 0 (:func:`_from_zero`), else the branches followed past their folds
-        without the saddle test (``branch`` NaN for the last three). A closed polygon from one of
-        those three whose turning number neither end has is another curve and is refused (the
+        started at ε = 0 (:func:`_from_zero`), else the branches followed past their folds without
+        the saddle test, else :attr:`grow` (``branch`` NaN for the last four). A closed polygon from
+        one of those four whose turning number neither end has is another curve and is refused (the
         result's ``turning`` says how it winds, where nothing else closed)."""
         d, delta, _ = interpolate(*self.args, t)
         work = self.work
@@ -1483,6 +1485,13 @@ class Path:
             if res.converged and other is None:
                 return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
             wrong = other if wrong is None else wrong
+            if self.grow is not None:  # curves of large size, grown from smaller copies
+                ok_g, e_g, l_g, rf_g, iters = self.grow(float(t))
+                self.work += iters
+                other = other_curve(self.turning, d, delta + e_g) if ok_g else None
+                if ok_g and other is None:
+                    return ClosureResult(e_g, l_g, d, delta, True, self.work - work, rf_g)
+                wrong = other if wrong is None else wrong
         return ClosureResult(eps, lam, d, delta, ok, self.work - work, rf, turning=wrong)
 
     def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
@@ -1590,8 +1599,9 @@ def solve(
     method: int,
     t: float,
     maxit: int = 10,
+    grow=None,
 ) -> ClosureResult:
-    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`).
+    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow`` its last resort).
 
     Parameters
     ----------
@@ -1606,56 +1616,46 @@ def solve(
     maxit : int
         Newton iterations allowed per continuation step.
     """
-    return Path(d0, d1, x0, x1, method, maxit).solve(float(t))
+    return Path(d0, d1, x0, x1, method, maxit, grow=grow).solve(float(t))
 
 
 # --- around a fold: from where a branch of minima ends, along the saddles beyond it, to the next branch of minima.
 #
-# A branch of the closing problem (:class:`Path`) ends at a fold: a turning point in
-# τ, where the family of KKT points ``(ε(τ), λ(τ))`` turns back and goes on as saddles (the reduced
-# Hessian has one negative eigenvalue). Continuation in τ cannot pass it, but the family itself goes
-# on, and on jagged inputs blended by curvature (Algorithm 2) it often turns forward again at a
-# second fold, where it becomes a strict minimum once more: an S in the (τ, ε) plane. That second
-# branch of minima can cover the gap between the two ends' folds where an SQP from ε = 0 finds
-# nothing (docs/solver.md §7).
+# A branch of the closing problem (:class:`Path`) ends at a fold: a turning point in τ, where the family of KKT points
+# ``(ε(τ), λ(τ))`` turns back and goes on as saddles (the reduced Hessian has one negative eigenvalue). Continuation
+# in τ cannot pass it, but the family itself goes on, and on jagged inputs blended by curvature (Algorithm 2) it often
+# turns forward again at a second fold, where it becomes a strict minimum once more: an S in the (τ, ε) plane. That
+# second branch of minima can cover the gap between the two ends' folds where an SQP from ε = 0 finds nothing
+# (docs/solver.md §7).
 #
-# :func:`around_fold` follows the family past the fold by **pseudo-arclength continuation**: the unknowns
-# are ``x = (ε, λ, τ)``, each step predicts along the unit tangent ``a`` of the family and corrects
-# by Newton on ``G(ε, λ; τ) = 0`` (the KKT conditions) together with ``aᵀ (x − x_pred) = 0``, whose
-# Jacobian stays regular at a turning point. Each Newton step is solved by bordering with two
-# solves of the KKT matrix K (which is singular only at the fold itself):
-# ``y₁ = −K⁻¹ G`` and ``y₂ = −K⁻¹ ∂G/∂τ``, then ``Δτ`` from the arclength row and
-# ``Δ(ε, λ) = y₁ + Δτ y₂`` (:func:`_arc_parts` gives both). The tangent at a point is ``(y₂, 1)``
-# normalised, oriented along the previous one. The metric measures ε in radians, λ relative to its
-# size at the start and τ as it is.
+# :func:`around_fold` follows the family past the fold by **pseudo-arclength continuation**: the unknowns are ``x =
+# (ε, λ, τ)``, each step predicts along the unit tangent ``a`` of the family and corrects by Newton on ``G(ε, λ; τ) =
+# 0`` (the KKT conditions) together with ``aᵀ (x − x_pred) = 0``, whose Jacobian stays regular at a turning point.
+# Each Newton step is solved by bordering with two solves of the KKT matrix K (which is singular only at the fold
+# itself): ``y₁ = −K⁻¹ G`` and ``y₂ = −K⁻¹ ∂G/∂τ``, then ``Δτ`` from the arclength row and ``Δ(ε, λ) = y₁ + Δτ y₂``
+# (:func:`_arc_parts` gives both). The tangent at a point is ``(y₂, 1)`` normalised, oriented along the previous one.
+# The metric measures ε in radians, λ relative to its size at the start and τ as it is.
 #
-# The march stops at the first point past a second turning point whose KKT matrix has the inertia
-# of a strict minimum (the sign test of :func:`_kkt_solve`); the solver then confirms it
-# with its own corrector and follows it by ordinary continuation in τ. The saddles on the way are
-# never returned: only the branch of minima found beyond them serves a t.
+# The march stops at the first point past a second turning point whose KKT matrix has the inertia of a strict minimum
+# (the sign test of :func:`_kkt_solve`); the solver then confirms it with its own corrector and follows it by ordinary
+# continuation in τ. The saddles on the way are never returned: only the branch of minima beyond them serves a t.
 
-#: The first march around a fold in a fresh install compiles :func:`_arc_parts` (about 8 s of CPU
-#: on the 2-core build machine, after the solver's): said once on stderr.
+#: The first march around a fold in a fresh install compiles :func:`_arc_parts` (about 8 s of CPU): said once on stderr.
 FOLD_NOTICE = compiling.Notice("the fold continuation", "5-15 s", lambda: _arc_parts)
 
 #: at most this many arclength steps around one fold
 ARC_STEPS = 300
-
 #: a Newton correction of an arclength step may move any ε_k at most this far (radians): the
 #: corrector must stay on the family it started on
 ARC_MOVE = 0.1
-
 #: largest and smallest arclength step (in the metric described above)
 ARC_DS_MAX = 0.5
 ARC_DS_MIN = 1e-9
-
 #: closure residual and stationarity (radians) to which the points of the march are solved
 ARC_TOL = 1e-9
-
-#: no march from a fold where ``max_k |P_k|²`` exceeds this: on the curves of hyperbolic radius
-#: 4–5 of ``tiler bench core --robust --large`` (3e3–1.2e4 at their folds) the marches found no
-#: branch of minima and cost up to 27 s a pair (dense KKT solves), where held-out pairs of
-#: ordinary size, whose marches do find them, read 1–26
+#: no march from a fold where ``max_k |P_k|²`` exceeds this: on the curves of hyperbolic radius 4–5 of ``tiler bench
+#: core --robust --large`` (3e3–1.2e4 at their folds) the marches found no branch of minima and cost up to 27 s a pair
+#: (dense KKT solves), where held-out pairs of ordinary size, whose marches do find them, read 1–26
 ARC_CMAX = 1e3
 
 
