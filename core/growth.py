@@ -15,16 +15,19 @@ from the shrunk curves at each s, a quadratic predictor through the last three s
 the solver's own corrector (``core.closure._newton``, with its strict-minimum test). Where the
 corrector fails from the prediction, the prediction is first pulled back onto the closed
 polygons by least-norm Gauss–Newton steps on the closure conditions (backtracking on their
-residual), and accepted only if that moved it no farther than the prediction itself moved. At
-``s = 1`` the problem is exactly the pair's own (its lengths and angles, not recomputed).
+residual), and kept only if that moved it (ℓ1) at most half as far as the prediction moved
+from the last solution, or 0.3 rad (the allowance of the branches' corrector, ``Path.BETA``
+and ``core.closure._MOVE_FLOOR``). At ``s = 1`` the problem is exactly the pair's own (its
+lengths and angles, not recomputed).
 
 The solution found is a KKT point of the blend at t, not on a branch followed in t, and may be a
 saddle (``Blend.branch`` is NaN, as for every last resort); :meth:`core.closure.Path.solve`
 refuses it if it winds another number of times than the inputs. It depends on the pair and t
 only, so a cold blend and a :class:`~core.blend.Blender` agree. It costs up to
 :data:`GROW_STEPS` continuation steps (on the benchmark's large curves at n = 256: 0.5–3 s where
-it closes, 0.2–13 s where it does not), and runs only where everything else failed, on at most ``core.closure._DENSE_MAX_N``
-vertices (the dense KKT solve is what lets the corrector converge at this size).
+it closes, 0.2–13 s where it does not), and runs only where everything else failed, on at most
+``core.closure._DENSE_MAX_N`` vertices (the dense KKT solve is what lets the corrector converge
+at this size).
 """
 
 from __future__ import annotations
@@ -173,7 +176,8 @@ def _correct(d, delta, w, e_pred, l_pred, e_last) -> tuple[bool, NDArray[np.floa
     status, its2, rf = closure._newton(d, delta, w, e, lam, GROW_MAXIT, False, True, math.inf, closure._LOOSE, math.inf)
     # a pull-back that moved farther than the prediction did has left the solution being followed
     moved = float(np.sum(np.abs(e - e_pred)))
-    ok = status in (closure._OK, closure._SADDLE) and moved <= 0.5 * float(np.sum(np.abs(e_pred - e_last))) + 0.3
+    allowed = max(closure.Path.BETA * float(np.sum(np.abs(e_pred - e_last))), closure._MOVE_FLOOR)
+    ok = status in (closure._OK, closure._SADDLE) and moved <= allowed
     return ok, e, lam, float(rf), int(its + its2)
 
 
