@@ -1,15 +1,18 @@
-"""Closing a blend of curves of large hyperbolic size by growing both curves from smaller copies.
+"""Closing a blend that nothing else closes by growing both curves from smaller copies.
 
-The last resort of :class:`core.closure.Path` for curves whose vertices reach more than
+The last resort of :class:`core.closure.Path`. Made for curves whose vertices reach more than
 :data:`GROW_ABOVE` (hyperbolic) from their centre: there the walk ``P_k`` grows like
 ``cosh² r``, Newton's basin around a solution shrinks with it, and neither the branches from the
-ends nor an SQP from ε = 0 may reach a closed polygon that exists (docs/solver.md §8).
+ends nor an SQP from ε = 0 may reach a closed polygon that exists (docs/solver.md §8). It also
+serves curves of ordinary size where a gap between the ends' folds is left unfilled (§7): on
+the held-out star → jagged pair of ``tiler bench core --robust`` (seed 0, n = 1564, Alg. 2) it
+closes the three blends at t = 0.1–0.2 that raised, growing from half size.
 
 The homotopy is in the curves' size. Both curves are moved so that the centre of the smallest
 hyperbolic disc holding all their vertices is at 0 (an isometry: the invariants do not change;
-``core.disc.enclosing_centre``) and shrunk toward it,
-``z ↦ tanh(s artanh|z|) z/|z|`` (every vertex's distance from the centre times s). At
-``s₀ = GROW_FROM / r`` (r the largest such distance) the blend is solved by an ordinary
+``core.disc.enclosing_centre``) and shrunk toward it, ``z ↦ tanh(s artanh|z|) z/|z|`` (every
+vertex's distance from the centre times s). At the start ``s₀`` (:attr:`Growth.start`: size
+:data:`GROW_FROM` for large curves, else half size) the blend is solved by an ordinary
 :class:`~core.closure.Path`; s is then raised to 1 by continuation: the invariants recomputed
 from the shrunk curves at each s, a quadratic predictor through the last three solutions, and
 the solver's own corrector (``core.closure._newton``, with its strict-minimum test). Where the
@@ -25,9 +28,9 @@ saddle (``Blend.branch`` is NaN, as for every last resort); :meth:`core.closure.
 refuses it if it winds another number of times than the inputs. It depends on the pair and t
 only, so a cold blend and a :class:`~core.blend.Blender` agree. It costs up to
 :data:`GROW_STEPS` continuation steps (on the benchmark's large curves at n = 256: 0.5–3 s where
-it closes, 0.2–13 s where it does not), and runs only where everything else failed, on at most
-``core.closure._DENSE_MAX_N`` vertices (the dense KKT solve is what lets the corrector converge
-at this size).
+it closes, 0.2–13 s where it does not; 0.4 s a blend on the held-out pair above) and runs only
+where everything else failed; large curves only with at most ``core.closure._DENSE_MAX_N``
+vertices (the dense KKT solve is what lets the corrector converge at that size).
 """
 
 from __future__ import annotations
@@ -39,13 +42,16 @@ from numpy.typing import NDArray
 
 from core import closure, disc, polygon
 
-__all__ = ["Growth", "GROW_ABOVE", "GROW_FROM", "GROW_STEPS"]
+__all__ = ["Growth", "GROW_ABOVE", "GROW_FROM", "GROW_HALF", "GROW_STEPS"]
 
-#: only curves whose vertices reach farther than this (hyperbolic) from their common centre are grown
+#: curves whose vertices reach farther than this (hyperbolic) from their common centre are large:
+#: grown from size :data:`GROW_FROM`, and only with at most ``core.closure._DENSE_MAX_N`` vertices
 GROW_ABOVE = 3.0
 #: the size (largest distance from the centre) of the copies that growth starts from, where
 #: every blend of the benchmark's large curves closes (``tiler bench core --robust --large``)
 GROW_FROM = 2.5
+#: the s that curves of ordinary size start from (half their size)
+GROW_HALF = 0.5
 #: at most this many continuation steps in s (rejected ones included)
 GROW_STEPS = 400
 #: smallest step in s: growth that cannot advance by this much gives up
@@ -101,9 +107,15 @@ class Growth:
 
     @property
     def useful(self) -> bool:
-        """Whether growth applies: at most ``core.closure._DENSE_MAX_N`` vertices, curves larger than
-        :data:`GROW_ABOVE`."""
-        return self.args[0].size <= closure._DENSE_MAX_N and self.radius > GROW_ABOVE
+        """Whether growth applies: curves of ordinary size (up to :data:`GROW_ABOVE`), or larger ones
+        with at most ``core.closure._DENSE_MAX_N`` vertices (the dense KKT solve)."""
+        return self.radius <= GROW_ABOVE or self.args[0].size <= closure._DENSE_MAX_N
+
+    @property
+    def start(self) -> float:
+        """The s growth starts from: size :data:`GROW_FROM` for curves larger than :data:`GROW_ABOVE`,
+        else :data:`GROW_HALF`."""
+        return GROW_FROM / self.radius if self.radius > GROW_ABOVE else GROW_HALF
 
     def problem(self, s: float) -> tuple:
         """``(d0, d1, x0, x1, method)`` of the two curves shrunk by s (the pair's own at s = 1)."""
@@ -117,12 +129,12 @@ class Growth:
         return (out[0][0], out[1][0], out[0][1], out[1][1], method)
 
     def __call__(self, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float, int]:
-        """Grow the blend at t from the copies of size :data:`GROW_FROM`: ``(ok, ε, λ, residual, iterations)``."""
+        """Grow the blend at t from the copies at :attr:`start`: ``(ok, ε, λ, residual, iterations)``."""
         n = self.args[0].size
         fail = (False, np.zeros(n), np.zeros(3), math.inf, 0)
         if not self.useful:
             return fail
-        s = GROW_FROM / self.radius
+        s = self.start
         start = closure.Path(*self.problem(s)).solve(t)
         if not start.converged:
             return fail

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import core
-from core import closure, polygon
+from core import closure, growth, polygon
 from core.blend import _Pair
 from tiler.bench import robust
 
@@ -150,5 +150,14 @@ def test_no_march_where_the_walk_is_large(gap_pair, monkeypatch):
     tau, e, l, ve, vl, _ = b.nodes[-1]
     monkeypatch.setattr(closure, "ARC_CMAX", 0.5)  # (every walk has max_k |P_k|² >= 1)
     assert closure.around_fold(path.args, (tau, e, l, ve, vl), b.sign) == (None, 2)
+    # the last resort (core.growth) closes it, as a curve that turns as the inputs do (§3 of
+    # docs/solver.md: the unwrapped angles' turning); without that too, nothing does
+    grown = core.blend(z0, z1, 0.55, method="curvature")
+    d, delta, _ = closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, 0.55)
+    assert np.isnan(grown.branch) and polygon.turning_from(d, delta + grown.correction) == 1
+    from tiler.bench.robust import _frames
+
+    np.testing.assert_allclose(_frames(d, delta + grown.correction)[-1], -np.eye(2), atol=1e-9)
+    monkeypatch.setattr(growth.Growth, "useful", property(lambda self: False))
     with pytest.raises(core.BlendError):
         core.blend(z0, z1, 0.55, method="curvature")

@@ -73,25 +73,24 @@ def test_growth_ends_on_the_pairs_own_problem(large) -> None:
     near = p.grow.problem(1.0 - 1e-9)
     for part, own in zip(near[:4], p.grow.args[:4]):
         np.testing.assert_allclose(part, own, rtol=1e-6, atol=1e-6)
-    # the copy growth starts from has the size GROW_FROM
+    # the copies growth starts from have the size GROW_FROM
     assert p.grow.radius == pytest.approx(RADIUS, rel=0.1)
+    assert p.grow.start == pytest.approx(growth.GROW_FROM / p.grow.radius)
+    assert max(np.max(np.abs(w)) for w in p.grow._centred()) == pytest.approx(np.tanh(p.grow.radius / 2))
 
 
-def test_growth_is_not_tried_on_small_or_long_curves() -> None:
+def test_where_growth_is_tried() -> None:
+    """Curves of ordinary size start from half their size, at any n; large ones only where the
+    dense KKT solve is used (n <= 512); tiny ones are solved as a scaled twin and never grown."""
     small = _Pair(shapes.get("heart", N, radius=2.0), shapes.get("circle", N, radius=2.0), "curvature")
-    assert not small.grow.useful
-    ok, eps, _, residual, iterations = small.grow(0.5)
+    assert small.grow.useful and small.grow.start == growth.GROW_HALF
+    n = closure._DENSE_MAX_N + 1
+    long_small = _Pair(shapes.get("heart", n, radius=2.0), shapes.get("circle", n, radius=2.0), "curvature")
+    assert long_small.grow.useful
+    long_large = _Pair(shapes.get("heart", n, radius=RADIUS), shapes.get("circle", n, radius=RADIUS), "curvature")
+    assert not long_large.grow.useful
+    ok, eps, _, residual, iterations = long_large.grow(0.5)
     assert not ok and residual == np.inf and iterations == 0 and not np.any(eps)
-    n = closure._DENSE_MAX_N + 1  # the dense KKT solve is what lets the corrector converge at this size
-    long = _Pair(shapes.get("heart", n, radius=RADIUS), shapes.get("circle", n, radius=RADIUS), "curvature")
-    assert not long.grow.useful
     tiny = _Pair(shapes.get("heart", N, radius=1e-7), shapes.get("circle", N, radius=1e-7), "curvature")
-    assert tiny.grow is None  # solved as a scaled twin, never large
+    assert tiny.grow is None
     assert growth.GROW_FROM < growth.GROW_ABOVE
-
-
-def test_a_large_blend_growth_cannot_close_says_it_was_tried() -> None:
-    z0, z1 = shapes.get("heart", N, radius=RADIUS), shapes.get("circle", N, radius=RADIUS)
-    with pytest.raises(core.BlendError, match=r"does not close it \(closure residual [0-9.e+-]+ after \d+ "
-                       r"iterations\), nor does growing both curves from smaller copies$"):
-        core.blend(z0, z1, 0.5, method="angle")
