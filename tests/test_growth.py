@@ -94,3 +94,10 @@ def test_where_growth_is_tried() -> None:
     tiny = _Pair(shapes.get("heart", N, radius=1e-7), shapes.get("circle", N, radius=1e-7), "curvature")
     assert tiny.grow is None
     assert growth.GROW_FROM < growth.GROW_ABOVE
+
+
+def test_a_large_blend_growth_cannot_close_says_it_was_tried() -> None:
+    z0, z1 = shapes.get("heart", N, radius=RADIUS), shapes.get("circle", N, radius=RADIUS)
+    with pytest.raises(core.BlendError, match=r"does not close it \(closure residual [0-9.e+-]+ after \d+ "
+                       r"iterations\), nor does growing both curves from smaller copies$"):
+        core.blend(z0, z1, 0.5, method="angle")
