@@ -1485,7 +1485,7 @@ class Path:
             if res.converged and other is None:
                 return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
             wrong = other if wrong is None else wrong
-            if self.grow is not None:  # curves of large size, grown from smaller copies
+            if self.grow is not None:  # both curves grown from smaller copies (core.growth)
                 ok_g, e_g, l_g, rf_g, iters = self.grow(float(t))
                 self.work += iters
                 other = other_curve(self.turning, d, delta + e_g) if ok_g else None
@@ -1540,17 +1540,7 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
     w = np.empty(d0.size)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
     n = d.size
-    ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
-    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
-    theta, pa, pb = np.empty(n), np.empty(n + 1, dtype=np.complex128), np.empty(n + 1, dtype=np.complex128)
-    ma, mb = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
-    sigma = min(1.0, float(np.sum(d)))
-    row = np.array([1.0 / sigma, 1.0 / sigma, 1.0])
-
-    def evaluate(e):
-        _, _, cmax = _evaluate(ch, sh, delta, e, theta, pa, pb, ma, mb, J, U, F)
-        return F * row, J * row[:, None], cmax
-
+    evaluate, row = scaled_closure(d, delta)
     eps = np.zeros(n)
     lam = np.zeros(3)
     f, jac, cmax = evaluate(eps)
@@ -1621,41 +1611,51 @@ def solve(
 
 # --- around a fold: from where a branch of minima ends, along the saddles beyond it, to the next branch of minima.
 #
-# A branch of the closing problem (:class:`Path`) ends at a fold: a turning point in τ, where the family of KKT points
-# ``(ε(τ), λ(τ))`` turns back and goes on as saddles (the reduced Hessian has one negative eigenvalue). Continuation
-# in τ cannot pass it, but the family itself goes on, and on jagged inputs blended by curvature (Algorithm 2) it often
-# turns forward again at a second fold, where it becomes a strict minimum once more: an S in the (τ, ε) plane. That
-# second branch of minima can cover the gap between the two ends' folds where an SQP from ε = 0 finds nothing
-# (docs/solver.md §7).
+# A branch of the closing problem (:class:`Path`) ends at a fold: a turning point in
+# τ, where the family of KKT points ``(ε(τ), λ(τ))`` turns back and goes on as saddles (the reduced
+# Hessian has one negative eigenvalue). Continuation in τ cannot pass it, but the family itself goes
+# on, and on jagged inputs blended by curvature (Algorithm 2) it often turns forward again at a
+# second fold, where it becomes a strict minimum once more: an S in the (τ, ε) plane. That second
+# branch of minima can cover the gap between the two ends' folds where an SQP from ε = 0 finds
+# nothing (docs/solver.md §7).
 #
-# :func:`around_fold` follows the family past the fold by **pseudo-arclength continuation**: the unknowns are ``x =
-# (ε, λ, τ)``, each step predicts along the unit tangent ``a`` of the family and corrects by Newton on ``G(ε, λ; τ) =
-# 0`` (the KKT conditions) together with ``aᵀ (x − x_pred) = 0``, whose Jacobian stays regular at a turning point.
-# Each Newton step is solved by bordering with two solves of the KKT matrix K (which is singular only at the fold
-# itself): ``y₁ = −K⁻¹ G`` and ``y₂ = −K⁻¹ ∂G/∂τ``, then ``Δτ`` from the arclength row and ``Δ(ε, λ) = y₁ + Δτ y₂``
-# (:func:`_arc_parts` gives both). The tangent at a point is ``(y₂, 1)`` normalised, oriented along the previous one.
-# The metric measures ε in radians, λ relative to its size at the start and τ as it is.
+# :func:`around_fold` follows the family past the fold by **pseudo-arclength continuation**: the unknowns
+# are ``x = (ε, λ, τ)``, each step predicts along the unit tangent ``a`` of the family and corrects
+# by Newton on ``G(ε, λ; τ) = 0`` (the KKT conditions) together with ``aᵀ (x − x_pred) = 0``, whose
+# Jacobian stays regular at a turning point. Each Newton step is solved by bordering with two
+# solves of the KKT matrix K (which is singular only at the fold itself):
+# ``y₁ = −K⁻¹ G`` and ``y₂ = −K⁻¹ ∂G/∂τ``, then ``Δτ`` from the arclength row and
+# ``Δ(ε, λ) = y₁ + Δτ y₂`` (:func:`_arc_parts` gives both). The tangent at a point is ``(y₂, 1)``
+# normalised, oriented along the previous one. The metric measures ε in radians, λ relative to its
+# size at the start and τ as it is.
 #
-# The march stops at the first point past a second turning point whose KKT matrix has the inertia of a strict minimum
-# (the sign test of :func:`_kkt_solve`); the solver then confirms it with its own corrector and follows it by ordinary
-# continuation in τ. The saddles on the way are never returned: only the branch of minima beyond them serves a t.
+# The march stops at the first point past a second turning point whose KKT matrix has the inertia
+# of a strict minimum (the sign test of :func:`_kkt_solve`); the solver then confirms it
+# with its own corrector and follows it by ordinary continuation in τ. The saddles on the way are
+# never returned: only the branch of minima found beyond them serves a t.
 
-#: The first march around a fold in a fresh install compiles :func:`_arc_parts` (about 8 s of CPU): said once on stderr.
+#: The first march around a fold in a fresh install compiles :func:`_arc_parts` (about 8 s of CPU
+#: on the 2-core build machine, after the solver's): said once on stderr.
 FOLD_NOTICE = compiling.Notice("the fold continuation", "5-15 s", lambda: _arc_parts)
 
 #: at most this many arclength steps around one fold
 ARC_STEPS = 300
+
 #: a Newton correction of an arclength step may move any ε_k at most this far (radians): the
 #: corrector must stay on the family it started on
 ARC_MOVE = 0.1
+
 #: largest and smallest arclength step (in the metric described above)
 ARC_DS_MAX = 0.5
 ARC_DS_MIN = 1e-9
+
 #: closure residual and stationarity (radians) to which the points of the march are solved
 ARC_TOL = 1e-9
-#: no march from a fold where ``max_k |P_k|²`` exceeds this: on the curves of hyperbolic radius 4–5 of ``tiler bench
-#: core --robust --large`` (3e3–1.2e4 at their folds) the marches found no branch of minima and cost up to 27 s a pair
-#: (dense KKT solves), where held-out pairs of ordinary size, whose marches do find them, read 1–26
+
+#: no march from a fold where ``max_k |P_k|²`` exceeds this: on the curves of hyperbolic radius
+#: 4–5 of ``tiler bench core --robust --large`` (3e3–1.2e4 at their folds) the marches found no
+#: branch of minima and cost up to 27 s a pair (dense KKT solves), where held-out pairs of
+#: ordinary size, whose marches do find them, read 1–26
 ARC_CMAX = 1e3
 
 
@@ -1789,3 +1789,26 @@ def around_fold(args: tuple, start: tuple[float, NDArray[np.float64], NDArray[np
         if _it <= 3:
             ds = min(ds * 1.5, ARC_DS_MAX)
     return None, work
+
+
+def scaled_closure(d: NDArray[np.float64], delta: NDArray[np.float64]):
+    """The closure conditions at lengths ``d`` and angles ``δ + ε`` as least-norm steps use them.
+
+    Returns ``(evaluate, row)``: ``evaluate(ε)`` gives ``(F, J, max_k |P_k|²)`` with the rows of
+    ``Re s2, Im s2`` divided by the size ``σ = min(1, Σ d)`` (``row`` holds the factors), fresh
+    arrays each call from work arrays allocated once here (the SQP from ε = 0, :func:`_from_zero`,
+    and the pull-back of ``core.growth``).
+    """
+    n = d.size
+    ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
+    theta, pa, pb = np.empty(n), np.empty(n + 1, dtype=np.complex128), np.empty(n + 1, dtype=np.complex128)
+    ma, mb = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
+    sigma = min(1.0, float(np.sum(d)))
+    row = np.array([1.0 / sigma, 1.0 / sigma, 1.0])
+
+    def evaluate(e: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        _, _, cmax = _evaluate(ch, sh, delta, e, theta, pa, pb, ma, mb, J, U, F)
+        return F * row, J * row[:, None], cmax
+
+    return evaluate, row

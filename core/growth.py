@@ -194,23 +194,11 @@ def _correct(d, delta, w, e_pred, l_pred, e_last) -> tuple[bool, NDArray[np.floa
 
 
 def _restore(d, delta, w, e: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Least-norm Gauss–Newton steps ``Δε = −W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹F`` on the closure conditions, each
-    halved until the residual decreases (rows scaled as in ``core.closure._from_zero``)."""
-    n = d.size
-    ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
-    J, U, F = np.empty((3, n)), np.empty((n, 3)), np.empty(3)
-    theta = np.empty(n)
-    pa, pb = np.empty(n + 1, dtype=np.complex128), np.empty(n + 1, dtype=np.complex128)
-    ma, mb = np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128)
-    sigma = min(1.0, float(np.sum(d)))
-    row = np.array([1.0 / sigma, 1.0 / sigma, 1.0])
-
-    def evaluate(x: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
-        closure._evaluate(ch, sh, delta, x, theta, pa, pb, ma, mb, J, U, F)
-        f = F * row
-        return f, J * row[:, None], float(np.max(np.abs(f)))
-
-    f, jac, r = evaluate(e)
+    """Least-norm Gauss–Newton steps ``Δε = −W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹F`` on the closure conditions (scaled as
+    for the SQP from ε = 0, ``core.closure.scaled_closure``), each halved until the residual decreases."""
+    evaluate, _ = closure.scaled_closure(d, delta)
+    f, jac, _ = evaluate(e)
+    r = float(np.max(np.abs(f)))
     for _ in range(RESTORE_STEPS):
         if not np.isfinite(r) or r < 1e-12:
             break
@@ -220,7 +208,8 @@ def _restore(d, delta, w, e: NDArray[np.float64]) -> NDArray[np.float64]:
             break
         a = 1.0
         while a > 1e-4:
-            f2, jac2, r2 = evaluate(e + a * step)
+            f2, jac2, _ = evaluate(e + a * step)
+            r2 = float(np.max(np.abs(f2)))
             if np.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
                 break
             a *= 0.5
