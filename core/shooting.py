@@ -16,6 +16,11 @@ at 2.8e−8, but the single product ``S`` rebuilt from its ε is then 7e−3 fro
 amplifies by ~2.5e5) and the point is not yet stationary (``‖W ε + Jᵀ λ‖ ≈ 1.9``); neither
 SLSQP nor the Newton corrector of :mod:`core.closure` polishes it within the acceptance
 tolerance (docs/solver.md §8).
+
+``tiler bench core --robust --large`` uses it as its second independent solver: the penalty
+path, then Gauss–Newton pull-back steps on the single product, closes polygons there where the
+SQP from ε = 0 diverges, but ends at no KKT point (not the smallest correction) and often on
+a curve that winds several times.
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ from numpy.typing import NDArray
 from core.disc import _su11 as _pairs, geodesic, inverse as _inverse
 from core.polygon import prefix_products
 
-__all__ = ["penalty_path"]
+__all__ = ["frames_guess", "penalty_path"]
 
 #: su(1,1) basis E_0 = diag(i, −i), E_1 = [[0, 1], [1, 0]], E_2 = [[0, i], [−i, 0]]
 _E = np.array([[[1j, 0], [0, -1j]], [[0, 1], [1, 0]], [[0, 1j], [-1j, 0]]], dtype=np.complex128)
@@ -56,7 +61,7 @@ def _exp(xi: NDArray[np.float64]) -> NDArray[np.complex128]:
     return c[..., None, None] * np.eye(2) + s[..., None, None] * z
 
 
-def _frames_guess(d0, d1, theta0, theta1, t: float) -> NDArray[np.complex128]:
+def frames_guess(d0, d1, theta0, theta1, t: float) -> NDArray[np.complex128]:
     """Frames ``Q_k`` (k = 0 … n) of the polygon whose vertices and directions interpolate those of
     the source (``d0, theta0``) and target walks at t: ``Q = T(z) R(φ)``, z along the geodesic
     between the two vertices, the half angle ``φ/2 = arg a`` (unwrapped along k, so that the sign
@@ -171,7 +176,7 @@ def penalty_path(d, delta, w, frames, rhos=_RHOS) -> tuple[NDArray[np.float64], 
     d, delta, w : ndarray of float, shape (n,)
         Lengths, exterior angles and weights of the closing problem (``core.closure.interpolate``).
     frames : ndarray of complex, shape (n + 1, 2, 2)
-        Starting frames, e.g. :func:`_frames_guess`; the sign of ``frames[n]`` fixes ``Q_n = ±I``.
+        Starting frames, e.g. :func:`frames_guess`; the sign of ``frames[n]`` fixes ``Q_n = ±I``.
     rhos : sequence of float
         Increasing penalty weights, each solved warm from the last.
 

@@ -7,7 +7,7 @@ import inspect
 import numpy as np
 
 import core
-from core import closure, examples
+from core import closure, examples, polygon, shooting
 from core.blend import _Pair
 from tiler.bench import robust
 
@@ -77,8 +77,10 @@ def test_large_curve_check_counts_failures_against_the_independent_sqp(monkeypat
     monkeypatch.setattr(core.Blender, "at", refuse)
     (row,) = robust.measure_large(radii=(0.5,), n=24, grid=3, methods=("angle",))["large"]
     assert row["failures"] == row["blends"]
-    # at radius 0.5 plain SQP from ε = 0 closes every one of them (at t = 0 and 1, ε = 0 itself)
-    assert row["false_failures"] == row["blends"] and row["checked"] == 0
+    # at radius 0.5 plain SQP from ε = 0 closes every one of them (at t = 0 and 1, ε = 0 itself),
+    # and so does multiple shooting, each as a curve winding once
+    assert row["false_failures"] == row["false_by_sqp"] == row["blends"] and row["checked"] == 0
+    assert row["false_by_shooting"] == row["blends"] and row["closed_as_another_curve"] == 0
     assert "large curves" in robust.format_table({**robust.measure(quick=True, pairs=1), **result})
 
 
@@ -101,3 +103,21 @@ def test_a_blend_that_winds_once_more_is_counted_as_another_curve(monkeypatch):
     z0, z1 = examples.pair("star-heart", 24)
     d, delta, w = robust._problem(z0, z1, "angle", 0.5)
     assert robust._closes_as_ends(d, delta, w, (1, 1))[0] and not robust._closes_as_ends(d, delta, w, (2, 3))[0]
+
+
+def test_multiple_shooting_check_closes_as_the_walk_confirms():
+    """The second independent solver of the large-curve check: on a moderate pair its polygon is
+    closed by plain sequential products (S = −I), winds once as the inputs do, and counts as an
+    in-between only against an end with that turning number."""
+    z0, z1 = examples.pair("star-heart", 24)
+    d, delta, w = robust._problem(z0, z1, "angle", 0.5)
+    closed, m = robust._shoots_as_ends(z0, z1, "angle", 0.5, (1, 1))
+    assert closed and m == 1
+    assert robust._shoots_as_ends(z0, z1, "angle", 0.5, (2, 3)) == (False, 1)
+    # its pull-back ends on a closed polygon: from the penalty path's correction, S = −I
+    frames = shooting.frames_guess(*(polygon.invariants(z).lengths for z in (z0, z1)),
+                                   robust._problem(z0, z1, "angle", 0.0)[1], robust._problem(z0, z1, "angle", 1.0)[1], 0.5)
+    eps = shooting.penalty_path(d, delta, w, frames)[0]
+    r, eps = robust._least_norm_steps(d, delta, w, eps, 30, sqp=False)
+    assert r < 1e-9 and np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-8
+    assert np.max(np.abs(polygon.closure_matrix(d, delta) + np.eye(2))) > 1e-2  # it needed closing

@@ -69,7 +69,7 @@ def test_frames_of_a_closed_walk_satisfy_every_matching_condition() -> None:
 
 
 @pytest.mark.parametrize("end", [0.0, 1.0])
-def test_frames_guess_is_exact_at_the_ends(end: float) -> None:
+def testframes_guess_is_exact_at_the_ends(end: float) -> None:
     z0 = shapes.get("circle", 48, radius=2.5)
     z1 = shapes.get("star", 48, radius=2.5)
     i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
@@ -77,7 +77,7 @@ def test_frames_guess_is_exact_at_the_ends(end: float) -> None:
         d, delta, _ = closure.interpolate(i0.lengths, i1.lengths, x0, x1, method, end)
         th0 = closure.interpolate(i0.lengths, i1.lengths, x0, x1, method, 0.0)[1]
         th1 = closure.interpolate(i0.lengths, i1.lengths, x0, x1, method, 1.0)[1]
-        frames = shooting._frames_guess(i0.lengths, i1.lengths, th0, th1, end)
+        frames = shooting.frames_guess(i0.lengths, i1.lengths, th0, th1, end)
         # Q_n = −I for simple counterclockwise curves (docs/solver.md §2)
         assert np.allclose(frames[-1], -np.eye(2), atol=1e-9)
         sh = shooting._Shooting(d, delta, frames)
@@ -92,7 +92,7 @@ def test_penalty_path_closes_a_blend_that_the_walk_confirms() -> None:
     i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
     t = 0.5
     d, delta, w = closure.interpolate(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
-    frames = shooting._frames_guess(i0.lengths, i1.lengths, i0.angles, i1.angles, t)
+    frames = shooting.frames_guess(i0.lengths, i1.lengths, i0.angles, i1.angles, t)
     eps, _, residual, _ = shooting.penalty_path(d, delta, w, frames)
     assert residual < 1e-7
     s = polygon.closure_matrix(d, delta + eps)

@@ -11,7 +11,8 @@ is swept over a grid of t, and
 - a **false failure** is a ``BlendError`` at a t where an independent SQP started at ε = 0
   (written here in plain numpy, sharing no solver code) closes the polygon with the turning
   number of an end (a closed polygon that winds another number of times is another curve, not
-  an in-between, and the solver refuses it);
+  an in-between, and the solver refuses it); on the large curves of :func:`measure_large` also
+  where multiple shooting closes it (:func:`_shoots_as_ends`), as the SQP from 0 diverges there;
 - a **wrong turning** is a returned blend whose turning number (of its vertices, every full turn
   of an angle ``δ_k + ε_k`` beyond ``(−π, π]`` added) neither input curve has;
 - a **non-minimum** is a returned correction whose reduced Hessian (the Lagrangian's Hessian on
@@ -153,12 +154,17 @@ def _jacobian(frames):
     return jac, s
 
 
-def _sqp_from_zero(d, delta, w, iterations: int = 80) -> tuple[bool, NDArray[np.float64]]:
-    """Least-norm SQP steps from ε = 0 with residual backtracking; ``(closed, ε)``."""
-    n = d.size
+def _least_norm_steps(d, delta, w, eps, iterations: int, *, sqp: bool) -> tuple[float, NDArray[np.float64]]:
+    """Least-norm steps on the closure conditions from ``eps``, each halved until the (scaled)
+    residual decreases; ``(residual, ε)``.
+
+    With ``sqp`` each step is the SQP step toward the smallest correction whose linearised
+    polygon closes, ``−W⁻¹Jᵀμ − ε``; without, a Gauss–Newton pull-back onto the closed polygons,
+    ``−W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹F``, which moves ε as little as it can.
+    """
     sigma = min(1.0, float(d.sum()))
     row = np.array([1 / sigma, 1 / sigma, 1.0])
-    eps = np.zeros(n)
+    eps = np.array(eps, dtype=np.float64)
 
     def resid(e):
         fr = _frames(d, delta + e)
@@ -166,14 +172,17 @@ def _sqp_from_zero(d, delta, w, iterations: int = 80) -> tuple[bool, NDArray[np.
 
     r, fr = resid(eps)
     for _ in range(iterations):
+        if not np.isfinite(r):
+            break
         jac, s = _jacobian(fr)
         jac = jac * row[:, None]
         f = _f(s) * row
+        pull = eps if sqp else np.zeros_like(eps)
         try:
-            mu = np.linalg.solve((jac / w) @ jac.T, f - jac @ eps)
+            mu = np.linalg.solve((jac / w) @ jac.T, f - jac @ pull)
         except np.linalg.LinAlgError:
-            return False, eps
-        step = -(jac.T @ mu) / w - eps
+            break
+        step = -(jac.T @ mu) / w - pull
         if r < 1e-11 and np.max(np.abs(step)) < 1e-10:
             break
         a = 1.0
@@ -185,6 +194,12 @@ def _sqp_from_zero(d, delta, w, iterations: int = 80) -> tuple[bool, NDArray[np.
         if a <= 1e-6:
             break
         eps, r, fr = eps + a * step, r_try, fr_try
+    return r, eps
+
+
+def _sqp_from_zero(d, delta, w, iterations: int = 80) -> tuple[bool, NDArray[np.float64]]:
+    """Least-norm SQP steps from ε = 0 with residual backtracking; ``(closed, ε)``."""
+    r, eps = _least_norm_steps(d, delta, w, np.zeros(d.size), iterations, sqp=True)
     return bool(r < 1e-9), eps
 
 
@@ -210,6 +225,30 @@ def _closes_as_ends(d, delta, w, ends) -> tuple[bool, NDArray[np.float64]]:
     numbers (a closure that winds another number of times is another curve, not a solution)."""
     closed, eps = _sqp_from_zero(d, delta, w)
     return closed and _turning(d, delta + eps) in ends, eps
+
+
+def _shoots_as_ends(z0: Complex, z1: Complex, method: str, t: float, ends) -> tuple[bool, int | None]:
+    """The second independent solver, for curves of large size: multiple shooting.
+
+    A frame at every vertex, started at the source and target walks interpolated along
+    geodesics (``core.shooting.frames_guess``; the solver does not use that module), the
+    correction and frames found by its penalty path (``core.shooting.penalty_path``), then
+    Gauss–Newton pull-back steps on the single product written here (:func:`_least_norm_steps`).
+    ``(closed with an end's turning number, turning number of the closed polygon or None)``. It
+    finds closed polygons where the SQP from ε = 0 diverges, but not the smallest correction
+    (its end is not a KKT point), and often one that winds several times (docs/solver.md §8).
+    """
+    from core import polygon, shooting
+
+    d, delta, w = _problem(z0, z1, method, t)
+    theta0, theta1 = _problem(z0, z1, method, 0.0)[1], _problem(z0, z1, method, 1.0)[1]
+    frames = shooting.frames_guess(polygon.invariants(z0).lengths, polygon.invariants(z1).lengths, theta0, theta1, t)
+    eps = shooting.penalty_path(d, delta, w, frames)[0]
+    if not np.all(np.isfinite(eps)):
+        return False, None
+    r, eps = _least_norm_steps(d, delta, w, eps, 30, sqp=False)
+    m = _turning(d, delta + eps) if r < 1e-9 else None
+    return m is not None and m in ends, m
 
 
 def _reduced_hessian_min(d, delta, w, eps) -> float:
@@ -401,8 +440,11 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                   methods: tuple[str, ...] = ("angle", "curvature")) -> dict[str, Any]:
     """Curves of large hyperbolic size: :data:`LARGE_PAIRS` at each radius, n vertices, ``grid`` values of t.
 
-    A **failure** is a ``BlendError``; it is *false* where the independent SQP from ε = 0 of this
-    module closes the polygon with an end's turning number (the issue's target: none). Every
+    A **failure** is a ``BlendError``; it is *false* where an independent solver closes the polygon
+    with an end's turning number (the issue's target: none): the SQP from ε = 0 of this module
+    (``false_by_sqp``) or multiple shooting (:func:`_shoots_as_ends`, ``false_by_shooting``);
+    ``closed_as_another_curve`` counts the failures that multiple shooting closes only as a curve
+    winding another number of times (another curve, not an in-between). Every
     closed blend strictly between the ends is checked densely (:func:`_reduced_hessian_min`):
     ``not_strict_minimum`` counts those whose reduced Hessian has a negative eigenvalue
     (last-resort results, ``Blend.branch`` NaN, where no branch of minima reaches t), out of
@@ -415,7 +457,7 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     rows = []
     for radius in radii:
         for method in methods:
-            fails = false = checked = saddles = wrong = 0
+            fails = false = false_sqp = false_shooting = other = checked = saddles = wrong = 0
             for a, b in LARGE_PAIRS:
                 z0, z1 = shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius)
                 ends = (polygon.turning_number(z0), polygon.turning_number(z1))
@@ -426,7 +468,12 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                         res = blender.at(float(t))
                     except core.BlendError:
                         fails += 1
-                        false += _closes_as_ends(d, delta, w, ends)[0]
+                        by_sqp = _closes_as_ends(d, delta, w, ends)[0]
+                        by_shooting, m = _shoots_as_ends(blender._pair.z0, blender._pair.z1, method, float(t), ends)
+                        false_sqp += by_sqp
+                        false_shooting += by_shooting
+                        false += by_sqp or by_shooting
+                        other += m is not None and not by_shooting
                         continue
                     if 0.0 < t < 1.0:
                         checked += 1
@@ -434,7 +481,8 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                         m = _turning(d, delta + res.correction)
                         wrong += m is not None and m not in ends
             rows.append({"radius": radius, "method": method, "blends": len(LARGE_PAIRS) * grid, "failures": fails,
-                         "false_failures": int(false), "checked": checked, "not_strict_minimum": int(saddles),
+                         "false_failures": int(false), "false_by_sqp": int(false_sqp),
+                         "false_by_shooting": int(false_shooting), "closed_as_another_curve": int(other), "checked": checked, "not_strict_minimum": int(saddles),
                          "wrong_turning": int(wrong)})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
@@ -463,11 +511,13 @@ def format_table(result: dict[str, Any]) -> str:
     if "large" in result:
         lines.append(f"large curves ({', '.join(a + '->' + b for a, b in LARGE_PAIRS)}; n = 256, 21 t), "
                      f"{result['seconds_large']:.0f} s")
-        lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (independent SQP closes)':>31} "
-                     f"{'not strict min':>15} {'wrong turning':>14}")
+        lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (SQP from 0, shooting)':>29} "
+                     f"{'other curve':>12} {'not strict min':>15} {'wrong turning':>14}")
         for r in result["large"]:
-            lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {r['false_failures']:>31} "
-                         f"{r['not_strict_minimum']:>8}/{r['checked']:<6} {r['wrong_turning']:>14}")
+            false = f"{r['false_failures']} ({r['false_by_sqp']}, {r['false_by_shooting']})"
+            lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {false:>29} "
+                         f"{r['closed_as_another_curve']:>12} {r['not_strict_minimum']:>8}/{r['checked']:<6} "
+                         f"{r['wrong_turning']:>14}")
     return "\n".join(lines)
 
 

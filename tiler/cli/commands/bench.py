@@ -27,7 +27,8 @@ def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dic
     g.add_argument("--seed", type=int, default=0, metavar="S", help="with --robust: random seed (default: 0)")
     g.add_argument("--quick", action="store_true", help="with --robust: a few small pairs (seconds)")
     g.add_argument("--large", action="store_true",
-                   help="with --robust: also circle, ellipse, star, heart of hyperbolic radius 0.5-5, n = 256 (minutes)")
+                   help="with --robust: also circle, ellipse, star, heart of hyperbolic radius 0.5-5, n = 256, each failure "
+                        "checked by an SQP from 0 and by multiple shooting (minutes)")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         if args.robust:
