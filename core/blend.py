@@ -35,7 +35,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from core import closure, compiling, growth, polygon, validate
+from core import closure, compiling, descent, growth, polygon, validate
 
 __all__ = ["Blend", "BlendError", "blend", "Blender", "STARTS", "TINY"]
 
@@ -338,7 +338,7 @@ def blend(
     solver = validate.solver(solver)
     pair = _Pair(source, target, method, start)
     if solver == "sqp":
-        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, grow=pair.grow)
+        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, grow=pair.grow, descend=descent.descend)
     else:
         from core import reference
 
@@ -366,7 +366,7 @@ class Blender:
     def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle", start: str = "transport") -> None:
         self._pair = _Pair(source, target, method, start)
         p = self._pair
-        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code, grow=p.grow)
+        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code, grow=p.grow, descend=descent.descend)
         self._folds: tuple[float, ...] | None = None
 
     @property

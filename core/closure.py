@@ -1305,7 +1305,7 @@ class Path:
     MAX_AROUND = 8
 
     def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True,
-                 beta: float | None = None, grow=None) -> None:
+                 beta: float | None = None, grow=None, descend=None) -> None:
         self.args = (
             np.ascontiguousarray(d0, dtype=np.float64),
             np.ascontiguousarray(d1, dtype=np.float64),
@@ -1329,6 +1329,7 @@ class Path:
         self._turning: tuple[int | None, int | None] | None = None
         #: the very last resort, t -> (ok, ε, λ, residual, iterations) (``core.growth.Growth``) or None
         self.grow = grow
+        self.descend = descend  # (d, δ, w, ε) -> (ok, ε, λ, residual, iterations), or None (core.descent)
 
     @property
     def turning(self) -> tuple[int | None, int | None]:
@@ -1453,10 +1454,11 @@ class Path:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
         else the middle branch of the gap between their folds (:meth:`_middle`), else an SQP
         started at ε = 0 (:func:`_from_zero`), else the branches followed past their folds without
-        the saddle test, else :attr:`grow` (``branch`` NaN for the last four). A closed polygon from
-        one of those four whose turning number neither end has is another curve and is refused (the
-        result's ``turning`` says how it winds, where nothing else closed)."""
-        d, delta, _ = interpolate(*self.args, t)
+        the saddle test, else :attr:`grow` (``branch`` NaN for the last four; a saddle from the last
+        three taken down to a strict minimum by :attr:`descend`, ``core.descent``). A closed polygon from one of
+        those whose turning number neither end has is another curve and is refused (the result's ``turning`` says
+        how it winds, where nothing else closed)."""
+        d, delta, w = interpolate(*self.args, t)
         work = self.work
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
             ok, eps, lam, rf = self.along(end, t)
@@ -1483,16 +1485,16 @@ class Path:
             self.work += self._free.work - before
             other = other_curve(self.turning, d, delta + res.correction) if res.converged else res.turning
             if res.converged and other is None:
-                return ClosureResult(res.correction, res.multipliers, d, delta, True, self.work - work, res.residual)
+                return _last_resort(self, d, delta, w, res.correction, res.multipliers, True, work, res.residual)
             wrong = other if wrong is None else wrong
             if self.grow is not None:  # both curves grown from smaller copies (core.growth)
                 ok_g, e_g, l_g, rf_g, iters = self.grow(float(t))
                 self.work += iters
                 other = other_curve(self.turning, d, delta + e_g) if ok_g else None
                 if ok_g and other is None:
-                    return ClosureResult(e_g, l_g, d, delta, True, self.work - work, rf_g)
+                    return _last_resort(self, d, delta, w, e_g, l_g, True, work, rf_g)
                 wrong = other if wrong is None else wrong
-        return ClosureResult(eps, lam, d, delta, ok, self.work - work, rf, turning=wrong)
+        return _last_resort(self, d, delta, w, eps, lam, ok, work, rf, wrong)
 
     def folds(self, tol: float = 1e-6) -> tuple[float, ...]:
         """The times at which :meth:`solve` switches from one end's branch to the other's.
@@ -1503,8 +1505,7 @@ class Path:
         (at g), both ends ``(f, g)``: between them no branch of minima exists and the SQP from
         ε = 0 is used.
         """
-        ok = {}
-        sols = {}
+        ok, sols = {}, {}
         for end in (0.0, 1.0):
             ok[end], sols[end], _, _ = self.along(end, 0.5)
         if ok[0.0] and ok[1.0]:
@@ -1535,9 +1536,7 @@ def _from_zero(d0, d1, x0, x1, method: int, t: float, maxit: int = 10, iteration
     ``(ok, eps, lam, residual, iterations)``; the residual is never NaN (``inf`` if nothing finite
     was reached).
     """
-    d = np.empty(d0.size)
-    delta = np.empty(d0.size)
-    w = np.empty(d0.size)
+    d, delta, w = np.empty(d0.size), np.empty(d0.size), np.empty(d0.size)
     _problem(d0, d1, x0, x1, method, t, d, delta, w)
     n = d.size
     evaluate, row = scaled_closure(d, delta)
@@ -1590,8 +1589,9 @@ def solve(
     t: float,
     maxit: int = 10,
     grow=None,
+    descend=None,
 ) -> ClosureResult:
-    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow`` its last resort).
+    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow`` and ``descend`` its last resorts).
 
     Parameters
     ----------
@@ -1606,7 +1606,7 @@ def solve(
     maxit : int
         Newton iterations allowed per continuation step.
     """
-    return Path(d0, d1, x0, x1, method, maxit, grow=grow).solve(float(t))
+    return Path(d0, d1, x0, x1, method, maxit, grow=grow, descend=descend).solve(float(t))
 
 
 # --- around a fold: from where a branch of minima ends, along the saddles beyond it, to the next branch of minima.
@@ -1812,3 +1812,14 @@ def scaled_closure(d: NDArray[np.float64], delta: NDArray[np.float64]):
         return F * row, J * row[:, None], cmax
 
     return evaluate, row
+
+
+def _last_resort(path: Path, d, delta, w, eps, lam, ok: bool, work: int, rf: float, turning: int | None = None) -> ClosureResult:
+    """The result of one of :meth:`Path.solve`'s last resorts: where it closed the polygon at a saddle
+    and ``path.descend`` reaches a strict minimum from there that winds as the ends do, that minimum."""
+    if ok and path.descend is not None:
+        down, e, l, r, iterations = path.descend(d, delta, w, eps)
+        path.work += iterations
+        if down and other_curve(path.turning, d, delta + e) is None:
+            eps, lam, rf = e, l, r
+    return ClosureResult(eps, lam, d, delta, ok, path.work - work, rf, turning=turning)

@@ -1,0 +1,155 @@
+"""From a saddle of the closing problem down to a strict local minimum beside it.
+
+The last resorts of :meth:`core.closure.Path.solve` (the SQP from ε = 0, the branches followed
+past their folds without the saddle test, and :mod:`core.growth`) return a KKT point of the blend
+at t, which may be a saddle: the Lagrangian's Hessian on the tangent space of the three closure
+conditions (the *reduced Hessian*) has a negative eigenvalue, and closed polygons with a smaller
+correction lie right beside it. On curves of large hyperbolic size that is often so because the
+branch of minima from an end does not turn back at a fold but splits (a symmetry-breaking
+bifurcation): on circle → star at radius 5 (n = 256, Alg. 1) the branch from 0 loses its
+minimality at t ≈ 0.003 without turning back and goes on as saddles with one negative
+eigenvalue, while a pair of minima, mirror images, splits off beside it (docs/solver.md §8).
+
+:func:`descend` goes down to such a minimum: it builds the reduced Hessian densely (only for
+``n <= core.closure._DENSE_MAX_N``), steps along the eigenvector of its smallest eigenvalue by
+:data:`DESCENT_STEP` (radians, largest component; halved until the step lowers the objective) to
+both sides, pulls each step back onto the
+closed polygons (``core.growth._restore``), and lowers the objective by a feasible descent: the
+component of ``ε`` tangent to the closed polygons (in the metric of the weights W) is the
+descent direction, each step along it pulled back onto the closed polygons and kept if the
+objective fell (Armijo), until the tangent component is at rounding level or no step can be
+pulled back. The solver's own corrector (``core.closure._newton``) then polishes the point and
+must confirm a strict minimum by its inertia test. The lower of the two sides is kept (the side
+of the eigenvector's largest component first, on a tie). The result depends on the KKT point
+alone, so a cold blend and a :class:`~core.blend.Blender` agree.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from core import closure, growth, polygon
+
+__all__ = ["descend", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS"]
+
+#: the first step from the saddle along its direction of negative curvature (radians, largest ε_k)
+DESCENT_STEP = 3e-3
+#: at most this many feasible-descent steps on each side
+DESCENT_STEPS = 400
+#: a reduced Hessian whose smallest eigenvalue is above −this × its largest is not a saddle's
+SADDLE_TOL = 1e-9
+
+
+def _closure_equations(m: NDArray[np.complex128]) -> NDArray[np.float64]:
+    """``(Re s2, Im s2, Im s1)`` of each matrix, shape (..., 3) (docs/solver.md §2)."""
+    return np.stack([m[..., 0, 1].real, m[..., 0, 1].imag, m[..., 0, 0].imag], axis=-1)
+
+
+def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """The reduced Hessian at the closed polygon ``δ + ε``: ``(eigenvalues, eigenvectors in ε, λ)``.
+
+    ``∂S/∂ε_k = Y_k S`` with ``Y_k = P_k X P_k⁻¹`` (``P_k`` the walk's prefix products,
+    ``X = diag(i/2, −i/2)``), so ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` for ``j ≤ k``; the multipliers λ
+    are those of ``W ε + Jᵀ λ = 0`` (least squares) and the Hessian ``W + Σ_i λ_i ∂²F_i`` is taken
+    on the null space of J (its orthonormal basis from a complete QR). Eigenvectors are columns,
+    eigenvalues ascending. O(n³): meant for ``n <= core.closure._DENSE_MAX_N``.
+    """
+    pa, pb = polygon.prefix_products(np.ascontiguousarray(delta + eps), np.ascontiguousarray(d))
+    a, b = pa[:-1], pb[:-1]
+    y = np.empty((d.size, 2, 2), dtype=np.complex128)
+    y[:, 0, 0] = 0.5j * (np.abs(a) ** 2 + np.abs(b) ** 2)
+    y[:, 0, 1] = -1j * a * b
+    y[:, 1, 0] = np.conj(y[:, 0, 1])
+    y[:, 1, 1] = -y[:, 0, 0]
+    s = np.array([[pa[-1], pb[-1]], [np.conj(pb[-1]), np.conj(pa[-1])]])
+    ys = y @ s
+    jac = _closure_equations(ys).T
+    lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
+    second = _closure_equations(np.einsum("jab,kbc->jkac", y, ys)) @ lam
+    h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
+    q, _ = np.linalg.qr(jac.T, mode="complete")
+    z = q[:, 3:]
+    values, vectors = np.linalg.eigh(z.T @ h @ z)
+    return values, z @ vectors, lam
+
+
+def _objective(w, e) -> float:
+    return 0.5 * float(np.sum(w * e * e))
+
+
+def _closed_tol(n: int, cmax: float) -> float:
+    """Ten times the corrector's rounding allowance for the closure residual."""
+    return 10.0 * min(1e-14 + 2e-15 * math.sqrt(n) * cmax, closure._TOL_CAP)
+
+
+def _feasible_descent(d, delta, w, e, evaluate) -> NDArray[np.float64]:
+    """Lower ``½ Σ w ε²`` over the closed polygons from the closed ``e`` (module docstring)."""
+    f, jac, cmax = evaluate(e)
+    obj = _objective(w, e)
+    alpha = 1e-3
+    for _ in range(DESCENT_STEPS):
+        try:
+            mu = np.linalg.solve((jac / w) @ jac.T, jac @ e)
+        except np.linalg.LinAlgError:
+            break
+        g = e - (jac.T @ mu) / w
+        if np.max(np.abs(w * g)) <= 1e-12 * (1.0 + np.max(np.abs(w * e))):
+            break
+        alpha = min(1.0, 2.0 * alpha)
+        while alpha > 1e-12:
+            e_try = growth._restore(d, delta, w, e - alpha * g)
+            f_try, jac_try, c_try = evaluate(e_try)
+            o_try = _objective(w, e_try)
+            if np.max(np.abs(f_try)) <= _closed_tol(e.size, c_try) and o_try < obj - 1e-4 * alpha * float(np.sum(w * g * g)):
+                break
+            alpha *= 0.5
+        if alpha <= 1e-12:
+            break
+        e, jac, obj = e_try, jac_try, o_try
+    return e
+
+
+def descend(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float, int]:
+    """A strict minimum below the KKT point ``ε`` of the problem ``(d, δ, w)``, if it is a saddle.
+
+    Returns ``(ok, ε, λ, residual, iterations)``: ``ok`` where ``ε`` was a saddle and a strict
+    minimum with a smaller objective was reached from it (module docstring); otherwise ``ok`` is
+    False and the rest is unspecified.
+    """
+    n = d.size
+    fail = (False, eps, np.zeros(3), math.inf, 0)
+    if n > closure._DENSE_MAX_N or n < 4:
+        return fail
+    values, vectors, _ = reduced_hessian(d, delta, w, eps)
+    if not values[0] < -SADDLE_TOL * max(abs(values[-1]), 1e-300):
+        return fail
+    v = vectors[:, 0]
+    v = v * (DESCENT_STEP / np.max(np.abs(v)))
+    if v[np.argmax(np.abs(v))] < 0.0:
+        v = -v
+    evaluate, row = closure.scaled_closure(d, delta)
+    start = _objective(w, eps)
+    best = fail
+    iterations = 0
+    for side in (v, -v):
+        # the largest step (halved from DESCENT_STEP) whose pull-back is closed and lower
+        scale = 1.0
+        while scale >= 1e-4:
+            e = growth._restore(d, delta, w, eps + scale * side)
+            f, _, cmax = evaluate(e)
+            if np.max(np.abs(f)) <= _closed_tol(n, cmax) and _objective(w, e) < start:
+                break
+            scale *= 0.5
+        if scale < 1e-4:
+            continue
+        e = _feasible_descent(d, delta, w, e, evaluate)
+        f, jac, _ = evaluate(e)
+        lam = row * np.linalg.lstsq(jac.T, -w * e, rcond=None)[0]  # the multipliers of the unscaled rows
+        status, its, rf = closure._newton(d, delta, w, e, lam, 20, False, True, math.inf, closure._LOOSE, math.inf)
+        iterations += int(its)
+        if status == closure._OK and _objective(w, e) < start and (not best[0] or _objective(w, e) < _objective(w, best[1])):
+            best = (True, e, lam, float(rf), iterations)
+    return best[0], best[1], best[2], best[3], iterations
