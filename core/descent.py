@@ -43,11 +43,6 @@ DESCENT_STEPS = 400
 SADDLE_TOL = 1e-9
 
 
-def _closure_equations(m: NDArray[np.complex128]) -> NDArray[np.float64]:
-    """``(Re s2, Im s2, Im s1)`` of each matrix, shape (..., 3) (docs/solver.md §2)."""
-    return np.stack([m[..., 0, 1].real, m[..., 0, 1].imag, m[..., 0, 0].imag], axis=-1)
-
-
 def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
     """The reduced Hessian at the closed polygon ``δ + ε``: ``(eigenvalues, eigenvectors in ε, λ)``.
 
@@ -66,9 +61,9 @@ def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.f
     y[:, 1, 1] = -y[:, 0, 0]
     s = np.array([[pa[-1], pb[-1]], [np.conj(pb[-1]), np.conj(pa[-1])]])
     ys = y @ s
-    jac = _closure_equations(ys).T
+    jac = polygon.closure_residual(ys).T
     lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
-    second = _closure_equations(np.einsum("jab,kbc->jkac", y, ys)) @ lam
+    second = polygon.closure_residual(np.einsum("jab,kbc->jkac", y, ys)) @ lam
     h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
     q, _ = np.linalg.qr(jac.T, mode="complete")
     z = q[:, 3:]

@@ -359,11 +359,11 @@ def closure_matrix(lengths: ArrayLike, angles: ArrayLike) -> Complex:
 def closure_residual(s: ArrayLike) -> Real:
     """The three closure equations ``(Re s2, Im s2, Im s1)`` of ``S = [[s1, s2], [conj s2, conj s1]]``.
 
-    With ``|s1|² − |s2|² = 1`` they vanish exactly when ``S = ±I``; unlike the paper's
-    ``|tr S| = 2, s2 conj(s2) = 0`` (eq. 13) their gradients stay independent at a solution.
+    With ``|s1|² − |s2|² = 1`` they vanish exactly when ``S = ±I``; unlike the paper's ``|tr S| = 2,
+    s2 conj(s2) = 0`` (eq. 13) their gradients stay independent at a solution. Shape (..., 3).
     """
     s = np.asarray(s, dtype=np.complex128)
-    return np.array([s[0, 1].real, s[0, 1].imag, s[0, 0].imag])
+    return np.stack([s[..., 0, 1].real, s[..., 0, 1].imag, s[..., 0, 0].imag], axis=-1)
 
 
 def is_closed(lengths: ArrayLike, angles: ArrayLike, tol: float = 1e-10) -> bool:

@@ -31,7 +31,7 @@ import scipy.sparse.linalg as spl
 from numpy.typing import NDArray
 
 from core.disc import _su11 as _pairs, geodesic, inverse as _inverse
-from core.polygon import prefix_products
+from core.polygon import closure_residual, prefix_products
 
 __all__ = ["frames_guess", "penalty_path"]
 
@@ -43,11 +43,6 @@ _X = 0.5 * _E[0]
 
 #: penalty weights of the path (each warm-started from the last)
 _RHOS = 10.0 ** np.arange(0, 9)
-
-
-def _closure_equations(m: NDArray[np.complex128]) -> NDArray[np.float64]:
-    """``(Re s2, Im s2, Im s1)`` of each matrix, shape (..., 3) (docs/solver.md §2)."""
-    return np.stack([m[..., 0, 1].real, m[..., 0, 1].imag, m[..., 0, 0].imag], axis=-1)
 
 
 def _exp(xi: NDArray[np.float64]) -> NDArray[np.complex128]:
@@ -110,15 +105,15 @@ class _Shooting:
     def residual(self, eps=None, frames=None) -> NDArray[np.float64]:
         """The 3n matching conditions."""
         a, b = self._parts(self.eps if eps is None else eps, self.frames if frames is None else frames)
-        return _closure_equations(a @ b).reshape(-1)
+        return closure_residual(a @ b).reshape(-1)
 
     def jacobian(self) -> sp.csr_matrix:
         n = self.n
         a, b = self._parts(self.eps, self.frames)
         local = np.empty((n, 7, 3))
-        local[:, :3] = _closure_equations(np.einsum("kij,ajl->kail", a, _E) @ b[:, None])
-        local[:, 3] = _closure_equations(a @ _X @ b)
-        local[:, 4:] = _closure_equations(-np.einsum("aij,kjl->kail", _E, a @ b))
+        local[:, :3] = closure_residual(np.einsum("kij,ajl->kail", a, _E) @ b[:, None])
+        local[:, 3] = closure_residual(a @ _X @ b)
+        local[:, 4:] = closure_residual(-np.einsum("aij,kjl->kail", _E, a @ b))
         rows = np.broadcast_to(3 * np.arange(n)[:, None, None] + np.arange(3), (n, 7, 3))
         cols = np.broadcast_to(self.cols[:, :, None], (n, 7, 3))
         keep = cols >= 0

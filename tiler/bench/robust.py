@@ -482,8 +482,8 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                         wrong += m is not None and m not in ends
             rows.append({"radius": radius, "method": method, "blends": len(LARGE_PAIRS) * grid, "failures": fails,
                          "false_failures": int(false), "false_by_sqp": int(false_sqp),
-                         "false_by_shooting": int(false_shooting), "closed_as_another_curve": int(other), "checked": checked, "not_strict_minimum": int(saddles),
-                         "wrong_turning": int(wrong)})
+                         "false_by_shooting": int(false_shooting), "closed_as_another_curve": int(other),
+                         "checked": checked, "not_strict_minimum": int(saddles), "wrong_turning": int(wrong)})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
