@@ -82,7 +82,7 @@ def _closed_tol(n: int, cmax: float) -> float:
 
 def _feasible_descent(d, delta, w, e, evaluate) -> NDArray[np.float64]:
     """Lower ``½ Σ w ε²`` over the closed polygons from the closed ``e`` (module docstring)."""
-    f, jac, cmax = evaluate(e)
+    _, jac, _ = evaluate(e)
     obj = _objective(w, e)
     alpha = 1e-3
     for _ in range(DESCENT_STEPS):
@@ -127,7 +127,7 @@ def descend(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.flo
         v = -v
     evaluate, row = closure.scaled_closure(d, delta)
     start = _objective(w, eps)
-    best = fail
+    best = None
     iterations = 0
     for side in (v, -v):
         # the largest step (halved from DESCENT_STEP) whose pull-back is closed and lower
@@ -141,10 +141,12 @@ def descend(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.flo
         if scale < 1e-4:
             continue
         e = _feasible_descent(d, delta, w, e, evaluate)
-        f, jac, _ = evaluate(e)
+        _, jac, _ = evaluate(e)
         lam = row * np.linalg.lstsq(jac.T, -w * e, rcond=None)[0]  # the multipliers of the unscaled rows
         status, its, rf = closure._newton(d, delta, w, e, lam, 20, False, True, math.inf, closure._LOOSE, math.inf)
         iterations += int(its)
-        if status == closure._OK and _objective(w, e) < start and (not best[0] or _objective(w, e) < _objective(w, best[1])):
-            best = (True, e, lam, float(rf), iterations)
-    return best[0], best[1], best[2], best[3], iterations
+        if status == closure._OK and _objective(w, e) < (start if best is None else _objective(w, best[0])):
+            best = (e, lam, float(rf))
+    if best is None:
+        return False, eps, np.zeros(3), math.inf, iterations
+    return True, best[0], best[1], best[2], iterations
