@@ -103,3 +103,13 @@ def test_rebuild_of_a_polygon_at_the_boundary_stays_inside_without_nan():
     c = np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2)
     ulps = disc.dist(back, far) / (2.2e-16 * disc.conformal_factor(far))
     assert np.max(ulps) < 100 * c
+
+
+def test_closure_residual_of_a_stack_is_each_matrix_s():
+    """A stack of closure matrices (random walks, so none closes) gives each one's three equations."""
+    rng = np.random.default_rng(5)
+    mats = np.stack([polygon.closure_matrix(rng.uniform(0.1, 1.0, 7), rng.uniform(-2.0, 2.0, 7)) for _ in range(6)])
+    stacked = polygon.closure_residual(mats.reshape(2, 3, 2, 2))
+    assert stacked.shape == (2, 3, 3)
+    for k, m in enumerate(mats):
+        np.testing.assert_array_equal(stacked.reshape(6, 3)[k], [m[0, 1].real, m[0, 1].imag, m[0, 0].imag])
