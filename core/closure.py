@@ -1797,7 +1797,7 @@ def scaled_closure(d: NDArray[np.float64], delta: NDArray[np.float64]):
     Returns ``(evaluate, row)``: ``evaluate(ε)`` gives ``(F, J, max_k |P_k|²)`` with the rows of
     ``Re s2, Im s2`` divided by the size ``σ = min(1, Σ d)`` (``row`` holds the factors), fresh
     arrays each call from work arrays allocated once here (the SQP from ε = 0, :func:`_from_zero`,
-    and the pull-back of ``core.growth``).
+    and :func:`pull_back`).
     """
     n = d.size
     ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
@@ -1823,3 +1823,35 @@ def _last_resort(path: Path, d, delta, w, eps, lam, ok: bool, work: int, rf: flo
         if down and other_curve(path.turning, d, delta + e) is None:
             eps, lam, rf = e, l, r
     return ClosureResult(eps, lam, d, delta, ok, path.work - work, rf, turning=turning)
+
+
+#: least-norm Gauss–Newton steps allowed to :func:`pull_back`
+PULL_BACK_STEPS = 30
+
+
+def pull_back(d, delta, w, e: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``ε`` pulled back onto the closed polygons: least-norm Gauss–Newton steps
+    ``Δε = −W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹F`` on the closure conditions (scaled as for the SQP from ε = 0,
+    :func:`scaled_closure`), each halved until the residual decreases, at most
+    :data:`PULL_BACK_STEPS` (growth's predictions, ``core.growth``; the descent, ``core.descent``)."""
+    evaluate, _ = scaled_closure(d, delta)
+    f, jac, _ = evaluate(e)
+    r = float(np.max(np.abs(f)))
+    for _ in range(PULL_BACK_STEPS):
+        if not np.isfinite(r) or r < 1e-12:
+            break
+        try:
+            step = -((jac.T @ np.linalg.solve((jac / w) @ jac.T, f)) / w)
+        except np.linalg.LinAlgError:
+            break
+        a = 1.0
+        while a > 1e-4:
+            f2, jac2, _ = evaluate(e + a * step)
+            r2 = float(np.max(np.abs(f2)))
+            if np.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
+                break
+            a *= 0.5
+        if a <= 1e-4:
+            break
+        e, f, jac, r = e + a * step, f2, jac2, r2
+    return e

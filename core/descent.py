@@ -14,7 +14,7 @@ eigenvalue, while a pair of minima, mirror images, splits off beside it (docs/so
 ``n <= core.closure._DENSE_MAX_N``), steps along the eigenvector of its smallest eigenvalue by
 :data:`DESCENT_STEP` (radians, largest component; halved until the step lowers the objective) to
 both sides, pulls each step back onto the
-closed polygons (``core.growth._restore``), and lowers the objective by a feasible descent: the
+closed polygons (``core.closure.pull_back``), and lowers the objective by a feasible descent: the
 component of ``ε`` tangent to the closed polygons (in the metric of the weights W) is the
 descent direction, each step along it pulled back onto the closed polygons and kept if the
 objective fell (Armijo), until the tangent component is at rounding level or no step can be
@@ -31,7 +31,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from core import closure, growth, polygon
+from core import closure, polygon
 
 __all__ = ["descend", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS"]
 
@@ -43,8 +43,8 @@ DESCENT_STEPS = 400
 SADDLE_TOL = 1e-9
 
 
-def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
-    """The reduced Hessian at the closed polygon ``δ + ε``: ``(eigenvalues, eigenvectors in ε, λ)``.
+def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The reduced Hessian at the closed polygon ``δ + ε``: ``(eigenvalues, eigenvectors in ε)``.
 
     ``∂S/∂ε_k = Y_k S`` with ``Y_k = P_k X P_k⁻¹`` (``P_k`` the walk's prefix products,
     ``X = diag(i/2, −i/2)``), so ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` for ``j ≤ k``; the multipliers λ
@@ -68,7 +68,7 @@ def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.f
     q, _ = np.linalg.qr(jac.T, mode="complete")
     z = q[:, 3:]
     values, vectors = np.linalg.eigh(z.T @ h @ z)
-    return values, z @ vectors, lam
+    return values, z @ vectors
 
 
 def _objective(w, e) -> float:
@@ -95,7 +95,7 @@ def _feasible_descent(d, delta, w, e, evaluate) -> NDArray[np.float64]:
             break
         alpha = min(1.0, 2.0 * alpha)
         while alpha > 1e-12:
-            e_try = growth._restore(d, delta, w, e - alpha * g)
+            e_try = closure.pull_back(d, delta, w, e - alpha * g)
             f_try, jac_try, c_try = evaluate(e_try)
             o_try = _objective(w, e_try)
             if np.max(np.abs(f_try)) <= _closed_tol(e.size, c_try) and o_try < obj - 1e-4 * alpha * float(np.sum(w * g * g)):
@@ -118,7 +118,7 @@ def descend(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.flo
     fail = (False, eps, np.zeros(3), math.inf, 0)
     if n > closure._DENSE_MAX_N or n < 4:
         return fail
-    values, vectors, _ = reduced_hessian(d, delta, w, eps)
+    values, vectors = reduced_hessian(d, delta, w, eps)
     if not values[0] < -SADDLE_TOL * max(abs(values[-1]), 1e-300):
         return fail
     v = vectors[:, 0]
@@ -133,7 +133,7 @@ def descend(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.flo
         # the largest step (halved from DESCENT_STEP) whose pull-back is closed and lower
         scale = 1.0
         while scale >= 1e-4:
-            e = growth._restore(d, delta, w, eps + scale * side)
+            e = closure.pull_back(d, delta, w, eps + scale * side)
             f, _, cmax = evaluate(e)
             if np.max(np.abs(f)) <= _closed_tol(n, cmax) and _objective(w, e) < start:
                 break

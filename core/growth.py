@@ -58,8 +58,6 @@ GROW_STEPS = 400
 GROW_H_MIN = 1e-5
 #: Newton iterations allowed to the corrector at each step
 GROW_MAXIT = 12
-#: least-norm Gauss–Newton steps allowed to pull a prediction back onto the closed polygons
-RESTORE_STEPS = 30
 
 
 def _shrunk(w: NDArray[np.complex128], s: float) -> NDArray[np.complex128]:
@@ -183,7 +181,7 @@ def _correct(d, delta, w, e_pred, l_pred, e_last) -> tuple[bool, NDArray[np.floa
     status, its, rf = closure._newton(d, delta, w, e, lam, GROW_MAXIT, False, True, math.inf, closure._LOOSE, math.inf)
     if status in (closure._OK, closure._SADDLE):
         return True, e, lam, float(rf), int(its)
-    e = _restore(d, delta, w, e_pred.copy())
+    e = closure.pull_back(d, delta, w, e_pred.copy())
     lam = l_pred.copy()
     status, its2, rf = closure._newton(d, delta, w, e, lam, GROW_MAXIT, False, True, math.inf, closure._LOOSE, math.inf)
     # a pull-back that moved farther than the prediction did has left the solution being followed
@@ -191,29 +189,3 @@ def _correct(d, delta, w, e_pred, l_pred, e_last) -> tuple[bool, NDArray[np.floa
     allowed = max(closure.Path.BETA * float(np.sum(np.abs(e_pred - e_last))), closure._MOVE_FLOOR)
     ok = status in (closure._OK, closure._SADDLE) and moved <= allowed
     return ok, e, lam, float(rf), int(its + its2)
-
-
-def _restore(d, delta, w, e: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Least-norm Gauss–Newton steps ``Δε = −W⁻¹Jᵀ(JW⁻¹Jᵀ)⁻¹F`` on the closure conditions (scaled as
-    for the SQP from ε = 0, ``core.closure.scaled_closure``), each halved until the residual decreases."""
-    evaluate, _ = closure.scaled_closure(d, delta)
-    f, jac, _ = evaluate(e)
-    r = float(np.max(np.abs(f)))
-    for _ in range(RESTORE_STEPS):
-        if not np.isfinite(r) or r < 1e-12:
-            break
-        try:
-            step = -((jac.T @ np.linalg.solve((jac / w) @ jac.T, f)) / w)
-        except np.linalg.LinAlgError:
-            break
-        a = 1.0
-        while a > 1e-4:
-            f2, jac2, _ = evaluate(e + a * step)
-            r2 = float(np.max(np.abs(f2)))
-            if np.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
-                break
-            a *= 0.5
-        if a <= 1e-4:
-            break
-        e, f, jac, r = e + a * step, f2, jac2, r2
-    return e

@@ -51,7 +51,7 @@ def test_reduced_hessian_agrees_with_the_benchmarks_dense_check(pair) -> None:
     p, args = pair
     d, delta, w = closure.interpolate(*args, 0.05)
     saddle = closure.solve(*args, 0.05, grow=p.grow)
-    values, vectors, _ = descent.reduced_hessian(d, delta, w, saddle.correction)
+    values, vectors = descent.reduced_hessian(d, delta, w, saddle.correction)
     ratio = values[0] / abs(values[-1])
     assert ratio == pytest.approx(robust._reduced_hessian_min(d, delta, w, saddle.correction), rel=1e-6)
     # the eigenvectors are tangent to the closed polygons: J v = 0
