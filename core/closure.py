@@ -1305,7 +1305,7 @@ class Path:
     MAX_AROUND = 8
 
     def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True,
-                 beta: float | None = None, grow=None, descend=None) -> None:
+                 beta: float | None = None, grow=None, descend=None, shoot=None) -> None:
         self.args = (
             np.ascontiguousarray(d0, dtype=np.float64),
             np.ascontiguousarray(d1, dtype=np.float64),
@@ -1327,8 +1327,8 @@ class Path:
         #: the gap between the two ends' folds, and its middle branches (see :meth:`_middle`)
         self._mids: list | None = None
         self._turning: tuple[int | None, int | None] | None = None
-        #: the very last resort, t -> (ok, ε, λ, residual, iterations) (``core.growth.Growth``) or None
-        self.grow = grow
+        #: the last resorts t -> (ok, ε, λ, residual, iterations) (``core.growth.Growth``, then ``core.shooting.Shooting``) or None
+        self.grow, self.shoot = grow, shoot
         self.descend = descend  # (d, δ, w, ε) -> (ok, ε, λ, residual, iterations), or None (core.descent)
 
     @property
@@ -1454,8 +1454,8 @@ class Path:
         """Close the blend at ``t``: the branch from the nearer end, else from the farther one,
         else the middle branch of the gap between their folds (:meth:`_middle`), else an SQP
         started at ε = 0 (:func:`_from_zero`), else the branches followed past their folds without
-        the saddle test, else :attr:`grow` (``branch`` NaN for the last four; a saddle from the last
-        three taken down to a strict minimum by :attr:`descend`, ``core.descent``). A closed polygon from one of
+        the saddle test, else :attr:`grow`, else :attr:`shoot` (``branch`` NaN for the last five; a saddle from
+        the last four taken down to a strict minimum by :attr:`descend`, ``core.descent``). A closed polygon from one of
         those whose turning number neither end has is another curve and is refused (the result's ``turning`` says
         how it winds, where nothing else closed)."""
         d, delta, w = interpolate(*self.args, t)
@@ -1487,8 +1487,8 @@ class Path:
             if res.converged and other is None:
                 return _last_resort(self, d, delta, w, res.correction, res.multipliers, True, work, res.residual)
             wrong = other if wrong is None else wrong
-            if self.grow is not None:  # both curves grown from smaller copies (core.growth)
-                ok_g, e_g, l_g, rf_g, iters = self.grow(float(t))
+            for resort in (r for r in (self.grow, self.shoot) if r is not None):  # core.growth, core.shooting
+                ok_g, e_g, l_g, rf_g, iters = resort(float(t))
                 self.work += iters
                 other = other_curve(self.turning, d, delta + e_g) if ok_g else None
                 if ok_g and other is None:
@@ -1588,10 +1588,10 @@ def solve(
     method: int,
     t: float,
     maxit: int = 10,
-    grow=None,
-    descend=None,
+    grow=None, descend=None, shoot=None,
 ) -> ClosureResult:
-    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow`` and ``descend`` its last resorts).
+    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow``, ``shoot`` and ``descend`` are
+    its last resorts).
 
     Parameters
     ----------
@@ -1606,7 +1606,7 @@ def solve(
     maxit : int
         Newton iterations allowed per continuation step.
     """
-    return Path(d0, d1, x0, x1, method, maxit, grow=grow, descend=descend).solve(float(t))
+    return Path(d0, d1, x0, x1, method, maxit, grow=grow, descend=descend, shoot=shoot).solve(float(t))
 
 
 # --- around a fold: from where a branch of minima ends, along the saddles beyond it, to the next branch of minima.
@@ -1855,3 +1855,9 @@ def pull_back(d, delta, w, e: NDArray[np.float64]) -> NDArray[np.float64]:
             break
         e, f, jac, r = e + a * step, f2, jac2, r2
     return e
+
+
+def closed_tol(n: int, cmax: float) -> float:
+    """The corrector's rounding allowance for the closure residual of an n-gon whose walk reaches
+    ``cmax = max_k |P_k|²`` (the same formula is written inline in the numba kernels)."""
+    return min(1e-14 + 2e-15 * math.sqrt(n) * cmax, _TOL_CAP)

@@ -77,7 +77,7 @@ def _objective(w, e) -> float:
 
 def _closed_tol(n: int, cmax: float) -> float:
     """Ten times the corrector's rounding allowance for the closure residual."""
-    return 10.0 * min(1e-14 + 2e-15 * math.sqrt(n) * cmax, closure._TOL_CAP)
+    return 10.0 * closure.closed_tol(n, cmax)
 
 
 def _feasible_descent(d, delta, w, e, evaluate) -> NDArray[np.float64]:
