@@ -35,7 +35,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from core import closure, compiling, descent, growth, polygon, validate
+from core import closure, compiling, descent, growth, polygon, shooting, validate
 
 __all__ = ["Blend", "BlendError", "blend", "Blender", "STARTS", "TINY"]
 
@@ -69,8 +69,10 @@ class Blend:
         Solver iterations (Newton steps for ``sqp``, SLSQP iterations for ``slsqp``).
     branch : float
         The end (0.0 or 1.0) whose solution branch in t the correction lies on; NaN where it
-        is not on a followed branch (``solver="slsqp"``, or the fallback SQP from ε = 0 of
-        docs/solver.md §4 closed a polygon that neither branch reaches).
+        is not on a followed branch (``solver="slsqp"``, or one of the solver's last resorts closed
+        a polygon that neither branch reaches: the SQP from ε = 0, the branches past their folds,
+        growth from smaller copies or multiple shooting, docs/solver.md §4 and §7; such a
+        correction may be a saddle, and multiple shooting's is closed but not stationary).
     better : float or None
         The objective of the other end's branch at the same t where that is a closed solution
         with a clearly lower objective (below 0.999 × ``objective``): the price of staying on
@@ -239,6 +241,13 @@ class _Pair:
         self.turn = _wrap(alpha1 - alpha0)
         #: the solver's last resort for curves of large size (:mod:`core.growth`; tiny curves are never large)
         self.grow = growth.Growth(self.z0, self.z1, (self.d0, self.d1, self.x0, self.x1, self.code)) if self.scale == 1.0 else None
+        #: and after it, multiple shooting (:mod:`core.shooting`)
+        self.shoot = shooting.Shooting((self.d0, self.d1, self.x0, self.x1, self.code)) if self.scale == 1.0 else None
+
+    @property
+    def resorts(self) -> dict:
+        """The last resorts of :class:`core.closure.Path` for this pair, as its keyword arguments."""
+        return {"grow": self.grow, "shoot": self.shoot, "descend": descent.descend}
 
     def direction(self, t: float, p: complex) -> float:
         if self.start == "paper":
@@ -256,6 +265,8 @@ class _Pair:
         if not res.converged:
             residual = res.residual if math.isfinite(res.residual) else float("inf")
             grown = ", nor does growing both curves from smaller copies" if self.grow is not None and self.grow.useful else ""
+            if self.shoot is not None and self.shoot.useful:
+                grown += ", nor multiple shooting"
             raise BlendError(
                 f"could not close the in-between polygon at t = {t} ({self.method} blending): neither the "
                 f"solution branch from t = 0 nor the one from t = 1 reaches it, and an SQP started at ε = 0 "
@@ -338,7 +349,7 @@ def blend(
     solver = validate.solver(solver)
     pair = _Pair(source, target, method, start)
     if solver == "sqp":
-        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, grow=pair.grow, descend=descent.descend)
+        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, **pair.resorts)
     else:
         from core import reference
 
@@ -366,7 +377,7 @@ class Blender:
     def __init__(self, source: ArrayLike, target: ArrayLike, method: str = "angle", start: str = "transport") -> None:
         self._pair = _Pair(source, target, method, start)
         p = self._pair
-        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code, grow=p.grow, descend=descent.descend)
+        self._path = closure.Path(p.d0, p.d1, p.x0, p.x1, p.code, **p.resorts)
         self._folds: tuple[float, ...] | None = None
 
     @property

@@ -9,31 +9,38 @@ size of one edge. The frames start at the vertices of the source and target poly
 along geodesics (their directions interpolated by angle), which spreads the defect over all edges.
 
 A penalty path ``½ Σ w_k ε_k² + ½ ρ ‖F‖²`` for ρ = 1 … 1e8 is minimised by Levenberg–Marquardt
-on the sparse (block-banded) Jacobian (:func:`penalty_path`). This is a building block, not yet a
-solver: it is not called by :mod:`core.closure`. Measured on the radius-4 circle → star pair
-(Alg. 1, t = 1/2, n = 256; 33 s, 540 LM iterations under load) it ends with matching conditions
-at 2.8e−8, but the single product ``S`` rebuilt from its ε is then 7e−3 from −I (the walk
-amplifies by ~2.5e5) and the point is not yet stationary (``‖W ε + Jᵀ λ‖ ≈ 1.9``); neither
-SLSQP nor the Newton corrector of :mod:`core.closure` polishes it within the acceptance
-tolerance (docs/solver.md §8).
+on the sparse (block-banded) Jacobian (:func:`penalty_path`), then the correction is pulled back
+onto the closed polygons of the single product (``core.closure.pull_back``): :class:`Shooting`,
+the very last resort of :meth:`core.closure.Path.solve`, after the size homotopy of
+:mod:`core.growth`. On the large built-in curves of ``tiler bench core --robust --large``
+(n = 256, hyperbolic radius 4–5) it closes, in 1–2 s each, blends where the branches, the SQP
+from ε = 0 and growth all fail, with ``max_k |P_k|²`` of 2e5–3e7 where the inputs' is about 1e4.
 
-``tiler bench core --robust --large`` uses it as its second independent solver: the penalty
-path, then Gauss–Newton pull-back steps on the single product, closes polygons there where the
-SQP from ε = 0 diverges, but ends at no KKT point (not the smallest correction) and often on
-a curve that winds several times.
+What it finds is a closed polygon, not the smallest correction: the end of the penalty path is
+no KKT point (``‖W ε + Jᵀ λ‖`` about ``‖W ε‖`` itself), and neither the solver's Newton
+corrector nor a feasible descent reaches one from there (the descent walks toward ``max_k |P_k|²
+~ 1e9`` and onto curves that wind twice; docs/solver.md §8). Such a blend has ``Blend.branch``
+NaN, like every last resort. It often closes as a curve that winds several times; the solver
+refuses those (``core.closure.other_curve``).
 """
 
 from __future__ import annotations
 
+import math
+
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spl
 from numpy.typing import NDArray
 
+from core import closure
 from core.disc import _su11 as _pairs, geodesic, inverse as _inverse
 from core.polygon import closure_residual, prefix_products
 
-__all__ = ["frames_guess", "penalty_path"]
+if TYPE_CHECKING:
+    import scipy.sparse as sp
+
+__all__ = ["Shooting", "SHOOT_MAX_N", "frames_guess", "penalty_path"]
 
 #: su(1,1) basis E_0 = diag(i, −i), E_1 = [[0, 1], [1, 0]], E_2 = [[0, i], [−i, 0]]
 _E = np.array([[[1j, 0], [0, -1j]], [[0, 1], [1, 0]], [[0, 1j], [-1j, 0]]], dtype=np.complex128)
@@ -43,6 +50,9 @@ _X = 0.5 * _E[0]
 
 #: penalty weights of the path (each warm-started from the last)
 _RHOS = 10.0 ** np.arange(0, 9)
+#: :class:`Shooting` applies to polygons of at most this many vertices (its sparse LM costs
+#: about 1–2 s at n = 256)
+SHOOT_MAX_N = 2048
 
 
 def _exp(xi: NDArray[np.float64]) -> NDArray[np.complex128]:
@@ -108,6 +118,8 @@ class _Shooting:
         return closure_residual(a @ b).reshape(-1)
 
     def jacobian(self) -> sp.csr_matrix:
+        import scipy.sparse as sp  # here, not at the top: `import core` stays fast (the solver rarely shoots)
+
         n = self.n
         a, b = self._parts(self.eps, self.frames)
         local = np.empty((n, 7, 3))
@@ -130,6 +142,9 @@ class _Shooting:
 
 def _penalty_step(sh: _Shooting, w, rho: float, mu: float, iterations: int = 60) -> tuple[float, bool, int]:
     """Levenberg–Marquardt on ``½ Σ w ε² + ½ ρ ‖F‖²`` from the current point; ``(μ, ok, iterations)``."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+
     weights = np.zeros(sh.size)
     weights[sh.ie] = w
 
@@ -190,3 +205,43 @@ def penalty_path(d, delta, w, frames, rhos=_RHOS) -> tuple[NDArray[np.float64], 
         if not ok:
             return sh.eps, sh.frames, float("nan"), total
     return sh.eps, sh.frames, float(np.max(np.abs(sh.residual()))), total
+
+
+class Shooting:
+    """Multiple shooting as the solver's last resort for one blend pair (module docstring); call it with t.
+
+    Parameters
+    ----------
+    args : tuple
+        The pair's problem as :class:`core.closure.Path` takes it: ``(d0, d1, x0, x1, method)``.
+    """
+
+    def __init__(self, args: tuple) -> None:
+        self.args = args
+
+    @property
+    def useful(self) -> bool:
+        """Whether it applies: at most :data:`SHOOT_MAX_N` vertices."""
+        return 4 <= self.args[0].size <= SHOOT_MAX_N
+
+    def __call__(self, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float, int]:
+        """Close the blend at t: ``(ok, ε, λ, residual, iterations)``; ``ok`` where the closure residual
+        of the single product is within the corrector's rounding allowance (``core.closure.closed_tol``)."""
+        n = self.args[0].size
+        if not self.useful:
+            return False, np.zeros(n), np.zeros(3), math.inf, 0
+        d, delta, w = closure.interpolate(*self.args, t)
+        theta0 = closure.interpolate(*self.args, 0.0)[1]
+        theta1 = closure.interpolate(*self.args, 1.0)[1]
+        frames = frames_guess(self.args[0], self.args[1], theta0, theta1, t)
+        eps, _, _, iterations = penalty_path(d, delta, w, frames)
+        if not np.all(np.isfinite(eps)):
+            return False, np.zeros(n), np.zeros(3), math.inf, iterations
+        eps = closure.pull_back(d, delta, w, eps)
+        evaluate, row = closure.scaled_closure(d, delta)
+        f, jac, cmax = evaluate(eps)
+        residual = float(np.max(np.abs(f / row)))
+        if not (np.isfinite(residual) and residual <= closure.closed_tol(n, cmax)):
+            return False, eps, np.zeros(3), residual if np.isfinite(residual) else math.inf, iterations
+        lam = row * np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]  # least-squares multipliers, unscaled rows
+        return True, eps, lam, residual, iterations

@@ -8,6 +8,8 @@ branch of core.closure for the correction the penalty path ends at.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -102,3 +104,61 @@ def test_penalty_path_closes_a_blend_that_the_walk_confirms() -> None:
     res = closure.solve(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
     assert res.converged
     assert np.max(np.abs(eps - res.correction)) < 1e-5
+
+
+@pytest.fixture(scope="module")
+def large_pair():
+    """Circle → star at hyperbolic radius 5, n = 64 (Alg. 1): at t = 0.05 and 0.1 neither branch, nor
+    the SQP from ε = 0, nor the branches past their folds, nor growth close it (checked below)."""
+    from core.blend import _Pair
+
+    pair = _Pair(shapes.get("circle", 64, radius=5), shapes.get("star", 64, radius=5), "angle", "transport")
+    return pair, (pair.d0, pair.d1, pair.x0, pair.x1, pair.code)
+
+
+@pytest.mark.parametrize("t", [0.05, 0.1])
+def test_shooting_closes_a_large_blend_that_every_other_resort_leaves_open(large_pair, t: float) -> None:
+    pair, args = large_pair
+    without = closure.solve(*args, t, grow=pair.grow, descend=pair.resorts["descend"])
+    assert not without.converged
+    ok, eps, lam, residual, iterations = shooting.Shooting(args)(t)
+    assert ok and iterations > 0
+    d, delta, w = closure.interpolate(*args, t)
+    # closed by the polygon's own product, well beyond what the interpolated angles give
+    s = polygon.closure_matrix(d, delta + eps)
+    pa, pb = polygon.prefix_products(delta + eps, d)
+    cmax = float(np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2))
+    assert residual <= closure.closed_tol(d.size, cmax)
+    assert np.max(np.abs(s + np.eye(2))) < 1e-12 * cmax
+    assert np.max(np.abs(polygon.closure_matrix(d, delta) + np.eye(2))) > 1.0
+    # and it is an in-between: it winds once, as both curves do
+    assert polygon.turning_from(d, delta + eps) == 1
+
+
+@pytest.mark.parametrize("t", [0.05, 0.1])
+def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float) -> None:
+    import core
+
+    pair, args = large_pair
+    z0, z1 = pair.z0, pair.z1
+    cold = core.blend(z0, z1, t, method="angle")
+    warm = core.Blender(z0, z1, method="angle")
+    warm.at(0.5 * t)  # solved something else before
+    b = warm.at(t)
+    ok, eps, *_ = shooting.Shooting(args)(t)
+    d, delta, _ = closure.interpolate(*args, t)
+    pa, pb = polygon.prefix_products(delta + eps, d)
+    cmax = float(np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2))
+    # z_n rebuilt within ten times the corrector's allowance of z_0 (cmax ~ 1e7 here)
+    assert math.isnan(cold.branch) and cold.closure_error < 10 * closure.closed_tol(d.size, cmax)
+    assert np.max(np.abs(cold.vertices - b.vertices)) < 1e-9
+    assert ok and np.max(np.abs(cold.correction - eps)) < 1e-12  # the descent found nothing lower here
+    assert polygon.turning_number(cold.vertices) == 1
+
+
+def test_shooting_does_not_apply_beyond_its_size() -> None:
+    n = shooting.SHOOT_MAX_N + 1
+    args = (np.full(n, 0.1), np.full(n, 0.1), np.full(n, 2 * np.pi / n), np.full(n, 2 * np.pi / n), closure.ANGLE)
+    sh = shooting.Shooting(args)
+    assert not sh.useful
+    assert sh(0.5)[0] is False
