@@ -12,7 +12,8 @@ is swept over a grid of t, and
   (written here in plain numpy, sharing no solver code) closes the polygon with the turning
   number of an end (a closed polygon that winds another number of times is another curve, not
   an in-between, and the solver refuses it); on the large curves of :func:`measure_large` also
-  where multiple shooting closes it (:func:`_shoots_as_ends`), as the SQP from 0 diverges there;
+  where multiple shooting from any of four start vertices closes it (:func:`_shoots_as_ends`), as
+  the SQP from 0 diverges there;
 - a **wrong turning** is a returned blend whose turning number (of its vertices, every full turn
   of an angle ``δ_k + ε_k`` beyond ``(−π, π]`` added) neither input curve has;
 - a **non-minimum** is a returned correction whose reduced Hessian (the Lagrangian's Hessian on
@@ -227,28 +228,44 @@ def _closes_as_ends(d, delta, w, ends) -> tuple[bool, NDArray[np.float64]]:
     return closed and _turning(d, delta + eps) in ends, eps
 
 
-def _shoots_as_ends(z0: Complex, z1: Complex, method: str, t: float, ends) -> tuple[bool, int | None]:
-    """The second independent solver, for curves of large size: multiple shooting.
+#: the start vertices (as fractions of n) that the large-curve check shoots from (:func:`_shoots_as_ends`)
+SHOOTING_ANCHORS = (0.0, 0.25, 0.5, 0.75)
 
-    A frame at every vertex, started at the source and target walks interpolated along
-    geodesics (``core.shooting.frames_guess``; the solver does not use that module), the
-    correction and frames found by its penalty path (``core.shooting.penalty_path``), then
-    Gauss–Newton pull-back steps on the single product written here (:func:`_least_norm_steps`).
-    ``(closed with an end's turning number, turning number of the closed polygon or None)``. It
-    finds closed polygons where the SQP from ε = 0 diverges, but not the smallest correction
-    (its end is not a KKT point), and often one that winds several times (docs/solver.md §8).
+
+def _shoots_as_ends(z0: Complex, z1: Complex, method: str, t: float, ends) -> tuple[bool, int | None]:
+    """The second check for curves of large size: multiple shooting, from four start vertices.
+
+    For each start vertex k (:data:`SHOOTING_ANCHORS`; both curves' vertex lists rotated to begin
+    there, which rotates the interpolated problem and its solutions alike), a frame at every vertex
+    started at the two rotated walks interpolated along geodesics (``core.shooting.frames_guess``),
+    the correction and frames found by the penalty path (``core.shooting.penalty_path``), then,
+    rotated back, Gauss–Newton pull-back steps on the single product written here
+    (:func:`_least_norm_steps`) and the turning number of the closed polygon (:func:`_turning`).
+    The solver's own last resort (``core.shooting.Shooting``) shoots from vertex 0 alone with a
+    pull-back of its own: this is a wider search with the same penalty path, not code independent
+    of it (the SQP from ε = 0 of this module is). ``(closed with an end's turning number at some
+    start, turning number of a closed polygon or None)``: the first start that closes as an end
+    does, else the first that closes at all.
     """
     from core import polygon, shooting
 
     d, delta, w = _problem(z0, z1, method, t)
-    theta0, theta1 = _problem(z0, z1, method, 0.0)[1], _problem(z0, z1, method, 1.0)[1]
-    frames = shooting.frames_guess(polygon.invariants(z0).lengths, polygon.invariants(z1).lengths, theta0, theta1, t)
-    eps = shooting.penalty_path(d, delta, w, frames)[0]
-    if not np.all(np.isfinite(eps)):
-        return False, None
-    r, eps = _least_norm_steps(d, delta, w, eps, 30, sqp=False)
-    m = _turning(d, delta + eps) if r < 1e-9 else None
-    return m is not None and m in ends, m
+    n = d.size
+    other = None
+    for fraction in SHOOTING_ANCHORS:
+        k = int(fraction * n)
+        a0, a1 = np.roll(z0, -k), np.roll(z1, -k)
+        theta0, theta1 = _problem(a0, a1, method, 0.0)[1], _problem(a0, a1, method, 1.0)[1]
+        frames = shooting.frames_guess(polygon.invariants(a0).lengths, polygon.invariants(a1).lengths, theta0, theta1, t)
+        eps = shooting.penalty_path(np.roll(d, -k), np.roll(delta, -k), np.roll(w, -k), frames)[0]
+        if not np.all(np.isfinite(eps)):
+            continue
+        r, eps = _least_norm_steps(d, delta, w, np.roll(eps, k), 30, sqp=False)
+        m = _turning(d, delta + eps) if r < 1e-9 else None
+        if m is not None and m in ends:
+            return True, m
+        other = m if other is None else other
+    return False, other
 
 
 def _reduced_hessian_min(d, delta, w, eps) -> float:
@@ -442,7 +459,8 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
 
     A **failure** is a ``BlendError``; it is *false* where an independent solver closes the polygon
     with an end's turning number (the issue's target: none): the SQP from ε = 0 of this module
-    (``false_by_sqp``) or multiple shooting (:func:`_shoots_as_ends`, ``false_by_shooting``);
+    (``false_by_sqp``) or multiple shooting from four start vertices (:func:`_shoots_as_ends`,
+    ``false_by_shooting``; the solver's last resort shoots from one);
     ``closed_as_another_curve`` counts the failures that multiple shooting closes only as a curve
     winding another number of times (another curve, not an in-between). Every
     closed blend strictly between the ends is checked densely (:func:`_reduced_hessian_min`):
