@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import core
-from core import closure, disc, growth, polygon, shapes
+from core import closure, disc, growth, polygon, shapes, shooting
 from core.blend import _Pair
 from tiler.bench.robust import _closes_as_ends, _frames, _jacobian, _reduced_hessian_min
 
@@ -96,8 +96,11 @@ def test_where_growth_is_tried() -> None:
     assert growth.GROW_FROM < growth.GROW_ABOVE
 
 
-def test_a_large_blend_growth_cannot_close_says_it_was_tried() -> None:
+def test_a_large_blend_growth_cannot_close_says_it_was_tried(monkeypatch) -> None:
     z0, z1 = shapes.get("heart", N, radius=RADIUS), shapes.get("circle", N, radius=RADIUS)
+    # multiple shooting, the resort after growth, closes this one as a curve winding 10 times
+    # (another curve, refused: tests/test_shooting.py); without it the error says growth was tried
+    monkeypatch.setattr(shooting, "SHOOT_MAX_N", 0)
     with pytest.raises(core.BlendError, match=r"does not close it \(closure residual [0-9.e+-]+ after \d+ "
                        r"iterations\), nor does growing both curves from smaller copies$"):
         core.blend(z0, z1, 0.5, method="angle")

@@ -17,7 +17,7 @@ import pytest
 from scipy.optimize import minimize
 
 import core
-from core import closure, disc, examples, polygon, shapes, to_infinity
+from core import closure, disc, examples, polygon, shapes, shooting, to_infinity
 from core.blend import Blend, BlendError, Blender, _Pair
 
 METHODS = ("angle", "curvature")
@@ -302,6 +302,7 @@ def test_fallback_sqp_from_zero_closes_where_no_branch_reaches(monkeypatch):
 def test_blend_error_message_has_no_nan(monkeypatch):
     monkeypatch.setattr(closure.Path, "along", lambda self, end, t: (False, np.zeros(40), np.zeros(3), float("nan")))
     monkeypatch.setattr(closure, "_from_zero", lambda *a, **k: (False, np.zeros(40), np.zeros(3), float("inf"), 3))
+    monkeypatch.setattr(shooting, "SHOOT_MAX_N", 0)  # multiple shooting, the last resort, would close it
     z0, z1 = examples.pair("star-heart", 40)
     with pytest.raises(BlendError) as info:
         core.blend(z0, z1, 0.3)
@@ -340,6 +341,7 @@ def test_last_resorts_refuse_a_closed_polygon_of_another_turning_number(monkeypa
     twice[7] += 2 * np.pi  # the same vertices, S = +I: closed, and one more turn
     monkeypatch.setattr(closure.Path, "along", lambda self, end, t: (False, np.zeros(40), np.zeros(3), float("nan")))
     monkeypatch.setattr(closure, "_from_zero", lambda *a, **k: (True, twice.copy(), np.zeros(3), 1e-15, 3))
+    monkeypatch.setattr(shooting, "SHOOT_MAX_N", 0)  # multiple shooting, the last resort, would close it
     with pytest.raises(BlendError, match=r"turns counterclockwise \(turning number 2\).*another curve"):
         core.blend(z0, z1, 0.3)
     monkeypatch.setattr(closure, "_from_zero", lambda *a, **k: (True, good.correction.copy(), np.zeros(3), 1e-15, 3))

@@ -162,3 +162,24 @@ def test_shooting_does_not_apply_beyond_its_size() -> None:
     sh = shooting.Shooting(args)
     assert not sh.useful
     assert sh(0.5)[0] is False
+
+
+def test_a_closed_polygon_of_another_turning_number_from_shooting_is_refused(monkeypatch) -> None:
+    import core
+
+    # heart → circle at radius 5, n = 64, t = 1/2: nothing but shooting closes it, and shooting
+    # closes it only as a curve that winds many times; the error names that turning number
+    z0, z1 = shapes.get("heart", 64, radius=5.0), shapes.get("circle", 64, radius=5.0)
+    from core.blend import _Pair
+
+    pair = _Pair(z0, z1, "angle", "transport")
+    ok, eps, *_ = pair.shoot(0.5)
+    d, delta, _ = closure.interpolate(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, 0.5)
+    m = polygon.turning_from(d, delta + eps)
+    assert ok and m not in (None, 1)
+    with pytest.raises(core.BlendError, match=rf"turning number {m}\), where the source turns"):
+        core.blend(z0, z1, 0.5, method="angle")
+    # where shooting cannot decrease its penalty either, the error says it was tried
+    monkeypatch.setattr(shooting, "penalty_path", lambda d, *a: (np.full(d.size, np.nan), None, np.nan, 7))
+    with pytest.raises(core.BlendError, match=r"nor does growing both curves from smaller copies, nor multiple shooting$"):
+        core.blend(z0, z1, 0.5, method="angle")
