@@ -121,3 +121,22 @@ def test_multiple_shooting_check_closes_as_the_walk_confirms():
     r, eps = robust._least_norm_steps(d, delta, w, eps, 30, sqp=False)
     assert r < 1e-9 and np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-8
     assert np.max(np.abs(polygon.closure_matrix(d, delta) + np.eye(2))) > 1e-2  # it needed closing
+
+
+def test_stationarity_tells_a_kkt_point_from_a_closed_polygon_that_is_none():
+    """The branch's blend is a KKT point (stationary to rounding); the closed polygon of multiple
+    shooting on circle → star at radius 5 (n = 64, Alg. 1, t = 0.05) is not, and counts as no
+    strict minimum however its reduced Hessian reads."""
+    z0, z1 = examples.pair("star-heart", 24)
+    b = core.blend(z0, z1, 0.5)
+    d, delta, w = robust._problem(z0, z1, "angle", 0.5)
+    assert robust._stationarity(d, delta, w, b.correction) < 1e-10
+    assert robust._not_strict_minimum(d, delta, w, b.correction, 1e-9) == (False, False)
+    assert robust._stationarity(d, delta, w, np.zeros_like(d)) == 0.0
+
+    pair = _Pair(*(core.shapes.get(s, 64, radius=5.0) for s in ("circle", "star")), "angle")
+    ok, eps, *_ = shooting.Shooting((pair.d0, pair.d1, pair.x0, pair.x1, pair.code))(0.05)
+    d, delta, w = robust._problem(pair.z0, pair.z1, "angle", 0.05)
+    assert ok and np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-5
+    assert robust._stationarity(d, delta, w, eps) > 0.1
+    assert robust._not_strict_minimum(d, delta, w, eps, 1e-9) == (True, True)

@@ -16,9 +16,11 @@ is swept over a grid of t, and
   the SQP from 0 diverges there;
 - a **wrong turning** is a returned blend whose turning number (of its vertices, every full turn
   of an angle ``δ_k + ε_k`` beyond ``(−π, π]`` added) neither input curve has;
-- a **non-minimum** is a returned correction whose reduced Hessian (the Lagrangian's Hessian on
-  the tangent space of the closure constraints, built densely here) has an eigenvalue
-  ≤ 1e−9 of its largest (checked for n ≤ 200);
+- a **non-minimum** is a returned correction that is not stationary (no KKT point:
+  :func:`_stationarity` above :data:`STATIONARY_TOL`, as the closed polygons of multiple
+  shooting are) or whose reduced Hessian (the Lagrangian's Hessian on the tangent space of the
+  closure constraints, built densely here) has an eigenvalue ≤ 1e−9 of its largest (checked
+  for n ≤ 200);
 - a **worse** result has an objective above 1.001× the best other closed solution found at the
   same t (the other end's branch, and the independent SQP from 0).
 
@@ -292,6 +294,30 @@ def _reduced_hessian_min(d, delta, w, eps) -> float:
     return float(ev[0] / max(abs(ev[-1]), 1e-300))
 
 
+#: a correction whose stationarity (:func:`_stationarity`) is above this is no KKT point
+STATIONARY_TOL = 1e-4
+
+
+def _stationarity(d, delta, w, eps) -> float:
+    """``‖W ε + Jᵀ λ‖∞ / ‖W ε‖∞`` with λ by least squares: at a KKT point (a candidate for the
+    smallest correction) rounding-small (1e−15 on ordinary curves, 1e−9 at hyperbolic radius 4–5),
+    about 1 at a closed polygon that is none (multiple shooting's); 0 at ε = 0."""
+    g = w * eps
+    scale = float(np.max(np.abs(g)))
+    if scale == 0.0:
+        return 0.0
+    jac, _ = _jacobian(_frames(d, delta + eps))
+    lam = np.linalg.lstsq(jac.T, -g, rcond=None)[0]
+    return float(np.max(np.abs(g + jac.T @ lam))) / scale
+
+
+def _not_strict_minimum(d, delta, w, eps, tol: float) -> tuple[bool, bool]:
+    """``(not a strict local minimum, not even stationary)``: not stationary (:data:`STATIONARY_TOL`),
+    or the reduced Hessian's smallest eigenvalue ≤ ``tol`` of its largest."""
+    moving = _stationarity(d, delta, w, eps) > STATIONARY_TOL
+    return moving or _reduced_hessian_min(d, delta, w, eps) <= tol, moving
+
+
 # --- the measurement ------------------------------------------------------------------------------
 
 
@@ -375,7 +401,7 @@ def measure(
     cases: list[dict[str, Any]] = []
     for method in methods:
         stats = {"pairs": 0, "with_unlisted_jump": 0, "with_folds": 0, "blends": 0, "errors": 0,
-                 "false_errors": 0, "wrong_turning": 0, "checked_second_order": 0, "not_strict_minimum": 0,
+                 "false_errors": 0, "wrong_turning": 0, "checked_second_order": 0, "not_strict_minimum": 0, "not_stationary": 0,
                  "compared": 0, "worse_than_other": 0}
         for label, z0, z1 in drawn:
             blender = core.Blender(z0, z1, method=method)
@@ -416,9 +442,12 @@ def measure(
                             cases.append({"pair": label, "method": method, "t": t, "what": "false BlendError"})
                         continue
                     stats["checked_second_order"] += 1
-                    if _reduced_hessian_min(d, delta, w, r.correction) <= 1e-9:
+                    saddle, moving = _not_strict_minimum(d, delta, w, r.correction, 1e-9)
+                    if saddle:
                         stats["not_strict_minimum"] += 1
-                        cases.append({"pair": label, "method": method, "t": t, "what": "not a strict local minimum"})
+                        stats["not_stationary"] += moving
+                        what = "not stationary (no KKT point)" if moving else "not a strict local minimum"
+                        cases.append({"pair": label, "method": method, "t": t, "what": what})
                     others = [float(np.sum(w * e_ref**2))] if closed else []
                     other_end = 1.0 if r.branch == 0.0 else 0.0
                     ok, e_other, _, _ = blender._path.along(other_end, t)
@@ -463,8 +492,9 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     ``false_by_shooting``; the solver's last resort shoots from one);
     ``closed_as_another_curve`` counts the failures that multiple shooting closes only as a curve
     winding another number of times (another curve, not an in-between). Every
-    closed blend strictly between the ends is checked densely (:func:`_reduced_hessian_min`):
-    ``not_strict_minimum`` counts those whose reduced Hessian has a negative eigenvalue
+    closed blend strictly between the ends is checked densely (:func:`_not_strict_minimum`):
+    ``not_strict_minimum`` counts those that are not stationary (``not_stationary``, the closed
+    polygons of multiple shooting) or whose reduced Hessian has a negative eigenvalue
     (last-resort results, ``Blend.branch`` NaN, where no branch of minima reaches t), out of
     ``checked``; ``wrong_turning`` those whose turning number neither end has (:func:`_turning`).
     """
@@ -475,7 +505,7 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     rows = []
     for radius in radii:
         for method in methods:
-            fails = false = false_sqp = false_shooting = other = checked = saddles = wrong = 0
+            fails = false = false_sqp = false_shooting = other = checked = saddles = moving = wrong = 0
             for a, b in LARGE_PAIRS:
                 z0, z1 = shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius)
                 ends = (polygon.turning_number(z0), polygon.turning_number(z1))
@@ -495,13 +525,16 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                         continue
                     if 0.0 < t < 1.0:
                         checked += 1
-                        saddles += _reduced_hessian_min(d, delta, w, res.correction) < -1e-9
+                        saddle, not_kkt = _not_strict_minimum(d, delta, w, res.correction, -1e-9)
+                        saddles += saddle
+                        moving += not_kkt
                         m = _turning(d, delta + res.correction)
                         wrong += m is not None and m not in ends
             rows.append({"radius": radius, "method": method, "blends": len(LARGE_PAIRS) * grid, "failures": fails,
                          "false_failures": int(false), "false_by_sqp": int(false_sqp),
                          "false_by_shooting": int(false_shooting), "closed_as_another_curve": int(other),
-                         "checked": checked, "not_strict_minimum": int(saddles), "wrong_turning": int(wrong)})
+                         "checked": checked, "not_strict_minimum": int(saddles), "not_stationary": int(moving),
+                         "wrong_turning": int(wrong)})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
@@ -530,11 +563,12 @@ def format_table(result: dict[str, Any]) -> str:
         lines.append(f"large curves ({', '.join(a + '->' + b for a, b in LARGE_PAIRS)}; n = 256, 21 t), "
                      f"{result['seconds_large']:.0f} s")
         lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (SQP from 0, shooting)':>29} "
-                     f"{'other curve':>12} {'not strict min':>15} {'wrong turning':>14}")
+                     f"{'other curve':>12} {'not strict min':>15} {'of them not KKT':>16} {'wrong turning':>14}")
         for r in result["large"]:
             false = f"{r['false_failures']} ({r['false_by_sqp']}, {r['false_by_shooting']})"
             lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {false:>29} "
                          f"{r['closed_as_another_curve']:>12} {r['not_strict_minimum']:>8}/{r['checked']:<6} "
+                         f"{r['not_stationary']:>16} "
                          f"{r['wrong_turning']:>14}")
     return "\n".join(lines)
 
