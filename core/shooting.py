@@ -8,16 +8,21 @@ edge, ``F(Q_{k+1}⁻¹ Q_k M_k) = 0`` with ``F = (Re s2, Im s2, Im s1)``, each w
 size of one edge. The frames start at the vertices of the source and target polygons interpolated
 along geodesics (their directions interpolated by angle), which spreads the defect over all edges.
 
-A penalty path ``½ Σ w_k ε_k² + ½ ρ ‖F‖²`` for ρ = 1 … 1e8 is minimised by Levenberg–Marquardt
-on the sparse (block-banded) Jacobian (:func:`penalty_path`), then the correction is pulled back
-onto the closed polygons of the single product (``core.closure.pull_back``): :class:`Shooting`,
-the very last resort of :meth:`core.closure.Path.solve`, after the size homotopy of
-:mod:`core.growth`. On the large built-in curves of ``tiler bench core --robust --large``
-(n = 256, hyperbolic radius 4–5) it closes, in 1–2 s each, blends where the branches, the SQP
-from ε = 0 and growth all fail, with ``max_k |P_k|²`` of 2e5–3e7 where the inputs' is about 1e4.
+Two solvers work on this form. A penalty path ``½ Σ w_k ε_k² + ½ ρ ‖F‖²`` for ρ = 1 … 1e8 is
+minimised by Levenberg–Marquardt on the sparse (block-banded) Jacobian (:func:`penalty_path`);
+least-norm SQP steps from ε = 0 (:func:`sqp_from_zero`) move toward the smallest correction
+whose linearised matching conditions hold. :class:`Shooting`, the very last resort of
+:meth:`core.closure.Path.solve` (after the size homotopy of :mod:`core.growth`), tries the
+penalty path, then the SQP, each pulled back onto the closed polygons of the single product
+(``core.closure.pull_back``). On the large built-in curves of ``tiler bench core --robust
+--large`` (n = 256, hyperbolic radius 4–5) it closes blends where the branches, the SQP from
+ε = 0 on the single product and growth all fail: the penalty path in 1–2 s (with ``max_k |P_k|²``
+of 2e5–3e7, where the inputs' is about 1e4), the SQP in 10–20 s where the penalty path reaches
+only curves that wind several times.
 
-What it finds is a closed polygon, not the smallest correction: the end of the penalty path is
-no KKT point (``‖W ε + Jᵀ λ‖`` about ``‖W ε‖`` itself), and neither the solver's Newton
+What it finds is a closed polygon, not the smallest correction: the end of the penalty path, and
+the SQP's point after :data:`SQP_STEPS` steps, are no KKT points (``‖W ε + Jᵀ λ‖`` about
+``‖W ε‖`` itself), and neither the solver's Newton
 corrector nor a feasible descent reaches one from there (the descent walks toward ``max_k |P_k|²
 ~ 1e9`` and onto curves that wind twice; docs/solver.md §8). Such a blend has ``Blend.branch``
 NaN, like every last resort. It often closes as a curve that winds several times; the solver
@@ -27,7 +32,6 @@ refuses those (``core.closure.other_curve``).
 from __future__ import annotations
 
 import math
-
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -40,7 +44,7 @@ from core.polygon import closure_residual, prefix_products
 if TYPE_CHECKING:
     import scipy.sparse as sp
 
-__all__ = ["Shooting", "SHOOT_MAX_N", "frames_guess", "penalty_path"]
+__all__ = ["Shooting", "SHOOT_MAX_N", "SQP_STEPS", "frames_guess", "penalty_path", "sqp_from_zero"]
 
 #: su(1,1) basis E_0 = diag(i, −i), E_1 = [[0, 1], [1, 0]], E_2 = [[0, i], [−i, 0]]
 _E = np.array([[[1j, 0], [0, -1j]], [[0, 1], [1, 0]], [[0, 1j], [-1j, 0]]], dtype=np.complex128)
@@ -50,6 +54,10 @@ _X = 0.5 * _E[0]
 
 #: penalty weights of the path (each warm-started from the last)
 _RHOS = 10.0 ** np.arange(0, 9)
+#: least-norm SQP steps allowed to :func:`sqp_from_zero`
+SQP_STEPS = 1500
+#: the frames' weight in the SQP step's metric, relative to the mean of the angles' weights w
+SQP_FRAME_WEIGHT = 0.03
 #: :class:`Shooting` applies to polygons of at most this many vertices (its sparse LM costs
 #: about 1–2 s at n = 256)
 SHOOT_MAX_N = 2048
@@ -207,6 +215,62 @@ def penalty_path(d, delta, w, frames, rhos=_RHOS) -> tuple[NDArray[np.float64], 
     return sh.eps, sh.frames, float(np.max(np.abs(sh.residual()))), total
 
 
+def sqp_from_zero(d, delta, w, frames, steps: int = SQP_STEPS) -> tuple[NDArray[np.float64], int]:
+    """Least-norm SQP steps on the multiple-shooting form from ε = 0: ``(ε, steps taken)``.
+
+    Each step ``Δ = (Δε, Δξ)`` is the smallest in the metric ``D = diag(W, γ I)`` (γ =
+    :data:`SQP_FRAME_WEIGHT` × mean w: the frames move at a price, so that they do not run off to
+    where the single product cannot be closed) whose linearised matching conditions hold and
+    which moves toward the smallest correction: ``Δ = −D⁻¹(g + Jᵀμ)``, ``(J D⁻¹ Jᵀ) μ = F −
+    J D⁻¹ g``, ``g = (W ε, 0)`` (a banded solve), halved until the ℓ1 merit
+    ``½ Σ w ε² + ν Σ |F|`` (ν ≥ 1.1 max |μ|) decreases enough. A fixed point is a KKT point of the
+    closing problem (the frames' multipliers vanish), but the steps leave out the constraints'
+    curvature and converge slowly: what comes back after :data:`SQP_STEPS` is closed, and
+    stationary only to ~1 (docs/solver.md §8). Unlike the penalty path it is not drawn to small
+    corrections: on heart → circle at radius 5 (n = 256, Alg. 1, t = 1/2) it closes a curve
+    winding once where the penalty path reaches only curves winding 4 times.
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+
+    sh = _Shooting(np.ascontiguousarray(d, dtype=np.float64), np.ascontiguousarray(delta, dtype=np.float64),
+                   np.asarray(frames, dtype=np.complex128))
+    w = np.asarray(w, dtype=np.float64)
+    dinv = np.full(sh.size, 1.0 / (SQP_FRAME_WEIGHT * float(np.mean(w))))
+    dinv[sh.ie] = 1.0 / w
+    g = np.zeros(sh.size)
+    nu = 1.0
+    f = sh.residual()
+    step = 0
+    for step in range(1, steps + 1):
+        jac = sh.jacobian()
+        g[sh.ie] = w * sh.eps
+        try:
+            mu = spl.spsolve((jac @ sp.diags(dinv) @ jac.T).tocsc(), f - jac @ (dinv * g))
+        except RuntimeError:  # a singular factorisation
+            break
+        if not np.all(np.isfinite(mu)):
+            break
+        dx = -dinv * (g + jac.T @ mu)
+        nu = max(nu, 1.1 * float(np.max(np.abs(mu))))
+        infeasible = float(np.sum(np.abs(f)))
+        merit = 0.5 * float(np.sum(w * sh.eps**2)) + nu * infeasible
+        alpha = 1.0
+        while alpha > 1e-10:
+            eps, frames_try = sh.moved(dx, alpha)
+            f_try = sh.residual(eps, frames_try)
+            merit_try = 0.5 * float(np.sum(w * eps**2)) + nu * float(np.sum(np.abs(f_try)))
+            if np.isfinite(merit_try) and merit_try <= merit - 1e-4 * alpha * nu * infeasible:
+                break
+            alpha *= 0.5
+        if alpha <= 1e-10:
+            break
+        sh.eps, sh.frames, f = eps, frames_try, f_try
+        if alpha * float(np.max(np.abs(dx))) < 1e-12 and float(np.max(np.abs(f))) < 1e-12:
+            break
+    return sh.eps, step
+
+
 class Shooting:
     """Multiple shooting as the solver's last resort for one blend pair (module docstring); call it with t.
 
@@ -225,8 +289,14 @@ class Shooting:
         return 4 <= self.args[0].size <= SHOOT_MAX_N
 
     def __call__(self, t: float) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float, int]:
-        """Close the blend at t: ``(ok, ε, λ, residual, iterations)``; ``ok`` where the closure residual
-        of the single product is within the corrector's rounding allowance (``core.closure.closed_tol``)."""
+        """Close the blend at t: ``(ok, ε, λ, residual, iterations)``.
+
+        The penalty path first (:func:`penalty_path`), then, where that does not close the polygon
+        as a curve winding as an end does, the SQP from ε = 0 (:func:`sqp_from_zero`); each
+        pulled back onto the closed polygons of the single product and kept where its closure
+        residual is within the corrector's rounding allowance (``core.closure.closed_tol``).
+        ``ok`` False where neither closes, or neither as an in-between (the last candidate is
+        returned then, for the caller to name its turning number)."""
         n = self.args[0].size
         if not self.useful:
             return False, np.zeros(n), np.zeros(3), math.inf, 0
@@ -234,14 +304,34 @@ class Shooting:
         theta0 = closure.interpolate(*self.args, 0.0)[1]
         theta1 = closure.interpolate(*self.args, 1.0)[1]
         frames = frames_guess(self.args[0], self.args[1], theta0, theta1, t)
-        eps, _, _, iterations = penalty_path(d, delta, w, frames)
-        if not np.all(np.isfinite(eps)):
-            return False, np.zeros(n), np.zeros(3), math.inf, iterations
-        eps = closure.pull_back(d, delta, w, eps)
-        evaluate, row = closure.scaled_closure(d, delta)
-        f, jac, cmax = evaluate(eps)
-        residual = float(np.max(np.abs(f / row)))
-        if not (np.isfinite(residual) and residual <= closure.closed_tol(n, cmax)):
-            return False, eps, np.zeros(3), residual if np.isfinite(residual) else math.inf, iterations
-        lam = row * np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]  # least-squares multipliers, unscaled rows
-        return True, eps, lam, residual, iterations
+        ends = closure.end_turnings(*self.args)
+        iterations = 0
+        out = (False, np.zeros(n), np.zeros(3), math.inf, 0)
+        def by_penalty() -> tuple[NDArray[np.float64], int]:
+            eps, _, _, its = penalty_path(d, delta, w, frames)
+            return eps, its
+
+        for solve in (by_penalty, lambda: sqp_from_zero(d, delta, w, frames)):
+            eps, its = solve()
+            iterations += its
+            closed, eps, lam, residual = _closed(d, delta, w, eps)
+            if closed:
+                out = (True, eps, lam, residual, iterations)
+                if closure.other_curve(ends, d, delta + eps) is None:
+                    return out
+        return out[:4] + (iterations,)
+
+
+def _closed(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:
+    """``eps`` pulled back onto the closed polygons: ``(closed, ε, λ, closure residual)``."""
+    n = d.size
+    if not np.all(np.isfinite(eps)):
+        return False, np.zeros(n), np.zeros(3), math.inf
+    eps = closure.pull_back(d, delta, w, eps)
+    evaluate, row = closure.scaled_closure(d, delta)
+    f, jac, cmax = evaluate(eps)
+    residual = float(np.max(np.abs(f / row)))
+    if not (np.isfinite(residual) and residual <= closure.closed_tol(n, cmax)):
+        return False, eps, np.zeros(3), residual if np.isfinite(residual) else math.inf
+    lam = row * np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]  # least-squares multipliers, unscaled rows
+    return True, eps, lam, residual

@@ -164,22 +164,47 @@ def test_shooting_does_not_apply_beyond_its_size() -> None:
     assert sh(0.5)[0] is False
 
 
-def test_a_closed_polygon_of_another_turning_number_from_shooting_is_refused(monkeypatch) -> None:
+def test_the_sqp_closes_an_in_between_where_the_penalty_path_reaches_another_curve(monkeypatch) -> None:
     import core
 
-    # heart → circle at radius 5, n = 64, t = 1/2: nothing but shooting closes it, and shooting
-    # closes it only as a curve that winds many times; the error names that turning number
-    z0, z1 = shapes.get("heart", 64, radius=5.0), shapes.get("circle", 64, radius=5.0)
+    # heart → circle at radius 5, n = 64, t = 1/2: nothing before shooting closes it; the penalty
+    # path closes it only as a curve that winds many times, the SQP from ε = 0 as one winding once
     from core.blend import _Pair
 
+    z0, z1 = shapes.get("heart", 64, radius=5.0), shapes.get("circle", 64, radius=5.0)
     pair = _Pair(z0, z1, "angle", "transport")
+    args = (pair.d0, pair.d1, pair.x0, pair.x1, pair.code)
+    d, delta, w = closure.interpolate(*args, 0.5)
+    frames = shooting.frames_guess(pair.d0, pair.d1, closure.interpolate(*args, 0.0)[1],
+                                   closure.interpolate(*args, 1.0)[1], 0.5)
+    by_penalty = closure.pull_back(d, delta, w, shooting.penalty_path(d, delta, w, frames)[0])
+    m = polygon.turning_from(d, delta + by_penalty)
+    s = polygon.closure_matrix(d, delta + by_penalty)
+    assert min(np.max(np.abs(s + np.eye(2))), np.max(np.abs(s - np.eye(2)))) < 1e-6 and m not in (None, 1)  # ±I
     ok, eps, *_ = pair.shoot(0.5)
-    d, delta, _ = closure.interpolate(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, 0.5)
-    m = polygon.turning_from(d, delta + eps)
-    assert ok and m not in (None, 1)
+    assert ok and polygon.turning_from(d, delta + eps) == 1
+    assert np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-6
+    b = core.blend(z0, z1, 0.5, method="angle")
+    assert math.isnan(b.branch) and polygon.turning_number(b.vertices) == 1
+    # without the SQP the penalty path's curve is refused, and the error names its turning number
+    monkeypatch.setattr(shooting, "sqp_from_zero", lambda d, *a, **k: (np.full(d.size, np.nan), 5))
     with pytest.raises(core.BlendError, match=rf"turning number {m}\), where the source turns"):
         core.blend(z0, z1, 0.5, method="angle")
-    # where shooting cannot decrease its penalty either, the error says it was tried
+    # where neither closes anything, the error says shooting was tried
     monkeypatch.setattr(shooting, "penalty_path", lambda d, *a: (np.full(d.size, np.nan), None, np.nan, 7))
     with pytest.raises(core.BlendError, match=r"nor does growing both curves from smaller copies, nor multiple shooting$"):
         core.blend(z0, z1, 0.5, method="angle")
+
+
+@pytest.mark.parametrize("t", [0.3, 0.5])
+def test_sqp_from_zero_converges_to_the_followed_branchs_kkt_point(t: float) -> None:
+    # its fixed points are KKT points: on a moderate pair it stops early, at the branch's solution
+    z0, z1 = shapes.get("ellipse", 24, radius=1.5), shapes.get("heart", 24, radius=1.5)
+    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    d, delta, w = closure.interpolate(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
+    frames = shooting.frames_guess(i0.lengths, i1.lengths, i0.angles, i1.angles, t)
+    eps, steps = shooting.sqp_from_zero(d, delta, w, frames)
+    assert steps < shooting.SQP_STEPS
+    assert np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-12
+    res = closure.solve(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
+    assert res.converged and np.max(np.abs(eps - res.correction)) < 1e-6
