@@ -308,6 +308,7 @@ class Shooting:
         ends = closure.end_turnings(*self.args)
         iterations = 0
         out = (False, np.zeros(n), np.zeros(3), math.inf, 0)
+
         def by_penalty() -> tuple[NDArray[np.float64], int]:
             eps, _, _, its = penalty_path(d, delta, w, frames)
             return eps, its

@@ -401,8 +401,8 @@ def measure(
     cases: list[dict[str, Any]] = []
     for method in methods:
         stats = {"pairs": 0, "with_unlisted_jump": 0, "with_folds": 0, "blends": 0, "errors": 0,
-                 "false_errors": 0, "wrong_turning": 0, "checked_second_order": 0, "not_strict_minimum": 0, "not_stationary": 0,
-                 "compared": 0, "worse_than_other": 0}
+                 "false_errors": 0, "wrong_turning": 0, "checked_second_order": 0, "not_strict_minimum": 0,
+                 "not_stationary": 0, "compared": 0, "worse_than_other": 0}
         for label, z0, z1 in drawn:
             blender = core.Blender(z0, z1, method=method)
             folds = blender.folds
