@@ -32,6 +32,7 @@ refuses those (``core.closure.other_curve``).
 from __future__ import annotations
 
 import math
+import warnings
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -304,7 +305,10 @@ class Shooting:
         d, delta, w = closure.interpolate(*self.args, t)
         theta0 = closure.interpolate(*self.args, 0.0)[1]
         theta1 = closure.interpolate(*self.args, 1.0)[1]
-        frames = frames_guess(self.args[0], self.args[1], theta0, theta1, t)
+        with np.errstate(all="ignore"):  # vertices at the rim give non-finite frames: nothing closes then
+            frames = frames_guess(self.args[0], self.args[1], theta0, theta1, t)
+        if not np.all(np.isfinite(frames)):
+            return False, np.zeros(n), np.zeros(3), math.inf, 0
         ends = closure.end_turnings(*self.args)
         iterations = 0
         out = (False, np.zeros(n), np.zeros(3), math.inf, 0)
@@ -314,8 +318,14 @@ class Shooting:
             return eps, its
 
         for solve in (by_penalty, lambda: sqp_from_zero(d, delta, w, frames)):
-            with np.errstate(over="ignore", invalid="ignore"):  # trial steps that overflow are rejected as non-finite
-                eps, its = solve()
+            # trial steps that overflow are rejected as non-finite; a factorisation that breaks
+            # down (frames at the rim, a singular system) means this solver closes nothing
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"), warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                try:
+                    eps, its = solve()
+                except (RuntimeError, ValueError, np.linalg.LinAlgError):
+                    continue
             iterations += its
             closed, eps, lam, residual = _closed(d, delta, w, eps)
             if closed:

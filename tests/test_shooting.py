@@ -208,3 +208,17 @@ def test_sqp_from_zero_converges_to_the_followed_branchs_kkt_point(t: float) -> 
     assert np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-12
     res = closure.solve(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
     assert res.converged and np.max(np.abs(eps - res.correction)) < 1e-6
+
+
+def test_shooting_at_the_rim_gives_up_quietly() -> None:
+    # vertices at |z| = 1 − 1e−12 put the guessed frames beyond float64: not closed, no warning
+    import warnings
+
+    from core.blend import _Pair
+
+    s = np.linspace(0.0, 2.0 * np.pi, 32, endpoint=False)
+    pair = _Pair((1 - 1e-12) * np.exp(1j * s), (1 - 1e-9) * np.exp(1j * s), "angle", "transport")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ok, eps, lam, residual, iterations = pair.shoot(0.5)
+    assert not ok and residual == math.inf and iterations == 0
