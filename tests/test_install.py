@@ -59,6 +59,9 @@ def test_wheel_installs_and_runs_from_outside_the_tree(tmp_path: Path) -> None:
     work.mkdir()
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     env["PATH"] = f"{bindir}{os.pathsep}{env.get('PATH', '')}"
+    # a crash of the CLI (one segfault of `tiler demo` in 35 runs, not reproduced) then leaves its
+    # Python traceback in the assertion message instead of an empty stderr
+    env["PYTHONFAULTHANDLER"] = "1"
 
     def tiler(*args: str) -> str:
         proc = subprocess.run([str(bindir / "tiler"), *args], cwd=work, env=env, capture_output=True, text=True, timeout=300)
