@@ -35,8 +35,17 @@ def xvfb(args: list[str], cwd: Path, timeout: float = 120, screen: str = "1280x1
     Xvfb picks a free display number itself (``-displayfd``) and is waited for after the command.
     ``xvfb-run -a`` does neither: two runs at once (pytest-xdist workers) can both take :99, and a
     run right after another can find the last server still shutting down; either way the command
-    started with no server ("Failed to open display").
+    started with no server ("Failed to open display"). Even so, one CI run saw a client fail to
+    open the display its server had just announced (:0), so a command that fails so is run once
+    more on another fresh server; a second such failure stands.
     """
+    proc = _on_fresh_xvfb(args, cwd, timeout, screen)
+    if proc.returncode != 0 and "Failed to open display" in proc.stderr:
+        proc = _on_fresh_xvfb(args, cwd, timeout, screen)
+    return proc
+
+
+def _on_fresh_xvfb(args: list[str], cwd: Path, timeout: float, screen: str) -> subprocess.CompletedProcess:
     read_end, write_end = os.pipe()
     log = tempfile.TemporaryFile()  # the server's messages (a pipe nobody reads could fill and stall it)
     server = subprocess.Popen([XVFB_SERVER or "Xvfb", "-displayfd", str(write_end), "-screen", "0", screen, "-nolisten", "tcp"],
