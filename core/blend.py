@@ -264,13 +264,13 @@ class _Pair:
             )
         if not res.converged:
             residual = res.residual if math.isfinite(res.residual) else float("inf")
-            grown = ", nor does growing both curves from smaller copies" if self.grow is not None and self.grow.useful else ""
+            tried = ", nor does growing both curves from smaller copies" if self.grow is not None and self.grow.useful else ""
             if self.shoot is not None and self.shoot.useful:
-                grown += ", nor multiple shooting"
+                tried += ", nor multiple shooting"
             raise BlendError(
                 f"could not close the in-between polygon at t = {t} ({self.method} blending): neither the "
                 f"solution branch from t = 0 nor the one from t = 1 reaches it, and an SQP started at ε = 0 "
-                f"does not close it (closure residual {residual:.3g} after {res.iterations} iterations){grown}"
+                f"does not close it (closure residual {residual:.3g} after {res.iterations} iterations){tried}"
             )
         theta = res.angles + res.correction
         start = _start_vertex(self.start0, self.start1, t)

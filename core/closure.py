@@ -1488,11 +1488,11 @@ class Path:
                 return _last_resort(self, d, delta, w, res.correction, res.multipliers, True, work, res.residual)
             wrong = other if wrong is None else wrong
             for resort in (r for r in (self.grow, self.shoot) if r is not None):  # core.growth, core.shooting
-                ok_g, e_g, l_g, rf_g, iters = resort(float(t))
+                ok_r, e_r, l_r, rf_r, iters = resort(float(t))
                 self.work += iters
-                other = other_curve(self.turning, d, delta + e_g) if ok_g else None
-                if ok_g and other is None:
-                    return _last_resort(self, d, delta, w, e_g, l_g, True, work, rf_g)
+                other = other_curve(self.turning, d, delta + e_r) if ok_r else None
+                if ok_r and other is None:
+                    return _last_resort(self, d, delta, w, e_r, l_r, True, work, rf_r)
                 wrong = other if wrong is None else wrong
         return _last_resort(self, d, delta, w, eps, lam, ok, work, rf, wrong)
 

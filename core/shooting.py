@@ -284,6 +284,14 @@ class Shooting:
 
     def __init__(self, args: tuple) -> None:
         self.args = args
+        self._ends: tuple | None = None
+
+    def ends(self) -> tuple:
+        """``(θ at t = 0, θ at t = 1, the ends' turning numbers)``: the same for every t (computed on first use)."""
+        if self._ends is None:
+            self._ends = (closure.interpolate(*self.args, 0.0)[1], closure.interpolate(*self.args, 1.0)[1],
+                          closure.end_turnings(*self.args))
+        return self._ends
 
     @property
     def useful(self) -> bool:
@@ -303,13 +311,11 @@ class Shooting:
         if not self.useful:
             return False, np.zeros(n), np.zeros(3), math.inf, 0
         d, delta, w = closure.interpolate(*self.args, t)
-        theta0 = closure.interpolate(*self.args, 0.0)[1]
-        theta1 = closure.interpolate(*self.args, 1.0)[1]
+        theta0, theta1, ends = self.ends()
         with np.errstate(all="ignore"):  # vertices at the rim give non-finite frames: nothing closes then
             frames = frames_guess(self.args[0], self.args[1], theta0, theta1, t)
         if not np.all(np.isfinite(frames)):
             return False, np.zeros(n), np.zeros(3), math.inf, 0
-        ends = closure.end_turnings(*self.args)
         iterations = 0
         out = (False, np.zeros(n), np.zeros(3), math.inf, 0)
 

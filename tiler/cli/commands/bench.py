@@ -28,7 +28,7 @@ def _core(parser: argparse.ArgumentParser) -> Callable[[argparse.Namespace], dic
     g.add_argument("--quick", action="store_true", help="with --robust: a few small pairs (seconds)")
     g.add_argument("--large", action="store_true",
                    help="with --robust: also circle, ellipse, star, heart of hyperbolic radius 0.5-5, n = 256, each failure "
-                        "checked by an SQP from 0 and by multiple shooting (minutes)")
+                        "checked by an SQP from 0 and by multiple shooting from four start vertices (about 20 minutes)")
 
     def kwargs(args: argparse.Namespace) -> dict[str, Any]:
         if args.robust:
