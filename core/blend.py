@@ -203,6 +203,15 @@ def _turning_word(m: int) -> str:
 #: signature only): said once on stderr (core.compiling).
 SOLVER_NOTICE = compiling.Notice("the closing solver", "20-60 s", lambda: closure._leg)
 
+#: A blend still running after 10 s says why, once per process: on curves of large hyperbolic
+#: size (radius 4-5) a blend that only the last resorts close, or that none closes, takes 10-60 s
+#: on the 2-core build machine (44 s for circle -> star at radius 5, n = 256, Alg. 2, t = 1/2,
+#: which fails). Not during the process's first blend where the solver is being compiled.
+SLOW_NOTICE = compiling.SlowNotice(
+    "the blend at t = {t} has run for {after} s; on curves of large hyperbolic size one blend can take up to a "
+    "minute, where the solution branches do not reach t and the solver's last resorts run (growing both curves, "
+    "multiple shooting)", 10.0, unless=lambda: SOLVER_NOTICE.printed and not SLOW_NOTICE.finished)
+
 
 class _Pair:
     """Invariants of a validated source/target pair, shared by :func:`blend` and :class:`Blender`."""
@@ -349,7 +358,8 @@ def blend(
     solver = validate.solver(solver)
     pair = _Pair(source, target, method, start)
     if solver == "sqp":
-        res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, **pair.resorts)
+        with SLOW_NOTICE.watch(t):
+            res = closure.solve(pair.d0, pair.d1, pair.x0, pair.x1, pair.code, t, **pair.resorts)
     else:
         from core import reference
 
@@ -401,12 +411,13 @@ class Blender:
     def at(self, t: float) -> Blend:
         """The closed in-between polygon at time ``t`` (see :func:`blend`)."""
         t = validate.blend_time(t)
-        res = self._path.solve(t)
-        better = None
-        if res.converged and self.folds and res.branch in (0.0, 1.0):
-            ok, eps, _, _ = self._path.along(1.0 - res.branch, t)
-            if ok:
-                better = float(_objective(eps, res.lengths))
-                if self._pair.scale != 1.0:
-                    better = better * self._pair.scale**2 if better > 0 else 0.0
+        with SLOW_NOTICE.watch(t):
+            res = self._path.solve(t)
+            better = None
+            if res.converged and self.folds and res.branch in (0.0, 1.0):
+                ok, eps, _, _ = self._path.along(1.0 - res.branch, t)
+                if ok:
+                    better = float(_objective(eps, res.lengths))
+                    if self._pair.scale != 1.0:
+                        better = better * self._pair.scale**2 if better > 0 else 0.0
         return self._pair.finish(t, res, better)
