@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from core import closure
-from core.disc import _su11 as _pairs, geodesic, inverse as _inverse
+from core.disc import _su11 as _pairs, geodesic
 from core.polygon import closure_residual, prefix_products
 
 if TYPE_CHECKING:
@@ -59,6 +59,17 @@ _RHOS = 10.0 ** np.arange(0, 9)
 SQP_STEPS = 1500
 #: the frames' weight in the SQP step's metric, relative to the mean of the angles' weights w
 SQP_FRAME_WEIGHT = 0.03
+#: Newton-SQP steps allowed to :func:`newton_polish`
+NEWTON_STEPS = 400
+#: :func:`newton_polish` stops where STALL_STEPS steps lowered the objective by less than this share
+STALL_DROP = 1e-3
+STALL_STEPS = 50
+#: :class:`Shooting` polishes its closed polygon by at most this many Newton-SQP steps (15-20 ms
+#: each at n = 256) ...
+POLISH_STEPS = 300
+#: ... and stops where the frames pass this ``max_k |Q_k|²``: beyond it the single product's
+#: rounding (about 3e−17 of it) nears what the corrector accepts (1e−8)
+POLISH_CMAX = 1e8
 #: :class:`Shooting` applies to polygons of at most this many vertices: its penalty path takes
 #: 1–2 s at n = 256 and 11 s at n = 1701, an SQP step 8 ms at n = 512 and 25 ms at n = 1701, and
 #: on the held-out benchmark's pair of n = 1701 that fails (seed 6) it closes nothing
@@ -98,10 +109,17 @@ class _Shooting:
     ``ε_0, ξ_1, ε_1, ξ_2, …, ε_{n−1}`` keeps the Jacobian block-banded.
     """
 
-    def __init__(self, d, delta, frames):
+    def __init__(self, d, delta, frames, extended: bool = False):
         self.d, self.delta = d, delta
         self.n = n = d.size
-        self.ch, self.sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+        self.extended = extended
+        if extended:  # frames and products in 80-bit extended precision (numpy's longdouble)
+            self.delta = np.asarray(delta, dtype=np.longdouble)
+            half = 0.5 * np.asarray(d, dtype=np.longdouble)
+            self.ch, self.sh = np.cosh(half), np.sinh(half)
+            frames = np.asarray(frames, dtype=np.clongdouble)
+        else:
+            self.ch, self.sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
         self.frames = frames.copy()
         sign = 1.0 if frames[n, 0, 0].real > 0.0 else -1.0
         self.frames[0] = np.eye(2)
@@ -119,8 +137,13 @@ class _Shooting:
 
     def _parts(self, eps, frames):
         r = np.exp(0.5j * (self.delta + eps))
-        edges = _pairs(r * self.ch, r * self.sh)
-        return _inverse(frames[1:]) @ frames[:-1], edges
+        a, b = r * self.ch, r * self.sh
+        edges = np.empty(a.shape + (2, 2), dtype=a.dtype)  # core.disc's helpers would round to complex128
+        edges[..., 0, 0], edges[..., 0, 1], edges[..., 1, 0], edges[..., 1, 1] = a, b, np.conj(b), np.conj(a)
+        inv = np.empty_like(frames[1:])
+        inv[..., 0, 0], inv[..., 1, 1] = frames[1:, 1, 1], frames[1:, 0, 0]
+        inv[..., 0, 1], inv[..., 1, 0] = -frames[1:, 0, 1], -frames[1:, 1, 0]
+        return inv @ frames[:-1], edges
 
     def residual(self, eps=None, frames=None) -> NDArray[np.float64]:
         """The 3n matching conditions."""
@@ -273,6 +296,143 @@ def sqp_from_zero(d, delta, w, frames, steps: int = SQP_STEPS) -> tuple[NDArray[
     return sh.eps, step
 
 
+def _lagrangian_curvature(sh: _Shooting, mu: NDArray[np.float64]) -> sp.csr_matrix:
+    """``Σ μ_i ∇²F_i``: the matching conditions' curvature weighted by their multipliers.
+
+    Each condition ``F(e^{−η·E} A e^{ξ·E} B(ε))`` (``A = Q_{k+1}⁻¹ Q_k``, ``B = M_k``, ``∂B/∂ε =
+    X B``) depends on its edge's 7 local unknowns ``(ξ_k, ε_k, ξ_{k+1})`` only, and F is linear in
+    the matrix, so the Hessian is block-banded with the second derivatives at ``ξ = η = 0``:
+    ``A (E_a E_b)ₛ B``, ``(E_a E_b)ₛ A B``, ``−E_b A E_a B``, ``A E_a X B``, ``−E_a A X B`` and
+    ``A X² B`` (``(·)ₛ`` the symmetric part of the product, from ``exp``'s second order)."""
+    import scipy.sparse as sp
+
+    n = sh.n
+    a, b = sh._parts(sh.eps, sh.frames)
+    sym = 0.5 * (np.einsum("aij,bjl->abil", _E, _E) + np.einsum("bij,ajl->abil", _E, _E))
+    h = np.zeros((n, 7, 7, 2, 2), dtype=np.complex128)
+    h[:, :3, :3] = np.einsum("kij,abjl,klm->kabim", a, sym, b)
+    h[:, 4:, 4:] = np.einsum("abij,kjl->kabil", sym, a @ b)
+    cross = -np.einsum("bij,kajl->kabil", _E, np.einsum("kij,ajl,klm->kaim", a, _E, b))
+    h[:, :3, 4:] = cross
+    h[:, 4:, :3] = np.transpose(cross, (0, 2, 1, 3, 4))
+    axb = a @ _X @ b
+    h[:, :3, 3] = h[:, 3, :3] = np.einsum("kij,ajl,lm,kmn->kain", a, _E, _X, b)
+    h[:, 4:, 3] = h[:, 3, 4:] = -np.einsum("aij,kjl->kail", _E, axb)
+    h[:, 3, 3] = a @ _X @ _X @ b
+    values = np.einsum("kijc,kc->kij", closure_residual(h), mu.reshape(n, 3))
+    rows = np.broadcast_to(sh.cols[:, :, None], (n, 7, 7))
+    cols = np.broadcast_to(sh.cols[:, None, :], (n, 7, 7))
+    keep = (rows >= 0) & (cols >= 0)
+    return sp.csr_matrix((values[keep], (rows[keep], cols[keep])), shape=(sh.size, sh.size))
+
+
+def _gradient(sh: _Shooting, w) -> NDArray[np.float64]:
+    """The objective's gradient ``(W ε, 0)`` in the variable order of ``sh``."""
+    g = np.zeros(sh.size)
+    g[sh.ie] = w * sh.eps
+    return g
+
+
+def newton_polish(d, delta, w, eps, steps: int = NEWTON_STEPS,
+                  cmax_stop: float = math.inf) -> tuple[NDArray[np.float64], int, float]:
+    """Newton-SQP on the multiple-shooting form from the closed polygon ``δ + ε``: ``(ε, steps taken,
+    max_k |Q_k|²)``, the last of the frames at the end.
+
+    The frames start at the polygon's own prefix products (every matching condition holds to
+    rounding) and are kept in 80-bit extended precision (numpy's longdouble), so that the
+    matching conditions resolve frames with ``|Q_k|²`` up to ~1e12 to 1e−7 where complex128
+    resolves them to 1e−4; the multipliers start at their least-squares values. It stops early
+    where the frames' ``max_k |Q_k|²`` exceeds ``cmax_stop``. Each step solves the KKT system with
+    the Lagrangian's exact Hessian ``diag(W, 0) + Σ μ_i ∇²F_i`` (:func:`_lagrangian_curvature`)
+    plus ``τ D`` (``D = diag(W, γ I)`` as in :func:`sqp_from_zero`), one sparse LU a step:
+    ``τ`` is quartered after an accepted step and quadrupled until the step has positive curvature
+    (``Δᵀ(H + τD)Δ > 10⁻⁸ ΔᵀDΔ``, a test that needs no inertia) and lowers the ℓ1 merit
+    ``½ Σ w ε² + ν Σ |F|`` by a share of the model's decrease, after a second-order correction
+    for the conditions' curvature where the step alone does not. With ``τ = 0`` it is Newton's
+    method on the KKT conditions, so it converges to a KKT point fast once near one, where the
+    least-norm steps of :func:`sqp_from_zero` crawl; it stops where no step is accepted (the
+    merit's rounding), where a step moves less than 1e−13 (converged), where
+    :data:`STALL_STEPS` steps lowered the objective by less than :data:`STALL_DROP` of it, or
+    after ``steps``.
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as spl
+
+    d = np.ascontiguousarray(d, dtype=np.float64)
+    delta = np.ascontiguousarray(delta, dtype=np.float64)
+    w = np.asarray(w, dtype=np.float64)
+    pa, pb = prefix_products(np.ascontiguousarray(delta + eps), d)
+    sh = _Shooting(d, delta, _pairs(pa, pb), extended=True)
+    sh.eps = np.array(eps, dtype=np.float64)
+    size = sh.size
+    wfull = np.zeros(size)
+    wfull[sh.ie] = w
+    dmetric = np.full(size, SQP_FRAME_WEIGHT * float(np.mean(w)))
+    dmetric[sh.ie] = w
+    jac = sh.jacobian()
+    try:  # least-squares multipliers, so that the first step already sees the conditions' curvature
+        mu = spl.spsolve((jac @ jac.T).tocsc(), -(jac @ _gradient(sh, w)))
+    except RuntimeError:
+        return sh.eps, 0, _frames_cmax(sh)
+    f = sh.residual()
+    nu, tau, step = 1.0, 1.0, 0
+    before = math.inf
+    for step in range(1, steps + 1):
+        jac = sh.jacobian()
+        g = _gradient(sh, w)
+        hess = (_lagrangian_curvature(sh, mu) + sp.diags(wfull)).tocsr()
+        obj = 0.5 * float(np.sum(w * sh.eps**2))
+        tau = tau / 4.0 if tau > 1e-10 else 0.0
+        while True:
+            reg = hess + sp.diags(tau * dmetric)
+            try:
+                lu = spl.splu(sp.bmat([[reg, jac.T], [jac, None]]).tocsc())
+                sol = lu.solve(-np.concatenate([g, f]))
+            except RuntimeError:  # singular: regularise more
+                sol = np.full(size + f.size, np.nan)
+            dx, mu_new = sol[:size], sol[size:]
+            if tau < 1.0 and float(np.max(np.abs(dx))) < 1e-13:
+                # converged: (H + τD) Δ = −(g + Jᵀ μ), so the KKT residual is at rounding too
+                return sh.eps, step, _frames_cmax(sh)
+            curvature = float(dx @ (reg @ dx))
+            accepted = False
+            if np.all(np.isfinite(sol)) and curvature > 1e-8 * float(dx @ (dmetric * dx)):
+                nu = max(nu, 1.1 * float(np.max(np.abs(mu_new))))
+                infeasible = float(np.sum(np.abs(f)))
+                merit = obj + nu * infeasible
+                model = float(g @ dx) + 0.5 * float(dx @ (hess @ dx)) - nu * infeasible
+                trial, f_try = dx, f
+                for second in (False, True):
+                    if second:  # second-order correction: back onto the conditions' linearisation
+                        trial = dx + lu.solve(-np.concatenate([np.zeros(size), f_try]))[:size]
+                    eps_try, frames_try = sh.moved(trial)
+                    f_try = sh.residual(eps_try, frames_try)
+                    merit_try = 0.5 * float(np.sum(w * eps_try**2)) + nu * float(np.sum(np.abs(f_try)))
+                    if not np.isfinite(merit_try):
+                        break
+                    if model < 0.0 and merit_try <= merit + 1e-4 * model:
+                        accepted = True
+                        break
+            if accepted:
+                break
+            tau = max(4.0 * tau, 1e-6)
+            if tau > 1e12:
+                return sh.eps, step, _frames_cmax(sh)
+        sh.eps, sh.frames, f, mu = eps_try, frames_try, f_try, mu_new
+        if _frames_cmax(sh) > cmax_stop:
+            break
+        if step % STALL_STEPS == 0:  # crawling along a valley toward the rim: not worth the time
+            if obj > (1.0 - STALL_DROP) * before:
+                break
+            before = obj
+    return sh.eps, step, _frames_cmax(sh)
+
+
+def _frames_cmax(sh: _Shooting) -> float:
+    """``max_k |Q_k|²`` (``|a|² + |b|²`` of each frame)."""
+    return float(np.max(np.abs(sh.frames[:, 0, 0]) ** 2 + np.abs(sh.frames[:, 0, 1]) ** 2))
+
+
 class Shooting:
     """Multiple shooting as the solver's last resort for one blend pair (module docstring); call it with t.
 
@@ -337,8 +497,25 @@ class Shooting:
             if closed:
                 out = (True, eps, lam, residual, iterations)
                 if closure.other_curve(ends, d, delta + eps) is None:
-                    return out
+                    return _lowered(d, delta, w, out, ends)
         return out[:4] + (iterations,)
+
+
+def _lowered(d, delta, w, out: tuple, ends: tuple) -> tuple:
+    """``out``'s closed polygon lowered by :func:`newton_polish` (at most :data:`POLISH_STEPS`
+    steps, stopped where the frames pass :data:`POLISH_CMAX`), where the polished one is closed
+    within the corrector's allowance, winds as the ends do and has a smaller correction."""
+    ok, eps, lam, residual, iterations = out
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            e, steps, _ = newton_polish(d, delta, w, eps, POLISH_STEPS, POLISH_CMAX)
+        except (RuntimeError, ValueError, np.linalg.LinAlgError):
+            return out
+    closed, e, l, r = _closed(d, delta, w, e)
+    if closed and float(np.sum(w * e * e)) < float(np.sum(w * eps * eps)) and closure.other_curve(ends, d, delta + e) is None:
+        return True, e, l, r, iterations + steps
+    return ok, eps, lam, residual, iterations + steps
 
 
 def _closed(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.float64], float]:

@@ -222,3 +222,88 @@ def test_shooting_at_the_rim_gives_up_quietly() -> None:
         warnings.simplefilter("error")
         ok, eps, lam, residual, iterations = pair.shoot(0.5)
     assert not ok and residual == math.inf and iterations == 0
+
+
+# --- the Newton-SQP polish (newton_polish) ---------------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_lagrangian_curvature_matches_central_second_differences(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    sh = _random_problem(6, rng)
+    mu = rng.normal(size=3 * sh.n)
+    hess = shooting._lagrangian_curvature(sh, mu).toarray()
+    h = 1e-4
+
+    def lagrangian(dx):
+        return float(mu @ sh.residual(*sh.moved(dx)))
+
+    numeric = np.empty_like(hess)
+    for i in range(sh.size):
+        for j in range(sh.size):
+            a, b = np.zeros(sh.size), np.zeros(sh.size)
+            a[i], b[j] = h, h
+            numeric[i, j] = (lagrangian(a + b) - lagrangian(a - b) - lagrangian(b - a) + lagrangian(-a - b)) / (4 * h * h)
+    assert np.max(np.abs(hess - numeric)) < 1e-6 * (1 + np.max(np.abs(hess)))
+
+
+def test_extended_frames_resolve_a_walk_that_complex128_rounds() -> None:
+    # a walk reaching max_k |P_k|² ~ 1e10: its frames, multiplied out in 80-bit precision, meet
+    # every matching condition far more closely than the same frames rounded to complex128 do
+    rng = np.random.default_rng(4)
+    n = 24
+    d = np.full(n, 1.1)
+    delta = rng.uniform(-0.2, 0.2, n)
+    r = np.exp(0.5j * delta.astype(np.longdouble))
+    half = 0.5 * d.astype(np.longdouble)
+    frames = np.empty((n + 1, 2, 2), dtype=np.clongdouble)
+    frames[0] = np.eye(2)
+    for k in range(n):
+        m = np.array([[r[k] * np.cosh(half[k]), r[k] * np.sinh(half[k])],
+                      [np.conj(r[k] * np.sinh(half[k])), np.conj(r[k] * np.cosh(half[k]))]])
+        frames[k + 1] = frames[k] @ m
+    cmax = float(np.max(np.abs(frames[:, 0, 0]) ** 2 + np.abs(frames[:, 0, 1]) ** 2))
+    assert cmax > 1e9
+    # Q_n is fixed at ±I by the form: compare the n − 1 free edges only
+    extended = shooting._Shooting(d, delta, frames, extended=True).residual().reshape(n, 3)[:-1]
+    rounded = shooting._Shooting(d, delta, frames.astype(np.complex128)).residual().reshape(n, 3)[:-1]
+    assert np.max(np.abs(rounded)) > 1e-18 * cmax  # 9e−18 of it (cmax 1.3e11)
+    assert np.max(np.abs(extended)) < 1e-2 * np.max(np.abs(rounded))  # 3e−20 of it
+    assert np.max(np.abs(extended)) < 1e-19 * cmax
+
+
+def test_newton_polish_goes_down_to_the_followed_branchs_minimum() -> None:
+    # from a closed polygon beside the minimum (a random tangent-ish move pulled back onto the
+    # closed polygons), Newton with the exact Hessian returns to the branch's KKT point
+    z0, z1 = shapes.get("ellipse", 24, radius=1.5), shapes.get("heart", 24, radius=1.5)
+    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    t = 0.5
+    d, delta, w = closure.interpolate(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
+    res = closure.solve(i0.lengths, i1.lengths, i0.angles, i1.angles, closure.ANGLE, t)
+    assert res.converged
+    start = closure.pull_back(d, delta, w, res.correction + np.random.default_rng(2).normal(0.0, 0.02, d.size))
+    assert np.max(np.abs(polygon.closure_matrix(d, delta + start) + np.eye(2))) < 1e-10
+    assert np.sum(w * start**2) > 1.01 * np.sum(w * res.correction**2)
+    eps, steps, cmax = shooting.newton_polish(d, delta, w, start)
+    assert steps < shooting.STALL_STEPS and cmax < 1e3  # it stops once converged
+    assert np.max(np.abs(eps - res.correction)) < 1e-8
+
+
+def test_shooting_lowers_its_closed_polygon_by_the_polish(monkeypatch) -> None:
+    # heart → circle at radius 5, n = 64, t = 1/2: the SQP's closed polygon winding once is no
+    # minimum; the polish lowers its correction and keeps it closed and winding once
+    from core.blend import _Pair
+
+    pair = _Pair(shapes.get("heart", 64, radius=5.0), shapes.get("circle", 64, radius=5.0), "angle", "transport")
+    args = (pair.d0, pair.d1, pair.x0, pair.x1, pair.code)
+    d, delta, w = closure.interpolate(*args, 0.5)
+    ok, eps, lam, residual, _ = shooting.Shooting(args)(0.5)
+    monkeypatch.setattr(shooting, "_lowered", lambda d, delta, w, out, ends: out)
+    ok0, eps0, *_ = shooting.Shooting(args)(0.5)
+    assert ok and ok0
+    assert np.sum(w * eps**2) < 0.9 * np.sum(w * eps0**2)
+    pa, pb = polygon.prefix_products(delta + eps, d)
+    cmax = float(np.max(np.abs(pa) ** 2 + np.abs(pb) ** 2))
+    assert residual <= closure.closed_tol(d.size, cmax)
+    assert np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-6
+    assert polygon.turning_from(d, delta + eps) == 1
