@@ -20,13 +20,19 @@ penalty path, then the SQP, each pulled back onto the closed polygons of the sin
 of 2e5–3e7, where the inputs' is about 1e4), the SQP in 10–20 s where the penalty path reaches
 only curves that wind several times.
 
-What it finds is a closed polygon, not the smallest correction: the end of the penalty path, and
-the SQP's point after :data:`SQP_STEPS` steps, are no KKT points (``‖W ε + Jᵀ λ‖`` about
-``‖W ε‖`` itself), and neither the solver's Newton
-corrector nor a feasible descent reaches one from there (the descent walks toward ``max_k |P_k|²
-~ 1e9`` and onto curves that wind twice; docs/solver.md §8). Such a blend has ``Blend.branch``
-NaN, like every last resort. It often closes as a curve that winds several times; the solver
-refuses those (``core.closure.other_curve``).
+The closed polygon found is then lowered by Newton-SQP with the exact Hessian on the same form
+(:func:`newton_polish`, frames in 80-bit extended precision), as long as the frames stay below
+``max_k |Q_k|² =`` :data:`POLISH_CMAX` and the polish keeps it closed within the corrector's
+allowance and winding as the inputs do: heart → circle at radius 5 (n = 256, Alg. 1, t = 1/2)
+goes from 0.284 to 0.143, circle → star at t = 0.2 from 0.141 to 0.018.
+
+What it returns is a closed polygon, not the smallest correction: no KKT point (``‖W ε + Jᵀ λ‖``
+about ``‖W ε‖`` itself). Descending further, the objective keeps falling while the polygon runs
+toward the rim: on heart → circle at t = 1/2 the polish reaches 0.0754 at ``max_k |Q_k|² =
+2.7e9`` and 0.0748 at 6e10 after 2000 steps, still descending, where no complex128 correction
+closes the polygon to the corrector's allowance (docs/solver.md §8). Such a blend has
+``Blend.branch`` NaN, like every last resort. It often closes as a curve that winds several
+times; the solver refuses those (``core.closure.other_curve``).
 """
 
 from __future__ import annotations
@@ -45,7 +51,8 @@ from core.polygon import closure_residual, prefix_products
 if TYPE_CHECKING:
     import scipy.sparse as sp
 
-__all__ = ["Shooting", "SHOOT_MAX_N", "SQP_STEPS", "frames_guess", "penalty_path", "sqp_from_zero"]
+__all__ = ["Shooting", "SHOOT_MAX_N", "SQP_STEPS", "POLISH_STEPS", "POLISH_CMAX", "frames_guess", "newton_polish",
+           "penalty_path", "sqp_from_zero"]
 
 #: su(1,1) basis E_0 = diag(i, −i), E_1 = [[0, 1], [1, 0]], E_2 = [[0, i], [−i, 0]]
 _E = np.array([[[1j, 0], [0, -1j]], [[0, 1], [1, 0]], [[0, 1j], [-1j, 0]]], dtype=np.complex128)
@@ -106,13 +113,14 @@ class _Shooting:
 
     Unknowns: ``ε_k`` and the frames ``Q_1 … Q_{n−1}`` (moved as ``Q_k exp(ξ_k · E)``);
     ``Q_0 = I`` and ``Q_n = ±I`` (the sign of the guess's ``Q_n``) are fixed. Variable order
-    ``ε_0, ξ_1, ε_1, ξ_2, …, ε_{n−1}`` keeps the Jacobian block-banded.
+    ``ε_0, ξ_1, ε_1, ξ_2, …, ε_{n−1}`` keeps the Jacobian block-banded. With ``extended`` the
+    frames and each edge's product are held in numpy's longdouble (80-bit on x86), the
+    conditions and the Jacobian returned in float64.
     """
 
     def __init__(self, d, delta, frames, extended: bool = False):
         self.d, self.delta = d, delta
         self.n = n = d.size
-        self.extended = extended
         if extended:  # frames and products in 80-bit extended precision (numpy's longdouble)
             self.delta = np.asarray(delta, dtype=np.longdouble)
             half = 0.5 * np.asarray(d, dtype=np.longdouble)
@@ -340,8 +348,9 @@ def newton_polish(d, delta, w, eps, steps: int = NEWTON_STEPS,
 
     The frames start at the polygon's own prefix products (every matching condition holds to
     rounding) and are kept in 80-bit extended precision (numpy's longdouble), so that the
-    matching conditions resolve frames with ``|Q_k|²`` up to ~1e12 to 1e−7 where complex128
-    resolves them to 1e−4; the multipliers start at their least-squares values. It stops early
+    matching conditions hold to about 3e−20 of ``max_k |Q_k|²`` where the same frames in
+    complex128 meet them to about 1e−17 of it (measured at 1.3e11); the multipliers start at
+    their least-squares values. It stops early
     where the frames' ``max_k |Q_k|²`` exceeds ``cmax_stop``. Each step solves the KKT system with
     the Lagrangian's exact Hessian ``diag(W, 0) + Σ μ_i ∇²F_i`` (:func:`_lagrangian_curvature`)
     plus ``τ D`` (``D = diag(W, γ I)`` as in :func:`sqp_from_zero`), one sparse LU a step:
@@ -466,7 +475,8 @@ class Shooting:
         pulled back onto the closed polygons of the single product and kept where its closure
         residual is within the corrector's rounding allowance (``core.closure.closed_tol``).
         ``ok`` False where neither closes, or neither as an in-between (the last candidate is
-        returned then, for the caller to name its turning number)."""
+        returned then, for the caller to name its turning number). An in-between found is lowered
+        by :func:`newton_polish` where that keeps it closed and winding as the ends do."""
         n = self.args[0].size
         if not self.useful:
             return False, np.zeros(n), np.zeros(3), math.inf, 0
