@@ -84,6 +84,8 @@ def test_blend_and_blender_are_watched(monkeypatch, capfd) -> None:
         return real_path_solve(self, t)
 
     module = _blend_module()
+    # other tests may have made the compile notice print (their cache test patched to "empty")
+    monkeypatch.setattr(module.SOLVER_NOTICE, "printed", False)
     monkeypatch.setattr(module, "SLOW_NOTICE", _notice(unless=module.SLOW_NOTICE.unless))
     monkeypatch.setattr(closure, "solve", slow_solve)
     fast = core.blend(z0, z1, 0.3)
