@@ -114,7 +114,8 @@ class _Shooting:
     Unknowns: ``ε_k`` and the frames ``Q_1 … Q_{n−1}`` (moved as ``Q_k exp(ξ_k · E)``);
     ``Q_0 = I`` and ``Q_n = ±I`` (the sign of the guess's ``Q_n``) are fixed. Variable order
     ``ε_0, ξ_1, ε_1, ξ_2, …, ε_{n−1}`` keeps the Jacobian block-banded. With ``extended`` the
-    frames and each edge's product are held in numpy's longdouble (80-bit on x86), the
+    frames and each edge's product are held in numpy's longdouble (80-bit on x86; on platforms
+    where it is float64, such as arm64 macOS, nothing is gained and nothing breaks), the
     conditions and the Jacobian returned in float64.
     """
 

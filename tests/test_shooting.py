@@ -247,6 +247,8 @@ def test_lagrangian_curvature_matches_central_second_differences(seed: int) -> N
     assert np.max(np.abs(hess - numeric)) < 1e-6 * (1 + np.max(np.abs(hess)))
 
 
+@pytest.mark.skipif(np.finfo(np.longdouble).eps >= np.finfo(np.float64).eps,
+                    reason="numpy's longdouble is float64 on this platform (e.g. arm64 macOS)")
 def test_extended_frames_resolve_a_walk_that_complex128_rounds() -> None:
     # a walk reaching max_k |P_k|² ~ 1e10: its frames, multiplied out in 80-bit precision, meet
     # every matching condition far more closely than the same frames rounded to complex128 do
