@@ -270,15 +270,13 @@ def sqp_from_zero(d, delta, w, frames, steps: int = SQP_STEPS) -> tuple[NDArray[
     sh = _Shooting(np.ascontiguousarray(d, dtype=np.float64), np.ascontiguousarray(delta, dtype=np.float64),
                    np.asarray(frames, dtype=np.complex128))
     w = np.asarray(w, dtype=np.float64)
-    dinv = np.full(sh.size, 1.0 / (SQP_FRAME_WEIGHT * float(np.mean(w))))
-    dinv[sh.ie] = 1.0 / w
-    g = np.zeros(sh.size)
+    dinv = 1.0 / _metric(sh, w)
     nu = 1.0
     f = sh.residual()
     step = 0
     for step in range(1, steps + 1):
         jac = sh.jacobian()
-        g[sh.ie] = w * sh.eps
+        g = _gradient(sh, w)
         try:
             mu = spl.spsolve((jac @ sp.diags(dinv) @ jac.T).tocsc(), f - jac @ (dinv * g))
         except RuntimeError:  # a singular factorisation
@@ -335,6 +333,13 @@ def _lagrangian_curvature(sh: _Shooting, mu: NDArray[np.float64]) -> sp.csr_matr
     return sp.csr_matrix((values[keep], (rows[keep], cols[keep])), shape=(sh.size, sh.size))
 
 
+def _metric(sh: _Shooting, w) -> NDArray[np.float64]:
+    """The diagonal of the steps' metric ``D = diag(W, γ I)``, γ = :data:`SQP_FRAME_WEIGHT` × mean w."""
+    out = np.full(sh.size, SQP_FRAME_WEIGHT * float(np.mean(w)))
+    out[sh.ie] = w
+    return out
+
+
 def _gradient(sh: _Shooting, w) -> NDArray[np.float64]:
     """The objective's gradient ``(W ε, 0)`` in the variable order of ``sh``."""
     g = np.zeros(sh.size)
@@ -377,8 +382,7 @@ def newton_polish(d, delta, w, eps, steps: int = NEWTON_STEPS,
     size = sh.size
     wfull = np.zeros(size)
     wfull[sh.ie] = w
-    dmetric = np.full(size, SQP_FRAME_WEIGHT * float(np.mean(w)))
-    dmetric[sh.ie] = w
+    dmetric = _metric(sh, w)
     jac = sh.jacobian()
     try:  # least-squares multipliers, so that the first step already sees the conditions' curvature
         mu = spl.spsolve((jac @ jac.T).tocsc(), -(jac @ _gradient(sh, w)))
@@ -388,7 +392,8 @@ def newton_polish(d, delta, w, eps, steps: int = NEWTON_STEPS,
     nu, tau, step = 1.0, 1.0, 0
     before = math.inf
     for step in range(1, steps + 1):
-        jac = sh.jacobian()
+        if step > 1:  # the first step's Jacobian is the one the multipliers were fitted with
+            jac = sh.jacobian()
         g = _gradient(sh, w)
         hess = (_lagrangian_curvature(sh, mu) + sp.diags(wfull)).tocsr()
         obj = 0.5 * float(np.sum(w * sh.eps**2))

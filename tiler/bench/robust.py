@@ -116,7 +116,11 @@ def _pair(rng: np.random.Generator, n_max: int) -> tuple[str, Complex, Complex]:
 def _problem(z0: Complex, z1: Complex, method: str, t: float):
     from core import polygon
 
-    i0, i1 = polygon.invariants(z0), polygon.invariants(z1)
+    return _problem_of(polygon.invariants(z0), polygon.invariants(z1), method, t)
+
+
+def _problem_of(i0, i1, method: str, t: float):
+    """:func:`_problem` from the two curves' invariants."""
     d = (1 - t) * i0.lengths + t * i1.lengths
     dsum = np.roll(d, 1) + d
     if method == "angle":
@@ -256,9 +260,9 @@ def _shoots_as_ends(z0: Complex, z1: Complex, method: str, t: float, ends) -> tu
     other = None
     for fraction in SHOOTING_ANCHORS:
         k = int(fraction * n)
-        a0, a1 = np.roll(z0, -k), np.roll(z1, -k)
-        theta0, theta1 = _problem(a0, a1, method, 0.0)[1], _problem(a0, a1, method, 1.0)[1]
-        frames = shooting.frames_guess(polygon.invariants(a0).lengths, polygon.invariants(a1).lengths, theta0, theta1, t)
+        i0, i1 = polygon.invariants(np.roll(z0, -k)), polygon.invariants(np.roll(z1, -k))
+        theta0, theta1 = _problem_of(i0, i1, method, 0.0)[1], _problem_of(i0, i1, method, 1.0)[1]
+        frames = shooting.frames_guess(i0.lengths, i1.lengths, theta0, theta1, t)
         eps = shooting.penalty_path(np.roll(d, -k), np.roll(delta, -k), np.roll(w, -k), frames)[0]
         if not np.all(np.isfinite(eps)):
             continue
