@@ -80,6 +80,15 @@ class Blend:
         :meth:`Blender.at` on pairs with :attr:`Blender.folds` (elsewhere both ends' branches
         are one and the same); ``None`` when there is none or it was not looked for (cold
         :func:`blend`, which solves one branch only to stay fast).
+    minimal : bool or None
+        Whether the correction is a strict local minimum of the closing problem (eq. 22): True on a
+        followed branch and wherever the solver's corrector or the second-order check
+        (:func:`core.descent.is_strict_minimum`, run on the last resorts' results) confirms it;
+        False for a closed polygon that is not one (a saddle, or multiple shooting's polygons,
+        which are closed but not stationary: on curves of large hyperbolic size, docs/solver.md
+        §8), so that it is never passed off as the smallest correction; the animations and
+        ``tiler blend`` say so. None where it was not checked (a last resort's result with more
+        than ``core.closure._DENSE_MAX_N`` vertices).
     """
 
     vertices: NDArray[np.complex128]
@@ -89,6 +98,7 @@ class Blend:
     iterations: int
     branch: float = float("nan")
     better: float | None = None
+    minimal: bool | None = None
 
     def _repr_svg_(self) -> str:
         """The polygon in the disc as SVG text (Jupyter shows a Blend as a picture)."""
@@ -143,16 +153,6 @@ def _start_vertex(a: complex, b: complex, t: float) -> complex:
     return (v + a) / (1.0 + a.conjugate() * v)
 
 
-def _toward(p: complex, q: complex) -> complex:
-    """Euclidean direction at ``p`` of the geodesic from ``p`` to ``q`` (unnormalised; 0 if p = q).
-
-    The pull-back ``w ↦ (w − p)/((1 − |p|²) + conj(p)(p − w))`` has a real positive derivative at
-    p, so the direction of the image of q is the direction at p.
-    """
-    r = abs(p)
-    return (q - p) / ((1.0 - r) * (1.0 + r) + p.conjugate() * (p - q))
-
-
 def _transport_direction(a: complex, b: complex, p: complex, alpha0: float, alpha1: float, t: float) -> float:
     """Start direction at ``p`` (eq. 17's point at t) by parallel transport along the geodesic a → b.
 
@@ -188,6 +188,16 @@ def _objective(eps, d):
         s = d[k - 1] + d[k]
         f += 4.0 * eps[k] * eps[k] / (s * s)
     return f
+
+
+def _toward(p: complex, q: complex) -> complex:
+    """Euclidean direction at ``p`` of the geodesic from ``p`` to ``q`` (unnormalised; 0 if p = q).
+
+    The pull-back ``w ↦ (w − p)/((1 − |p|²) + conj(p)(p − w))`` has a real positive derivative at
+    p, so the direction of the image of q is the direction at p.
+    """
+    r = abs(p)
+    return (q - p) / ((1.0 - r) * (1.0 + r) + p.conjugate() * (p - q))
 
 
 def _turning_word(m: int) -> str:
@@ -312,7 +322,21 @@ class _Pair:
             objective = math.exp(log_objective) if log_objective < 709.0 else float("inf")
         if better is not None and not better < 0.999 * objective:
             better = None
-        return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch, better)
+        return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch, better,
+                     _minimal(res))
+
+
+def _minimal(res: closure.ClosureResult) -> bool | None:
+    """:attr:`Blend.minimal` of a closed solve: the corrector's word where it gave one, else the
+    dense second-order check (the last resorts' results, rare and slow anyway: it adds about 4 ms
+    at n = 256 and 20 ms at n = 512 to blends of seconds)."""
+    if res.minimal is not None:
+        return res.minimal
+    n = res.correction.size
+    if n > closure._DENSE_MAX_N:
+        return None
+    dsum = np.roll(res.lengths, 1) + res.lengths
+    return descent.is_strict_minimum(res.lengths, res.angles, 4.0 / dsum**2, res.correction)
 
 
 def blend(

@@ -1008,6 +1008,8 @@ class ClosureResult:
         Where the last resorts of :meth:`Path.solve` closed the polygon only with a turning number
         that neither end has (another curve, refused: ``converged`` is False), that turning number;
         None otherwise.
+    minimal : bool or None
+        True where the corrector's inertia test confirmed a strict local minimum (a followed branch, the descent); else None.
     """
 
     correction: NDArray[np.float64]
@@ -1019,6 +1021,7 @@ class ClosureResult:
     residual: float
     branch: float = float("nan")
     turning: int | None = None
+    minimal: bool | None = None
 
 
 def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -1038,16 +1041,13 @@ _scratch_kept = threading.local()
 
 
 def scratch(n: int) -> tuple[NDArray[np.float64], NDArray[np.complex128]]:
-    """Work memory for the kernels of one n: ``(work, cwork)``, :data:`_SCRATCH_ROWS` rows of n
-    floats and ``4 n + 2`` complex numbers.
+    """Work memory for the kernels of one n: ``(work, cwork)``, :data:`_SCRATCH_ROWS` rows of n floats and ``4 n + 2`` complex numbers.
 
-    Kept per thread (up to n = :data:`_KEEP_SCRATCH_N`) and shared by every :class:`Path` made in
-    that thread: the kernels use it only while they run and leave nothing in it between calls, and
-    they hold the GIL (no ``nogil``), so no two of them ever run on one scratch at once. Memory
-    allocated afresh in every kernel call cost more than the arithmetic at large n: glibc hands
-    the freed megabytes back to the system and the next call faults them in again (a cold blend
-    at n = 10,000: 2,522 page faults, 10 ms of system time in 33 ms).
-    """
+    Kept per thread (up to n = :data:`_KEEP_SCRATCH_N`) and shared by every :class:`Path` made in that thread: the kernels
+    use it only while they run and leave nothing in it between calls, and they hold the GIL (no ``nogil``), so no two of
+    them ever run on one scratch at once. Memory allocated afresh in every kernel call cost more than the arithmetic at
+    large n: glibc hands the freed megabytes back to the system and the next call faults them in again (a cold blend at
+    n = 10,000: 2,522 page faults, 10 ms of system time in 33 ms)."""
     need_work = _SCRATCH_ROWS * n
     need_complex = _COMPLEX_ROWS * n + 2
     kept = getattr(_scratch_kept, "arrays", None)
@@ -1463,12 +1463,12 @@ class Path:
         for end in ((0.0, 1.0) if t <= 0.5 else (1.0, 0.0)):
             ok, eps, lam, rf = self.along(end, t)
             if ok:
-                return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end)
+                return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, end, minimal=True)
         for lo, hi, b in self._middle():
             if lo <= t <= hi:
                 ok, eps, lam, rf = b.reach(t)
                 if ok:
-                    return ClosureResult(eps, lam, d, delta, True, self.work - work, rf)
+                    return ClosureResult(eps, lam, d, delta, True, self.work - work, rf, minimal=True)
         ok, eps, lam, rf, iters = _from_zero(*self.args, float(t), self.maxit)
         self.work += iters
         wrong = other_curve(self.turning, d, delta + eps) if ok else None
@@ -1817,12 +1817,13 @@ def scaled_closure(d: NDArray[np.float64], delta: NDArray[np.float64]):
 def _last_resort(path: Path, d, delta, w, eps, lam, ok: bool, work: int, rf: float, turning: int | None = None) -> ClosureResult:
     """The result of one of :meth:`Path.solve`'s last resorts: where it closed the polygon at a saddle
     and ``path.descend`` reaches a strict minimum from there that winds as the ends do, that minimum."""
+    minimal = None
     if ok and path.descend is not None:
         down, e, l, r, iterations = path.descend(d, delta, w, eps)
         path.work += iterations
         if down and other_curve(path.turning, d, delta + e) is None:
-            eps, lam, rf = e, l, r
-    return ClosureResult(eps, lam, d, delta, ok, path.work - work, rf, turning=turning)
+            eps, lam, rf, minimal = e, l, r, True  # the descent ends where the corrector confirms a strict minimum
+    return ClosureResult(eps, lam, d, delta, ok, path.work - work, rf, turning=turning, minimal=minimal)
 
 
 #: least-norm Gauss–Newton steps allowed to :func:`pull_back`

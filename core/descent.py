@@ -33,7 +33,8 @@ from numpy.typing import NDArray
 
 from core import closure, polygon
 
-__all__ = ["descend", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS"]
+__all__ = ["descend", "is_strict_minimum", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS", "SADDLE_TOL",
+           "STATIONARY_TOL"]
 
 #: the first step from the saddle along its direction of negative curvature (radians, largest ε_k)
 DESCENT_STEP = 3e-3
@@ -41,6 +42,10 @@ DESCENT_STEP = 3e-3
 DESCENT_STEPS = 400
 #: a reduced Hessian whose smallest eigenvalue is above −this × its largest is not a saddle's
 SADDLE_TOL = 1e-9
+#: a closed polygon whose ``‖W ε + Jᵀ λ‖∞`` (λ by least squares) is above this share of ``‖W ε‖∞``
+#: is no KKT point: rounding-small at the solver's KKT points (1e−15 on ordinary curves, 1e−9 at
+#: hyperbolic radius 4–5), about 1 at multiple shooting's closed polygons
+STATIONARY_TOL = 1e-4
 
 
 def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -52,6 +57,18 @@ def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.f
     on the null space of J (its orthonormal basis from a complete QR). Eigenvectors are columns,
     eigenvalues ascending. O(n³): meant for ``n <= core.closure._DENSE_MAX_N``.
     """
+    y, ys, jac = _walk_derivatives(d, delta, eps)
+    lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
+    second = polygon.closure_residual(np.einsum("jab,kbc->jkac", y, ys)) @ lam
+    h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
+    q, _ = np.linalg.qr(jac.T, mode="complete")
+    z = q[:, 3:]
+    values, vectors = np.linalg.eigh(z.T @ h @ z)
+    return values, z @ vectors
+
+
+def _walk_derivatives(d, delta, eps):
+    """``(Y_k (n, 2, 2), Y_k S, J (3, n))`` of the closed polygon ``δ + ε`` (see :func:`reduced_hessian`)."""
     pa, pb = polygon.prefix_products(np.ascontiguousarray(delta + eps), np.ascontiguousarray(d))
     a, b = pa[:-1], pb[:-1]
     y = np.empty((d.size, 2, 2), dtype=np.complex128)
@@ -61,14 +78,62 @@ def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.f
     y[:, 1, 1] = -y[:, 0, 0]
     s = np.array([[pa[-1], pb[-1]], [np.conj(pb[-1]), np.conj(pa[-1])]])
     ys = y @ s
-    jac = polygon.closure_residual(ys).T
-    lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
-    second = polygon.closure_residual(np.einsum("jab,kbc->jkac", y, ys)) @ lam
+    return y, ys, polygon.closure_residual(ys).T
+
+
+def is_strict_minimum(d, delta, w, eps) -> bool:
+    """Whether the closed polygon ``δ + ε`` is a strict local minimum of its closing problem, by
+    the second-order check: stationary (``‖W ε + Jᵀ λ‖∞ <=`` :data:`STATIONARY_TOL` ``‖W ε‖∞``,
+    λ by least squares) and the reduced Hessian ``H_r`` of :func:`reduced_hessian` positive
+    definite up to rounding: ``H_r + SADDLE_TOL ‖H_r‖_F I`` has a Cholesky factor (no eigenvalue
+    below ``−``:data:`SADDLE_TOL` ``‖H_r‖_F``). ``H_r`` is built in O(n²) (:func:`_reduced`) and
+    factored once: about 4 ms at n = 256 and 20 ms at n = 512, against 50 and 900 ms for the
+    eigenvalues. With n = 3 the closed polygons near ε are isolated, and a stationary ε is a
+    strict minimum."""
+    reduced, stationarity = _reduced(d, delta, w, eps)
+    if not stationarity <= STATIONARY_TOL:
+        return False
+    if reduced.shape[0] == 0:
+        return True
+    shift = SADDLE_TOL * float(np.linalg.norm(reduced))
+    try:
+        np.linalg.cholesky(reduced + shift * np.eye(reduced.shape[0]))
+    except np.linalg.LinAlgError:
+        return False
+    return True
+
+
+def _reduced(d, delta, w, eps) -> tuple[NDArray[np.float64], float]:
+    """``(H_r, stationarity)``: the reduced Hessian of :func:`reduced_hessian` in another orthonormal
+    basis of the null space of J (the same eigenvalues), and ``‖W ε + Jᵀ λ‖∞ / ‖W ε‖∞`` (0 at ε = 0).
+
+    The multipliers' combination of the second derivatives is one complex product of n × 4 by
+    4 × n: ``Σ_c λ_c F_c(M) = Re tr(C M)`` for ``F = (Re M01, Im M01, Im M00)``, ``C10 = λ0 − iλ1``,
+    ``C00 = −iλ2``, so ``Σ_c λ_c F_c(Y_j Y_k S) = Re Σ_ab (Y_j)_ab (Y_k S C)_ba`` (j ≤ k). The null
+    space comes from three Householder reflections ``H_i`` that take Jᵀ to upper triangular form:
+    ``H_r`` is the trailing block of ``H_2 H_1 H_0 h H_0 H_1 H_2``, rank-one updates of O(n²).
+    """
+    y, ys, jac = _walk_derivatives(d, delta, eps)
+    n = d.size
+    g = w * eps
+    lam = np.linalg.lstsq(jac.T, -g, rcond=None)[0]
+    scale = float(np.max(np.abs(g)))
+    stationarity = float(np.max(np.abs(g + jac.T @ lam))) / scale if scale > 0.0 else 0.0
+    c = np.zeros((2, 2), dtype=np.complex128)
+    c[1, 0], c[0, 0] = lam[0] - 1j * lam[1], -1j * lam[2]
+    second = (y.reshape(n, 4) @ np.swapaxes(ys @ c, 1, 2).reshape(n, 4).T).real
     h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
-    q, _ = np.linalg.qr(jac.T, mode="complete")
-    z = q[:, 3:]
-    values, vectors = np.linalg.eigh(z.T @ h @ z)
-    return values, z @ vectors
+    basis = jac.T.copy()
+    for i in range(min(3, n)):
+        v = basis[i:, i].copy()
+        v[0] += math.copysign(float(np.linalg.norm(v)), float(v[0]) if v[0] != 0.0 else 1.0)
+        vv = float(v @ v)
+        if vv == 0.0:
+            continue
+        basis[i:, i:] -= np.outer(v, (2.0 / vv) * (v @ basis[i:, i:]))
+        h[i:, :] -= np.outer(v, (2.0 / vv) * (v @ h[i:, :]))
+        h[:, i:] -= np.outer((2.0 / vv) * (h[:, i:] @ v), v)
+    return h[3:, 3:], stationarity
 
 
 def _objective(w, e) -> float:

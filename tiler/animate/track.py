@@ -79,6 +79,7 @@ class BlendTrack:
         #: t of every frame that could not be closed (and showed the last closed motif instead).
         self.failures: list[float] = []
         self._folds_told = False
+        self._minimal_told = False
 
     @property
     def folds(self) -> list[tuple[int, float]]:
@@ -99,6 +100,15 @@ class BlendTrack:
             self._warn(f"the blend jumps at {where}: no continuous family of smallest corrections joins the two "
                        f"motifs there (a fold); try --method {other} or another --n")
 
+    def _tell_not_minimal(self, t: float, blends) -> None:
+        # once per track: a closed in-between that is not the smallest correction (Blend.minimal)
+        if self._minimal_told or not any(getattr(r, "minimal", None) is False for r in blends):
+            return
+        self._minimal_told = True
+        self._warn(f"t = {t:.4f}: the in-between motif is closed but not the smallest correction there (a saddle, "
+                   "or a closed polygon that is not stationary: the solver's last resorts on curves of large "
+                   "hyperbolic size); later frames may show more such")
+
     def at(self, t: float) -> list[np.ndarray]:
         """Vertices (complex arrays) of every curve of the motif at ``t``."""
         t = float(t)
@@ -114,7 +124,9 @@ class BlendTrack:
         error = None  # (the solver's error, where this call met it; a t that failed before has none)
         if reason is None:
             try:
-                motif = [np.asarray(b.at(t).vertices) for b in self._blenders]
+                blends = [b.at(t) for b in self._blenders]
+                motif = [np.asarray(r.vertices) for r in blends]
+                self._tell_not_minimal(t, blends)
             except self._blend_error as exc:
                 error, reason = exc, str(exc)
                 if len(self._failed) < self._cache_size:

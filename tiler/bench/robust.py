@@ -20,7 +20,8 @@ is swept over a grid of t, and
   :func:`_stationarity` above :data:`STATIONARY_TOL`, as the closed polygons of multiple
   shooting are) or whose reduced Hessian (the Lagrangian's Hessian on the tangent space of the
   closure constraints, built densely here) has an eigenvalue ≤ 1e−9 of its largest (checked
-  for n ≤ 200);
+  for n ≤ 200); ``minimal_misreported`` counts the blends whose ``Blend.minimal`` (the solver's
+  own second-order word, ``core.descent.is_strict_minimum``) contradicts this check;
 - a **worse** result has an objective above 1.001× the best other closed solution found at the
   same t (the other end's branch, and the independent SQP from 0).
 
@@ -315,6 +316,12 @@ def _stationarity(d, delta, w, eps) -> float:
     return float(np.max(np.abs(g + jac.T @ lam))) / scale
 
 
+def _misreported(blend, not_strict: bool) -> bool:
+    """Whether ``Blend.minimal`` contradicts this module's check: a non-minimum not reported False, or a
+    strict minimum reported False (None, not checked, is no contradiction for a strict minimum)."""
+    return (blend.minimal is not False) if not_strict else (blend.minimal is False)
+
+
 def _not_strict_minimum(d, delta, w, eps, tol: float) -> tuple[bool, bool]:
     """``(not a strict local minimum, not even stationary)``: not stationary (:data:`STATIONARY_TOL`),
     or the reduced Hessian's smallest eigenvalue ≤ ``tol`` of its largest."""
@@ -406,7 +413,7 @@ def measure(
     for method in methods:
         stats = {"pairs": 0, "with_unlisted_jump": 0, "with_folds": 0, "blends": 0, "errors": 0,
                  "false_errors": 0, "wrong_turning": 0, "checked_second_order": 0, "not_strict_minimum": 0,
-                 "not_stationary": 0, "compared": 0, "worse_than_other": 0}
+                 "not_stationary": 0, "minimal_misreported": 0, "compared": 0, "worse_than_other": 0}
         for label, z0, z1 in drawn:
             blender = core.Blender(z0, z1, method=method)
             folds = blender.folds
@@ -447,6 +454,7 @@ def measure(
                         continue
                     stats["checked_second_order"] += 1
                     saddle, moving = _not_strict_minimum(d, delta, w, r.correction, 1e-9)
+                    stats["minimal_misreported"] += _misreported(r, saddle)
                     if saddle:
                         stats["not_strict_minimum"] += 1
                         stats["not_stationary"] += moving
@@ -500,7 +508,8 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     ``not_strict_minimum`` counts those that are not stationary (``not_stationary``, the closed
     polygons of multiple shooting) or whose reduced Hessian has a negative eigenvalue
     (last-resort results, ``Blend.branch`` NaN, where no branch of minima reaches t), out of
-    ``checked``; ``wrong_turning`` those whose turning number neither end has (:func:`_turning`).
+    ``checked``; ``wrong_turning`` those whose turning number neither end has (:func:`_turning`);
+    ``minimal_misreported`` those where ``Blend.minimal`` contradicts that check (target: none).
     """
     import core
     from core import polygon, shapes
@@ -509,7 +518,7 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     rows = []
     for radius in radii:
         for method in methods:
-            fails = false = false_sqp = false_shooting = other = checked = saddles = moving = wrong = 0
+            fails = false = false_sqp = false_shooting = other = checked = saddles = moving = wrong = misreported = 0
             for a, b in LARGE_PAIRS:
                 z0, z1 = shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius)
                 ends = (polygon.turning_number(z0), polygon.turning_number(z1))
@@ -530,6 +539,7 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                     if 0.0 < t < 1.0:
                         checked += 1
                         saddle, not_kkt = _not_strict_minimum(d, delta, w, res.correction, -1e-9)
+                        misreported += _misreported(res, saddle)
                         saddles += saddle
                         moving += not_kkt
                         m = _turning(d, delta + res.correction)
@@ -538,7 +548,7 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                          "false_failures": int(false), "false_by_sqp": int(false_sqp),
                          "false_by_shooting": int(false_shooting), "closed_as_another_curve": int(other),
                          "checked": checked, "not_strict_minimum": int(saddles), "not_stationary": int(moving),
-                         "wrong_turning": int(wrong)})
+                         "wrong_turning": int(wrong), "minimal_misreported": int(misreported)})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
@@ -567,13 +577,14 @@ def format_table(result: dict[str, Any]) -> str:
         lines.append(f"large curves ({', '.join(a + '->' + b for a, b in LARGE_PAIRS)}; n = 256, 21 t), "
                      f"{result['seconds_large']:.0f} s")
         lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (SQP from 0, shooting)':>29} "
-                     f"{'other curve':>12} {'not strict min':>15} {'of them not KKT':>16} {'wrong turning':>14}")
+                     f"{'other curve':>12} {'not strict min':>15} {'of them not KKT':>16} {'wrong turning':>14} "
+                     f"{'minimal misreported':>20}")
         for r in result["large"]:
             false = f"{r['false_failures']} ({r['false_by_sqp']}, {r['false_by_shooting']})"
             lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {false:>29} "
                          f"{r['closed_as_another_curve']:>12} {r['not_strict_minimum']:>8}/{r['checked']:<6} "
                          f"{r['not_stationary']:>16} "
-                         f"{r['wrong_turning']:>14}")
+                         f"{r['wrong_turning']:>14} {r.get('minimal_misreported', 0):>20}")
     return "\n".join(lines)
 
 

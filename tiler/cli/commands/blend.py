@@ -83,6 +83,7 @@ def json_document(frames: Sequence[dict], meta: dict) -> str:
             "closure_error": f["closure_error"],
             "self_intersections": f["self_intersections"],
             "iterations": f["iterations"],
+            "minimal": f["minimal"],
         }
         for f in frames
     ]
@@ -140,6 +141,7 @@ def run(args: argparse.Namespace) -> int:
                     "objective": float(res.objective),
                     "closure_error": float(res.closure_error),
                     "iterations": int(res.iterations),
+                    "minimal": res.minimal,
                     "self_intersections": self_intersections(res.vertices),
                 }
             )
@@ -163,6 +165,7 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"t = {f['t']:.4f}{curve}: closure error {f['closure_error']:.2e}, objective {f['objective']:.4g}, "
             f"{f['iterations']} iterations, self-intersections {f['self_intersections']}"
+            + ("; closed, but not a strict local minimum (not the smallest correction)" if f["minimal"] is False else "")
         )
     crossing = sum(1 for f in frames if f["self_intersections"])
     print(f"wrote {out} ({len(ts)} frames, {len(sources)} curve(s), n = {n}, {method})"
