@@ -569,7 +569,8 @@ def format_table(result: dict[str, Any]) -> str:
         lines.append(
             f"{'':<10} ({s['with_unlisted_jump']}/{s['pairs']} pairs, {s['with_folds']}/{s['pairs']} pairs, "
             f"{s['false_errors']}/{s['blends']} blends ({s['errors']} errors), {s['wrong_turning']}/{s['blends']}, "
-            f"{s['not_strict_minimum']}/{s['checked_second_order']}, {s['worse_than_other']}/{s['compared']})"
+            f"{s['not_strict_minimum']}/{s['checked_second_order']}, {s['worse_than_other']}/{s['compared']}); "
+            f"Blend.minimal misreported {s.get('minimal_misreported', 0)}/{s['checked_second_order']}"
         )
     for c in result["cases"][:40]:
         lines.append("  " + ", ".join(f"{k} {v}" for k, v in c.items()))
