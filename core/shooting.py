@@ -59,6 +59,8 @@ _E = np.array([[[1j, 0], [0, -1j]], [[0, 1], [1, 0]], [[0, 1j], [-1j, 0]]], dtyp
 
 #: ∂R(θ)/∂θ = X R(θ)
 _X = 0.5 * _E[0]
+#: the symmetric parts ``(E_a E_b + E_b E_a) / 2`` of the basis' products: exp's second order
+_SYM = 0.5 * (np.einsum("aij,bjl->abil", _E, _E) + np.einsum("bij,ajl->abil", _E, _E))
 
 #: penalty weights of the path (each warm-started from the last)
 _RHOS = 10.0 ** np.arange(0, 9)
@@ -187,8 +189,7 @@ def _penalty_step(sh: _Shooting, w, rho: float, mu: float, iterations: int = 60)
     import scipy.sparse as sp
     import scipy.sparse.linalg as spl
 
-    weights = np.zeros(sh.size)
-    weights[sh.ie] = w
+    weights = _on_angles(sh, w)
 
     def cost(eps, frames):
         f = sh.residual(eps, frames)
@@ -315,10 +316,9 @@ def _lagrangian_curvature(sh: _Shooting, mu: NDArray[np.float64]) -> sp.csr_matr
 
     n = sh.n
     a, b = sh._parts(sh.eps, sh.frames)
-    sym = 0.5 * (np.einsum("aij,bjl->abil", _E, _E) + np.einsum("bij,ajl->abil", _E, _E))
     h = np.zeros((n, 7, 7, 2, 2), dtype=np.complex128)
-    h[:, :3, :3] = np.einsum("kij,abjl,klm->kabim", a, sym, b)
-    h[:, 4:, 4:] = np.einsum("abij,kjl->kabil", sym, a @ b)
+    h[:, :3, :3] = np.einsum("kij,abjl,klm->kabim", a, _SYM, b)
+    h[:, 4:, 4:] = np.einsum("abij,kjl->kabil", _SYM, a @ b)
     cross = -np.einsum("bij,kajl->kabil", _E, np.einsum("kij,ajl,klm->kaim", a, _E, b))
     h[:, :3, 4:] = cross
     h[:, 4:, :3] = np.transpose(cross, (0, 2, 1, 3, 4))
@@ -342,9 +342,14 @@ def _metric(sh: _Shooting, w) -> NDArray[np.float64]:
 
 def _gradient(sh: _Shooting, w) -> NDArray[np.float64]:
     """The objective's gradient ``(W ε, 0)`` in the variable order of ``sh``."""
-    g = np.zeros(sh.size)
-    g[sh.ie] = w * sh.eps
-    return g
+    return _on_angles(sh, w * sh.eps)
+
+
+def _on_angles(sh: _Shooting, values) -> NDArray[np.float64]:
+    """A vector over ``sh``'s unknowns with ``values`` at the angles ε_k and 0 at the frames."""
+    out = np.zeros(sh.size)
+    out[sh.ie] = values
+    return out
 
 
 def newton_polish(d, delta, w, eps, steps: int = NEWTON_STEPS,
@@ -380,8 +385,7 @@ def newton_polish(d, delta, w, eps, steps: int = NEWTON_STEPS,
     sh = _Shooting(d, delta, _pairs(pa, pb), extended=True)
     sh.eps = np.array(eps, dtype=np.float64)
     size = sh.size
-    wfull = np.zeros(size)
-    wfull[sh.ie] = w
+    wfull = _on_angles(sh, w)
     dmetric = _metric(sh, w)
     jac = sh.jacobian()
     try:  # least-squares multipliers, so that the first step already sees the conditions' curvature

@@ -38,6 +38,8 @@ from typing import Any, Callable
 import numpy as np
 from numpy.typing import NDArray
 
+from core import descent
+
 __all__ = ["measure", "measure_large", "format_table", "FAMILIES", "LARGE_PAIRS", "LARGE_RADII"]
 
 Complex = NDArray[np.complex128]
@@ -299,8 +301,9 @@ def _reduced_hessian_min(d, delta, w, eps) -> float:
     return float(ev[0] / max(abs(ev[-1]), 1e-300))
 
 
-#: a correction whose stationarity (:func:`_stationarity`) is above this is no KKT point
-STATIONARY_TOL = 1e-4
+#: a correction whose stationarity (:func:`_stationarity`) is above this is no KKT point: the
+#: solver's own threshold (the check here computes the stationarity independently)
+STATIONARY_TOL = descent.STATIONARY_TOL
 
 
 def _stationarity(d, delta, w, eps) -> float:
