@@ -54,17 +54,17 @@ def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.f
     ``∂S/∂ε_k = Y_k S`` with ``Y_k = P_k X P_k⁻¹`` (``P_k`` the walk's prefix products,
     ``X = diag(i/2, −i/2)``), so ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` for ``j ≤ k``; the multipliers λ
     are those of ``W ε + Jᵀ λ = 0`` (least squares) and the Hessian ``W + Σ_i λ_i ∂²F_i`` is taken
-    on the null space of J (its orthonormal basis from a complete QR). Eigenvectors are columns,
-    eigenvalues ascending. O(n³): meant for ``n <= core.closure._DENSE_MAX_N``.
+    on the null space of J (built by :func:`_reduced`; its eigenvectors carried back into ε by the
+    same reflections). Eigenvectors are columns, eigenvalues ascending. O(n³) for the
+    eigenvalues: meant for ``n <= core.closure._DENSE_MAX_N``.
     """
-    y, ys, jac = _walk_derivatives(d, delta, eps)
-    lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
-    second = polygon.closure_residual(np.einsum("jab,kbc->jkac", y, ys)) @ lam
-    h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
-    q, _ = np.linalg.qr(jac.T, mode="complete")
-    z = q[:, 3:]
-    values, vectors = np.linalg.eigh(z.T @ h @ z)
-    return values, z @ vectors
+    reduced, _, reflections = _reduced(d, delta, w, eps)
+    values, u = np.linalg.eigh(reduced)
+    vectors = np.zeros((d.size, u.shape[1]))
+    vectors[3:] = u
+    for i, v, scale in reversed(reflections):  # Z u = H_0 H_1 H_2 (0, u)
+        vectors[i:] -= np.outer(v, scale * (v @ vectors[i:]))
+    return values, vectors
 
 
 def _walk_derivatives(d, delta, eps):
@@ -87,10 +87,10 @@ def is_strict_minimum(d, delta, w, eps) -> bool:
     λ by least squares) and the reduced Hessian ``H_r`` of :func:`reduced_hessian` positive
     definite up to rounding: ``H_r + SADDLE_TOL ‖H_r‖_F I`` has a Cholesky factor (no eigenvalue
     below ``−``:data:`SADDLE_TOL` ``‖H_r‖_F``). ``H_r`` is built in O(n²) (:func:`_reduced`) and
-    factored once: about 4 ms at n = 256 and 20 ms at n = 512, against 50 and 900 ms for the
-    eigenvalues. With n = 3 the closed polygons near ε are isolated, and a stationary ε is a
-    strict minimum."""
-    reduced, stationarity = _reduced(d, delta, w, eps)
+    factored once: about 4 ms at n = 256 and 20 ms at n = 512 (7 and 33 ms with the eigenvalues of
+    :func:`reduced_hessian`; 50 and 900 ms with a complete QR and all (n, n) products). With
+    n = 3 the closed polygons near ε are isolated, and a stationary ε is a strict minimum."""
+    reduced, stationarity, _ = _reduced(d, delta, w, eps)
     if not stationarity <= STATIONARY_TOL:
         return False
     if reduced.shape[0] == 0:
@@ -103,9 +103,10 @@ def is_strict_minimum(d, delta, w, eps) -> bool:
     return True
 
 
-def _reduced(d, delta, w, eps) -> tuple[NDArray[np.float64], float]:
-    """``(H_r, stationarity)``: the reduced Hessian of :func:`reduced_hessian` in another orthonormal
-    basis of the null space of J (the same eigenvalues), and ``‖W ε + Jᵀ λ‖∞ / ‖W ε‖∞`` (0 at ε = 0).
+def _reduced(d, delta, w, eps) -> tuple[NDArray[np.float64], float, list]:
+    """``(H_r, stationarity, reflections)``: the reduced Hessian on an orthonormal basis of the null
+    space of J, ``‖W ε + Jᵀ λ‖∞ / ‖W ε‖∞`` (0 at ε = 0), and the Householder reflections
+    ``(i, v, 2 / vᵀv)`` whose product's last n − 3 columns are that basis.
 
     The multipliers' combination of the second derivatives is one complex product of n × 4 by
     4 × n: ``Σ_c λ_c F_c(M) = Re tr(C M)`` for ``F = (Re M01, Im M01, Im M00)``, ``C10 = λ0 − iλ1``,
@@ -124,16 +125,19 @@ def _reduced(d, delta, w, eps) -> tuple[NDArray[np.float64], float]:
     second = (y.reshape(n, 4) @ np.swapaxes(ys @ c, 1, 2).reshape(n, 4).T).real
     h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
     basis = jac.T.copy()
+    reflections = []
     for i in range(min(3, n)):
         v = basis[i:, i].copy()
         v[0] += math.copysign(float(np.linalg.norm(v)), float(v[0]) if v[0] != 0.0 else 1.0)
         vv = float(v @ v)
         if vv == 0.0:
             continue
-        basis[i:, i:] -= np.outer(v, (2.0 / vv) * (v @ basis[i:, i:]))
-        h[i:, :] -= np.outer(v, (2.0 / vv) * (v @ h[i:, :]))
-        h[:, i:] -= np.outer((2.0 / vv) * (h[:, i:] @ v), v)
-    return h[3:, 3:], stationarity
+        scale = 2.0 / vv
+        basis[i:, i:] -= np.outer(v, scale * (v @ basis[i:, i:]))
+        h[i:, :] -= np.outer(v, scale * (v @ h[i:, :]))
+        h[:, i:] -= np.outer(scale * (h[:, i:] @ v), v)
+        reflections.append((i, v, scale))
+    return h[3:, 3:], stationarity, reflections
 
 
 def _objective(w, e) -> float:

@@ -133,14 +133,38 @@ def test_tiler_blend_reports_minimal(tmp_path, capsys, not_minimal) -> None:
     assert ["not a strict local minimum" in line for line in lines] == [False, True, False]
 
 
+def _dense_reduced_hessian(d, delta, w, eps):
+    """The reference: the Lagrangian Hessian from all (n, n) products Y_j Y_k S at once, on the null
+    space of J from a complete QR (plain sequential prefix products of the benchmark)."""
+    fr = robust._frames(d, delta + eps)
+    jac, s = robust._jacobian(fr)
+    lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
+    x = np.diag([0.5j, -0.5j])
+    y = np.array([p @ x @ np.linalg.inv(p) for p in fr[:-1]])
+    prod = np.einsum("jab,kbc->jkac", y, y @ s)
+    second = lam[0] * prod[..., 0, 1].real + lam[1] * prod[..., 0, 1].imag + lam[2] * prod[..., 0, 0].imag
+    h = np.triu(second) + np.triu(second, 1).T + np.diag(w)
+    q, _ = np.linalg.qr(jac.T, mode="complete")
+    return h, q[:, 3:], jac
+
+
 def test_the_fast_reduced_hessian_has_the_eigenvalues_of_the_dense_one(large) -> None:
-    # another orthonormal basis of the same null space: the same eigenvalues, at a saddle and a minimum
+    # core.descent builds it in O(n^2) on another orthonormal basis of the same null space: the same
+    # eigenvalues, and eigenvectors (carried back into ε) of the dense one, at a saddle and a minimum
     p, args, t, saddle, minimum = large
     d, delta, w = closure.interpolate(*args, t)
     for eps in (saddle.correction, minimum.correction):
-        values, _ = descent.reduced_hessian(d, delta, w, eps)
-        fast, _ = descent._reduced(d, delta, w, eps)
+        h, z, jac = _dense_reduced_hessian(d, delta, w, eps)
+        expected = np.linalg.eigvalsh(z.T @ h @ z)
+        values, vectors = descent.reduced_hessian(d, delta, w, eps)
+        fast, _, _ = descent._reduced(d, delta, w, eps)
         # the two sums round differently, on second derivatives with entries of size max_k |P_k|² ~ 1e4
         # here: they agree to 1e-8 of the largest eigenvalue (1e-16 x 1e4 x the walk's length)
-        np.testing.assert_allclose(np.linalg.eigvalsh(fast), values, rtol=0, atol=1e-7 * np.max(np.abs(values)))
+        tol = 1e-7 * np.max(np.abs(expected))
+        np.testing.assert_allclose(values, expected, rtol=0, atol=tol)
+        np.testing.assert_allclose(np.linalg.eigvalsh(fast), expected, rtol=0, atol=tol)
+        np.testing.assert_allclose(vectors.T @ vectors, np.eye(vectors.shape[1]), atol=1e-12)
+        assert np.max(np.abs(jac @ vectors)) < 1e-9 * np.max(np.abs(jac))  # tangent to the closed polygons
+        projected = z @ (z.T @ (h @ vectors))  # the dense reduced Hessian applied to them, in ε
+        np.testing.assert_allclose(projected, vectors * values, rtol=0, atol=tol)
     assert descent.is_strict_minimum(d, delta, w, saddle.correction) is False
