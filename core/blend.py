@@ -35,7 +35,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
-from core import closure, compiling, descent, growth, polygon, shooting, validate
+from core import closure, compiling, descent, extended, growth, polygon, shooting, validate
 
 __all__ = ["Blend", "BlendError", "blend", "Blender", "STARTS", "TINY"]
 
@@ -82,13 +82,13 @@ class Blend:
         :func:`blend`, which solves one branch only to stay fast).
     minimal : bool or None
         Whether the correction is a strict local minimum of the closing problem (eq. 22): True on a
-        followed branch and wherever the solver's corrector or the second-order check
-        (:func:`core.descent.is_strict_minimum`, run on the last resorts' results) confirms it;
-        False for a closed polygon that is not one (a saddle, or multiple shooting's polygons,
-        which are closed but not stationary: on curves of large hyperbolic size, docs/solver.md
-        §8), so that it is never passed off as the smallest correction; the animations and
-        ``tiler blend`` say so. None where it was not checked (a last resort's result with more
-        than ``core.closure._DENSE_MAX_N`` vertices).
+        followed branch and wherever the corrector, the double-double descent or the second-order
+        check (:func:`core.descent.is_strict_minimum`) confirms it; False for a closed polygon that
+        is not one (a saddle, or multiple shooting's closed polygons, docs/solver.md §8), so that it
+        is never passed off as the smallest correction; None where not checked (n > 512).
+    correction_low : ndarray of float or None
+        Where the minimum lies beyond float64's walk (``max_k |P_k|² ~ 1e12``, curves of large
+        hyperbolic size): the double-double low part of ε; the vertices are walked with both.
     """
 
     vertices: NDArray[np.complex128]
@@ -99,6 +99,7 @@ class Blend:
     branch: float = float("nan")
     better: float | None = None
     minimal: bool | None = None
+    correction_low: NDArray[np.float64] | None = None
 
     def _repr_svg_(self) -> str:
         """The polygon in the disc as SVG text (Jupyter shows a Blend as a picture)."""
@@ -116,9 +117,8 @@ def _wrap(angle: float) -> float:
 
 
 def _closure_tolerance(n: int, cmax: float, size: float = 1.0) -> float:
-    """Largest accepted closure error: 1e−10, or the rounding floor of S where that is larger,
-    at most 1e−7 (a walk that diverged has an astronomical c), times ``min(1, size)`` (the
-    perimeter).
+    """Largest accepted closure error: 1e−10, or the rounding floor of S where that is larger, at
+    most 1e−7 (a walk that diverged has an astronomical c), times ``min(1, size)`` (the perimeter).
 
     Rounding in S grows with ``c = max_k |P_k|² ~ e^{d(z_0, z_k)}``, which for curves near the
     boundary is about the squared ratio of conformal factors across the curve (docs/solver.md §6).
@@ -266,7 +266,7 @@ class _Pair:
     @property
     def resorts(self) -> dict:
         """The last resorts of :class:`core.closure.Path` for this pair, as its keyword arguments."""
-        return {"grow": self.grow, "shoot": self.shoot, "descend": descent.descend}
+        return {"grow": self.grow, "shoot": self.shoot, "descend": descent.descend, "extend": descent.descend_extended}
 
     def direction(self, t: float, p: complex) -> float:
         if self.start == "paper":
@@ -295,7 +295,16 @@ class _Pair:
         start = _start_vertex(self.start0, self.start1, t)
         direction = self.direction(t, start)
         work, cwork = closure.scratch(theta.size)
-        if self.scale == 1.0:
+        if res.low is not None:
+            # a minimum beyond float64's walk (core.descent.descend_extended): placed from the
+            # double-double walk of correction + low, which closes where the float64 one does not
+            walk = extended.Walk(res.lengths, res.angles)
+            walk.walk(res.correction, res.low)
+            z, finite = polygon.place(walk.pa, walk.pb, start, direction - theta[0])
+            err = 2.0 * math.asinh(abs(walk.pb[-1]))
+            cmax = float(np.max(np.abs(walk.pa) ** 2 + np.abs(walk.pb) ** 2))
+            size = polygon.perimeter(res.lengths)
+        elif self.scale == 1.0:
             z, err, cmax, size, finite = polygon.walk_into(theta, res.lengths, start, direction, work, cwork)
         else:
             # the twin at 0, scaled back down and moved to the start vertex (an isometry)
@@ -323,7 +332,7 @@ class _Pair:
         if better is not None and not better < 0.999 * objective:
             better = None
         return Blend(z, res.correction, objective, float(err / self.scale), res.iterations, res.branch, better,
-                     _minimal(res))
+                     _minimal(res), res.low)
 
 
 def _minimal(res: closure.ClosureResult) -> bool | None:

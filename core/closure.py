@@ -1005,12 +1005,11 @@ class ClosureResult:
     branch : float
         The end (0.0 or 1.0) whose solution branch the correction lies on; NaN if not known.
     turning : int or None
-        Where the last resorts of :meth:`Path.solve` closed the polygon only with a turning number
-        that neither end has (another curve, refused: ``converged`` is False), that turning number;
-        None otherwise.
+        Where the last resorts closed only a curve winding as neither end does (refused), its turning number.
     minimal : bool or None
         True where the corrector's inertia test confirmed a strict local minimum (a followed branch, the descent); else None.
-    """
+    low : ndarray of float or None
+        The double-double low part of a correction from ``core.descent.descend_extended`` (:mod:`core.extended`)."""
 
     correction: NDArray[np.float64]
     multipliers: NDArray[np.float64]
@@ -1022,6 +1021,7 @@ class ClosureResult:
     branch: float = float("nan")
     turning: int | None = None
     minimal: bool | None = None
+    low: NDArray[np.float64] | None = None
 
 
 def interpolate(d0, d1, x0, x1, method: int, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
@@ -1305,7 +1305,7 @@ class Path:
     MAX_AROUND = 8
 
     def __init__(self, d0, d1, x0, x1, method: int, maxit: int = 10, check_saddle: bool = True,
-                 beta: float | None = None, grow=None, descend=None, shoot=None) -> None:
+                 beta: float | None = None, grow=None, descend=None, shoot=None, extend=None) -> None:
         self.args = (
             np.ascontiguousarray(d0, dtype=np.float64),
             np.ascontiguousarray(d1, dtype=np.float64),
@@ -1329,7 +1329,7 @@ class Path:
         self._turning: tuple[int | None, int | None] | None = None
         #: the last resorts t -> (ok, ε, λ, residual, iterations) (``core.growth.Growth``, then ``core.shooting.Shooting``) or None
         self.grow, self.shoot = grow, shoot
-        self.descend = descend  # (d, δ, w, ε) -> (ok, ε, λ, residual, iterations), or None (core.descent)
+        self.descend, self.extend = descend, extend  # core.descent.descend and descend_extended, or None
 
     @property
     def turning(self) -> tuple[int | None, int | None]:
@@ -1588,10 +1588,10 @@ def solve(
     method: int,
     t: float,
     maxit: int = 10,
-    grow=None, descend=None, shoot=None,
+    grow=None, descend=None, shoot=None, extend=None,
 ) -> ClosureResult:
-    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow``, ``shoot`` and ``descend`` are
-    its last resorts).
+    """Solve eqs. 21–22 at time ``t``, cold (see :class:`Path`; ``grow``, ``shoot``, ``descend`` and ``extend``
+    are its last resorts).
 
     Parameters
     ----------
@@ -1606,7 +1606,7 @@ def solve(
     maxit : int
         Newton iterations allowed per continuation step.
     """
-    return Path(d0, d1, x0, x1, method, maxit, grow=grow, descend=descend, shoot=shoot).solve(float(t))
+    return Path(d0, d1, x0, x1, method, maxit, grow=grow, descend=descend, shoot=shoot, extend=extend).solve(float(t))
 
 
 # --- around a fold: from where a branch of minima ends, along the saddles beyond it, to the next branch of minima.
@@ -1816,14 +1816,24 @@ def scaled_closure(d: NDArray[np.float64], delta: NDArray[np.float64]):
 
 def _last_resort(path: Path, d, delta, w, eps, lam, ok: bool, work: int, rf: float, turning: int | None = None) -> ClosureResult:
     """The result of one of :meth:`Path.solve`'s last resorts: where it closed the polygon at a saddle
-    and ``path.descend`` reaches a strict minimum from there that winds as the ends do, that minimum."""
-    minimal = None
+    and ``path.descend`` reaches a strict minimum from there that winds as the ends do, that minimum;
+    else, where ``path.extend`` reaches one from the closed polygon in double-double, that one."""
+    minimal, low = None, None
     if ok and path.descend is not None:
         down, e, l, r, iterations = path.descend(d, delta, w, eps)
         path.work += iterations
         if down and other_curve(path.turning, d, delta + e) is None:
             eps, lam, rf, minimal = e, l, r, True  # the descent ends where the corrector confirms a strict minimum
-    return ClosureResult(eps, lam, d, delta, ok, path.work - work, rf, turning=turning, minimal=minimal)
+    if ok and minimal is None and path.extend is not None:
+        down, hi, lo, l, r, steps = path.extend(d, delta, w, eps)
+        path.work += steps
+        if down and other_curve(path.turning, d, delta + hi) is None:
+            minimal = True
+            if np.max(np.abs(hi - eps)) > 1e-12 * (1.0 + np.max(np.abs(eps))):  # else ε was one already
+                eps, lam, rf, low = hi, l, r, lo
+        elif steps > 0:
+            minimal = False  # closed in double-double, and the descent from it did not stop there
+    return ClosureResult(eps, lam, d, delta, ok, path.work - work, rf, turning=turning, minimal=minimal, low=low)
 
 
 #: least-norm Gauss–Newton steps allowed to :func:`pull_back`

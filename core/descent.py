@@ -22,6 +22,11 @@ pulled back. The solver's own corrector (``core.closure._newton``) then polishes
 must confirm a strict minimum by its inertia test. The lower of the two sides is kept (the side
 of the eigenvector's largest component first, on a tie). The result depends on the KKT point
 alone, so a cold blend and a :class:`~core.blend.Blender` agree.
+
+:func:`descend_extended` is the last step for what is still no strict minimum (multiple
+shooting's closed polygons, saddles :func:`descend` cannot leave): a trust-region descent whose
+walk runs in double-double arithmetic (:mod:`core.extended`), for the minima of curves of large
+hyperbolic size, which lie where the float64 walk has lost most of its digits.
 """
 
 from __future__ import annotations
@@ -30,11 +35,12 @@ import math
 
 import numpy as np
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
-from core import closure, polygon
+from core import closure, extended, polygon
 
-__all__ = ["descend", "is_strict_minimum", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS", "SADDLE_TOL",
-           "STATIONARY_TOL"]
+__all__ = ["descend", "descend_extended", "is_strict_minimum", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS",
+           "EXTENDED_STEPS", "SADDLE_TOL", "STATIONARY_TOL"]
 
 #: the first step from the saddle along its direction of negative curvature (radians, largest ε_k)
 DESCENT_STEP = 3e-3
@@ -46,6 +52,8 @@ SADDLE_TOL = 1e-9
 #: is no KKT point: rounding-small at the solver's KKT points (1e−15 on ordinary curves, 1e−9 at
 #: hyperbolic radius 4–5), about 1 at multiple shooting's closed polygons
 STATIONARY_TOL = 1e-4
+#: at most this many trust-region steps of :func:`descend_extended`
+EXTENDED_STEPS = 1500
 
 
 def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -219,3 +227,133 @@ def descend(d, delta, w, eps) -> tuple[bool, NDArray[np.float64], NDArray[np.flo
     if best is None:
         return False, eps, np.zeros(3), math.inf, iterations
     return True, best[0], best[1], best[2], iterations
+
+
+def _extended_closed_tol(n: int, cmax: float) -> float:
+    """The closure allowance of the double-double walk: its rounding (2^−104 ≈ 5e−32 per operation)
+    times ``√n max_k |P_k|²``, as :func:`core.closure.closed_tol` is float64's."""
+    return 1e-30 * (1.0 + math.sqrt(n) * cmax)
+
+
+def _extended_pull_back(walk: extended.Walk, w, hi, lo, steps: int = closure.PULL_BACK_STEPS * 2):
+    """:func:`core.closure.pull_back` on the double-double walk: least-norm Gauss–Newton steps,
+    each halved until the residual falls, added to ``ε = hi + lo`` in double-double. Returns
+    ``(closed, hi, lo, evaluation)`` with ``evaluation = (F, J, U, s1, cmax)`` at the end."""
+    rw = 1.0 / np.sqrt(w)
+    out = walk.evaluate(hi, lo)
+    r = float(np.max(np.abs(out[0])))
+    for _ in range(steps):
+        if r <= _extended_closed_tol(hi.size, out[4]):
+            return True, hi, lo, out
+        jac = out[1]
+        if not (math.isfinite(r) and np.all(np.isfinite(jac))):
+            break
+        sc = 1.0 / np.max(np.abs(jac), axis=1)
+        step = -rw * np.linalg.lstsq(jac * sc[:, None] * rw, out[0] * sc, rcond=None)[0]
+        a = 1.0
+        while a > 1e-6:
+            h2, l2 = extended.add_into(hi, lo, a * step)
+            out2 = walk.evaluate(h2, l2)
+            r2 = float(np.max(np.abs(out2[0])))
+            if math.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
+                break
+            a *= 0.5
+        if a <= 1e-6:
+            break
+        hi, lo, out, r = h2, l2, out2, r2
+    return r <= _extended_closed_tol(hi.size, out[4]), hi, lo, out
+
+
+def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
+    """A strict local minimum reached from the closed polygon ``δ + ε`` by a trust-region descent
+    on the closed polygons, walked in double-double precision (:mod:`core.extended`).
+
+    For the closed polygons of the last resorts on curves of large hyperbolic size that are no
+    strict minimum (multiple shooting's, which are no KKT points, and saddles the descent of
+    :func:`descend` cannot leave): their minima lie where the float64 walk has lost most of its
+    digits (``max_k |P_k|² ~ 1e12``, docs/solver.md §8). Each step minimises the quadratic model
+    of the objective on the tangent space of the closure conditions (the reduced Hessian of the
+    Lagrangian, multipliers by least squares) within a trust region in ε (Moré–Sorensen by the
+    eigenvalues of the reduced Hessian), is pulled back onto the closed polygons in double-double
+    (:func:`_extended_pull_back`), and is kept where the objective fell, ``S`` kept its sign and the
+    polygon its turning number; the region doubles after a good step and shrinks by 4 after a
+    refused one. Only the walk is in double-double; the linear algebra is float64.
+
+    Returns ``(ok, hi, lo, λ, residual, steps)``: ``ok`` where the end is a strict local minimum by
+    the second-order check of :func:`is_strict_minimum` (stationarity at most
+    :data:`STATIONARY_TOL`, reduced Hessian positive definite beyond :data:`SADDLE_TOL`) evaluated
+    on the double-double walk; ``ε = hi + lo`` (float64 pair), λ the multipliers by least squares,
+    the residual ``max |F|`` of the double-double walk.
+
+    The BLAS runs on one thread inside (threadpoolctl): the descent's ~1000 small factorizations
+    ran 40 times slower (245 s instead of 6 s at n = 256) with OpenBLAS's threads spinning beside
+    one other busy process on two cores.
+    """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _descend_extended(d, delta, w, eps, steps)
+
+
+def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
+    """The descent of :func:`descend_extended`."""
+    n = d.size
+    hi = np.array(eps, dtype=np.float64)
+    lo = np.zeros(n)
+    if n < 4 or n > closure._DENSE_MAX_N:
+        return False, hi, lo, np.zeros(3), math.inf, 0
+    walk = extended.Walk(d, delta)
+    closed, hi, lo, out = _extended_pull_back(walk, w, hi, lo)
+    if not closed:
+        return False, hi, lo, np.zeros(3), math.inf, 0
+    sign = math.copysign(1.0, out[3].real)
+    turning = polygon.turning_from(d, delta + hi)
+    radius = 0.05
+    stationarity, positive, lam = math.inf, False, np.zeros(3)
+    for step in range(steps):
+        F, jac, U, s1, cmax = out
+        e = hi + lo
+        g = w * e
+        sc = 1.0 / np.max(np.abs(jac), axis=1)
+        js = jac * sc[:, None]
+        lam_s = np.linalg.lstsq(js.T, -g, rcond=None)[0]
+        lam = lam_s * sc
+        top = float(np.max(np.abs(g)))
+        stationarity = float(np.max(np.abs(g + js.T @ lam_s))) / top if top > 0.0 else 0.0
+        walk.walk(hi, lo)  # the last walk may have been a refused trial's
+        h = walk.hessian(w, lam)
+        z = np.linalg.qr(js.T, mode="complete")[0][:, 3:]
+        hr = z.T @ h @ z
+        sig, vec = np.linalg.eigh(0.5 * (hr + hr.T))
+        positive = bool(sig[0] > SADDLE_TOL * max(abs(sig[-1]), 1e-300))
+        if (stationarity <= 1e-9 and positive) or radius < 1e-18:
+            break
+        q = vec.T @ (z.T @ g)
+
+        def model_step(mu: float) -> NDArray[np.float64]:
+            return -(vec @ (q / (sig + mu)))
+
+        mu = max(0.0, -sig[0] * (1.0 + 1e-4)) + 1e-300
+        p = model_step(mu)
+        if np.linalg.norm(p) > radius:
+            low, high = mu, mu + 1.0
+            while np.linalg.norm(model_step(high)) > radius:
+                high = 2.0 * high + 1.0
+            for _ in range(60):
+                mid = 0.5 * (low + high)
+                low, high = (mid, high) if np.linalg.norm(model_step(mid)) > radius else (low, mid)
+            p = model_step(high)
+        predicted = float((z.T @ g) @ p + 0.5 * p @ hr @ p)
+        ok, h2, l2, out2 = _extended_pull_back(walk, w, *extended.add_into(hi, lo, z @ p))
+        change = 0.5 * float(np.sum(w * ((h2 - hi) + (l2 - lo)) * ((h2 + hi) + (l2 + lo)))) if ok else math.inf
+        # a refused step's pull-back may land on closed polygons of another component (S = +I, or a
+        # curve winding 3 times where it wound once: 8 of 11 descents on circle -> star at radius 5)
+        if ok and change < 0.0 and math.copysign(1.0, out2[3].real) == sign and polygon.turning_from(d, delta + h2) == turning:
+            rho = change / predicted if predicted < 0.0 else 0.0
+            if rho > 0.75 and np.linalg.norm(p) > 0.9 * radius:
+                radius *= 2.0
+            elif rho < 0.25:
+                radius *= 0.5
+            hi, lo, out = h2, l2, out2
+        else:
+            radius *= 0.25
+    ok = stationarity <= STATIONARY_TOL and positive
+    return ok, hi, lo, lam, float(np.max(np.abs(out[0]))), step + 1

@@ -458,3 +458,9 @@ def rebuild(start: complex, direction: float, lengths: ArrayLike, angles: ArrayL
     d = np.ascontiguousarray(lengths, dtype=np.float64)
     th = np.ascontiguousarray(angles, dtype=np.float64)
     return walk(th, d, complex(start), float(direction))[0]
+
+
+def place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> tuple[np.ndarray, bool]:
+    """Vertices ``T(start) R(phi) P_k · 0`` of the prefix products ``(pa, pb)`` (n + 1), kept strictly
+    inside the disc, and whether all are finite (for walks made elsewhere, e.g. :mod:`core.extended`)."""
+    return _place(np.ascontiguousarray(pa), np.ascontiguousarray(pb), complex(start), float(phi))

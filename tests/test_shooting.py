@@ -135,8 +135,8 @@ def test_shooting_closes_a_large_blend_that_every_other_resort_leaves_open(large
     assert polygon.turning_from(d, delta + eps) == 1
 
 
-@pytest.mark.parametrize("t", [0.05, 0.1])
-def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float) -> None:
+@pytest.mark.parametrize("t, descends", [(0.05, True), (0.1, False)])
+def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float, descends: bool) -> None:
     import core
 
     pair, args = large_pair
@@ -152,7 +152,17 @@ def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float) -
     # z_n rebuilt within ten times the corrector's allowance of z_0 (cmax ~ 1e7 here)
     assert math.isnan(cold.branch) and cold.closure_error < 10 * closure.closed_tol(d.size, cmax)
     assert np.max(np.abs(cold.vertices - b.vertices)) < 1e-9
-    assert ok and np.max(np.abs(cold.correction - eps)) < 1e-12  # the descent found nothing lower here
+    # shooting's polygon is no minimum: at t = 0.05 the double-double descent goes on from it to a
+    # lower one; at t = 0.1 it finds none (docs/solver.md §8) and shooting's comes back, said so
+    _, _, w = closure.interpolate(*args, t)
+    assert ok and np.array_equal(cold.correction, b.correction)
+    if descends:
+        assert cold.minimal is True and cold.correction_low is not None
+        assert cold.objective < 0.9 * float(np.sum(w * eps * eps))
+        assert np.array_equal(cold.correction_low, b.correction_low)
+    else:
+        assert cold.minimal is False and cold.correction_low is None and b.minimal is False
+        assert np.max(np.abs(cold.correction - eps)) < 1e-12
     assert polygon.turning_number(cold.vertices) == 1
 
 

@@ -325,11 +325,80 @@ def _misreported(blend, not_strict: bool) -> bool:
     return (blend.minimal is not False) if not_strict else (blend.minimal is False)
 
 
-def _not_strict_minimum(d, delta, w, eps, tol: float) -> tuple[bool, bool]:
+def _not_strict_minimum(d, delta, w, eps, tol: float, low=None) -> tuple[bool, bool]:
     """``(not a strict local minimum, not even stationary)``: not stationary (:data:`STATIONARY_TOL`),
-    or the reduced Hessian's smallest eigenvalue ≤ ``tol`` of its largest."""
+    or the reduced Hessian's smallest eigenvalue ≤ ``tol`` of its largest. With ``low`` (a
+    ``Blend.correction_low``) the check runs in 60-digit arithmetic (:func:`_precise_check`)."""
+    if low is not None:
+        stationarity, smallest = _precise_check(d, delta, w, eps, low)
+        moving = stationarity > STATIONARY_TOL
+        return moving or smallest <= tol, moving
     moving = _stationarity(d, delta, w, eps) > STATIONARY_TOL
     return moving or _reduced_hessian_min(d, delta, w, eps) <= tol, moving
+
+
+#: digits of the independent check of corrections that need more than float64
+PRECISE_DIGITS = 60
+
+
+def _precise_check(d, delta, w, eps, low) -> tuple[float, float]:
+    """``(stationarity, smallest / largest eigenvalue of the reduced Hessian)`` of ``ε = eps + low``,
+    the walk by plain sequential 2×2 products in :data:`PRECISE_DIGITS`-digit mpmath arithmetic.
+
+    The minima of curves of large hyperbolic size lie where float64 products lose ~12 digits
+    (``max_k |P_k|² ~ 1e12``), so :func:`_stationarity` and :func:`_reduced_hessian_min` cannot
+    judge them. The problem's data are taken as the solver takes them — ``cos, sin(δ_k/2)`` and
+    ``cosh, sinh(d_k/2)`` rounded once to float64 — since a change of one rounding in δ moves the
+    closure there by ~1e−16 ``max |P|²``; everything else (the rotations by ε, the products, ``Y_k``,
+    the second derivatives ``Y_j Y_k S``) is computed here at 60 digits, independently of
+    ``core.extended``. Only the final least squares and eigenvalues are float64."""
+    from tiler.animate.extras import require
+
+    mpmath = require("mpmath", "the 60-digit check of minima beyond float64 (--large)", "bench")
+    with mpmath.workdps(PRECISE_DIGITS):
+        n = d.size
+        cd, sd = np.cos(0.5 * delta), np.sin(0.5 * delta)
+        ch, sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+        p = [[mpmath.mpc(1), mpmath.mpc(0)], [mpmath.mpc(0), mpmath.mpc(1)]]
+        frames = []
+        for k in range(n):
+            frames.append(p)
+            r = mpmath.mpc(cd[k], sd[k]) * mpmath.expj((mpmath.mpf(eps[k]) + mpmath.mpf(low[k])) / 2)
+            m = [[r * ch[k], r * sh[k]], [mpmath.conj(r) * sh[k], mpmath.conj(r) * ch[k]]]
+            p = [[p[0][0] * m[0][0] + p[0][1] * m[1][0], p[0][0] * m[0][1] + p[0][1] * m[1][1]],
+                 [p[1][0] * m[0][0] + p[1][1] * m[1][0], p[1][0] * m[0][1] + p[1][1] * m[1][1]]]
+        s = p
+        half = mpmath.mpc(0, 0.5)
+        ys, yss = [], []
+        for q in frames:
+            det = q[0][0] * q[1][1] - q[0][1] * q[1][0]
+            # Y = Q X Q⁻¹ with X = diag(i/2, −i/2)
+            y00 = half * (q[0][0] * q[1][1] + q[0][1] * q[1][0]) / det
+            y01 = -2 * half * q[0][0] * q[0][1] / det
+            y10 = 2 * half * q[1][0] * q[1][1] / det
+            ys.append((y00, y01, y10, -y00))
+            yss.append((y00 * s[0][0] + y01 * s[1][0], y00 * s[0][1] + y01 * s[1][1],
+                        y10 * s[0][0] - y00 * s[1][0], y10 * s[0][1] - y00 * s[1][1]))
+        jac = np.array([[float(v[1].real), float(v[1].imag), float(v[0].imag)] for v in yss]).T
+        e = np.asarray(eps, dtype=np.float64) + np.asarray(low, dtype=np.float64)
+        g = w * e
+        lam = np.linalg.lstsq(jac.T, -g, rcond=None)[0]
+        stationarity = float(np.max(np.abs(g + jac.T @ lam))) / float(np.max(np.abs(g)))
+        h = np.diag(np.asarray(w, dtype=np.float64))
+        l0, l1, l2 = (mpmath.mpf(x) for x in lam)
+        for j in range(n):
+            y = ys[j]
+            for k in range(j, n):
+                v = yss[k]
+                m00 = y[0] * v[0] + y[1] * v[2]
+                m01 = y[0] * v[1] + y[1] * v[3]
+                t = float(l0 * m01.real + l1 * m01.imag + l2 * m00.imag)
+                h[j, k] += t
+                if k != j:
+                    h[k, j] += t
+    z = np.linalg.qr(jac.T, mode="complete")[0][:, 3:]
+    ev = np.linalg.eigvalsh(z.T @ h @ z)
+    return stationarity, float(ev[0] / max(abs(ev[-1]), 1e-300))
 
 
 # --- the measurement ------------------------------------------------------------------------------
@@ -456,7 +525,7 @@ def measure(
                             cases.append({"pair": label, "method": method, "t": t, "what": "false BlendError"})
                         continue
                     stats["checked_second_order"] += 1
-                    saddle, moving = _not_strict_minimum(d, delta, w, r.correction, 1e-9)
+                    saddle, moving = _not_strict_minimum(d, delta, w, r.correction, 1e-9, r.correction_low)
                     stats["minimal_misreported"] += _misreported(r, saddle)
                     if saddle:
                         stats["not_strict_minimum"] += 1
@@ -512,7 +581,9 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     polygons of multiple shooting) or whose reduced Hessian has a negative eigenvalue
     (last-resort results, ``Blend.branch`` NaN, where no branch of minima reaches t), out of
     ``checked``; ``wrong_turning`` those whose turning number neither end has (:func:`_turning`);
-    ``minimal_misreported`` those where ``Blend.minimal`` contradicts that check (target: none).
+    ``minimal_misreported`` those where ``Blend.minimal`` contradicts that check (target: none);
+    ``beyond_float64`` those whose minimum the double-double descent found
+    (``Blend.correction_low``, checked at 60 digits); ``slowest`` the longest blend in seconds.
     """
     import core
     from core import polygon, shapes
@@ -522,15 +593,18 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
     for radius in radii:
         for method in methods:
             fails = false = false_sqp = false_shooting = other = checked = saddles = moving = wrong = misreported = 0
+            beyond, slowest = 0, 0.0
             for a, b in LARGE_PAIRS:
                 z0, z1 = shapes.get(a, n, radius=radius), shapes.get(b, n, radius=radius)
                 ends = (polygon.turning_number(z0), polygon.turning_number(z1))
                 blender = core.Blender(z0, z1, method=method)
                 for t in np.linspace(0.0, 1.0, grid):
                     d, delta, w = _problem(blender._pair.z0, blender._pair.z1, method, float(t))
+                    began = time.perf_counter()
                     try:
                         res = blender.at(float(t))
                     except core.BlendError:
+                        slowest = max(slowest, time.perf_counter() - began)
                         fails += 1
                         by_sqp = _closes_as_ends(d, delta, w, ends)[0]
                         by_shooting, m = _shoots_as_ends(blender._pair.z0, blender._pair.z1, method, float(t), ends)
@@ -539,9 +613,11 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                         false += by_sqp or by_shooting
                         other += m is not None and not by_shooting
                         continue
+                    slowest = max(slowest, time.perf_counter() - began)
                     if 0.0 < t < 1.0:
                         checked += 1
-                        saddle, not_kkt = _not_strict_minimum(d, delta, w, res.correction, -1e-9)
+                        beyond += res.correction_low is not None
+                        saddle, not_kkt = _not_strict_minimum(d, delta, w, res.correction, -1e-9, res.correction_low)
                         misreported += _misreported(res, saddle)
                         saddles += saddle
                         moving += not_kkt
@@ -551,7 +627,8 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                          "false_failures": int(false), "false_by_sqp": int(false_sqp),
                          "false_by_shooting": int(false_shooting), "closed_as_another_curve": int(other),
                          "checked": checked, "not_strict_minimum": int(saddles), "not_stationary": int(moving),
-                         "wrong_turning": int(wrong), "minimal_misreported": int(misreported)})
+                         "wrong_turning": int(wrong), "minimal_misreported": int(misreported),
+                         "beyond_float64": int(beyond), "slowest": slowest})
     return {"large": rows, "seconds_large": time.perf_counter() - start}
 
 
@@ -582,13 +659,14 @@ def format_table(result: dict[str, Any]) -> str:
                      f"{result['seconds_large']:.0f} s")
         lines.append(f"{'radius':>6} {'method':<10} {'failures':>9} {'false (SQP from 0, shooting)':>29} "
                      f"{'other curve':>12} {'not strict min':>15} {'of them not KKT':>16} {'wrong turning':>14} "
-                     f"{'minimal misreported':>20}")
+                     f"{'minimal misreported':>20} {'beyond float64':>15} {'slowest':>8}")
         for r in result["large"]:
             false = f"{r['false_failures']} ({r['false_by_sqp']}, {r['false_by_shooting']})"
             lines.append(f"{r['radius']:>6} {r['method']:<10} {r['failures']:>4}/{r['blends']:<4} {false:>29} "
                          f"{r['closed_as_another_curve']:>12} {r['not_strict_minimum']:>8}/{r['checked']:<6} "
                          f"{r['not_stationary']:>16} "
-                         f"{r['wrong_turning']:>14} {r.get('minimal_misreported', 0):>20}")
+                         f"{r['wrong_turning']:>14} {r.get('minimal_misreported', 0):>20} "
+                         f"{r.get('beyond_float64', 0):>15} {r.get('slowest', 0.0):>7.0f}s")
     return "\n".join(lines)
 
 

@@ -1,0 +1,323 @@
+"""The walk of the closing problem in double-double precision (about 32 significant digits).
+
+On curves of large hyperbolic size the smallest correction can lie where the walk's prefix
+products reach ``max_k |P_k|² ~ 1e12`` (vertices some 28 from the start vertex): there the
+float64 walk of :mod:`core.polygon` loses about 12 of its 16 digits in the part of the walk that
+comes back from far out, so its closure residual, Jacobian and second derivatives are noise at
+the level a descent needs (docs/solver.md §8). This module walks the same polygon with every
+product in *double-double* arithmetic — a number is an unevaluated sum ``hi + lo`` of two float64
+numbers, added and multiplied with the error-free transformations of Knuth (two-sum) and Dekker
+(two-product by splitting) — and returns what the descent of :func:`core.descent.descend_extended`
+needs in float64: the closure residual, its Jacobian, the su(1,1) coordinates of ``Y_k`` and the
+Lagrangian's Hessian, each rounded once from double-double, and the prefix products from which
+:mod:`core.blend` places the vertices.
+
+Conventions as in :mod:`core.closure`: ``M_k = R(θ_k) L(d_k)`` with ``θ_k = δ_k + ε_k``,
+``P_k = M_0 … M_{k−1}`` stored as first rows ``(a_k, b_k)``, ``S = P_n``, closure conditions
+``Re s2 = Im s2 = Im s1 = 0``. The correction is carried as ``ε = hi + lo`` (two float64 arrays).
+The rotation ``R(δ_k)`` of the uncorrected angle is taken from float64's ``cos, sin`` of ``δ_k / 2``
+(a fixed perturbation of the problem of one rounding, the same at every call), and ``R(ε_k)`` by a
+Taylor series in double-double, so the walk is a smooth function of ε to double-double
+precision. Lengths enter as float64 ``cosh, sinh`` of ``d_k / 2``: the factors' determinant is
+then 1 only to one rounding, which scales ``S`` by ``1 + O(n 1e−16)`` and leaves the three
+closure conditions (homogeneous in S) and the vertices (Möbius maps) as they are.
+
+The kernels are compiled without fast-math: reassociation or contraction into fused
+multiply-adds would break the error-free transformations.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = ["Walk", "add_into"]
+
+#: Dekker's splitting constant 2^27 + 1
+SPLITTER = 134217729.0
+
+
+@njit(cache=True, inline="always")
+def _two_sum(a, b):
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+@njit(cache=True, inline="always")
+def _two_prod(a, b):
+    p = a * b
+    t = SPLITTER * a
+    ah = t - (t - a)
+    al = a - ah
+    t = SPLITTER * b
+    bh = t - (t - b)
+    bl = b - bh
+    return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
+
+
+@njit(cache=True, inline="always")
+def _add(ah, al, bh, bl):
+    s, e = _two_sum(ah, bh)
+    t, f = _two_sum(al, bl)
+    e += t
+    h = s + e
+    e = e - (h - s) + f
+    s = h + e
+    return s, e - (s - h)
+
+
+@njit(cache=True, inline="always")
+def _mul(ah, al, bh, bl):
+    p, e = _two_prod(ah, bh)
+    e += ah * bl + al * bh
+    h = p + e
+    return h, e - (h - p)
+
+
+@njit(cache=True, inline="always")
+def _scale(ah, al, b):
+    """``(ah + al) · b`` for a float64 b."""
+    p, e = _two_prod(ah, b)
+    e += al * b
+    h = p + e
+    return h, e - (h - p)
+
+
+@njit(cache=True, inline="always")
+def _div(ah, al, b):
+    """``(ah + al) / b`` for a float64 b (one correction of the float64 quotient)."""
+    q = ah / b
+    p, e = _two_prod(q, b)
+    r = ((ah - p) - e + al) / b
+    h = q + r
+    return h, r - (h - q)
+
+
+@njit(cache=True, inline="always")
+def _cmul(xr, xrl, xi, xil, yr, yrl, yi, yil):
+    """Complex double-double product ``x · y``."""
+    p, pl = _mul(xr, xrl, yr, yrl)
+    q, ql = _mul(xi, xil, yi, yil)
+    rr, rl = _add(p, pl, -q, -ql)
+    p, pl = _mul(xr, xrl, yi, yil)
+    q, ql = _mul(xi, xil, yr, yrl)
+    ii, il = _add(p, pl, q, ql)
+    return rr, rl, ii, il
+
+
+@njit(cache=True, inline="always")
+def _half_turn(eh, el):
+    """``(cos(ε/2), sin(ε/2))`` in double-double for ``ε = eh + el`` (Taylor series; |ε| < 8)."""
+    xh, xl = _scale(eh, el, 0.5)
+    x2h, x2l = _mul(xh, xl, xh, xl)
+    # cos: Σ (−x²)^k / (2k)!, sin: x Σ (−x²)^k / (2k+1)!
+    ch, cl = 1.0, 0.0
+    sh, sl = xh, xl
+    th, tl = 1.0, 0.0  # (−x²)^k / (2k)!
+    uh, ul = xh, xl  # x (−x²)^k / (2k+1)!
+    for k in range(1, 40):
+        th, tl = _mul(th, tl, -x2h, -x2l)
+        th, tl = _div(th, tl, (2.0 * k - 1.0) * (2.0 * k))
+        uh, ul = _mul(uh, ul, -x2h, -x2l)
+        uh, ul = _div(uh, ul, (2.0 * k) * (2.0 * k + 1.0))
+        ch, cl = _add(ch, cl, th, tl)
+        sh, sl = _add(sh, sl, uh, ul)
+        if abs(th) < 1e-36 and abs(uh) < 1e-36:
+            break
+    return ch, cl, sh, sl
+
+
+@njit(cache=True)
+def _walk(cd, sd, ch, sh, eh, el, pa, pb, parts):
+    """Prefix products in double-double; ``pa, pb`` (n + 1, complex) receive them rounded and
+    ``parts`` (n + 1, 8) their double-double parts ``(Re a, lo, Im a, lo, Re b, lo, Im b, lo)``.
+
+    ``cd, sd`` are ``cos, sin`` of ``δ_k / 2``, ``ch, sh`` ``cosh, sinh`` of ``d_k / 2``. Returns
+    ``S``'s first row ``(s1, s2)`` as four double-double parts each: ``(re, re_lo, im, im_lo)``.
+    """
+    n = cd.size
+    ar, arl, ai, ail = 1.0, 0.0, 0.0, 0.0
+    br, brl, bi, bil = 0.0, 0.0, 0.0, 0.0
+    pa[0] = 1.0 + 0.0j
+    pb[0] = 0.0j
+    parts[0, :] = 0.0
+    parts[0, 0] = 1.0
+    for k in range(n):
+        c, cl, s, sl = _half_turn(eh[k], el[k])
+        # r = e^{iθ_k/2} = e^{iδ_k/2} e^{iε_k/2}
+        rr, rrl, ri, ril = _cmul(cd[k], 0.0, sd[k], 0.0, c, cl, s, sl)
+        # a' = ch (a r) + sh (b r̄),  b' = sh (a r) + ch (b r̄)
+        xr, xrl, xi, xil = _cmul(ar, arl, ai, ail, rr, rrl, ri, ril)
+        yr, yrl, yi, yil = _cmul(br, brl, bi, bil, rr, rrl, -ri, -ril)
+        p, pl = _scale(xr, xrl, ch[k])
+        q, ql = _scale(yr, yrl, sh[k])
+        ar, arl = _add(p, pl, q, ql)
+        p, pl = _scale(xi, xil, ch[k])
+        q, ql = _scale(yi, yil, sh[k])
+        ai, ail = _add(p, pl, q, ql)
+        p, pl = _scale(xr, xrl, sh[k])
+        q, ql = _scale(yr, yrl, ch[k])
+        br, brl = _add(p, pl, q, ql)
+        p, pl = _scale(xi, xil, sh[k])
+        q, ql = _scale(yi, yil, ch[k])
+        bi, bil = _add(p, pl, q, ql)
+        pa[k + 1] = complex(ar + arl, ai + ail)
+        pb[k + 1] = complex(br + brl, bi + bil)
+        parts[k + 1, 0], parts[k + 1, 1], parts[k + 1, 2], parts[k + 1, 3] = ar, arl, ai, ail
+        parts[k + 1, 4], parts[k + 1, 5], parts[k + 1, 6], parts[k + 1, 7] = br, brl, bi, bil
+    return ar, arl, ai, ail, br, brl, bi, bil
+
+
+@njit(cache=True)
+def _hessian(parts, lam, w, H):
+    """``H = W + Σ_c λ_c ∂²F_c`` (n, n) in double-double, rounded once per entry.
+
+    ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` (j ≤ k) with ``Y_k = [[i c_k/2, y_k], [ȳ_k, −i c_k/2]]``,
+    ``c_k = |a_k|² + |b_k|²``, ``y_k = −i a_k b_k``; ``Σ_c λ_c F_c(Y_j M) = Re(Y_j)_00 …`` reduces to
+    ``−(c_j/2) Im B0_k + Re y_j Re B1_k − Im y_j Im B1_k`` with ``B0 = ᾱ v − iλ2 u``,
+    ``B1 = ᾱ ū − iλ2 v̄``, ``ᾱ = λ0 − iλ1``, ``u, v = (Y_k S)_00, (Y_k S)_01``. The entries of
+    ``Y_j`` and ``B_k`` are of order ``|P|²`` and cancel where j ≈ k; in float64 that
+    cancellation leaves noise far above the weights once ``max |P|² ≳ 1e8``.
+    """
+    n = H.shape[0]
+    s1r, s1rl, s1i, s1il = parts[n, 0], parts[n, 1], parts[n, 2], parts[n, 3]
+    s2r, s2rl, s2i, s2il = parts[n, 4], parts[n, 5], parts[n, 6], parts[n, 7]
+    half_c = np.empty((n, 2))
+    y = np.empty((n, 4))
+    b0i = np.empty((n, 2))
+    b1 = np.empty((n, 4))
+    for k in range(n):
+        ar, arl, ai, ail = parts[k, 0], parts[k, 1], parts[k, 2], parts[k, 3]
+        br, brl, bi, bil = parts[k, 4], parts[k, 5], parts[k, 6], parts[k, 7]
+        p, pl = _mul(ar, arl, ar, arl)
+        q, ql = _mul(ai, ail, ai, ail)
+        c, cl = _add(p, pl, q, ql)
+        p, pl = _mul(br, brl, br, brl)
+        c, cl = _add(c, cl, p, pl)
+        p, pl = _mul(bi, bil, bi, bil)
+        c, cl = _add(c, cl, p, pl)
+        hc, hcl = 0.5 * c, 0.5 * cl
+        half_c[k, 0], half_c[k, 1] = hc, hcl
+        xr, xrl, xi, xil = _cmul(ar, arl, ai, ail, br, brl, bi, bil)
+        yr, yrl, yi, yil = xi, xil, -xr, -xrl  # −i a b
+        y[k, 0], y[k, 1], y[k, 2], y[k, 3] = yr, yrl, yi, yil
+        # u = i(c/2) s1 + y s̄2,  v = i(c/2) s2 + y s̄1
+        ur, url, ui, uil = _cmul(yr, yrl, yi, yil, s2r, s2rl, -s2i, -s2il)
+        p, pl = _mul(hc, hcl, s1i, s1il)
+        ur, url = _add(ur, url, -p, -pl)
+        p, pl = _mul(hc, hcl, s1r, s1rl)
+        ui, uil = _add(ui, uil, p, pl)
+        vr, vrl, vi, vil = _cmul(yr, yrl, yi, yil, s1r, s1rl, -s1i, -s1il)
+        p, pl = _mul(hc, hcl, s2i, s2il)
+        vr, vrl = _add(vr, vrl, -p, -pl)
+        p, pl = _mul(hc, hcl, s2r, s2rl)
+        vi, vil = _add(vi, vil, p, pl)
+        # B0 = (λ0 − iλ1) v − iλ2 u: its imaginary part λ0 Im v − λ1 Re v − λ2 Re u
+        p, pl = _scale(vi, vil, lam[0])
+        q, ql = _scale(vr, vrl, -lam[1])
+        p, pl = _add(p, pl, q, ql)
+        q, ql = _scale(ur, url, -lam[2])
+        b0i[k, 0], b0i[k, 1] = _add(p, pl, q, ql)
+        # B1 = (λ0 − iλ1) ū − iλ2 v̄: Re = λ0 Re u − λ1 Im u − λ2 Im v, Im = −λ0 Im u − λ1 Re u − λ2 Re v
+        p, pl = _scale(ur, url, lam[0])
+        q, ql = _scale(ui, uil, -lam[1])
+        p, pl = _add(p, pl, q, ql)
+        q, ql = _scale(vi, vil, -lam[2])
+        b1[k, 0], b1[k, 1] = _add(p, pl, q, ql)
+        p, pl = _scale(ui, uil, -lam[0])
+        q, ql = _scale(ur, url, -lam[1])
+        p, pl = _add(p, pl, q, ql)
+        q, ql = _scale(vr, vrl, -lam[2])
+        b1[k, 2], b1[k, 3] = _add(p, pl, q, ql)
+    for j in range(n):
+        for k in range(j, n):
+            p, pl = _mul(half_c[j, 0], half_c[j, 1], b0i[k, 0], b0i[k, 1])
+            q, ql = _mul(y[j, 0], y[j, 1], b1[k, 0], b1[k, 1])
+            g, gl = _add(q, ql, -p, -pl)
+            q, ql = _mul(y[j, 2], y[j, 3], b1[k, 2], b1[k, 3])
+            g, gl = _add(g, gl, -q, -ql)
+            H[j, k] = g + gl
+            H[k, j] = g + gl
+        H[j, j] += w[j]
+
+
+@njit(cache=True, fastmath={"contract"})
+def _jacobian(pa, pb, s1, s2, J, U):
+    """``J`` (3, n) and the su(1,1) coordinates ``U`` (n, 3) of ``Y_k`` from the rounded prefix
+    products (as :func:`core.closure._evaluate`); returns ``max_k |P_k|²``."""
+    n = J.shape[1]
+    cs1 = np.conj(s1)
+    cs2 = np.conj(s2)
+    cmax = 1.0
+    for k in range(n):
+        a = pa[k]
+        b = pb[k]
+        c = a.real * a.real + a.imag * a.imag + b.real * b.real + b.imag * b.imag
+        if c > cmax:
+            cmax = c
+        y1 = 0.5j * c
+        y2 = -1j * a * b
+        ds1 = y1 * s1 + y2 * cs2
+        ds2 = y1 * s2 + y2 * cs1
+        J[0, k] = ds2.real
+        J[1, k] = ds2.imag
+        J[2, k] = ds1.imag
+        U[k, 0] = 0.5 * c
+        U[k, 1] = y2.real
+        U[k, 2] = y2.imag
+    return cmax
+
+
+class Walk:
+    """The walk of one closing problem (lengths ``d``, angles ``δ``) in double-double precision.
+
+    :meth:`evaluate` takes the correction as ``(hi, lo)`` and returns float64 values rounded once
+    from double-double; the work arrays are allocated once here and reused.
+    """
+
+    def __init__(self, d: NDArray[np.float64], delta: NDArray[np.float64]) -> None:
+        d = np.ascontiguousarray(d, dtype=np.float64)
+        delta = np.ascontiguousarray(delta, dtype=np.float64)
+        self.n = n = d.size
+        self.cd, self.sd = np.cos(0.5 * delta), np.sin(0.5 * delta)
+        self.ch, self.sh = np.cosh(0.5 * d), np.sinh(0.5 * d)
+        self.pa = np.empty(n + 1, dtype=np.complex128)
+        self.pb = np.empty(n + 1, dtype=np.complex128)
+        self.parts = np.empty((n + 1, 8))
+        #: the closure residual ``(Re s2, Im s2, Im s1)`` of the last walk, from its double-double parts
+        self.residual = np.full(3, np.nan)
+
+    def walk(self, hi: NDArray[np.float64], lo: NDArray[np.float64]) -> tuple[complex, complex]:
+        """Fill :attr:`pa`, :attr:`pb` with the rounded prefix products; return ``S``'s first row
+        ``(s1, s2)`` rounded (the closure residual is read from the double-double parts)."""
+        hi = np.ascontiguousarray(hi, dtype=np.float64)
+        lo = np.ascontiguousarray(lo, dtype=np.float64)
+        ar, arl, ai, ail, br, brl, bi, bil = _walk(self.cd, self.sd, self.ch, self.sh, hi, lo, self.pa, self.pb, self.parts)
+        self.residual = np.array([br + brl, bi + bil, ai + ail])
+        return complex(ar + arl, ai + ail), complex(br + brl, bi + bil)
+
+    def evaluate(self, hi: NDArray[np.float64], lo: NDArray[np.float64]):
+        """``(F, J, U, s1, cmax)``: closure residual ``(Re s2, Im s2, Im s1)``, its Jacobian (3, n),
+        the su(1,1) coordinates of ``Y_k`` (n, 3), ``s1`` and ``max_k |P_k|²``."""
+        s1, s2 = self.walk(hi, lo)
+        J, U = np.empty((3, self.n)), np.empty((self.n, 3))
+        cmax = _jacobian(self.pa, self.pb, s1, s2, J, U)
+        return self.residual.copy(), J, U, s1, cmax
+
+    def hessian(self, w: NDArray[np.float64], lam: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The Lagrangian's Hessian ``W + Σ_c λ_c ∂²F_c`` at the last :meth:`walk` (see :func:`_hessian`)."""
+        h = np.empty((self.n, self.n))
+        _hessian(self.parts, np.ascontiguousarray(lam, dtype=np.float64), np.ascontiguousarray(w, dtype=np.float64), h)
+        return h
+
+
+def add_into(hi: NDArray[np.float64], lo: NDArray[np.float64], step: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(hi + lo) + step`` as a new double-double pair (two-sum, then renormalised)."""
+    s = hi + step
+    bb = s - hi
+    e = (hi - (s - bb)) + (step - bb) + lo
+    h = s + e
+    return h, e - (h - s)
+

@@ -1,0 +1,176 @@
+"""The double-double walk (core.extended) and the descent that uses it (core.descent.descend_extended).
+
+References are independent: a 60-digit mpmath walk written here, and the 60-digit check of the
+robustness benchmark (``tiler.bench.robust._precise_check``) for minimality.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import mpmath
+import numpy as np
+import pytest
+
+import core
+from core import closure, descent, extended, polygon, reference, shapes
+from core.blend import _Pair
+from tiler.bench import robust
+
+DATA = Path(__file__).parent / "data"
+
+
+def _mp_walk(d, delta, eps, low):
+    """First row of every prefix product, at 60 digits, with the problem data rounded as the solver
+    takes them (float64 ``cos, sin(δ/2)``, ``cosh, sinh(d/2)``)."""
+    with mpmath.workdps(60):
+        a, b = mpmath.mpc(1), mpmath.mpc(0)
+        rows = [(a, b)]
+        for k in range(d.size):
+            r = mpmath.mpc(math.cos(0.5 * delta[k]), math.sin(0.5 * delta[k]))
+            r *= mpmath.expj((mpmath.mpf(eps[k]) + mpmath.mpf(low[k])) / 2)
+            ch, sh = math.cosh(0.5 * d[k]), math.sinh(0.5 * d[k])
+            a2, b2 = r * ch, r * sh
+            a, b = a * a2 + b * mpmath.conj(b2), a * b2 + b * mpmath.conj(a2)
+            rows.append((a, b))
+        return rows
+
+
+def _large_problem(n: int = 48, radius: float = 4.0, t: float = 0.5, seed: int = 0):
+    """A blend problem of large hyperbolic size and a random correction of it (not closed)."""
+    z0, z1 = shapes.get("heart", n, radius=radius), shapes.get("circle", n, radius=radius)
+    d, delta, w = robust._problem(z0, z1, "angle", t)
+    rng = np.random.default_rng(seed)
+    return d, delta, w, 0.05 * rng.standard_normal(n), 1e-18 * rng.standard_normal(n)
+
+
+def test_walk_matches_a_60_digit_walk_where_float64_loses_its_digits():
+    d, delta, w, eps, low = _large_problem()
+    walk = extended.Walk(d, delta)
+    f, jac, _, s1, cmax = walk.evaluate(eps, low)
+    rows = _mp_walk(d, delta, eps, low)
+    a, b = rows[-1]
+    ref = np.array([float(b.real), float(b.imag), float(a.imag)])
+    scale = max(abs(complex(a)), abs(complex(b)))
+    assert cmax > 1e6  # a walk far from its start vertex
+    # double-double: about 1e-31 of the walk's size, against ~1e-16 x cmax for float64
+    assert np.max(np.abs(f - ref)) <= 1e-28 * scale * cmax
+    prefix = np.array([complex(x) for x, _ in rows])
+    assert np.allclose(walk.pa, prefix, rtol=1e-15, atol=0.0)
+    m = reference._closure(d, delta + eps)  # float64 sequential products
+    f64 = np.array([m[0, 1].real, m[0, 1].imag, m[0, 0].imag])
+    assert np.max(np.abs(f64 - ref)) > 1e6 * np.max(np.abs(f - ref))  # float64 is far worse here
+
+
+def test_half_turn_series_is_exact_to_double_double():
+    rng = np.random.default_rng(1)
+    for x in np.concatenate([rng.uniform(-3.0, 3.0, 20), [0.0, 1e-300, 7.5]]):
+        lo = 1e-17 * x
+        c, cl, s, sl = extended._half_turn(x, lo)
+        with mpmath.workdps(50):
+            ref = mpmath.expj((mpmath.mpf(x) + mpmath.mpf(lo)) / 2)
+            assert abs((mpmath.mpf(c) + cl) - ref.real) < 1e-31
+            assert abs((mpmath.mpf(s) + sl) - ref.imag) < 1e-31
+
+
+def test_hessian_matches_a_60_digit_reference():
+    d, delta, w, eps, low = _large_problem(n=20, radius=3.0)
+    walk = extended.Walk(d, delta)
+    walk.walk(eps, low)
+    lam = np.array([0.3, -0.7, 0.2]) * 1e-4
+    h = walk.hessian(w, lam)
+    rows = _mp_walk(d, delta, eps, low)
+    with mpmath.workdps(60):
+        a_n, b_n = rows[-1]
+        s = mpmath.matrix([[a_n, b_n], [mpmath.conj(b_n), mpmath.conj(a_n)]])
+        ys = []
+        for a, b in rows[:-1]:
+            c = abs(a) ** 2 + abs(b) ** 2
+            y = -1j * a * b
+            ys.append(mpmath.matrix([[1j * c / 2, y], [mpmath.conj(y), -1j * c / 2]]))
+        ref = np.diag(w).astype(float)
+        for j in range(d.size):
+            for k in range(j, d.size):
+                m = ys[j] * ys[k] * s
+                v = float(lam[0] * m[0, 1].real + lam[1] * m[0, 1].imag + lam[2] * m[0, 0].imag)
+                ref[j, k] += v
+                if k != j:
+                    ref[k, j] += v
+    assert np.max(np.abs(h - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
+def test_add_into_keeps_the_sum_exactly():
+    rng = np.random.default_rng(2)
+    hi, lo = rng.standard_normal(50), 1e-17 * rng.standard_normal(50)
+    step = 1e-9 * rng.standard_normal(50)
+    h2, l2 = extended.add_into(hi, lo, step)
+    with mpmath.workdps(50):
+        for k in range(50):
+            exact = mpmath.mpf(hi[k]) + mpmath.mpf(lo[k]) + mpmath.mpf(step[k])
+            assert abs(mpmath.mpf(h2[k]) + mpmath.mpf(l2[k]) - exact) <= 1e-31 * abs(exact)
+    assert np.all(np.abs(l2) <= 1.2e-16 * np.abs(h2))
+
+
+@pytest.fixture(scope="module")
+def shooting_polygon():
+    """heart → circle at hyperbolic radius 5 (n = 256, Alg. 1, t = 1/2): the closed polygon that the
+    solver's multiple shooting returned before the double-double descent (no KKT point)."""
+    z = np.load(DATA / "large_shooting.npz")
+    return z["d"], z["delta"], z["w"], z["eps"]
+
+
+@pytest.fixture(scope="module")
+def descended(shooting_polygon):
+    return descent.descend_extended(*shooting_polygon)
+
+
+def test_descent_reaches_a_strict_minimum_beyond_float64(shooting_polygon, descended):
+    d, delta, w, eps = shooting_polygon
+    stationarity, _ = robust._precise_check(d, delta, w, eps, np.zeros_like(eps))
+    assert stationarity > 0.5  # the start is no KKT point, by the independent check
+    ok, hi, lo, lam, residual, steps = descended
+    assert ok and np.all(np.isfinite(lam))
+    e = hi + lo
+    assert np.sum(w * e * e) < 0.6 * np.sum(w * eps * eps)  # far lower than where it started
+    # closed, and a strict local minimum, by the independent 60-digit check
+    a, b = _mp_walk(d, delta, hi, lo)[-1]
+    assert max(abs(complex(b)), abs(complex(a).imag)) < 1e-15 and complex(a).real < 0.0  # S = -I, as before
+    stationarity, smallest = robust._precise_check(d, delta, w, hi, lo)
+    assert stationarity <= descent.STATIONARY_TOL and smallest > 0.0
+    # float64 cannot see it: the rounded correction's float64 walk misses closure by far more than 1e-8
+    m = reference._closure(d, delta + e)
+    assert np.max(np.abs([m[0, 1].real, m[0, 1].imag, m[0, 0].imag])) > 1e-7
+    assert polygon.turning_from(d, delta + e) == 1
+
+
+def test_descent_stays_at_the_solvers_strict_minimum():
+    """From a minimum the corrector has confirmed, the double-double descent is a second method that
+    must agree: it ends where it started, at the same objective."""
+    z0, z1 = shapes.get("heart", 64, radius=1.5), shapes.get("star", 64, radius=1.5)
+    d, delta, w = robust._problem(z0, z1, "angle", 0.4)
+    b = core.blend(z0, z1, 0.4, method="angle")
+    assert b.minimal is True and b.correction_low is None
+    eps = b.correction
+    ok, hi, lo, _, residual, steps = descent.descend_extended(d, delta, w, eps)
+    assert ok and residual < 1e-25
+    assert np.max(np.abs(hi + lo - eps)) < 1e-9
+    assert abs(np.sum(w * (hi + lo) ** 2) - np.sum(w * eps**2)) <= 1e-12 * np.sum(w * eps**2)
+
+
+def test_finish_places_the_double_double_polygon(shooting_polygon, descended):
+    d, delta, w, eps = shooting_polygon
+    ok, hi, lo, lam, residual, _ = descended
+    assert ok
+    z0, z1 = shapes.get("heart", 256, radius=5.0), shapes.get("circle", 256, radius=5.0)
+    pair = _Pair(z0, z1, "angle")
+    dp, deltap, _ = robust._problem(pair.z0, pair.z1, "angle", 0.5)
+    assert np.array_equal(dp, d) and np.array_equal(deltap, delta)
+    res = closure.ClosureResult(hi, lam, d, delta, True, 1, residual, minimal=True, low=lo)
+    b = pair.finish(0.5, res)
+    assert b.minimal is True and b.correction_low is lo and b.closure_error < 1e-12
+    assert np.all(np.abs(b.vertices) < 1.0)
+    # the vertices near the start vertex agree with the float64 walk, which is accurate there
+    direction = pair.direction(0.5, complex(b.vertices[0]))
+    z64 = polygon.rebuild(complex(b.vertices[0]), direction, d, delta + hi)
+    assert np.max(np.abs(z64[:8] - b.vertices[:8])) < 1e-9
