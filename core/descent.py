@@ -40,7 +40,7 @@ from threadpoolctl import threadpool_limits
 from core import closure, extended, polygon
 
 __all__ = ["descend", "descend_extended", "is_strict_minimum", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS",
-           "EXTENDED_STEPS", "SADDLE_TOL", "STATIONARY_TOL"]
+           "EXTENDED_MARGIN", "EXTENDED_STEPS", "SADDLE_TOL", "STATIONARY_TOL"]
 
 #: the first step from the saddle along its direction of negative curvature (radians, largest ε_k)
 DESCENT_STEP = 3e-3
@@ -54,6 +54,10 @@ SADDLE_TOL = 1e-9
 STATIONARY_TOL = 1e-4
 #: at most this many trust-region steps of :func:`descend_extended`
 EXTENDED_STEPS = 1500
+#: :func:`descend_extended` claims a strict minimum only with a stationarity this share of
+#: :data:`STATIONARY_TOL`: where ``max |P|² ~ 1e15`` its float64 least squares and an independent
+#: 60-digit check differ by a factor of 2 (1.0e−4 against 1.7e−4 on heart -> circle at radius 5, t = 0.9)
+EXTENDED_MARGIN = 0.1
 
 
 def reduced_hessian(d, delta, w, eps) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -280,9 +284,9 @@ def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     refused one. Only the walk is in double-double; the linear algebra is float64.
 
     Returns ``(ok, hi, lo, λ, residual, steps)``: ``ok`` where the end is a strict local minimum by
-    the second-order check of :func:`is_strict_minimum` (stationarity at most
-    :data:`STATIONARY_TOL`, reduced Hessian positive definite beyond :data:`SADDLE_TOL`) evaluated
-    on the double-double walk; ``ε = hi + lo`` (float64 pair), λ the multipliers by least squares,
+    the second-order check of :func:`is_strict_minimum` evaluated on the double-double walk, with a
+    margin (stationarity at most :data:`EXTENDED_MARGIN` × :data:`STATIONARY_TOL`, reduced Hessian
+    positive definite beyond :data:`SADDLE_TOL`); ``ε = hi + lo`` (float64 pair), λ the multipliers by least squares,
     the residual ``max |F|`` of the double-double walk.
 
     The BLAS runs on one thread inside (threadpoolctl): the descent's ~1000 small factorizations
@@ -355,5 +359,5 @@ def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
             hi, lo, out = h2, l2, out2
         else:
             radius *= 0.25
-    ok = stationarity <= STATIONARY_TOL and positive
+    ok = stationarity <= EXTENDED_MARGIN * STATIONARY_TOL and positive
     return ok, hi, lo, lam, float(np.max(np.abs(out[0]))), step + 1
