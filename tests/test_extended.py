@@ -165,7 +165,9 @@ def test_finish_places_the_double_double_polygon(shooting_polygon, descended):
     z0, z1 = shapes.get("heart", 256, radius=5.0), shapes.get("circle", 256, radius=5.0)
     pair = _Pair(z0, z1, "angle")
     dp, deltap, _ = robust._problem(pair.z0, pair.z1, "angle", 0.5)
-    assert np.array_equal(dp, d) and np.array_equal(deltap, delta)
+    # the stored problem is this pair's: lengths bitwise, angles to an ulp (the invariants kernels,
+    # compiled with FMA contraction, round differently in a fresh and in a cached compilation)
+    assert np.array_equal(dp, d) and np.max(np.abs(deltap - delta)) <= 4e-16
     res = closure.ClosureResult(hi, lam, d, delta, True, 1, residual, minimal=True, low=lo)
     b = pair.finish(0.5, res)
     assert b.minimal is True and b.correction_low is lo and b.closure_error < 1e-12
