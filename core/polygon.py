@@ -238,8 +238,8 @@ def turning_from(lengths: ArrayLike, angles: ArrayLike) -> int | None:
     """
     d = np.ascontiguousarray(lengths, dtype=np.float64)
     th = np.ascontiguousarray(angles, dtype=np.float64)
-    z, _, _, _, finite = walk(th, d, 0j, 0.0)
-    if not finite or not np.all(np.abs(z) < 1.0):
+    z, finite = _walk_from_middle(th, d)  # (a polygon reaching 36 from vertex 0 is off float64's disc)
+    if not finite or not np.all(np.abs(z) < _INSIDE):
         return None
     _, delta, _, _, zero, m = _walk_invariants(z)
     if zero >= 0:
@@ -464,3 +464,28 @@ def place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> tuple[n
     """Vertices ``T(start) R(phi) P_k · 0`` of the prefix products ``(pa, pb)`` (n + 1), kept strictly
     inside the disc, and whether all are finite (for walks made elsewhere, e.g. :mod:`core.extended`)."""
     return _place(np.ascontiguousarray(pa), np.ascontiguousarray(pb), complex(start), float(phi))
+
+
+#: how close to the circle :func:`turning_from` lets a vertex be (nearer, ``1 − |z|²`` may round to 0)
+_INSIDE = 1.0 - 1e-15
+
+
+def _walk_from_middle(theta: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, bool]:
+    """The polygon's vertices walked from vertex 0 at the origin, or, where some of them would lie
+    within :data:`_INSIDE` of the circle, from the vertex halfway out (the cyclic shift of the
+    polygon that starts there, moved by an isometry: the same closed curve).
+
+    A closed polygon whose prefix products reach ``max_k |P_k|² ~ 1e15`` has vertices about 36
+    from vertex 0, where ``|z| = tanh(18)`` rounds to 1; from the vertex at half that distance
+    (``|P_m|²`` nearest ``√max``) the same polygon stays some 18 out, at ``1 − |z| ~ 1e−8``.
+    Returns ``(vertices, finite)``."""
+    z, _, _, _, finite = walk(theta, lengths, 0j, 0.0)
+    if not finite or np.all(np.abs(z) < _INSIDE):
+        return z, finite
+    pa, pb = prefix_products(theta, lengths)
+    c = (np.abs(pa) ** 2 + np.abs(pb) ** 2)[:-1]  # cosh of each vertex's distance from vertex 0
+    if not np.all(np.isfinite(c)):
+        return z, False
+    m = int(np.argmin(np.abs(np.log(c) - 0.5 * math.log(float(np.max(c))))))
+    z, _, _, _, finite = walk(np.roll(theta, -m), np.roll(lengths, -m), 0j, 0.0)
+    return z, finite

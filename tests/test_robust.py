@@ -332,6 +332,27 @@ def test_turning_from_counts_the_turns_the_vertices_cannot_show():
     assert polygon.turning_from(np.full(8, 400.0), np.full(8, 0.1)) is None
 
 
+@pytest.mark.parametrize("length", [30.0, 40.0, 50.0])
+def test_turning_from_a_needle_whose_apex_is_off_float64s_disc(length):
+    """A closed hyperbolic triangle with two sides of ``length`` and a base of 1 (the long sides cut
+    into 40 edges each), counterclockwise, winds once (exterior angles π − α, π − α, π − γ with
+    ``cos α = tanh(1/2) / tanh(L)`` and ``sin(γ/2) = sinh(1/2) / sinh(L)``); its mirror image winds
+    −1, whichever vertex the list starts at. At L = 40 walked from the base its apex is at
+    ``tanh(20)``, which rounds to 1, as on the far minima of curves of hyperbolic radius 5."""
+    alpha = math.acos(math.tanh(0.5) / math.tanh(length))
+    gamma = 2.0 * math.asin(math.sinh(0.5) / math.sinh(length))
+    k = 40
+    theta = np.concatenate([[math.pi - alpha, math.pi - alpha], np.zeros(k - 1), [math.pi - gamma], np.zeros(k - 1)])
+    d = np.concatenate([[1.0], np.full(2 * k, length / k)])
+    assert abs(np.sum(theta) - 2.0 * math.pi - (math.pi - 2.0 * alpha - gamma)) < 1e-12  # Gauss-Bonnet
+    z = polygon.rebuild(0j, 0.0, d, theta)
+    if length >= 40.0:
+        assert np.max(np.abs(z)) >= 1.0 - 1e-15  # from vertex 0 the apex is on float64's circle
+    for shift in (0, 1, 20, 41, 60):
+        assert polygon.turning_from(np.roll(d, shift), np.roll(theta, shift)) == 1
+        assert polygon.turning_from(np.roll(d, shift), -np.roll(theta, shift)) == -1
+
+
 def test_last_resorts_refuse_a_closed_polygon_of_another_turning_number(monkeypatch):
     """A closed polygon whose turning number neither end has is another curve: where every last
     resort lands on one, the blend raises, naming it, instead of returning it."""
