@@ -35,8 +35,10 @@ def test_a_last_resort_saddle_goes_down_to_a_strict_minimum(pair, t: float) -> N
     res = closure.solve(*args, t, grow=p.grow, descend=descent.descend)
     eps = res.correction
     assert res.converged and np.isnan(res.branch)
-    # closed: S = −I by the polygon's own closure matrix
-    assert np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < 1e-9
+    # closed: S = −I by the polygon's own closure matrix, within the solver's rounding allowance
+    # (2e−10 to 1.06e−9 here, as numba's cached and fresh compilations round differently)
+    cmax = polygon.walk(delta + eps, d, 0j, 0.0)[2]
+    assert np.max(np.abs(polygon.closure_matrix(d, delta + eps) + np.eye(2))) < closure.closed_tol(d.size, cmax)
     # stationary: W ε is in the span of the closure conditions' gradients
     jac, _ = robust._jacobian(robust._frames(d, delta + eps))
     lam = np.linalg.lstsq(jac.T, -w * eps, rcond=None)[0]
