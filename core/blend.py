@@ -302,7 +302,7 @@ class _Pair:
             walk.walk(res.correction, res.low)
             z, finite = polygon.place(walk.pa, walk.pb, start, direction - theta[0])
             err = 2.0 * math.asinh(abs(walk.pb[-1]))
-            cmax = float(np.max(np.abs(walk.pa) ** 2 + np.abs(walk.pb) ** 2))
+            cmax = walk.cmax
             size = polygon.perimeter(res.lengths)
         elif self.scale == 1.0:
             z, err, cmax, size, finite = polygon.walk_into(theta, res.lengths, start, direction, work, cwork)

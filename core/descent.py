@@ -55,8 +55,9 @@ STATIONARY_TOL = 1e-4
 #: at most this many trust-region steps of :func:`descend_extended`
 EXTENDED_STEPS = 1500
 #: :func:`descend_extended` claims a strict minimum only with a stationarity this share of
-#: :data:`STATIONARY_TOL`: where ``max |P|² ~ 1e15`` its float64 least squares and an independent
-#: 60-digit check differ by a factor of 2 (1.0e−4 against 1.7e−4 on heart -> circle at radius 5, t = 0.9)
+#: :data:`STATIONARY_TOL` (a margin from when its multipliers were float64's, whose stationarity and
+#: an independent 60-digit check's differed by a factor of 2 where ``max |P|² ~ 1e15``; at the
+#: minima it reaches now, the 60-digit check reads 1e−13–2e−10)
 EXTENDED_MARGIN = 0.1
 
 
@@ -239,33 +240,67 @@ def _extended_closed_tol(n: int, cmax: float) -> float:
     return 1e-30 * (1.0 + math.sqrt(n) * cmax)
 
 
+def _least_norm(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The least-norm solution of ``a x = b`` (a: 3 × n of full rank) by a QR factorisation of ``aᵀ``.
+
+    Not ``np.linalg.lstsq``: its default cut-off treats singular values below ``n · 2.2e−16`` of the
+    largest as zero, and far out on curves of large hyperbolic size the three closure gradients are
+    that close to dependent (the scaled J's condition number is 1.7e13 on circle → star at radius
+    5), so it left the residual along the smallest one standing (7e−15, five times the allowance)
+    and every trust-region step with it."""
+    q, r = np.linalg.qr(a.T)
+    return q @ np.linalg.solve(r.T, b)
+
+
 def _extended_pull_back(walk: extended.Walk, w, hi, lo, steps: int = closure.PULL_BACK_STEPS * 2):
     """:func:`core.closure.pull_back` on the double-double walk: least-norm Gauss–Newton steps,
     each halved until the residual falls, added to ``ε = hi + lo`` in double-double. Returns
-    ``(closed, hi, lo, evaluation)`` with ``evaluation = (F, J, U, s1, cmax)`` at the end."""
+    ``(closed, hi, lo, ev)`` with ``ev`` the :class:`core.extended.Evaluation` at the end."""
     rw = 1.0 / np.sqrt(w)
-    out = walk.evaluate(hi, lo)
-    r = float(np.max(np.abs(out[0])))
+    ev = walk.evaluate(hi, lo)
+    r = float(np.max(np.abs(ev.residual)))
     for _ in range(steps):
-        if r <= _extended_closed_tol(hi.size, out[4]):
-            return True, hi, lo, out
-        jac = out[1]
+        if r <= _extended_closed_tol(hi.size, ev.cmax):
+            return True, hi, lo, ev
+        jac = ev.jacobian
         if not (math.isfinite(r) and np.all(np.isfinite(jac))):
             break
         sc = 1.0 / np.max(np.abs(jac), axis=1)
-        step = -rw * np.linalg.lstsq(jac * sc[:, None] * rw, out[0] * sc, rcond=None)[0]
+        step = -rw * _least_norm(jac * sc[:, None] * rw, ev.residual * sc)
         a = 1.0
         while a > 1e-6:
             h2, l2 = extended.add_into(hi, lo, a * step)
-            out2 = walk.evaluate(h2, l2)
-            r2 = float(np.max(np.abs(out2[0])))
+            ev2 = walk.evaluate(h2, l2)
+            r2 = float(np.max(np.abs(ev2.residual)))
             if math.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
                 break
             a *= 0.5
         if a <= 1e-6:
             break
-        hi, lo, out, r = h2, l2, out2, r2
-    return r <= _extended_closed_tol(hi.size, out[4]), hi, lo, out
+        hi, lo, ev, r = h2, l2, ev2, r2
+    return r <= _extended_closed_tol(hi.size, ev.cmax), hi, lo, ev
+
+
+def _extended_multipliers(ev: extended.Evaluation, w, hi, lo):
+    """The multipliers λ of the closed polygon ``ε = hi + lo`` by least squares, to double-double.
+
+    Returns ``(lam, lam_lo, r, z)``: ``λ = lam + lam_lo``, ``r = W ε + Jᵀ λ`` the gradient of the
+    Lagrangian (:func:`core.extended.lagrangian_gradient`) and ``z`` (n, n − 3) an orthonormal basis
+    of the tangent space of the closure conditions. λ from float64's least squares on the
+    rows of J scaled to 1 is refined twice against ``r`` computed in double-double: where the
+    walk goes far out, ``Jᵀ λ`` cancels ``W ε`` from terms up to 1e13 times larger, and λ or J
+    rounded to float64 misread ``|r|`` by about 1e−16 of those terms. At the strict minimum of
+    circle → star at radius 5 (Alg. 1, t = 0.15; ``max |P|² = 2.8e14``) float64's least squares
+    reads a stationarity of 0.28 where it is 2.6e−10 (1.6e−10 at 60 digits); with float64's, the
+    descent's reduced gradient was that wrong and its steps stalled at 1e−4–1e−3."""
+    sc = 1.0 / np.max(np.abs(ev.jacobian), axis=1)
+    q, rr = np.linalg.qr((ev.jacobian * sc[:, None]).T, mode="complete")
+    q1, rr = q[:, :3], rr[:3]
+    lam, lam_lo = sc * np.linalg.solve(rr, -(q1.T @ (w * (hi + lo)))), np.zeros(3)
+    for _ in range(2):
+        r = extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo)
+        lam, lam_lo = extended.add_into(lam, lam_lo, sc * np.linalg.solve(rr, -(q1.T @ r)))
+    return lam, lam_lo, extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo), q[:, 3:]
 
 
 def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
@@ -277,11 +312,13 @@ def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     :func:`descend` cannot leave): their minima lie where the float64 walk has lost most of its
     digits (``max_k |P_k|² ~ 1e12``, docs/solver.md §8). Each step minimises the quadratic model
     of the objective on the tangent space of the closure conditions (the reduced Hessian of the
-    Lagrangian, multipliers by least squares) within a trust region in ε (Moré–Sorensen by the
+    Lagrangian; multipliers and reduced gradient to double-double, :func:`_extended_multipliers`)
+    within a trust region in ε (Moré–Sorensen by the
     eigenvalues of the reduced Hessian), is pulled back onto the closed polygons in double-double
     (:func:`_extended_pull_back`), and is kept where the objective fell, ``S`` kept its sign and the
     polygon its turning number; the region doubles after a good step and shrinks by 4 after a
-    refused one. Only the walk is in double-double; the linear algebra is float64.
+    refused one. Only the walk and what is read off it (residual, J, the Lagrangian's gradient
+    and Hessian) are in double-double; the factorisations are float64.
 
     Returns ``(ok, hi, lo, λ, residual, steps)``: ``ok`` where the end is a strict local minimum by
     the second-order check of :func:`is_strict_minimum` evaluated on the double-double walk, with a
@@ -305,32 +342,27 @@ def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     if n < 4 or n > closure._DENSE_MAX_N:
         return False, hi, lo, np.zeros(3), math.inf, 0
     walk = extended.Walk(d, delta)
-    closed, hi, lo, out = _extended_pull_back(walk, w, hi, lo)
+    closed, hi, lo, ev = _extended_pull_back(walk, w, hi, lo)
     if not closed:
         return False, hi, lo, np.zeros(3), math.inf, 0
-    sign = math.copysign(1.0, out[3].real)
+    sign = math.copysign(1.0, ev.s1.real)
     turning = polygon.turning_from(d, delta + hi)
     radius = 0.05
     stationarity, positive, lam = math.inf, False, np.zeros(3)
     for step in range(steps):
-        F, jac, U, s1, cmax = out
-        e = hi + lo
-        g = w * e
-        sc = 1.0 / np.max(np.abs(jac), axis=1)
-        js = jac * sc[:, None]
-        lam_s = np.linalg.lstsq(js.T, -g, rcond=None)[0]
-        lam = lam_s * sc
-        top = float(np.max(np.abs(g)))
-        stationarity = float(np.max(np.abs(g + js.T @ lam_s))) / top if top > 0.0 else 0.0
+        lam, lam_lo, r, z = _extended_multipliers(ev, w, hi, lo)
+        top = float(np.max(np.abs(w * (hi + lo))))
+        stationarity = float(np.max(np.abs(r))) / top if top > 0.0 else 0.0
         walk.walk(hi, lo)  # the last walk may have been a refused trial's
-        h = walk.hessian(w, lam)
-        z = np.linalg.qr(js.T, mode="complete")[0][:, 3:]
-        hr = z.T @ h @ z
+        hr = z.T @ walk.hessian(w, lam, lam_lo) @ z
         sig, vec = np.linalg.eigh(0.5 * (hr + hr.T))
         positive = bool(sig[0] > SADDLE_TOL * max(abs(sig[-1]), 1e-300))
         if (stationarity <= 1e-9 and positive) or radius < 1e-18:
             break
-        q = vec.T @ (z.T @ g)
+        # the reduced gradient from the Lagrangian's (zᵀ W ε = zᵀ r in exact arithmetic, but only
+        # r carries it beyond float64's J)
+        gz = z.T @ r
+        q = vec.T @ gz
 
         def model_step(mu: float) -> NDArray[np.float64]:
             return -(vec @ (q / (sig + mu)))
@@ -345,19 +377,19 @@ def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
                 mid = 0.5 * (low + high)
                 low, high = (mid, high) if np.linalg.norm(model_step(mid)) > radius else (low, mid)
             p = model_step(high)
-        predicted = float((z.T @ g) @ p + 0.5 * p @ hr @ p)
-        ok, h2, l2, out2 = _extended_pull_back(walk, w, *extended.add_into(hi, lo, z @ p))
+        predicted = float(gz @ p + 0.5 * p @ hr @ p)
+        ok, h2, l2, ev2 = _extended_pull_back(walk, w, *extended.add_into(hi, lo, z @ p))
         change = 0.5 * float(np.sum(w * ((h2 - hi) + (l2 - lo)) * ((h2 + hi) + (l2 + lo)))) if ok else math.inf
         # a refused step's pull-back may land on closed polygons of another component (S = +I, or a
         # curve winding 3 times where it wound once: 8 of 11 descents on circle -> star at radius 5)
-        if ok and change < 0.0 and math.copysign(1.0, out2[3].real) == sign and polygon.turning_from(d, delta + h2) == turning:
+        if ok and change < 0.0 and math.copysign(1.0, ev2.s1.real) == sign and polygon.turning_from(d, delta + h2) == turning:
             rho = change / predicted if predicted < 0.0 else 0.0
             if rho > 0.75 and np.linalg.norm(p) > 0.9 * radius:
                 radius *= 2.0
             elif rho < 0.25:
                 radius *= 0.5
-            hi, lo, out = h2, l2, out2
+            hi, lo, ev = h2, l2, ev2
         else:
             radius *= 0.25
     ok = stationarity <= EXTENDED_MARGIN * STATIONARY_TOL and positive
-    return ok, hi, lo, lam, float(np.max(np.abs(out[0]))), step + 1
+    return ok, hi, lo, lam, float(np.max(np.abs(ev.residual))), step + 1

@@ -8,9 +8,11 @@ the level a descent needs (docs/solver.md §8). This module walks the same polyg
 product in *double-double* arithmetic — a number is an unevaluated sum ``hi + lo`` of two float64
 numbers, added and multiplied with the error-free transformations of Knuth (two-sum) and Dekker
 (two-product by splitting) — and returns what the descent of :func:`core.descent.descend_extended`
-needs in float64: the closure residual, its Jacobian, the su(1,1) coordinates of ``Y_k`` and the
-Lagrangian's Hessian, each rounded once from double-double, and the prefix products from which
-:mod:`core.blend` places the vertices.
+needs: the closure residual, its Jacobian (in double-double), the gradient of the Lagrangian
+and its Hessian, each rounded once from double-double, and the prefix products from which
+:mod:`core.blend` places the vertices. The gradient of the Lagrangian ``W ε + Jᵀ λ`` is where the
+first order needs more than float64: near a minimum far out, ``Jᵀ λ`` cancels ``W ε`` from terms
+some 1e13 times larger, so float64's J and λ alone leave it at 1e−3 of ``|W ε|``.
 
 Conventions as in :mod:`core.closure`: ``M_k = R(θ_k) L(d_k)`` with ``θ_k = δ_k + ε_k``,
 ``P_k = M_0 … M_{k−1}`` stored as first rows ``(a_k, b_k)``, ``S = P_n``, closure conditions
@@ -28,11 +30,13 @@ multiply-adds would break the error-free transformations.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["Walk", "add_into"]
+__all__ = ["Evaluation", "Walk", "add_into", "lagrangian_gradient"]
 
 #: Dekker's splitting constant 2^27 + 1
 SPLITTER = 134217729.0
@@ -134,8 +138,8 @@ def _walk(cd, sd, ch, sh, eh, el, pa, pb, parts):
     """Prefix products in double-double; ``pa, pb`` (n + 1, complex) receive them rounded and
     ``parts`` (n + 1, 8) their double-double parts ``(Re a, lo, Im a, lo, Re b, lo, Im b, lo)``.
 
-    ``cd, sd`` are ``cos, sin`` of ``δ_k / 2``, ``ch, sh`` ``cosh, sinh`` of ``d_k / 2``. Returns
-    ``S``'s first row ``(s1, s2)`` as four double-double parts each: ``(re, re_lo, im, im_lo)``.
+    ``cd, sd`` are ``cos, sin`` of ``δ_k / 2``, ``ch, sh`` ``cosh, sinh`` of ``d_k / 2``; the last
+    row of ``parts`` is ``S``'s first row ``(s1, s2)``.
     """
     n = cd.size
     ar, arl, ai, ail = 1.0, 0.0, 0.0, 0.0
@@ -167,19 +171,50 @@ def _walk(cd, sd, ch, sh, eh, el, pa, pb, parts):
         pb[k + 1] = complex(br + brl, bi + bil)
         parts[k + 1, 0], parts[k + 1, 1], parts[k + 1, 2], parts[k + 1, 3] = ar, arl, ai, ail
         parts[k + 1, 4], parts[k + 1, 5], parts[k + 1, 6], parts[k + 1, 7] = br, brl, bi, bil
-    return ar, arl, ai, ail, br, brl, bi, bil
+
+
+@njit(cache=True, inline="always")
+def _frame(parts, k, s1r, s1rl, s1i, s1il, s2r, s2rl, s2i, s2il):
+    """Vertex k's ``c_k / 2``, ``y_k`` and ``(u, v) = ((Y_k S)_00, (Y_k S)_01)`` in double-double.
+
+    ``Y_k = [[i c_k/2, y_k], [ȳ_k, −i c_k/2]]`` with ``c_k = |a_k|² + |b_k|²``, ``y_k = −i a_k b_k``
+    (``∂S/∂ε_k = Y_k S``); ``u = i(c/2) s1 + y s̄2``, ``v = i(c/2) s2 + y s̄1``. Returns 14 parts:
+    ``(c/2, y.re, y.im, u.re, u.im, v.re, v.im)``, each as ``hi, lo``."""
+    ar, arl, ai, ail = parts[k, 0], parts[k, 1], parts[k, 2], parts[k, 3]
+    br, brl, bi, bil = parts[k, 4], parts[k, 5], parts[k, 6], parts[k, 7]
+    p, pl = _mul(ar, arl, ar, arl)
+    q, ql = _mul(ai, ail, ai, ail)
+    c, cl = _add(p, pl, q, ql)
+    p, pl = _mul(br, brl, br, brl)
+    c, cl = _add(c, cl, p, pl)
+    p, pl = _mul(bi, bil, bi, bil)
+    c, cl = _add(c, cl, p, pl)
+    hc, hcl = 0.5 * c, 0.5 * cl
+    xr, xrl, xi, xil = _cmul(ar, arl, ai, ail, br, brl, bi, bil)
+    yr, yrl, yi, yil = xi, xil, -xr, -xrl  # −i a b
+    ur, url, ui, uil = _cmul(yr, yrl, yi, yil, s2r, s2rl, -s2i, -s2il)
+    p, pl = _mul(hc, hcl, s1i, s1il)
+    ur, url = _add(ur, url, -p, -pl)
+    p, pl = _mul(hc, hcl, s1r, s1rl)
+    ui, uil = _add(ui, uil, p, pl)
+    vr, vrl, vi, vil = _cmul(yr, yrl, yi, yil, s1r, s1rl, -s1i, -s1il)
+    p, pl = _mul(hc, hcl, s2i, s2il)
+    vr, vrl = _add(vr, vrl, -p, -pl)
+    p, pl = _mul(hc, hcl, s2r, s2rl)
+    vi, vil = _add(vi, vil, p, pl)
+    return hc, hcl, yr, yrl, yi, yil, ur, url, ui, uil, vr, vrl, vi, vil
 
 
 @njit(cache=True)
-def _hessian(parts, lam, w, H):
-    """``H = W + Σ_c λ_c ∂²F_c`` (n, n) in double-double, rounded once per entry.
+def _hessian(parts, lam, lam_lo, w, H):
+    """``H = W + Σ_c λ_c ∂²F_c`` (n, n) in double-double, rounded once per entry, for the
+    multipliers ``λ = lam + lam_lo``.
 
-    ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` (j ≤ k) with ``Y_k = [[i c_k/2, y_k], [ȳ_k, −i c_k/2]]``,
-    ``c_k = |a_k|² + |b_k|²``, ``y_k = −i a_k b_k``; ``Σ_c λ_c F_c(Y_j M) = Re(Y_j)_00 …`` reduces to
-    ``−(c_j/2) Im B0_k + Re y_j Re B1_k − Im y_j Im B1_k`` with ``B0 = ᾱ v − iλ2 u``,
-    ``B1 = ᾱ ū − iλ2 v̄``, ``ᾱ = λ0 − iλ1``, ``u, v = (Y_k S)_00, (Y_k S)_01``. The entries of
-    ``Y_j`` and ``B_k`` are of order ``|P|²`` and cancel where j ≈ k; in float64 that
-    cancellation leaves noise far above the weights once ``max |P|² ≳ 1e8``.
+    ``∂²S/∂ε_j∂ε_k = Y_j Y_k S`` (j ≤ k) with ``Y_k`` and ``u, v`` as in :func:`_frame`;
+    ``Σ_c λ_c F_c(Y_j M) = Re(Y_j)_00 …`` reduces to ``−(c_j/2) Im B0_k + Re y_j Re B1_k − Im y_j Im B1_k``
+    with ``B0 = ᾱ v − iλ2 u``, ``B1 = ᾱ ū − iλ2 v̄``, ``ᾱ = λ0 − iλ1``. The entries of ``Y_j`` and
+    ``B_k`` are of order ``|P|²`` and cancel where j ≈ k; in float64 that cancellation leaves noise
+    far above the weights once ``max |P|² ≳ 1e8``.
     """
     n = H.shape[0]
     s1r, s1rl, s1i, s1il = parts[n, 0], parts[n, 1], parts[n, 2], parts[n, 3]
@@ -189,47 +224,26 @@ def _hessian(parts, lam, w, H):
     b0i = np.empty((n, 2))
     b1 = np.empty((n, 4))
     for k in range(n):
-        ar, arl, ai, ail = parts[k, 0], parts[k, 1], parts[k, 2], parts[k, 3]
-        br, brl, bi, bil = parts[k, 4], parts[k, 5], parts[k, 6], parts[k, 7]
-        p, pl = _mul(ar, arl, ar, arl)
-        q, ql = _mul(ai, ail, ai, ail)
-        c, cl = _add(p, pl, q, ql)
-        p, pl = _mul(br, brl, br, brl)
-        c, cl = _add(c, cl, p, pl)
-        p, pl = _mul(bi, bil, bi, bil)
-        c, cl = _add(c, cl, p, pl)
-        hc, hcl = 0.5 * c, 0.5 * cl
+        hc, hcl, yr, yrl, yi, yil, ur, url, ui, uil, vr, vrl, vi, vil = _frame(
+            parts, k, s1r, s1rl, s1i, s1il, s2r, s2rl, s2i, s2il)
         half_c[k, 0], half_c[k, 1] = hc, hcl
-        xr, xrl, xi, xil = _cmul(ar, arl, ai, ail, br, brl, bi, bil)
-        yr, yrl, yi, yil = xi, xil, -xr, -xrl  # −i a b
         y[k, 0], y[k, 1], y[k, 2], y[k, 3] = yr, yrl, yi, yil
-        # u = i(c/2) s1 + y s̄2,  v = i(c/2) s2 + y s̄1
-        ur, url, ui, uil = _cmul(yr, yrl, yi, yil, s2r, s2rl, -s2i, -s2il)
-        p, pl = _mul(hc, hcl, s1i, s1il)
-        ur, url = _add(ur, url, -p, -pl)
-        p, pl = _mul(hc, hcl, s1r, s1rl)
-        ui, uil = _add(ui, uil, p, pl)
-        vr, vrl, vi, vil = _cmul(yr, yrl, yi, yil, s1r, s1rl, -s1i, -s1il)
-        p, pl = _mul(hc, hcl, s2i, s2il)
-        vr, vrl = _add(vr, vrl, -p, -pl)
-        p, pl = _mul(hc, hcl, s2r, s2rl)
-        vi, vil = _add(vi, vil, p, pl)
         # B0 = (λ0 − iλ1) v − iλ2 u: its imaginary part λ0 Im v − λ1 Re v − λ2 Re u
-        p, pl = _scale(vi, vil, lam[0])
-        q, ql = _scale(vr, vrl, -lam[1])
+        p, pl = _mul(vi, vil, lam[0], lam_lo[0])
+        q, ql = _mul(vr, vrl, -lam[1], -lam_lo[1])
         p, pl = _add(p, pl, q, ql)
-        q, ql = _scale(ur, url, -lam[2])
+        q, ql = _mul(ur, url, -lam[2], -lam_lo[2])
         b0i[k, 0], b0i[k, 1] = _add(p, pl, q, ql)
         # B1 = (λ0 − iλ1) ū − iλ2 v̄: Re = λ0 Re u − λ1 Im u − λ2 Im v, Im = −λ0 Im u − λ1 Re u − λ2 Re v
-        p, pl = _scale(ur, url, lam[0])
-        q, ql = _scale(ui, uil, -lam[1])
+        p, pl = _mul(ur, url, lam[0], lam_lo[0])
+        q, ql = _mul(ui, uil, -lam[1], -lam_lo[1])
         p, pl = _add(p, pl, q, ql)
-        q, ql = _scale(vi, vil, -lam[2])
+        q, ql = _mul(vi, vil, -lam[2], -lam_lo[2])
         b1[k, 0], b1[k, 1] = _add(p, pl, q, ql)
-        p, pl = _scale(ui, uil, -lam[0])
-        q, ql = _scale(ur, url, -lam[1])
+        p, pl = _mul(ui, uil, -lam[0], -lam_lo[0])
+        q, ql = _mul(ur, url, -lam[1], -lam_lo[1])
         p, pl = _add(p, pl, q, ql)
-        q, ql = _scale(vr, vrl, -lam[2])
+        q, ql = _mul(vr, vrl, -lam[2], -lam_lo[2])
         b1[k, 2], b1[k, 3] = _add(p, pl, q, ql)
     for j in range(n):
         for k in range(j, n):
@@ -243,31 +257,52 @@ def _hessian(parts, lam, w, H):
         H[j, j] += w[j]
 
 
-@njit(cache=True, fastmath={"contract"})
-def _jacobian(pa, pb, s1, s2, J, U):
-    """``J`` (3, n) and the su(1,1) coordinates ``U`` (n, 3) of ``Y_k`` from the rounded prefix
-    products (as :func:`core.closure._evaluate`); returns ``max_k |P_k|²``."""
+@njit(cache=True)
+def _jacobian(parts, J, J_lo):
+    """The closure residual's Jacobian ``∂(Re s2, Im s2, Im s1)/∂ε_k = (Re v, Im v, Im u)`` (see
+    :func:`_frame`) in double-double: ``J + J_lo`` (3, n), ``J`` its rounding. Returns ``max_k |P_k|²``."""
     n = J.shape[1]
-    cs1 = np.conj(s1)
-    cs2 = np.conj(s2)
+    s1r, s1rl, s1i, s1il = parts[n, 0], parts[n, 1], parts[n, 2], parts[n, 3]
+    s2r, s2rl, s2i, s2il = parts[n, 4], parts[n, 5], parts[n, 6], parts[n, 7]
     cmax = 1.0
     for k in range(n):
-        a = pa[k]
-        b = pb[k]
-        c = a.real * a.real + a.imag * a.imag + b.real * b.real + b.imag * b.imag
-        if c > cmax:
-            cmax = c
-        y1 = 0.5j * c
-        y2 = -1j * a * b
-        ds1 = y1 * s1 + y2 * cs2
-        ds2 = y1 * s2 + y2 * cs1
-        J[0, k] = ds2.real
-        J[1, k] = ds2.imag
-        J[2, k] = ds1.imag
-        U[k, 0] = 0.5 * c
-        U[k, 1] = y2.real
-        U[k, 2] = y2.imag
+        hc, hcl, yr, yrl, yi, yil, ur, url, ui, uil, vr, vrl, vi, vil = _frame(
+            parts, k, s1r, s1rl, s1i, s1il, s2r, s2rl, s2i, s2il)
+        cmax = max(cmax, 2.0 * hc)
+        J[0, k], J_lo[0, k] = vr, vrl
+        J[1, k], J_lo[1, k] = vi, vil
+        J[2, k], J_lo[2, k] = ui, uil
     return cmax
+
+
+@njit(cache=True)
+def _lagrangian_gradient(J, J_lo, lam, lam_lo, w, hi, lo, r):
+    """``r = W ε + Jᵀ λ`` in double-double for ``ε = hi + lo``, ``J + J_lo`` and ``λ = lam + lam_lo``,
+    rounded once: where ``Jᵀ λ`` cancels ``W ε`` from ``|J| |λ| ≫ |W ε|`` (1e13 times at
+    ``max |P|² ~ 1e15``) a float64 J or λ would leave a stationarity of its rounding times that."""
+    n = J.shape[1]
+    for k in range(n):
+        s, sl = _scale(hi[k], lo[k], w[k])
+        for c in range(3):
+            p, pl = _mul(J[c, k], J_lo[c, k], lam[c], lam_lo[c])
+            s, sl = _add(s, sl, p, pl)
+        r[k] = s + sl
+
+
+class Evaluation(NamedTuple):
+    """One double-double walk's first-order data, rounded once to float64 (the Jacobian also kept
+    to double-double as ``jacobian + jacobian_lo``)."""
+
+    #: the closure residual ``(Re s2, Im s2, Im s1)``
+    residual: NDArray[np.float64]
+    #: its Jacobian (3, n) ...
+    jacobian: NDArray[np.float64]
+    #: ... and the Jacobian's low part
+    jacobian_lo: NDArray[np.float64]
+    #: ``S``'s entry ``s1`` (−1 or +1 on a closed polygon)
+    s1: complex
+    #: ``max_k |P_k|²``
+    cmax: float
 
 
 class Walk:
@@ -289,28 +324,46 @@ class Walk:
         #: the closure residual ``(Re s2, Im s2, Im s1)`` of the last walk, from its double-double parts
         self.residual = np.full(3, np.nan)
 
-    def walk(self, hi: NDArray[np.float64], lo: NDArray[np.float64]) -> tuple[complex, complex]:
-        """Fill :attr:`pa`, :attr:`pb` with the rounded prefix products; return ``S``'s first row
-        ``(s1, s2)`` rounded (the closure residual is read from the double-double parts)."""
+    def walk(self, hi: NDArray[np.float64], lo: NDArray[np.float64]) -> None:
+        """Walk ``ε = hi + lo``: fill :attr:`parts` with the prefix products in double-double,
+        :attr:`pa`, :attr:`pb` with their roundings and :attr:`residual` with the closure residual."""
         hi = np.ascontiguousarray(hi, dtype=np.float64)
         lo = np.ascontiguousarray(lo, dtype=np.float64)
-        ar, arl, ai, ail, br, brl, bi, bil = _walk(self.cd, self.sd, self.ch, self.sh, hi, lo, self.pa, self.pb, self.parts)
-        self.residual = np.array([br + brl, bi + bil, ai + ail])
-        return complex(ar + arl, ai + ail), complex(br + brl, bi + bil)
+        _walk(self.cd, self.sd, self.ch, self.sh, hi, lo, self.pa, self.pb, self.parts)
+        last = self.parts[self.n]
+        self.residual = np.array([last[4] + last[5], last[6] + last[7], last[2] + last[3]])
 
-    def evaluate(self, hi: NDArray[np.float64], lo: NDArray[np.float64]):
-        """``(F, J, U, s1, cmax)``: closure residual ``(Re s2, Im s2, Im s1)``, its Jacobian (3, n),
-        the su(1,1) coordinates of ``Y_k`` (n, 3), ``s1`` and ``max_k |P_k|²``."""
-        s1, s2 = self.walk(hi, lo)
-        J, U = np.empty((3, self.n)), np.empty((self.n, 3))
-        cmax = _jacobian(self.pa, self.pb, s1, s2, J, U)
-        return self.residual.copy(), J, U, s1, cmax
+    @property
+    def cmax(self) -> float:
+        """``max_k |P_k|²`` of the last :meth:`walk` (the size of the walk's rounding, as in
+        :func:`core.closure.closed_tol`)."""
+        return float(np.max(self.pa.real ** 2 + self.pa.imag ** 2 + self.pb.real ** 2 + self.pb.imag ** 2))
 
-    def hessian(self, w: NDArray[np.float64], lam: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The Lagrangian's Hessian ``W + Σ_c λ_c ∂²F_c`` at the last :meth:`walk` (see :func:`_hessian`)."""
+    def evaluate(self, hi: NDArray[np.float64], lo: NDArray[np.float64]) -> Evaluation:
+        """Walk ``ε = hi + lo`` and return the closure residual, its Jacobian and ``S``'s ``s1``."""
+        self.walk(hi, lo)
+        J, J_lo = np.empty((3, self.n)), np.empty((3, self.n))
+        cmax = _jacobian(self.parts, J, J_lo)
+        return Evaluation(self.residual.copy(), J, J_lo, complex(self.pa[self.n]), cmax)
+
+    def hessian(self, w: NDArray[np.float64], lam: NDArray[np.float64], lam_lo: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
+        """The Lagrangian's Hessian ``W + Σ_c λ_c ∂²F_c`` at the last :meth:`walk` for the
+        multipliers ``λ = lam + lam_lo`` (see :func:`_hessian`)."""
         h = np.empty((self.n, self.n))
-        _hessian(self.parts, np.ascontiguousarray(lam, dtype=np.float64), np.ascontiguousarray(w, dtype=np.float64), h)
+        lam_lo = np.zeros(3) if lam_lo is None else np.ascontiguousarray(lam_lo, dtype=np.float64)
+        _hessian(self.parts, np.ascontiguousarray(lam, dtype=np.float64), lam_lo, np.ascontiguousarray(w, dtype=np.float64), h)
         return h
+
+
+def lagrangian_gradient(ev: Evaluation, lam: NDArray[np.float64], lam_lo: NDArray[np.float64], w: NDArray[np.float64],
+                        hi: NDArray[np.float64], lo: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``W ε + Jᵀ λ`` at the evaluation ``ev`` of ``ε = hi + lo``, for ``λ = lam + lam_lo``, in
+    double-double and rounded once (see :func:`_lagrangian_gradient`)."""
+    r = np.empty(hi.size)
+    _lagrangian_gradient(ev.jacobian, ev.jacobian_lo, np.ascontiguousarray(lam, dtype=np.float64),
+                         np.ascontiguousarray(lam_lo, dtype=np.float64), np.ascontiguousarray(w, dtype=np.float64),
+                         np.ascontiguousarray(hi, dtype=np.float64), np.ascontiguousarray(lo, dtype=np.float64), r)
+    return r
 
 
 def add_into(hi: NDArray[np.float64], lo: NDArray[np.float64], step: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

@@ -49,6 +49,7 @@ def test_walk_matches_a_60_digit_walk_where_float64_loses_its_digits():
     d, delta, w, eps, low = _large_problem()
     walk = extended.Walk(d, delta)
     f, jac, _, s1, cmax = walk.evaluate(eps, low)
+    assert s1 == complex(walk.pa[-1])
     rows = _mp_walk(d, delta, eps, low)
     a, b = rows[-1]
     ref = np.array([float(b.real), float(b.imag), float(a.imag)])
@@ -74,13 +75,9 @@ def test_half_turn_series_is_exact_to_double_double():
             assert abs((mpmath.mpf(s) + sl) - ref.imag) < 1e-31
 
 
-def test_hessian_matches_a_60_digit_reference():
-    d, delta, w, eps, low = _large_problem(n=20, radius=3.0)
-    walk = extended.Walk(d, delta)
-    walk.walk(eps, low)
-    lam = np.array([0.3, -0.7, 0.2]) * 1e-4
-    h = walk.hessian(w, lam)
-    rows = _mp_walk(d, delta, eps, low)
+def _mp_generators(rows):
+    """``S`` and ``Y_k = [[i c_k/2, y_k], [ȳ_k, −i c_k/2]]`` (``c = |a|² + |b|²``, ``y = −i a b``;
+    ``∂S/∂ε_k = Y_k S``) of a 60-digit walk, as mpmath matrices."""
     with mpmath.workdps(60):
         a_n, b_n = rows[-1]
         s = mpmath.matrix([[a_n, b_n], [mpmath.conj(b_n), mpmath.conj(a_n)]])
@@ -89,6 +86,17 @@ def test_hessian_matches_a_60_digit_reference():
             c = abs(a) ** 2 + abs(b) ** 2
             y = -1j * a * b
             ys.append(mpmath.matrix([[1j * c / 2, y], [mpmath.conj(y), -1j * c / 2]]))
+        return s, ys
+
+
+def test_hessian_matches_a_60_digit_reference():
+    d, delta, w, eps, low = _large_problem(n=20, radius=3.0)
+    walk = extended.Walk(d, delta)
+    walk.walk(eps, low)
+    lam = np.array([0.3, -0.7, 0.2]) * 1e-4
+    h = walk.hessian(w, lam)
+    s, ys = _mp_generators(_mp_walk(d, delta, eps, low))
+    with mpmath.workdps(60):
         ref = np.diag(w).astype(float)
         for j in range(d.size):
             for k in range(j, d.size):
@@ -98,6 +106,88 @@ def test_hessian_matches_a_60_digit_reference():
                 if k != j:
                     ref[k, j] += v
     assert np.max(np.abs(h - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
+def _mp_jacobian(rows):
+    """``∂(Re s2, Im s2, Im s1)/∂ε_k`` (n, 3) at 60 digits: the first row of ``Y_k S``."""
+    s, ys = _mp_generators(rows)
+    with mpmath.workdps(60):
+        return [(m[0, 1].real, m[0, 1].imag, m[0, 0].imag) for m in (y * s for y in ys)]
+
+
+def test_jacobian_and_lagrangian_gradient_match_60_digits():
+    d, delta, w, eps, low = _large_problem()
+    walk = extended.Walk(d, delta)
+    ev = walk.evaluate(eps, low)
+    assert ev.cmax > 1e6
+    rows = _mp_walk(d, delta, eps, low)
+    ref = _mp_jacobian(rows)
+    scale = max(abs(complex(rows[-1][0])), abs(complex(rows[-1][1])))  # |S|: this polygon is not closed
+    rng = np.random.default_rng(3)
+    lam, lam_lo = 1e-2 * rng.standard_normal(3), 1e-19 * rng.standard_normal(3)
+    r = extended.lagrangian_gradient(ev, lam, lam_lo, w, eps, low)
+    with mpmath.workdps(60):
+        err_j = max(abs(mpmath.mpf(ev.jacobian[c, k]) + mpmath.mpf(ev.jacobian_lo[c, k]) - ref[k][c])
+                    for k in range(d.size) for c in range(3))
+        r_ref = [mpmath.mpf(w[k]) * (mpmath.mpf(eps[k]) + mpmath.mpf(low[k]))
+                 + sum(ref[k][c] * (mpmath.mpf(lam[c]) + mpmath.mpf(lam_lo[c])) for c in range(3)) for k in range(d.size)]
+        err_r = max(abs(mpmath.mpf(r[k]) - r_ref[k]) for k in range(d.size))
+        top = max(abs(x) for x in r_ref)
+    size = float(np.max(np.abs(ev.jacobian))) * float(np.max(np.abs(lam)))
+    assert float(err_j) <= 1e-28 * scale * ev.cmax  # to double-double; the entries are of order |S| cmax
+    assert float(err_r) <= 2.3e-16 * float(top) + 1e-28 * size  # the gradient rounded once
+
+
+@pytest.fixture(scope="module")
+def far_kkt_point():
+    """circle → star at hyperbolic radius 5 (n = 256, Alg. 1, t = 0.15): the strict minimum that the
+    double-double descent reached (ε = hi + lo), where ``max |P|² = 2.8e14``."""
+    z = np.load(DATA / "large_kkt.npz")
+    return z["d"], z["delta"], z["w"], z["hi"], z["lo"]
+
+
+def test_multipliers_in_double_double_find_the_kkt_point_float64_cannot(far_kkt_point):
+    d, delta, w, hi, lo = far_kkt_point
+    ev = extended.Walk(d, delta).evaluate(hi, lo)
+    assert ev.cmax > 1e14
+    lam, lam_lo, r, z = descent._extended_multipliers(ev, w, hi, lo)
+    g = w * (hi + lo)
+    stationarity = float(np.max(np.abs(r) / np.max(np.abs(g))))
+    # a KKT point by the independent 60-digit check, and by the double-double multipliers
+    precise, smallest = robust._precise_check(d, delta, w, hi, lo)
+    assert precise <= 1e-8 and smallest > 0.0
+    assert stationarity <= 1e-8
+    # J^T lam cancels W eps from terms 1e13 times larger ...
+    assert float(np.max(np.abs(ev.jacobian).T @ np.abs(lam))) > 1e12 * float(np.max(np.abs(g)))
+    # ... so float64's least squares on J rounded once reads no KKT point at all
+    lam64 = np.linalg.lstsq(ev.jacobian.T, -g, rcond=None)[0]
+    assert float(np.max(np.abs(g + ev.jacobian.T @ lam64))) > 10.0 * descent.STATIONARY_TOL * float(np.max(np.abs(g)))
+    # z: an orthonormal basis of the tangent space
+    assert np.allclose(z.T @ z, np.eye(d.size - 3), atol=1e-12)
+    assert np.max(np.abs((ev.jacobian / np.max(np.abs(ev.jacobian), axis=1)[:, None]) @ z)) < 1e-12
+
+
+def test_least_norm_solves_where_three_gradients_are_nearly_dependent():
+    """Far out, the three closure gradients are nearly parallel (condition 1e13): the least-norm
+    step must still remove the residual along the smallest singular direction, which numpy's
+    lstsq with its default cut-off drops."""
+    rng = np.random.default_rng(4)
+    n = 256
+    u = np.linalg.qr(rng.standard_normal((3, 3)))[0]
+    v = np.linalg.qr(rng.standard_normal((n, 3)))[0]
+    a = u @ np.diag([1.0, 1e-6, 3e-14]) @ v.T  # below lstsq's cut-off, n * 2.2e-16 = 5.7e-14
+    b = u[:, 2] * 1e-14  # along the smallest singular direction
+    x = descent._least_norm(a, b)
+    # backward stable: a residual of float64's rounding of |a| |x| (|x| ~ 1/3), 3e-3 of |b|
+    assert np.linalg.norm(a @ x - b) <= 2e-2 * np.linalg.norm(b)
+    # the least-norm solution of this (float64) a, at 60 digits: aᵀ (a aᵀ)⁻¹ b
+    with mpmath.workdps(60):
+        am = mpmath.matrix(a.tolist())
+        ref = am.T * mpmath.lu_solve(am * am.T, mpmath.matrix(b.tolist()))
+        ref = np.array([float(x) for x in ref])
+    assert np.linalg.norm(x - ref) <= 2e-2 * np.linalg.norm(ref)  # float64's rounding times the condition
+    dropped = np.linalg.lstsq(a, b, rcond=None)[0]
+    assert np.linalg.norm(a @ dropped - b) > 0.5 * np.linalg.norm(b)
 
 
 def test_add_into_keeps_the_sum_exactly():

@@ -122,6 +122,14 @@ def _problem(z0: Complex, z1: Complex, method: str, t: float):
     return _problem_of(polygon.invariants(z0), polygon.invariants(z1), method, t)
 
 
+def _solved_problem(blender, t: float):
+    """The closing problem at t exactly as ``blender``'s solver interpolates it (``core.closure.interpolate``)."""
+    from core import closure
+
+    p = blender._pair
+    return closure.interpolate(p.d0, p.d1, p.x0, p.x1, p.code, t)
+
+
 def _problem_of(i0, i1, method: str, t: float):
     """:func:`_problem` from the two curves' invariants."""
     d = (1 - t) * i0.lengths + t * i1.lengths
@@ -351,7 +359,8 @@ def _precise_check(d, delta, w, eps, low) -> tuple[float, float]:
     ``cosh, sinh(d_k/2)`` rounded once to float64 — since a change of one rounding in δ moves the
     closure there by ~1e−16 ``max |P|²``; everything else (the rotations by ε, the products, ``Y_k``,
     the second derivatives ``Y_j Y_k S``) is computed here at 60 digits, independently of
-    ``core.extended``. Only the final least squares and eigenvalues are float64."""
+    ``core.extended``. The multipliers are the least-squares ones at 60 digits too; only the reduced
+    Hessian's eigenvalues are float64."""
     from tiler.animate.extras import require
 
     mpmath = require("mpmath", "the 60-digit check of minima beyond float64 (--large)", "bench")
@@ -379,13 +388,37 @@ def _precise_check(d, delta, w, eps, low) -> tuple[float, float]:
             ys.append((y00, y01, y10, -y00))
             yss.append((y00 * s[0][0] + y01 * s[1][0], y00 * s[0][1] + y01 * s[1][1],
                         y10 * s[0][0] - y00 * s[1][0], y10 * s[0][1] - y00 * s[1][1]))
-        jac = np.array([[float(v[1].real), float(v[1].imag), float(v[0].imag)] for v in yss]).T
+        jac_mp = [(v[1].real, v[1].imag, v[0].imag) for v in yss]
         e = np.asarray(eps, dtype=np.float64) + np.asarray(low, dtype=np.float64)
-        g = w * e
-        lam = np.linalg.lstsq(jac.T, -g, rcond=None)[0]
-        stationarity = float(np.max(np.abs(g + jac.T @ lam))) / float(np.max(np.abs(g)))
+        g_mp = [mpmath.mpf(w[k]) * (mpmath.mpf(eps[k]) + mpmath.mpf(low[k])) for k in range(n)]
+        # λ by least squares at 60 digits (normal equations, 3 x 3): Jᵀ λ cancels W ε there from
+        # terms up to 1e13 times larger and the three rows of J are nearly dependent (condition
+        # ~1e13), so float64's J, λ or least squares (whose cut-off drops the smallest direction)
+        # misjudge it
+        normal = mpmath.matrix(3, 3)
+        rhs = mpmath.matrix(3, 1)
+        for k in range(n):
+            for c in range(3):
+                rhs[c] -= jac_mp[k][c] * g_mp[k]
+                for c2 in range(3):
+                    normal[c, c2] += jac_mp[k][c] * jac_mp[k][c2]
+        lam = list(mpmath.lu_solve(normal, rhs))
+        # an orthonormal basis of J's rows at 60 digits (Gram–Schmidt, twice): a float64 QR of the
+        # nearly dependent rows would tilt the tangent space by ~1e−3 along the third
+        basis = []
+        for c in range(3):
+            v = [row[c] for row in jac_mp]
+            for _ in range(2):
+                for q in basis:
+                    dot = mpmath.fsum(a * b for a, b in zip(v, q))
+                    v = [a - dot * b for a, b in zip(v, q)]
+            size = mpmath.sqrt(mpmath.fsum(a * a for a in v))
+            basis.append([a / size for a in v])
+        rows = np.array([[float(a) for a in q] for q in basis])
+        r = [g_mp[k] + sum(jac_mp[k][c] * lam[c] for c in range(3)) for k in range(n)]
+        stationarity = float(max(abs(x) for x in r)) / float(np.max(np.abs(w * e)))
         h = np.diag(np.asarray(w, dtype=np.float64))
-        l0, l1, l2 = (mpmath.mpf(x) for x in lam)
+        l0, l1, l2 = lam
         for j in range(n):
             y = ys[j]
             for k in range(j, n):
@@ -396,7 +429,7 @@ def _precise_check(d, delta, w, eps, low) -> tuple[float, float]:
                 h[j, k] += t
                 if k != j:
                     h[k, j] += t
-    z = np.linalg.qr(jac.T, mode="complete")[0][:, 3:]
+    z = np.linalg.qr(rows.T, mode="complete")[0][:, 3:]
     ev = np.linalg.eigvalsh(z.T @ h @ z)
     return stationarity, float(ev[0] / max(abs(ev[-1]), 1e-300))
 
@@ -617,7 +650,11 @@ def measure_large(*, radii: tuple[float, ...] = LARGE_RADII, n: int = 256, grid:
                     if 0.0 < t < 1.0:
                         checked += 1
                         beyond += res.correction_low is not None
-                        saddle, not_kkt = _not_strict_minimum(d, delta, w, res.correction, -1e-9, res.correction_low)
+                        # a minimum beyond float64 is checked on the solver's problem to the last bit:
+                        # where max |P|^2 ~ 1e16, one ulp of delta (this module's interpolation rounds
+                        # 16 of heart -> circle's 256 angles at t = 0.55 differently) moves closure by 2
+                        exact = (d, delta, w) if res.correction_low is None else _solved_problem(blender, float(t))
+                        saddle, not_kkt = _not_strict_minimum(*exact, res.correction, -1e-9, res.correction_low)
                         misreported += _misreported(res, saddle)
                         saddles += saddle
                         moving += not_kkt
