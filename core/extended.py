@@ -12,7 +12,7 @@ needs: the closure residual, its Jacobian (in double-double), the gradient of th
 and its Hessian, each rounded once from double-double, and the prefix products from which
 :mod:`core.blend` places the vertices. The gradient of the Lagrangian ``W ε + Jᵀ λ`` is where the
 first order needs more than float64: near a minimum far out, ``Jᵀ λ`` cancels ``W ε`` from terms
-some 1e13 times larger, so float64's J and λ alone leave it at 1e−3 of ``|W ε|``.
+some 1e13 times larger, so float64's J and λ alone misread it by up to 0.3 of ``|W ε|``.
 
 Conventions as in :mod:`core.closure`: ``M_k = R(θ_k) L(d_k)`` with ``θ_k = δ_k + ε_k``,
 ``P_k = M_0 … M_{k−1}`` stored as first rows ``(a_k, b_k)``, ``S = P_n``, closure conditions
