@@ -90,6 +90,14 @@ def _scale(ah, al, b):
 
 
 @njit(cache=True, inline="always")
+def _combine(xh, xl, a, yh, yl, b):
+    """``a (xh + xl) + b (yh + yl)`` for float64 ``a, b`` (two scalings and one sum)."""
+    p, pl = _scale(xh, xl, a)
+    q, ql = _scale(yh, yl, b)
+    return _add(p, pl, q, ql)
+
+
+@njit(cache=True, inline="always")
 def _div(ah, al, b):
     """``(ah + al) / b`` for a float64 b (one correction of the float64 quotient)."""
     q = ah / b
@@ -155,18 +163,10 @@ def _walk(cd, sd, ch, sh, eh, el, pa, pb, parts):
         # a' = ch (a r) + sh (b r̄),  b' = sh (a r) + ch (b r̄)
         xr, xrl, xi, xil = _cmul(ar, arl, ai, ail, rr, rrl, ri, ril)
         yr, yrl, yi, yil = _cmul(br, brl, bi, bil, rr, rrl, -ri, -ril)
-        p, pl = _scale(xr, xrl, ch[k])
-        q, ql = _scale(yr, yrl, sh[k])
-        ar, arl = _add(p, pl, q, ql)
-        p, pl = _scale(xi, xil, ch[k])
-        q, ql = _scale(yi, yil, sh[k])
-        ai, ail = _add(p, pl, q, ql)
-        p, pl = _scale(xr, xrl, sh[k])
-        q, ql = _scale(yr, yrl, ch[k])
-        br, brl = _add(p, pl, q, ql)
-        p, pl = _scale(xi, xil, sh[k])
-        q, ql = _scale(yi, yil, ch[k])
-        bi, bil = _add(p, pl, q, ql)
+        ar, arl = _combine(xr, xrl, ch[k], yr, yrl, sh[k])
+        ai, ail = _combine(xi, xil, ch[k], yi, yil, sh[k])
+        br, brl = _combine(xr, xrl, sh[k], yr, yrl, ch[k])
+        bi, bil = _combine(xi, xil, sh[k], yi, yil, ch[k])
         pa[k + 1] = complex(ar + arl, ai + ail)
         pb[k + 1] = complex(br + brl, bi + bil)
         parts[k + 1, 0], parts[k + 1, 1], parts[k + 1, 2], parts[k + 1, 3] = ar, arl, ai, ail
