@@ -47,7 +47,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-from core import compiling, polygon
+from core import compiling, extended, polygon
 from core.polygon import half_cosh_sinh_into, prefix_into, prefix_work
 
 __all__ = ["ClosureResult", "Path", "solve", "interpolate", "ANGLE", "CURVATURE"]
@@ -1084,12 +1084,12 @@ def other_curve(ends: tuple[int | None, int | None], lengths, angles) -> int | N
     (jagged → jagged, n = 1370, and star → jagged, n = 1564, Alg. 2) 28 of 1680 blends were such
     curves, winding −1, 0, 3 or 5 times between ends that wind once, and at hyperbolic radius 4–5
     several built-in pairs gave curves winding twice. Unknown (None) where a walk cannot be
-    placed in the disc.
+    placed in the disc. (For a polygon closed only to double-double, :func:`another_turning`
+    of :meth:`core.extended.Walk.turning`.)
     """
     if ends[0] is None or ends[1] is None:
         return None
-    m = polygon.turning_from(lengths, angles)
-    return m if m is not None and m not in ends else None
+    return another_turning(ends, polygon.turning_from(lengths, angles))
 
 
 class _Branch:
@@ -1827,7 +1827,7 @@ def _last_resort(path: Path, d, delta, w, eps, lam, ok: bool, work: int, rf: flo
     if ok and minimal is None and path.extend is not None:
         down, hi, lo, l, r, steps = path.extend(d, delta, w, eps)
         path.work += steps
-        if down and other_curve(path.turning, d, delta + hi) is None:
+        if down and another_turning(path.turning, _extended_turning(d, delta, hi, lo)) is None:
             minimal = True
             if np.max(np.abs(hi - eps)) > 1e-12 * (1.0 + np.max(np.abs(eps))):  # else ε was one already
                 eps, lam, rf, low = hi, l, r, lo
@@ -1872,3 +1872,18 @@ def closed_tol(n: int, cmax: float) -> float:
     """The corrector's rounding allowance for the closure residual of an n-gon whose walk reaches
     ``cmax = max_k |P_k|²`` (the same formula is written inline in the numba kernels)."""
     return min(1e-14 + 2e-15 * math.sqrt(n) * cmax, _TOL_CAP)
+
+
+def another_turning(ends: tuple[int | None, int | None], m: int | None) -> int | None:
+    """The turning number m where it is known and neither end has it, else None (see :func:`other_curve`)."""
+    if ends[0] is None or ends[1] is None or m is None:
+        return None
+    return m if m not in ends else None
+
+
+def _extended_turning(d, delta, hi, lo) -> int | None:
+    """The turning number of the polygon ``δ + hi + lo`` closed in double-double (a result of
+    ``core.descent.descend_extended``), from its vertices placed in double-double."""
+    walk = extended.Walk(d, delta)
+    walk.walk(hi, lo)
+    return walk.turning()

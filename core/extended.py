@@ -36,6 +36,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from core import polygon
+
 __all__ = ["Evaluation", "Walk", "add_into", "lagrangian_gradient"]
 
 #: Dekker's splitting constant 2^27 + 1
@@ -321,6 +323,8 @@ class Walk:
         self.pa = np.empty(n + 1, dtype=np.complex128)
         self.pb = np.empty(n + 1, dtype=np.complex128)
         self.parts = np.empty((n + 1, 8))
+        self.delta = delta
+        self.hi = np.zeros(n)  # the last walk's correction (its high part)
         #: the closure residual ``(Re s2, Im s2, Im s1)`` of the last walk, from its double-double parts
         self.residual = np.full(3, np.nan)
 
@@ -330,6 +334,7 @@ class Walk:
         hi = np.ascontiguousarray(hi, dtype=np.float64)
         lo = np.ascontiguousarray(lo, dtype=np.float64)
         _walk(self.cd, self.sd, self.ch, self.sh, hi, lo, self.pa, self.pb, self.parts)
+        self.hi = hi.copy()
         last = self.parts[self.n]
         self.residual = np.array([last[4] + last[5], last[6] + last[7], last[2] + last[3]])
 
@@ -345,6 +350,37 @@ class Walk:
         J, J_lo = np.empty((3, self.n)), np.empty((3, self.n))
         cmax = _jacobian(self.parts, J, J_lo)
         return Evaluation(self.residual.copy(), J, J_lo, complex(self.pa[self.n]), cmax)
+
+    def middle(self) -> tuple[int, float]:
+        """The middle vertex m of the last :meth:`walk` (:func:`core.polygon.middle_vertex`, with
+        distances from double-double products) and ``max_k cosh d(z_m, z_k)``, the size of the
+        walk's rounding were it to start at m."""
+        z, c = np.empty(self.n, dtype=np.complex128), np.empty(self.n)
+
+        def cosh_from(j: int) -> NDArray[np.float64]:
+            _from_vertex(self.parts, j, z, c)
+            return c.copy()
+
+        m = polygon.middle_vertex(cosh_from)
+        _from_vertex(self.parts, m, z, c)
+        return m, float(np.max(c))
+
+    def vertices(self) -> NDArray[np.complex128]:
+        """The vertices of the last :meth:`walk` seen from its middle vertex (:meth:`middle`):
+        ``P_m⁻¹ P_k · 0`` for ``k < n``, each product in double-double and rounded once, so a
+        polygon closed to double-double is placed closed to float64's rounding even where its
+        float64 walk has lost every digit. For :func:`core.polygon.turning_of`."""
+        z, c = np.empty(self.n, dtype=np.complex128), np.empty(self.n)
+        _from_vertex(self.parts, self.middle()[0], z, c)
+        return z
+
+    def turning(self) -> int | None:
+        """The turning number of the polygon of the last :meth:`walk`, closed to double-double:
+        :func:`core.polygon.turning_of` of its :meth:`vertices` and angles ``δ + ε``. (Far out,
+        :func:`core.polygon.turning_from`'s float64 walk of the same angles does not close: on
+        circle → star at radius 5 it ended 0.45 from its start, and its answer flickered between 1
+        and None under changes of ε of 1e−16.)"""
+        return polygon.turning_of(self.vertices(), self.delta + self.hi)
 
     def hessian(self, w: NDArray[np.float64], lam: NDArray[np.float64], lam_lo: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
         """The Lagrangian's Hessian ``W + Σ_c λ_c ∂²F_c`` at the last :meth:`walk` for the
@@ -374,3 +410,26 @@ def add_into(hi: NDArray[np.float64], lo: NDArray[np.float64], step: NDArray[np.
     h = s + e
     return h, e - (h - s)
 
+
+@njit(cache=True)
+def _from_vertex(parts, m, z, c):
+    """Every vertex seen from vertex m, from the double-double prefix products: ``z_k = Q_k · 0`` and
+    ``c_k = cosh d(z_m, z_k)`` for ``Q_k = P_m⁻¹ P_k`` (k < n), each rounded once. With
+    ``P = [[a, b], [b̄, ā]]``, ``Q_k``'s first row is ``(ā_m a_k − b_m b̄_k, ā_m b_k − b_m ā_k)``,
+    ``Q · 0 = q_b / q̄_a`` and ``cosh d = |q_a|² + |q_b|²``."""
+    mr, mrl, mi, mil = parts[m, 0], parts[m, 1], -parts[m, 2], -parts[m, 3]  # ā_m
+    nr, nrl, ni, nil = parts[m, 4], parts[m, 5], parts[m, 6], parts[m, 7]  # b_m
+    for k in range(z.size):
+        ar, arl, ai, ail = parts[k, 0], parts[k, 1], parts[k, 2], parts[k, 3]
+        br, brl, bi, bil = parts[k, 4], parts[k, 5], parts[k, 6], parts[k, 7]
+        xr, xrl, xi, xil = _cmul(mr, mrl, mi, mil, ar, arl, ai, ail)
+        yr, yrl, yi, yil = _cmul(nr, nrl, ni, nil, br, brl, -bi, -bil)
+        qar, qarl = _add(xr, xrl, -yr, -yrl)
+        qai, qail = _add(xi, xil, -yi, -yil)
+        xr, xrl, xi, xil = _cmul(mr, mrl, mi, mil, br, brl, bi, bil)
+        yr, yrl, yi, yil = _cmul(nr, nrl, ni, nil, ar, arl, -ai, -ail)
+        qbr, qbrl = _add(xr, xrl, -yr, -yrl)
+        qbi, qbil = _add(xi, xil, -yi, -yil)
+        qa, qb = complex(qar + qarl, qai + qail), complex(qbr + qbrl, qbi + qbil)
+        z[k] = qb / qa.conjugate()
+        c[k] = qa.real * qa.real + qa.imag * qa.imag + qb.real * qb.real + qb.imag * qb.imag

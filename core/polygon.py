@@ -20,7 +20,7 @@ products of such pairs keep that form exactly, so no rounding drift leaves the g
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -235,16 +235,16 @@ def turning_from(lengths: ArrayLike, angles: ArrayLike) -> int | None:
     differs from both ends' is another curve, not an in-between. ``None`` where the walk
     cannot be placed in the disc (vertices rounding onto the circle, curves of hyperbolic size
     in the hundreds) or has a zero-length edge.
+
+    The walk is float64's: a polygon closed only to double-double (far out on curves of large
+    hyperbolic size) does not close in it (its float64 walk may end 0.45 away from its start), and
+    its turning number is then read off vertices placed in double-double instead
+    (:func:`turning_of` with :meth:`core.extended.Walk.vertices`).
     """
     d = np.ascontiguousarray(lengths, dtype=np.float64)
     th = np.ascontiguousarray(angles, dtype=np.float64)
     z, finite = _walk_from_middle(th, d)  # (a polygon reaching 36 from vertex 0 is off float64's disc)
-    if not finite or not np.all(np.abs(z) < _INSIDE):
-        return None
-    _, delta, _, _, zero, m = _walk_invariants(z)
-    if zero >= 0:
-        return None
-    return int(m) + int(round((float(np.sum(th)) - float(np.sum(delta))) / (2.0 * math.pi)))
+    return turning_of(z, th) if finite else None
 
 
 def _invariants(z: Complex) -> Invariants:
@@ -472,20 +472,54 @@ _INSIDE = 1.0 - 1e-15
 
 def _walk_from_middle(theta: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, bool]:
     """The polygon's vertices walked from vertex 0 at the origin, or, where some of them would lie
-    within :data:`_INSIDE` of the circle, from the vertex halfway out (the cyclic shift of the
-    polygon that starts there, moved by an isometry: the same closed curve).
+    within :data:`_INSIDE` of the circle, from its middle vertex (:func:`middle_vertex`; the cyclic
+    shift of the polygon that starts there, moved by an isometry: the same closed curve).
 
     A closed polygon whose prefix products reach ``max_k |P_k|² ~ 1e15`` has vertices about 36
-    from vertex 0, where ``|z| = tanh(18)`` rounds to 1; from the vertex at half that distance
-    (``|P_m|²`` nearest ``√max``) the same polygon stays some 18 out, at ``1 − |z| ~ 1e−8``.
-    Returns ``(vertices, finite)``."""
+    from vertex 0, where ``|z| = tanh(18)`` rounds to 1; from the middle of its diameter the
+    same polygon stays some 18 out, at ``1 − |z| ~ 1e−8``. The three walks that find that vertex
+    run only here, where the walk from vertex 0 failed. Returns ``(vertices, finite)``."""
     z, _, _, _, finite = walk(theta, lengths, 0j, 0.0)
     if not finite or np.all(np.abs(z) < _INSIDE):
         return z, finite
-    pa, pb = prefix_products(theta, lengths)
-    c = (np.abs(pa) ** 2 + np.abs(pb) ** 2)[:-1]  # cosh of each vertex's distance from vertex 0
-    if not np.all(np.isfinite(c)):
-        return z, False
-    m = int(np.argmin(np.abs(np.log(c) - 0.5 * math.log(float(np.max(c))))))
+
+    def cosh_from(j: int) -> np.ndarray:
+        pa, pb = prefix_products(np.roll(theta, -j), np.roll(lengths, -j))
+        return np.roll((np.abs(pa) ** 2 + np.abs(pb) ** 2)[:-1], j)
+
+    m = middle_vertex(cosh_from)
     z, _, _, _, finite = walk(np.roll(theta, -m), np.roll(lengths, -m), 0j, 0.0)
     return z, finite
+
+
+def turning_of(vertices: Complex, angles: ArrayLike) -> int | None:
+    """Turning number of the closed polygon with these vertices, walked with these (unwrapped)
+    exterior angles: its vertex turning number plus every ``2π`` by which ``Σ angles`` exceeds the
+    vertices' own exterior angles (see :func:`turning_from`, which walks the vertices in float64;
+    :meth:`core.extended.Walk.vertices` places them in double-double). ``None`` where a vertex is
+    within :data:`_INSIDE` of the circle or an edge has zero length."""
+    z = np.ascontiguousarray(vertices, dtype=np.complex128)
+    if not np.all(np.abs(z) < _INSIDE):
+        return None
+    _, delta, _, _, zero, m = _walk_invariants(z)
+    if zero >= 0:
+        return None
+    return int(m) + int(round((float(np.sum(angles)) - float(np.sum(delta))) / (2.0 * math.pi)))
+
+
+def middle_vertex(cosh_from: Callable[[int], np.ndarray]) -> int:
+    """A vertex near the middle of a closed polygon's diameter, from ``cosh_from(j)``, the
+    ``cosh d(z_j, z_k)`` of every vertex k from vertex j.
+
+    A is the vertex farthest from vertex 0, B the one farthest from A, and the middle vertex the
+    one whose larger distance to A and B is the least. Seen from it, a polygon that reaches
+    ``max_k |P_k|² ~ 1e15`` from vertex 0 stays some 18 out (``1 − |z| ~ 1e−8``) instead of
+    rounding onto the circle. (The vertex whose distance from vertex 0 is half the largest is not
+    enough: on a tripod with arms of 8, 30 and 30 walked from the short arm's tip it lies 11 out
+    along a long arm, 41 from the other long arm's tip.) Each distance
+    is to come from a walk that starts at vertex j: read off the products of a walk from vertex
+    0, the distances between two far vertices cancel to nothing in float64."""
+    far = int(np.argmax(cosh_from(0)))
+    from_a = cosh_from(far)
+    from_b = cosh_from(int(np.argmax(from_a)))
+    return int(np.argmin(np.maximum(from_a, from_b)))

@@ -266,3 +266,57 @@ def test_finish_places_the_double_double_polygon(shooting_polygon, descended):
     direction = pair.direction(0.5, complex(b.vertices[0]))
     z64 = polygon.rebuild(complex(b.vertices[0]), direction, d, delta + hi)
     assert np.max(np.abs(z64[:8] - b.vertices[:8])) < 1e-9
+
+
+@pytest.fixture(scope="module")
+def far_turning_point():
+    """circle → star at hyperbolic radius 5 (n = 256, Alg. 1, t = 0.45): a closed polygon (in
+    double-double) that the descent reached, ``max |P|² = 4.8e15``, still no minimum."""
+    z = np.load(DATA / "far_turning.npz")
+    return z["d"], z["delta"], z["w"], z["hi"], z["lo"]
+
+
+def test_vertices_and_turning_of_a_polygon_closed_only_in_double_double(far_turning_point):
+    d, delta, w, hi, lo = far_turning_point
+    walk = extended.Walk(d, delta)
+    ev = walk.evaluate(hi, lo)
+    assert ev.cmax > 1e15 and np.max(np.abs(ev.residual)) <= descent._extended_closed_tol(d.size, ev.cmax)
+    # its float64 walk does not close: it ends 0.45 (hyperbolic) from where it began
+    pa, pb = polygon.prefix_products(delta + hi, d)
+    assert 2.0 * math.asinh(abs(pb[-1])) > 0.4
+    # the double-double vertices, against the same vertices at 60 digits (seen from the same vertex)
+    m, cm = walk.middle()
+    z = walk.vertices()
+    rows = _mp_walk(d, delta, hi, lo)
+    with mpmath.workdps(60):
+        am, bm = rows[m]
+        ref = []
+        for a, b in rows[:-1]:
+            qa, qb = mpmath.conj(am) * a - bm * mpmath.conj(b), mpmath.conj(am) * b - bm * mpmath.conj(a)
+            ref.append(complex(qb / mpmath.conj(qa)))
+    ref = np.array(ref)
+    error = 2.0 * np.arcsinh(np.abs(z - ref) / np.sqrt((1.0 - np.abs(z) ** 2) * (1.0 - np.abs(ref) ** 2)))
+    assert np.max(error) < 1e-5  # complex128's rounding 1e-10 from the circle
+    assert walk.turning() == 1 == polygon.turning_of(ref, delta + hi)
+    # the middle vertex against every vertex as a centre (distances from the placed vertices):
+    # its farthest vertex is within 1 of the best centre's, and some 16 nearer than vertex 0's
+    h = (1.0 - np.abs(z)) * (1.0 + np.abs(z))
+    log_cosh = np.log1p(2.0 * np.abs(z[:, None] - z[None, :]) ** 2 / np.outer(h, h))
+    radius = log_cosh.max(axis=1)
+    assert abs(math.log(cm) - radius[m]) < 1e-6
+    assert radius[m] <= radius.min() + 1.0 and radius[m] < math.log(ev.cmax) - 10.0
+
+
+def test_descent_goes_on_where_float64s_turning_flickers(far_turning_point):
+    """The descent refuses a step that changes the polygon's turning number. Counted by float64's
+    walk, which does not close here, from the vertex halfway out (the code before), it refused
+    nearly every step from this point on: the objective fell by 0.003 in 60 steps, all of it in
+    the first 20."""
+    d, delta, w, hi, lo = far_turning_point
+    ok, h2, l2, _, residual, steps = descent.descend_extended(d, delta, w, hi + lo, steps=60)
+    assert steps == 60 and not ok
+    before, after = np.sum(w * (hi + lo) ** 2), np.sum(w * (h2 + l2) ** 2)
+    assert before - after > 0.01
+    walk = extended.Walk(d, delta)
+    ev = walk.evaluate(h2, l2)
+    assert residual <= descent._extended_closed_tol(d.size, ev.cmax) and walk.turning() == 1

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from decimal import Decimal, getcontext
 
+import mpmath
 import numpy as np
 import pytest
 from scipy.optimize import minimize
@@ -349,6 +350,45 @@ def test_turning_from_a_needle_whose_apex_is_off_float64s_disc(length):
     if length >= 40.0:
         assert np.max(np.abs(z)) >= 1.0 - 1e-15  # from vertex 0 the apex is on float64's circle
     for shift in (0, 1, 20, 41, 60):
+        assert polygon.turning_from(np.roll(d, shift), np.roll(theta, shift)) == 1
+        assert polygon.turning_from(np.roll(d, shift), -np.roll(theta, shift)) == -1
+
+
+def _tripod(arms: tuple[int, ...], width: float = 0.5):
+    """A thin tripod: a polygon star-shaped about 0 (so simple, counterclockwise, turning number 1)
+    whose three arms, of these hyperbolic lengths at angles 0, 2π/3, 4π/3, are ``width`` wide,
+    with vertices 1 apart along each side; its invariants at 60 digits, vertex 0 at arm 0's tip."""
+    with mpmath.workdps(60):
+        z = []
+        for j, length in enumerate(arms):
+            phi = 2 * mpmath.pi * j / 3
+            def eta(s):
+                return mpmath.asinh(width / 2 / mpmath.sinh(s))
+            side = [(s, phi - eta(s)) for s in range(1, length)] + [(length, phi)]
+            side += [(s, phi + eta(s)) for s in range(length - 1, 0, -1)]
+            z += [mpmath.tanh(mpmath.mpf(r) / 2) * mpmath.expj(a) for r, a in side]
+        z = z[arms[0] - 1:] + z[:arms[0] - 1]
+        n = len(z)
+
+        def direction(p, q):  # of the geodesic from p to q, at p
+            return mpmath.arg((q - p) / (1 - mpmath.conj(p) * q))
+
+        d = [2 * mpmath.asinh(abs(z[k] - z[(k + 1) % n]) / mpmath.sqrt((1 - abs(z[k]) ** 2) * (1 - abs(z[(k + 1) % n]) ** 2)))
+             for k in range(n)]
+        theta = [mpmath.arg(mpmath.expj(direction(z[k], z[(k + 1) % n]) - direction(z[k], z[k - 1]) - mpmath.pi))
+                 for k in range(n)]
+        return np.array([float(x) for x in d]), np.array([float(x) for x in theta])
+
+
+def test_turning_from_a_tripod_whose_half_way_vertex_is_off_centre():
+    """Arms of 8, 30 and 30, walked from the short arm's tip: the far tips are 38 away, where
+    ``tanh(19)`` rounds to 1. The vertices half that distance away lie 11 out on the long arms, 41
+    from the other tip, still off float64's disc; the middle of the tripod's diameter (its centre,
+    30 from every tip) is not."""
+    d, theta = _tripod((8, 30, 30))
+    z = polygon.rebuild(0j, 0.0, d, theta)
+    assert np.max(np.abs(z)) >= 1.0 - 1e-15
+    for shift in (0, 5, 30, 60):
         assert polygon.turning_from(np.roll(d, shift), np.roll(theta, shift)) == 1
         assert polygon.turning_from(np.roll(d, shift), -np.roll(theta, shift)) == -1
 
