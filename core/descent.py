@@ -270,14 +270,14 @@ def _extended_pull_back(walk: extended.Walk, w, hi, lo, steps: int = closure.PUL
         a = 1.0
         while a > 1e-6:
             h2, l2 = extended.add_into(hi, lo, a * step)
-            ev2 = walk.evaluate(h2, l2)
-            r2 = float(np.max(np.abs(ev2.residual)))
+            walk.walk(h2, l2)
+            r2 = float(np.max(np.abs(walk.residual)))
             if math.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
                 break
             a *= 0.5
         if a <= 1e-6:
             break
-        hi, lo, ev, r = h2, l2, ev2, r2
+        hi, lo, ev, r = h2, l2, walk.evaluation(), r2  # (the Jacobian only for the step kept)
     return r <= _extended_closed_tol(hi.size, ev.cmax), hi, lo, ev
 
 

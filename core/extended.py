@@ -347,6 +347,11 @@ class Walk:
     def evaluate(self, hi: NDArray[np.float64], lo: NDArray[np.float64]) -> Evaluation:
         """Walk ``ε = hi + lo`` and return the closure residual, its Jacobian and ``S``'s ``s1``."""
         self.walk(hi, lo)
+        return self.evaluation()
+
+    def evaluation(self) -> Evaluation:
+        """:meth:`evaluate`'s data for the last :meth:`walk` (whose own :attr:`residual` costs no
+        Jacobian: a pull-back's refused trials need only that)."""
         J, J_lo = np.empty((3, self.n)), np.empty((3, self.n))
         cmax = _jacobian(self.parts, J, J_lo)
         return Evaluation(self.residual.copy(), J, J_lo, complex(self.pa[self.n]), cmax)

@@ -40,7 +40,7 @@ __all__ = [
     "invariants_and_direction",
     "describe",
     "turning_number",
-    "turning_from",
+    "turning_from", "turning_of", "middle_vertex",
     "perimeter",
     "HAIRPIN",
 ]
