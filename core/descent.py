@@ -52,8 +52,9 @@ SADDLE_TOL = 1e-9
 #: is no KKT point: rounding-small at the solver's KKT points (1e−15 on ordinary curves, 1e−9 at
 #: hyperbolic radius 4–5), about 1 at multiple shooting's closed polygons
 STATIONARY_TOL = 1e-4
-#: at most this many trust-region steps of :func:`descend_extended`
-EXTENDED_STEPS = 1500
+#: at most this many trust-region steps of :func:`descend_extended` (about 40 ms a step at n = 256;
+#: heart -> circle at radius 5, Alg. 1, t = 0.6 needs 2273 to reach its minimum)
+EXTENDED_STEPS = 2500
 #: :func:`descend_extended` claims a strict minimum only with a stationarity this share of
 #: :data:`STATIONARY_TOL` (a margin from when its multipliers were float64's, whose stationarity and
 #: an independent 60-digit check's differed by a factor of 2 where ``max |P|² ~ 1e15``; at the
