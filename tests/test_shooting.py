@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from core import closure, polygon, shapes, shooting
+from core import closure, descent, polygon, shapes, shooting
 
 
 def _random_problem(n: int, rng: np.random.Generator):
@@ -135,10 +135,14 @@ def test_shooting_closes_a_large_blend_that_every_other_resort_leaves_open(large
     assert polygon.turning_from(d, delta + eps) == 1
 
 
-@pytest.mark.parametrize("t, descends", [(0.05, True), (0.1, False)])
-def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float, descends: bool) -> None:
+@pytest.mark.parametrize("t, budget, descends", [(0.05, None, True), (0.1, None, True), (0.1, 1500, False)])
+def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float, budget: int | None, descends: bool,
+                                                        monkeypatch) -> None:
     import core
 
+    if budget is not None:  # the descent's budget before: at t = 0.1 it ended there without a minimum
+        full = descent.descend_extended
+        monkeypatch.setattr(descent, "descend_extended", lambda d, delta, w, eps: full(d, delta, w, eps, steps=budget))
     pair, args = large_pair
     z0, z1 = pair.z0, pair.z1
     cold = core.blend(z0, z1, t, method="angle")
@@ -152,8 +156,8 @@ def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float, d
     # z_n rebuilt within ten times the corrector's allowance of z_0 (cmax ~ 1e7 here)
     assert math.isnan(cold.branch) and cold.closure_error < 10 * closure.closed_tol(d.size, cmax)
     assert np.max(np.abs(cold.vertices - b.vertices)) < 1e-9
-    # shooting's polygon is no minimum: at t = 0.05 the double-double descent goes on from it to a
-    # lower one; at t = 0.1 it finds none (docs/solver.md §8) and shooting's comes back, said so
+    # shooting's polygon is no minimum: the double-double descent goes on from it to a lower one; where
+    # it finds none (at t = 0.1 within 1500 steps, docs/solver.md §8) shooting's comes back, said so
     _, _, w = closure.interpolate(*args, t)
     assert ok and np.array_equal(cold.correction, b.correction)
     if descends:
