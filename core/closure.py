@@ -1827,7 +1827,7 @@ def _last_resort(path: Path, d, delta, w, eps, lam, ok: bool, work: int, rf: flo
     if ok and minimal is None and path.extend is not None:
         down, hi, lo, l, r, steps = path.extend(d, delta, w, eps)
         path.work += steps
-        if down and another_turning(path.turning, _extended_turning(d, delta, hi, lo)) is None:
+        if down and another_turning(path.turning, extended.Walk(d, delta).turning(hi, lo)) is None:
             minimal = True
             if np.max(np.abs(hi - eps)) > 1e-12 * (1.0 + np.max(np.abs(eps))):  # else ε was one already
                 eps, lam, rf, low = hi, l, r, lo
@@ -1879,11 +1879,3 @@ def another_turning(ends: tuple[int | None, int | None], m: int | None) -> int |
     if ends[0] is None or ends[1] is None or m is None:
         return None
     return m if m not in ends else None
-
-
-def _extended_turning(d, delta, hi, lo) -> int | None:
-    """The turning number of the polygon ``δ + hi + lo`` closed in double-double (a result of
-    ``core.descent.descend_extended``), from its vertices placed in double-double."""
-    walk = extended.Walk(d, delta)
-    walk.walk(hi, lo)
-    return walk.turning()

@@ -335,12 +335,6 @@ def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
         return _descend_extended(d, delta, w, eps, steps)
 
 
-def _turning(walk: extended.Walk, hi, lo) -> int | None:
-    """The turning number of the closed polygon ``ε = hi + lo``, from its vertices in double-double."""
-    walk.walk(hi, lo)
-    return walk.turning()
-
-
 def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     """The descent of :func:`descend_extended`."""
     n = d.size
@@ -353,7 +347,7 @@ def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     if not closed:
         return False, hi, lo, np.zeros(3), math.inf, 0
     sign = math.copysign(1.0, ev.s1.real)
-    turning = _turning(walk, hi, lo)
+    turning = walk.turning(hi, lo)
     radius = 0.05
     stationarity, positive, lam = math.inf, False, np.zeros(3)
     for step in range(steps):
@@ -389,7 +383,7 @@ def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
         change = 0.5 * float(np.sum(w * ((h2 - hi) + (l2 - lo)) * ((h2 + hi) + (l2 + lo)))) if ok else math.inf
         # a refused step's pull-back may land on closed polygons of another component (S = +I, or a
         # curve winding 3 times where it wound once: 8 of 11 descents on circle -> star at radius 5)
-        if ok and change < 0.0 and math.copysign(1.0, ev2.s1.real) == sign and _turning(walk, h2, l2) == turning:
+        if ok and change < 0.0 and math.copysign(1.0, ev2.s1.real) == sign and walk.turning(h2, l2) == turning:
             rho = change / predicted if predicted < 0.0 else 0.0
             if rho > 0.75 and np.linalg.norm(p) > 0.9 * radius:
                 radius *= 2.0

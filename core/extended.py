@@ -324,7 +324,6 @@ class Walk:
         self.pb = np.empty(n + 1, dtype=np.complex128)
         self.parts = np.empty((n + 1, 8))
         self.delta = delta
-        self.hi = np.zeros(n)  # the last walk's correction (its high part)
         #: the closure residual ``(Re s2, Im s2, Im s1)`` of the last walk, from its double-double parts
         self.residual = np.full(3, np.nan)
 
@@ -334,7 +333,6 @@ class Walk:
         hi = np.ascontiguousarray(hi, dtype=np.float64)
         lo = np.ascontiguousarray(lo, dtype=np.float64)
         _walk(self.cd, self.sd, self.ch, self.sh, hi, lo, self.pa, self.pb, self.parts)
-        self.hi = hi.copy()
         last = self.parts[self.n]
         self.residual = np.array([last[4] + last[5], last[6] + last[7], last[2] + last[3]])
 
@@ -356,10 +354,9 @@ class Walk:
         cmax = _jacobian(self.parts, J, J_lo)
         return Evaluation(self.residual.copy(), J, J_lo, complex(self.pa[self.n]), cmax)
 
-    def middle(self) -> tuple[int, float]:
-        """The middle vertex m of the last :meth:`walk` (:func:`core.polygon.middle_vertex`, with
-        distances from double-double products) and ``max_k cosh d(z_m, z_k)``, the size of the
-        walk's rounding were it to start at m."""
+    def _from_middle(self) -> tuple[int, NDArray[np.complex128], NDArray[np.float64]]:
+        """``(m, z, c)``: the middle vertex of the last :meth:`walk` (:func:`core.polygon.middle_vertex`,
+        with distances from double-double products) and every vertex and its ``cosh`` distance seen from it."""
         z, c = np.empty(self.n, dtype=np.complex128), np.empty(self.n)
 
         def cosh_from(j: int) -> NDArray[np.float64]:
@@ -368,6 +365,12 @@ class Walk:
 
         m = polygon.middle_vertex(cosh_from)
         _from_vertex(self.parts, m, z, c)
+        return m, z, c
+
+    def middle(self) -> tuple[int, float]:
+        """The middle vertex m of the last :meth:`walk` and ``max_k cosh d(z_m, z_k)``, the size of
+        the walk's rounding were it to start at m."""
+        m, _, c = self._from_middle()
         return m, float(np.max(c))
 
     def vertices(self) -> NDArray[np.complex128]:
@@ -375,17 +378,16 @@ class Walk:
         ``P_m⁻¹ P_k · 0`` for ``k < n``, each product in double-double and rounded once, so a
         polygon closed to double-double is placed closed to float64's rounding even where its
         float64 walk has lost every digit. For :func:`core.polygon.turning_of`."""
-        z, c = np.empty(self.n, dtype=np.complex128), np.empty(self.n)
-        _from_vertex(self.parts, self.middle()[0], z, c)
-        return z
+        return self._from_middle()[1]
 
-    def turning(self) -> int | None:
-        """The turning number of the polygon of the last :meth:`walk`, closed to double-double:
+    def turning(self, hi: NDArray[np.float64], lo: NDArray[np.float64]) -> int | None:
+        """Walk ``ε = hi + lo`` and return the turning number of that polygon, closed to double-double:
         :func:`core.polygon.turning_of` of its :meth:`vertices` and angles ``δ + ε``. (Far out,
         :func:`core.polygon.turning_from`'s float64 walk of the same angles does not close: on
         circle → star at radius 5 it ended 0.45 from its start, and its answer flickered between 1
         and None under changes of ε of 1e−16.)"""
-        return polygon.turning_of(self.vertices(), self.delta + self.hi)
+        self.walk(hi, lo)
+        return polygon.turning_of(self.vertices(), self.delta + hi)
 
     def hessian(self, w: NDArray[np.float64], lam: NDArray[np.float64], lam_lo: NDArray[np.float64] | None = None) -> NDArray[np.float64]:
         """The Lagrangian's Hessian ``W + Σ_c λ_c ∂²F_c`` at the last :meth:`walk` for the

@@ -297,7 +297,7 @@ def test_vertices_and_turning_of_a_polygon_closed_only_in_double_double(far_turn
     ref = np.array(ref)
     error = 2.0 * np.arcsinh(np.abs(z - ref) / np.sqrt((1.0 - np.abs(z) ** 2) * (1.0 - np.abs(ref) ** 2)))
     assert np.max(error) < 1e-5  # complex128's rounding 1e-10 from the circle
-    assert walk.turning() == 1 == polygon.turning_of(ref, delta + hi)
+    assert walk.turning(hi, lo) == 1 == polygon.turning_of(ref, delta + hi)
     # the middle vertex against every vertex as a centre (distances from the placed vertices):
     # its farthest vertex is within 1 of the best centre's, and some 16 nearer than vertex 0's
     h = (1.0 - np.abs(z)) * (1.0 + np.abs(z))
@@ -319,4 +319,4 @@ def test_descent_goes_on_where_float64s_turning_flickers(far_turning_point):
     assert before - after > 0.01
     walk = extended.Walk(d, delta)
     ev = walk.evaluate(h2, l2)
-    assert residual <= descent._extended_closed_tol(d.size, ev.cmax) and walk.turning() == 1
+    assert residual <= descent._extended_closed_tol(d.size, ev.cmax) and walk.turning(h2, l2) == 1
