@@ -40,7 +40,8 @@ from threadpoolctl import threadpool_limits
 from core import closure, extended, polygon
 
 __all__ = ["descend", "descend_extended", "is_strict_minimum", "reduced_hessian", "DESCENT_STEP", "DESCENT_STEPS",
-           "EXTENDED_MARGIN", "EXTENDED_STEPS", "SADDLE_TOL", "STATIONARY_TOL"]
+           "EXTENDED_MARGIN", "EXTENDED_STEPS", "MIDDLE_HESSIAN_CMAX", "PULL_BACK_INNER", "SADDLE_TOL",
+           "STATIONARY_TOL"]
 
 #: the first step from the saddle along its direction of negative curvature (radians, largest ε_k)
 DESCENT_STEP = 3e-3
@@ -52,8 +53,9 @@ SADDLE_TOL = 1e-9
 #: is no KKT point: rounding-small at the solver's KKT points (1e−15 on ordinary curves, 1e−9 at
 #: hyperbolic radius 4–5), about 1 at multiple shooting's closed polygons
 STATIONARY_TOL = 1e-4
-#: at most this many trust-region steps of :func:`descend_extended` (about 40 ms a step at n = 256;
-#: heart -> circle at radius 5, Alg. 1, t = 0.6 needs 2273 to reach its minimum)
+#: at most this many trust-region steps of :func:`descend_extended` (about 20 ms a step at n = 256;
+#: on ``tiler bench core --robust --large`` the slowest, heart → circle at t = 0.35 and circle →
+#: star at t = 0.45, both at radius 5, reach their minima in 1003 and 1083)
 EXTENDED_STEPS = 2500
 #: :func:`descend_extended` claims a strict minimum only with a stationarity this share of
 #: :data:`STATIONARY_TOL` (a margin from when its multipliers were float64's, whose stationarity and
@@ -241,44 +243,88 @@ def _extended_closed_tol(n: int, cmax: float) -> float:
     return 1e-30 * (1.0 + math.sqrt(n) * cmax)
 
 
-def _least_norm(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The least-norm solution of ``a x = b`` (a: 3 × n of full rank) by a QR factorisation of ``aᵀ``.
+#: :func:`descend_extended` stops at a strict minimum whose stationarity has not halved in this many
+#: steps: far out it levels off at its rounding (2.7e−9 on heart → circle at radius 5, t = 0.7,
+#: ``max |P|² = 6.5e16``, from step 60 on), above the 1e−9 at which the descent stops otherwise
+_FLOOR_STEPS = 20
+#: beyond this ``max_k |P_k|²`` the descent's Hessian comes from the problem started at the middle
+#: vertex (:func:`_lagrangian_hessian`)
+MIDDLE_HESSIAN_CMAX = 1e15
+#: Newton steps onto the strongest closure condition inside each trial of :func:`_extended_pull_back`
+PULL_BACK_INNER = 4
 
-    Not ``np.linalg.lstsq``: its default cut-off treats singular values below ``n · 2.2e−16`` of the
-    largest as zero, and far out on curves of large hyperbolic size the three closure gradients are
-    that close to dependent (the scaled J's condition number is 1.7e13 on circle → star at radius
-    5), so it left the residual along the smallest one standing (7e−15, five times the allowance)
-    and every trust-region step with it."""
-    q, r = np.linalg.qr(a.T)
-    return q @ np.linalg.solve(r.T, b)
+
+def _solve_upper(r: NDArray[np.float64], b: NDArray[np.float64], transposed: bool = False) -> NDArray[np.float64]:
+    """``r⁻¹ b`` (or ``r⁻ᵀ b``) for an upper triangular 3 × 3 ``r``, by substitution: each entry of
+    ``r`` (here accurate to its rounding, with a diagonal such as 1.9, 7e−15, 6e−16) is used as it
+    is, where a factorisation with pivoting would mix the rows."""
+    x = np.zeros(3)
+    if transposed:
+        for i in range(3):
+            x[i] = (b[i] - r[:i, i] @ x[:i]) / r[i, i]
+    else:
+        for i in (2, 1, 0):
+            x[i] = (b[i] - r[i, i + 1:] @ x[i + 1:]) / r[i, i]
+    return x
+
+
+def _onto_strongest(walk: extended.Walk, hi, lo, c, rw2):
+    """``ε = hi + lo`` moved by :data:`PULL_BACK_INNER` least-norm Newton steps (metric W) onto the
+    hypersurface ``c · F(ε) = 0`` of one combination ``c`` of the closure conditions (the strongest,
+    in :func:`_extended_pull_back`). Returns ``(hi, lo, evaluation)``."""
+    ev = walk.evaluate(hi, lo)
+    for _ in range(PULL_BACK_INNER):
+        f, g = float(c @ ev.residual), c @ ev.jacobian
+        gg = float(g @ (rw2 * g))
+        if not (math.isfinite(f) and math.isfinite(gg) and gg > 0.0):
+            break
+        hi, lo = extended.add_into(hi, lo, -(rw2 * g) * (f / gg))
+        ev = walk.evaluate(hi, lo)
+    return hi, lo, ev
 
 
 def _extended_pull_back(walk: extended.Walk, w, hi, lo, steps: int = closure.PULL_BACK_STEPS * 2):
-    """:func:`core.closure.pull_back` on the double-double walk: least-norm Gauss–Newton steps,
-    each halved until the residual falls, added to ``ε = hi + lo`` in double-double. Returns
-    ``(closed, hi, lo, ev)`` with ``ev`` the :class:`core.extended.Evaluation` at the end."""
+    """:func:`core.closure.pull_back` on the double-double walk: Gauss–Newton steps of least norm
+    (metric W), each halved until the residual falls, added to ``ε = hi + lo`` in double-double.
+    Returns ``(closed, hi, lo, ev)`` with ``ev`` the :class:`core.extended.Evaluation` at the end.
+
+    Far out the three closure gradients are nearly parallel (scaled singular values 1.9, 7e−15,
+    6e−16 on heart → circle at radius 5, ``max |P|² = 6.5e16``), which takes two things:
+
+    - the least-norm step comes from J's row space orthogonalised in double-double
+      (:func:`core.extended.row_space`): float64's J has no digit left in the two weak directions;
+    - a step that removes the weak residuals is some 1e−5 long, and over that length the strong
+      condition, whose gradient is 1e15 times larger, is far from linear: the full step left a
+      residual of 4 where the tangent step had left 7e6, and every Gauss–Newton step after it was
+      halved to nothing (60 of them, from tangent steps of 1e−6 to 1e−2). So each trial is
+      first brought back onto the hypersurface of the strongest combination of the conditions
+      (:func:`_onto_strongest`), along which the weak residuals are then nearly linear: the same
+      pull-backs close in 8–12 steps.
+    """
     rw = 1.0 / np.sqrt(w)
+    rw2 = rw * rw
     ev = walk.evaluate(hi, lo)
     r = float(np.max(np.abs(ev.residual)))
     for _ in range(steps):
         if r <= _extended_closed_tol(hi.size, ev.cmax):
             return True, hi, lo, ev
-        jac = ev.jacobian
-        if not (math.isfinite(r) and np.all(np.isfinite(jac))):
+        if not (math.isfinite(r) and np.all(np.isfinite(ev.jacobian))):
             break
-        sc = 1.0 / np.max(np.abs(jac), axis=1)
-        step = -rw * _least_norm(jac * sc[:, None] * rw, ev.residual * sc)
+        q, rr, sc = extended.row_space(ev, rw)
+        if not np.all(np.isfinite(rr)) or np.any(np.diag(rr) == 0.0):
+            break
+        step = -rw * (q @ _solve_upper(rr, ev.residual * sc, transposed=True))
+        strongest = sc * np.linalg.svd(rr.T)[0][:, 0]  # diag(sc) J diag(rw) = rᵀ qᵀ, q orthonormal
         a = 1.0
         while a > 1e-6:
-            h2, l2 = extended.add_into(hi, lo, a * step)
-            walk.walk(h2, l2)
-            r2 = float(np.max(np.abs(walk.residual)))
+            h2, l2, ev2 = _onto_strongest(walk, *extended.add_into(hi, lo, a * step), strongest, rw2)
+            r2 = float(np.max(np.abs(ev2.residual)))
             if math.isfinite(r2) and r2 < (1.0 - 1e-4 * a) * r:
                 break
             a *= 0.5
         if a <= 1e-6:
             break
-        hi, lo, ev, r = h2, l2, walk.evaluation(), r2  # (the Jacobian only for the step kept)
+        hi, lo, ev, r = h2, l2, ev2, r2
     return r <= _extended_closed_tol(hi.size, ev.cmax), hi, lo, ev
 
 
@@ -287,21 +333,56 @@ def _extended_multipliers(ev: extended.Evaluation, w, hi, lo):
 
     Returns ``(lam, lam_lo, r, z)``: ``λ = lam + lam_lo``, ``r = W ε + Jᵀ λ`` the gradient of the
     Lagrangian (:func:`core.extended.lagrangian_gradient`) and ``z`` (n, n − 3) an orthonormal basis
-    of the tangent space of the closure conditions. λ from float64's least squares on the
-    rows of J scaled to 1 is refined twice against ``r`` computed in double-double: where the
-    walk goes far out, ``Jᵀ λ`` cancels ``W ε`` from terms up to 1e13 times larger, and λ or J
-    rounded to float64 misread ``|r|`` by about 1e−16 of those terms. At the strict minimum of
-    circle → star at radius 5 (Alg. 1, t = 0.15; ``max |P|² = 2.8e14``) float64's least squares
-    reads a stationarity of 0.28 where it is 2.6e−10 (1.6e−10 at 60 digits); with float64's, the
-    descent's reduced gradient was that wrong and its steps stalled at 1e−4–1e−3."""
-    sc = 1.0 / np.max(np.abs(ev.jacobian), axis=1)
-    q, rr = np.linalg.qr((ev.jacobian * sc[:, None]).T, mode="complete")
-    q1, rr = q[:, :3], rr[:3]
-    lam, lam_lo = sc * np.linalg.solve(rr, -(q1.T @ (w * (hi + lo)))), np.zeros(3)
+    of the tangent space of the closure conditions. Both come from J's row space orthogonalised in
+    double-double (:func:`core.extended.row_space`), λ refined twice against ``r`` computed in
+    double-double:
+
+    - where the walk goes far out, ``Jᵀ λ`` cancels ``W ε`` from terms up to 1e13 times larger,
+      and λ or J rounded to float64 misread ``|r|`` by about 1e−16 of those terms. At the strict
+      minimum of circle → star at radius 5 (Alg. 1, t = 0.15; ``max |P|² = 2.8e14``) float64's
+      least squares reads a stationarity of 0.28 where it is 2.6e−10 (1.6e−10 at 60 digits);
+    - further out, float64's J has no digit left in two of its three row directions, so a tangent
+      basis from it is wrong by O(1) there and the descent's model with it: at the minimum of
+      heart → circle at radius 5 (t = 0.7, ``max |P|² = 6.5e16``) its λ read a stationarity of
+      9e−4 (2e−8 at 60 digits), and its steps went up where the model said down."""
+    q, rr, sc = extended.row_space(ev)
+    lam, lam_lo = sc * _solve_upper(rr, -(q.T @ (w * (hi + lo)))), np.zeros(3)
     for _ in range(2):
         r = extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo)
-        lam, lam_lo = extended.add_into(lam, lam_lo, sc * np.linalg.solve(rr, -(q1.T @ r)))
-    return lam, lam_lo, extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo), q[:, 3:]
+        lam, lam_lo = extended.add_into(lam, lam_lo, sc * _solve_upper(rr, -(q.T @ r)))
+    z = np.linalg.qr(q, mode="complete")[0][:, 3:]
+    return lam, lam_lo, extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo), z
+
+
+def _lagrangian_hessian(walk: extended.Walk, shifted: dict, d, delta, w, hi, lo, lam, lam_lo) -> NDArray[np.float64]:
+    """The Hessian of the Lagrangian at ``ε = hi + lo`` (the last walk of ``walk``) with multipliers
+    ``λ = lam + lam_lo``; beyond ``max_k |P_k|² =`` :data:`MIDDLE_HESSIAN_CMAX`, from the cyclic shift
+    of the problem that starts at the polygon's middle vertex m (:meth:`core.extended.Walk.middle`),
+    with that problem's own least-squares multipliers, and carried back to vertex 0's order.
+
+    The second derivatives ``Y_j Y_k S`` cancel terms of order ``|P|⁴`` to their size, which
+    double-double (1e−32) resolves only up to ``max |P|² ~ 1e15``: at 1.1e18 (circle → star at
+    radius 5, Alg. 1, t = 0.45) its reduced Hessian's smallest eigenvalue read −240 against a
+    largest of 1958, where the 60-digit check reads a ratio of +4.1e−4. The shifted problem has
+    the same closed polygons near ε and a walk that goes half as far (its farthest vertex at
+    ``cosh d`` = 1.6e9 from the middle, against ``max |P|²`` = 1.1e18 from vertex 0),
+    and at a closed polygon the Lagrangian's Hessian on the tangent space, with least-squares
+    multipliers, is that of the objective on the closed polygons whichever form the conditions
+    take; from the middle it reads +0.80 and 1958 (ratio 4.08e−4). ``shifted`` keeps the last
+    shifted walk (``{m: walk}``) between calls."""
+    if walk.cmax <= MIDDLE_HESSIAN_CMAX:
+        return walk.hessian(w, lam, lam_lo)
+    m = walk.middle()[0]
+    if m == 0:
+        return walk.hessian(w, lam, lam_lo)
+    if m not in shifted:
+        shifted.clear()
+        shifted[m] = extended.Walk(np.roll(d, -m), np.roll(delta, -m))
+    walk_m = shifted[m]
+    h, lo_m, w_m = np.roll(hi, -m), np.roll(lo, -m), np.roll(w, -m)
+    ev = walk_m.evaluate(h, lo_m)
+    lam_m, lam_m_lo, _, _ = _extended_multipliers(ev, w_m, h, lo_m)
+    return np.roll(walk_m.hessian(w_m, lam_m, lam_m_lo), m, axis=(0, 1))
 
 
 def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
@@ -313,13 +394,14 @@ def descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     :func:`descend` cannot leave): their minima lie where the float64 walk has lost most of its
     digits (``max_k |P_k|² ~ 1e12``, docs/solver.md §8). Each step minimises the quadratic model
     of the objective on the tangent space of the closure conditions (the reduced Hessian of the
-    Lagrangian; multipliers and reduced gradient to double-double, :func:`_extended_multipliers`)
-    within a trust region in ε (Moré–Sorensen by the
-    eigenvalues of the reduced Hessian), is pulled back onto the closed polygons in double-double
+    Lagrangian; tangent basis, multipliers and reduced gradient from J's row space orthogonalised
+    in double-double, :func:`_extended_multipliers`; the Hessian from the middle vertex far out,
+    :func:`_lagrangian_hessian`) within a trust region in ε (Moré–Sorensen by the eigenvalues of
+    the reduced Hessian), is pulled back onto the closed polygons in double-double
     (:func:`_extended_pull_back`), and is kept where the objective fell, ``S`` kept its sign and the
     polygon its turning number; the region doubles after a good step and shrinks by 4 after a
-    refused one. Only the walk and what is read off it (residual, J, the Lagrangian's gradient
-    and Hessian) are in double-double; the factorisations are float64.
+    refused one. Only the walk and what is read off it (residual, J and its row space, the
+    Lagrangian's gradient and Hessian) are in double-double; the other factorisations are float64.
 
     Returns ``(ok, hi, lo, λ, residual, steps)``: ``ok`` where the end is a strict local minimum by
     the second-order check of :func:`is_strict_minimum` evaluated on the double-double walk, with a
@@ -350,16 +432,24 @@ def _descend_extended(d, delta, w, eps, steps: int = EXTENDED_STEPS):
     turning = walk.turning(hi, lo)
     radius = 0.05
     stationarity, positive, lam = math.inf, False, np.zeros(3)
+    best, since = math.inf, 0
+    shifted: dict = {}
     for step in range(steps):
         lam, lam_lo, r, z = _extended_multipliers(ev, w, hi, lo)
         top = float(np.max(np.abs(w * (hi + lo))))
         stationarity = float(np.max(np.abs(r))) / top if top > 0.0 else 0.0
         walk.walk(hi, lo)  # the last walk may have been a refused trial's
-        hr = z.T @ walk.hessian(w, lam, lam_lo) @ z
+        hr = z.T @ _lagrangian_hessian(walk, shifted, d, delta, w, hi, lo, lam, lam_lo) @ z
         sig, vec = np.linalg.eigh(0.5 * (hr + hr.T))
         positive = bool(sig[0] > SADDLE_TOL * max(abs(sig[-1]), 1e-300))
         if (stationarity <= 1e-9 and positive) or radius < 1e-18:
             break
+        if stationarity < 0.5 * best:
+            best, since = stationarity, 0
+        else:
+            since += 1
+        if since >= _FLOOR_STEPS and positive and stationarity <= EXTENDED_MARGIN * STATIONARY_TOL:
+            break  # a strict minimum, at the rounding floor of its stationarity
         # the reduced gradient from the Lagrangian's (zᵀ W ε = zᵀ r in exact arithmetic, but only
         # r carries it beyond float64's J)
         gz = z.T @ r

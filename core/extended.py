@@ -440,3 +440,74 @@ def _from_vertex(parts, m, z, c):
         qa, qb = complex(qar + qarl, qai + qail), complex(qbr + qbrl, qbi + qbil)
         z[k] = qb / qa.conjugate()
         c[k] = qa.real * qa.real + qa.imag * qa.imag + qb.real * qb.real + qb.imag * qb.imag
+
+
+@njit(cache=True, inline="always")
+def _dd_div(ah, al, bh, bl):
+    """``(ah + al) / (bh + bl)`` (one correction of the float64 quotient)."""
+    q = ah / bh
+    p, e = _mul(q, 0.0, bh, bl)
+    r, rl = _add(ah, al, -p, -e)
+    return _two_sum(q, (r + rl) / bh)
+
+
+@njit(cache=True, inline="always")
+def _dd_sqrt(ah, al):
+    """``√(ah + al)`` for ``ah > 0`` (one Newton correction of the float64 root)."""
+    s = np.sqrt(ah)
+    p, e = _two_prod(s, s)
+    r, rl = _add(ah, al, -p, -e)
+    return _two_sum(s, (r + rl) / (2.0 * s))
+
+
+@njit(cache=True)
+def _row_space(J, J_lo, sc, cw, q, r):
+    """Modified Gram–Schmidt, twice, of the rows of ``diag(sc) (J + J_lo) diag(cw)`` in
+    double-double: ``q`` (n, 3) and ``r`` (3, 3), each rounded once, with that matrix ``= rᵀ qᵀ``."""
+    m, n = J.shape
+    qh, ql = np.zeros((m, n)), np.zeros((m, n))
+    vh, vl = np.empty(n), np.empty(n)
+    for i in range(m):
+        for k in range(n):
+            vh[k], vl[k] = _scale(J[i, k] * sc[i], J_lo[i, k] * sc[i], cw[k])  # sc: powers of two, exact
+        for j in range(m):
+            r[j, i] = 0.0
+        for _ in range(2):
+            for j in range(i):
+                ch, cl = 0.0, 0.0
+                for k in range(n):
+                    p, pl = _mul(qh[j, k], ql[j, k], vh[k], vl[k])
+                    ch, cl = _add(ch, cl, p, pl)
+                for k in range(n):
+                    p, pl = _mul(ch, cl, qh[j, k], ql[j, k])
+                    vh[k], vl[k] = _add(vh[k], vl[k], -p, -pl)
+                r[j, i] += ch + cl
+        sh, sl = 0.0, 0.0
+        for k in range(n):
+            p, pl = _mul(vh[k], vl[k], vh[k], vl[k])
+            sh, sl = _add(sh, sl, p, pl)
+        nh, nl = _dd_sqrt(sh, sl)
+        r[i, i] = nh + nl
+        for k in range(n):
+            qh[i, k], ql[i, k] = _dd_div(vh[k], vl[k], nh, nl)
+            q[k, i] = qh[i, k] + ql[i, k]
+
+
+def row_space(ev: Evaluation, cw: NDArray[np.float64] | None = None) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """``(q, r, sc)``: an orthonormal basis ``q`` (n, 3) of the span of the rows of ``J diag(cw)``
+    (``cw`` = 1 by default) and the triangular ``r`` (3, 3) with ``diag(sc) J diag(cw) = rᵀ qᵀ``
+    (``sc`` powers of two that scale each row of J's largest entry to about 1), from the Jacobian
+    in double-double.
+
+    Far out the three closure gradients are nearly parallel: on heart → circle at radius 5
+    (``max |P|² = 6.5e16``) the scaled J's singular values are 1.9, 7e−15 and 6e−16, so the two
+    weak directions of float64's J are its rounding, and a tangent basis or multipliers from it
+    are wrong there by O(1). Orthogonalised in double-double they are accurate to about 1e−17 of
+    ``|J|`` before the final rounding."""
+    J = np.ascontiguousarray(ev.jacobian)
+    top = np.max(np.abs(J), axis=1)
+    sc = np.exp2(-np.round(np.log2(np.where(top > 0.0, top, 1.0))))
+    cw = np.ones(J.shape[1]) if cw is None else np.ascontiguousarray(cw, dtype=np.float64)
+    q, r = np.empty((J.shape[1], J.shape[0])), np.empty((J.shape[0], J.shape[0]))
+    _row_space(J, np.ascontiguousarray(ev.jacobian_lo), sc, cw, q, r)
+    return q, r, sc

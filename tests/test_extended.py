@@ -167,27 +167,95 @@ def test_multipliers_in_double_double_find_the_kkt_point_float64_cannot(far_kkt_
     assert np.max(np.abs((ev.jacobian / np.max(np.abs(ev.jacobian), axis=1)[:, None]) @ z)) < 1e-12
 
 
-def test_least_norm_solves_where_three_gradients_are_nearly_dependent():
-    """Far out, the three closure gradients are nearly parallel (condition 1e13): the least-norm
-    step must still remove the residual along the smallest singular direction, which numpy's
-    lstsq with its default cut-off drops."""
+def test_row_space_resolves_gradients_float64_cannot_tell_apart():
+    """Far out the three closure gradients are nearly parallel: scaled singular values 1, 7e−15 and
+    6e−16 here, as at the minimum of heart → circle at radius 5 (t = 0.7). Rounded to float64, J
+    has no digit left in its two weak directions; given in double-double (hi + lo), the row space
+    orthogonalised in double-double gives the least-norm solution to float64's rounding."""
     rng = np.random.default_rng(4)
     n = 256
-    u = np.linalg.qr(rng.standard_normal((3, 3)))[0]
-    v = np.linalg.qr(rng.standard_normal((n, 3)))[0]
-    a = u @ np.diag([1.0, 1e-6, 3e-14]) @ v.T  # below lstsq's cut-off, n * 2.2e-16 = 5.7e-14
-    b = u[:, 2] * 1e-14  # along the smallest singular direction
-    x = descent._least_norm(a, b)
-    # backward stable: a residual of float64's rounding of |a| |x| (|x| ~ 1/3), 3e-3 of |b|
-    assert np.linalg.norm(a @ x - b) <= 2e-2 * np.linalg.norm(b)
-    # the least-norm solution of this (float64) a, at 60 digits: aᵀ (a aᵀ)⁻¹ b
-    with mpmath.workdps(60):
-        am = mpmath.matrix(a.tolist())
-        ref = am.T * mpmath.lu_solve(am * am.T, mpmath.matrix(b.tolist()))
+    with mpmath.workdps(50):
+        u = mpmath.matrix(np.linalg.qr(rng.standard_normal((3, 3)))[0].tolist())
+        v = mpmath.matrix(np.linalg.qr(rng.standard_normal((n, 3)))[0].tolist())
+        sigma = mpmath.diag([mpmath.mpf(1), mpmath.mpf("7e-15"), mpmath.mpf("6e-16")])
+        a = u * sigma * v.T * mpmath.mpf(2) ** 50  # entries ~1e14, as J's far out
+        hi = np.array([[float(a[i, k]) for k in range(n)] for i in range(3)])
+        lo = np.array([[float(a[i, k] - mpmath.mpf(hi[i, k])) for k in range(n)] for i in range(3)])
+        b = np.array([1e-13, -2e-13, 3e-13])
+        ref = a.T * mpmath.lu_solve(a * a.T, mpmath.matrix(b.tolist()))  # aᵀ (a aᵀ)⁻¹ b
         ref = np.array([float(x) for x in ref])
-    assert np.linalg.norm(x - ref) <= 2e-2 * np.linalg.norm(ref)  # float64's rounding times the condition
-    dropped = np.linalg.lstsq(a, b, rcond=None)[0]
-    assert np.linalg.norm(a @ dropped - b) > 0.5 * np.linalg.norm(b)
+    ev = extended.Evaluation(np.zeros(3), hi, lo, -1.0 + 0.0j, 1.0)
+    q, r, sc = extended.row_space(ev)
+    assert np.allclose(q.T @ q, np.eye(3), atol=1e-14) and np.all(np.tril(r, -1) == 0.0)
+    assert np.all(sc == np.exp2(np.round(np.log2(sc))))  # powers of two: the scaling is exact
+    x = q @ descent._solve_upper(r, b * sc, transposed=True)
+    assert np.linalg.norm(x - ref) <= 1e-14 * np.linalg.norm(ref)
+    # r's diagonal carries the two weak singular values (about 2^50 × 7e-15 and 6e-16 times sc)
+    assert 1e-16 < abs(r[2, 2] / r[0, 0]) < 1e-14
+    # float64's least norm on J rounded once, by QR as by an SVD without cut-off, is off by O(1)
+    qq, rr = np.linalg.qr(hi.T)
+    assert np.linalg.norm(qq @ np.linalg.solve(rr.T, b) - ref) > 1e-2 * np.linalg.norm(ref)
+    assert np.linalg.norm(np.linalg.lstsq(hi, b, rcond=1e-30)[0] - ref) > 1e-2 * np.linalg.norm(ref)
+
+
+@pytest.fixture(scope="module")
+def far_valley():
+    """heart → circle at hyperbolic radius 5 (n = 256, Alg. 1, t = 0.7): the closed polygon the
+    solver's last resorts returned before the double-double descent (no KKT point). Its minimum
+    lies where ``max |P|² = 6.5e16`` and the scaled closure gradients' singular values are 1.9,
+    7e−15 and 6e−16; the descent before they were orthogonalised in double-double did not reach it
+    in 6000 steps (0.0532 after 300 s, stationarity 7e−3)."""
+    z = np.load(DATA / "far_valley.npz")
+    return z["d"], z["delta"], z["w"], z["eps"]
+
+
+@pytest.fixture(scope="module")
+def valley_minimum(far_valley):
+    return descent.descend_extended(*far_valley)
+
+
+def test_descent_reaches_a_minimum_where_the_closure_gradients_are_nearly_parallel(far_valley, valley_minimum):
+    d, delta, w, eps = far_valley
+    ok, hi, lo, lam, residual, steps = valley_minimum
+    assert ok and steps < 500  # 64 here
+    e = hi + lo
+    assert np.sum(w * e * e) < 0.4 * np.sum(w * eps * eps)  # 0.0532 from 0.155
+    ev = extended.Walk(d, delta).evaluate(hi, lo)
+    singular = np.linalg.svd(ev.jacobian / np.max(np.abs(ev.jacobian), axis=1)[:, None], compute_uv=False)
+    assert ev.cmax > 1e16 and singular[1] < 1e-13 * singular[0]
+    # closed, S = -I as at the start, and a strict local minimum, by the independent 60-digit check
+    a, b = _mp_walk(d, delta, hi, lo)[-1]
+    assert max(abs(complex(b)), abs(complex(a).imag)) < 1e-11 and complex(a).real < 0.0
+    stationarity, smallest = robust._precise_check(d, delta, w, hi, lo)
+    assert stationarity <= descent.EXTENDED_MARGIN * descent.STATIONARY_TOL and smallest > 0.0
+
+
+def test_pull_back_closes_where_the_closure_gradients_are_nearly_parallel(far_valley, valley_minimum, monkeypatch):
+    """From that minimum, tangent steps of 1e−5 … 1e−2 in random directions: the pull-back closes
+    each of them (within the double-double allowance, and at 60 digits), with S and the turning
+    number kept and a correction far smaller than the step. Without the Newton steps onto the
+    strongest condition inside each trial it leaves some from 1e−3 on open."""
+    d, delta, w, _ = far_valley
+    _, hi, lo, _, _, _ = valley_minimum
+    walk = extended.Walk(d, delta)
+    ev = walk.evaluate(hi, lo)
+    z = descent._extended_multipliers(ev, w, hi, lo)[3]
+    rng = np.random.default_rng(1)
+    directions = [z @ rng.standard_normal(z.shape[1]) for _ in range(3)]
+    directions = [u / np.max(np.abs(u)) for u in directions]
+
+    def pulled(size, u):
+        return descent._extended_pull_back(walk, w, *extended.add_into(hi, lo, size * u))
+
+    for size in (1e-5, 1e-4, 1e-3, 1e-2):
+        for u in directions:
+            closed, h2, l2, ev2 = pulled(size, u)
+            assert closed and ev2.s1.real < 0.0 and walk.turning(h2, l2) == 1
+            assert np.max(np.abs((h2 - hi) + (l2 - lo) - size * u)) < 1e-2 * size
+    a, b = _mp_walk(d, delta, h2, l2)[-1]
+    assert max(abs(complex(b)), abs(complex(a).imag)) < 1e-11  # the 1e-2 step's landing, at 60 digits
+    monkeypatch.setattr(descent, "PULL_BACK_INNER", 0)
+    assert not all(pulled(1e-3, u)[0] for u in directions)
 
 
 def test_add_into_keeps_the_sum_exactly():
@@ -320,3 +388,37 @@ def test_descent_goes_on_where_float64s_turning_flickers(far_turning_point):
     walk = extended.Walk(d, delta)
     ev = walk.evaluate(h2, l2)
     assert residual <= descent._extended_closed_tol(d.size, ev.cmax) and walk.turning(h2, l2) == 1
+
+
+@pytest.fixture(scope="module")
+def far_minimum(far_turning_point):
+    d, delta, w, hi, lo = far_turning_point
+    return descent.descend_extended(d, delta, w, hi + lo)
+
+
+def test_descent_reaches_a_minimum_where_the_double_double_hessian_cancels_to_noise(far_turning_point, far_minimum):
+    """circle → star at radius 5, t = 0.45: the descent goes on to a strict minimum at
+    ``max |P|² = 1.1e18``, where the second derivatives ``Y_j Y_k S`` cancel terms of order
+    ``|P|⁴ ~ 1e36`` that double-double resolves to about 1e4. There the reduced Hessian from
+    vertex 0 has a negative eigenvalue; from the middle vertex it agrees with the 60-digit check."""
+    d, delta, w, hi0, lo0 = far_turning_point
+    ok, hi, lo, lam, residual, steps = far_minimum
+    assert ok and steps < 1000  # 188 here
+    assert np.sum(w * (hi + lo) ** 2) < np.sum(w * (hi0 + lo0) ** 2) - 0.4  # 22.13 from 22.57
+    walk = extended.Walk(d, delta)
+    ev = walk.evaluate(hi, lo)
+    assert ev.cmax > 1e17 and residual <= descent._extended_closed_tol(d.size, ev.cmax)
+    assert walk.turning(hi, lo) == 1 and ev.s1.real < 0.0
+    stationarity, ratio = robust._precise_check(d, delta, w, hi, lo)
+    assert stationarity <= descent.EXTENDED_MARGIN * descent.STATIONARY_TOL and ratio > 0.0
+
+    lam, lam_lo, _, z = descent._extended_multipliers(ev, w, hi, lo)
+
+    def smallest_over_largest(h):
+        values = np.linalg.eigvalsh(0.5 * (z.T @ h @ z + (z.T @ h @ z).T))
+        return values[0] / values[-1]
+
+    walk.walk(hi, lo)
+    assert smallest_over_largest(walk.hessian(w, lam, lam_lo)) < 0.0
+    middle = descent._lagrangian_hessian(walk, {}, d, delta, w, hi, lo, lam, lam_lo)
+    assert abs(smallest_over_largest(middle) - ratio) <= 0.02 * ratio

@@ -135,12 +135,12 @@ def test_shooting_closes_a_large_blend_that_every_other_resort_leaves_open(large
     assert polygon.turning_from(d, delta + eps) == 1
 
 
-@pytest.mark.parametrize("t, budget, descends", [(0.05, None, True), (0.1, None, True), (0.1, 1500, False)])
+@pytest.mark.parametrize("t, budget, descends", [(0.05, None, True), (0.1, None, True), (0.1, 3, False)])
 def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float, budget: int | None, descends: bool,
                                                         monkeypatch) -> None:
     import core
 
-    if budget is not None:  # the descent's budget before: at t = 0.1 it ended there without a minimum
+    if budget is not None:  # a budget in which the descent cannot reach the minimum at t = 0.1
         full = descent.descend_extended
         monkeypatch.setattr(descent, "descend_extended", lambda d, delta, w, eps: full(d, delta, w, eps, steps=budget))
     pair, args = large_pair
@@ -157,7 +157,7 @@ def test_blend_returns_the_shooting_result_cold_and_warm(large_pair, t: float, b
     assert math.isnan(cold.branch) and cold.closure_error < 10 * closure.closed_tol(d.size, cmax)
     assert np.max(np.abs(cold.vertices - b.vertices)) < 1e-9
     # shooting's polygon is no minimum: the double-double descent goes on from it to a lower one; where
-    # it finds none (at t = 0.1 within 1500 steps, docs/solver.md §8) shooting's comes back, said so
+    # it finds none (at t = 0.1 within 3 steps) shooting's comes back, said so
     _, _, w = closure.interpolate(*args, t)
     assert ok and np.array_equal(cold.correction, b.correction)
     if descends:
