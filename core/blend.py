@@ -218,8 +218,8 @@ SOLVER_NOTICE = compiling.Notice("the closing solver", "20-60 s", lambda: closur
 #: on the 2-core build machine (44 s for circle -> star at radius 5, n = 256, Alg. 2, t = 1/2,
 #: which fails). Not during the process's first blend where the solver is being compiled.
 SLOW_NOTICE = compiling.SlowNotice(
-    "the blend at t = {t} has run for {after} s; on curves of large hyperbolic size one blend can take about two "
-    "minutes, where the solution branches do not reach t and the solver's last resorts run (growing both curves, "
+    "the blend at t = {t} has run for {after} s; on curves of large hyperbolic size one blend can take up to a "
+    "minute, where the solution branches do not reach t and the solver's last resorts run (growing both curves, "
     "multiple shooting)", 10.0, unless=lambda: SOLVER_NOTICE.printed and not SLOW_NOTICE.finished)
 
 

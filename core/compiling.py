@@ -5,7 +5,7 @@ renderer) are compiled on their first call in a fresh install and cached on disk
 compile takes seconds to tens of seconds, which without a word looks like a hang; each group of
 kernels has one :class:`Notice` that says so once per process, and only when the cache is empty.
 
-A blend of curves of large hyperbolic size can take about two minutes (the solver's last resorts,
+A blend of curves of large hyperbolic size can take up to a minute (the solver's last resorts,
 docs/solver.md §4); :class:`SlowNotice` says so once per process when one blend has run for
 :attr:`SlowNotice.after` seconds.
 """

@@ -1,5 +1,5 @@
 """The slow-blend notice (core.compiling.SlowNotice): one line on stderr, once per process, when one
-blend has run for a while (curves of large hyperbolic size can take about two minutes a blend).
+blend has run for a while (curves of large hyperbolic size can take up to a minute a blend).
 
 The notice is checked on its own with short delays against bodies that sleep longer or shorter,
 and wired into core.blend and core.Blender.at with the solver slowed down by a sleep (a real slow
