@@ -21,6 +21,12 @@ from tiler.bench import robust
 DATA = Path(__file__).parent / "data"
 
 
+def _stored(name: str, *keys: str) -> tuple:
+    """The arrays ``keys`` of ``tests/data/<name>.npz``."""
+    z = np.load(DATA / f"{name}.npz")
+    return tuple(z[k] for k in keys)
+
+
 def _mp_walk(d, delta, eps, low):
     """First row of every prefix product, at 60 digits, with the problem data rounded as the solver
     takes them (float64 ``cos, sin(δ/2)``, ``cosh, sinh(d/2)``)."""
@@ -142,8 +148,7 @@ def test_jacobian_and_lagrangian_gradient_match_60_digits():
 def far_kkt_point():
     """circle → star at hyperbolic radius 5 (n = 256, Alg. 1, t = 0.15): the strict minimum that the
     double-double descent reached (ε = hi + lo), where ``max |P|² = 2.8e14``."""
-    z = np.load(DATA / "large_kkt.npz")
-    return z["d"], z["delta"], z["w"], z["hi"], z["lo"]
+    return _stored("large_kkt", "d", "delta", "w", "hi", "lo")
 
 
 def test_multipliers_in_double_double_find_the_kkt_point_float64_cannot(far_kkt_point):
@@ -205,8 +210,7 @@ def far_valley():
     lies where ``max |P|² = 6.5e16`` and the scaled closure gradients' singular values are 1.9,
     7e−15 and 6e−16; the descent before they were orthogonalised in double-double did not reach it
     in 6000 steps (0.0532 after 300 s, stationarity 7e−3)."""
-    z = np.load(DATA / "far_valley.npz")
-    return z["d"], z["delta"], z["w"], z["eps"]
+    return _stored("far_valley", "d", "delta", "w", "eps")
 
 
 @pytest.fixture(scope="module")
@@ -217,7 +221,7 @@ def valley_minimum(far_valley):
 def test_descent_reaches_a_minimum_where_the_closure_gradients_are_nearly_parallel(far_valley, valley_minimum):
     d, delta, w, eps = far_valley
     ok, hi, lo, lam, residual, steps = valley_minimum
-    assert ok and steps < 500  # 64 here
+    assert ok and steps < 500  # 68 here
     e = hi + lo
     assert np.sum(w * e * e) < 0.4 * np.sum(w * eps * eps)  # 0.0532 from 0.155
     ev = extended.Walk(d, delta).evaluate(hi, lo)
@@ -274,8 +278,7 @@ def test_add_into_keeps_the_sum_exactly():
 def shooting_polygon():
     """heart → circle at hyperbolic radius 5 (n = 256, Alg. 1, t = 1/2): the closed polygon that the
     solver's multiple shooting returned before the double-double descent (no KKT point)."""
-    z = np.load(DATA / "large_shooting.npz")
-    return z["d"], z["delta"], z["w"], z["eps"]
+    return _stored("large_shooting", "d", "delta", "w", "eps")
 
 
 @pytest.fixture(scope="module")
@@ -340,8 +343,7 @@ def test_finish_places_the_double_double_polygon(shooting_polygon, descended):
 def far_turning_point():
     """circle → star at hyperbolic radius 5 (n = 256, Alg. 1, t = 0.45): a closed polygon (in
     double-double) that the descent reached, ``max |P|² = 4.8e15``, still no minimum."""
-    z = np.load(DATA / "far_turning.npz")
-    return z["d"], z["delta"], z["w"], z["hi"], z["lo"]
+    return _stored("far_turning", "d", "delta", "w", "hi", "lo")
 
 
 def test_vertices_and_turning_of_a_polygon_closed_only_in_double_double(far_turning_point):
