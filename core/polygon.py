@@ -382,7 +382,7 @@ def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> tuple[
     s = 1.0 / np.sqrt((1.0 - r0) * (1.0 + r0))
     ha = s * np.exp(0.5j * phi)
     hb = s * start * np.exp(-0.5j * phi)
-    inside = np.nextafter(1.0, 0.0)
+    inside = 1.0 - 2.0**-51  # 4 ulps: numpy's |z| and numba's differ by up to 2 near the circle
     finite = True
     for k in range(n):
         ga = ha * pa[k] + hb * np.conj(pb[k])
@@ -393,8 +393,8 @@ def _place(pa: np.ndarray, pb: np.ndarray, start: complex, phi: float) -> tuple[
         z = (gb * ga) / g2 if 0.0 < g2 < 1e300 else gb / np.conj(ga)
         if z.real * z.real + z.imag * z.imag > 0.999:  # (hypot only near the circle)
             m = abs(z)
-            if m >= inside:  # rounding past |z| = 1: only possible within an ulp of the circle
-                z = z * (inside / m)
+            if m >= inside:  # within 4 ulps of the circle (or rounded past it): pulled in to 4 ulps
+                z = z * (inside / m)  # from it, so that every hypot (numba's, numpy's) reads |z| < 1
         if not (np.isfinite(z.real) and np.isfinite(z.imag)):
             finite = False
         out[k] = z
