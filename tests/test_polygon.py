@@ -113,3 +113,29 @@ def test_closure_residual_of_a_stack_is_each_matrix_s():
     assert stacked.shape == (2, 3, 3)
     for k, m in enumerate(mats):
         np.testing.assert_array_equal(stacked.reshape(6, 3)[k], [m[0, 1].real, m[0, 1].imag, m[0, 0].imag])
+
+
+def test_place_keeps_vertices_beyond_complex128s_reach_inside_by_every_abs():
+    """Vertices 36–45 (hyperbolic) from a start vertex anywhere in the disc lie nearer the circle than
+    complex128 can tell: ``place`` holds them 4 ulps inside (``1 − 2⁻⁵¹``), where numpy's ``|z|``,
+    Python's and ``core.polygon``'s own checks all read them as inside; at one ulp (the code before)
+    numpy read some 18 % of them as on the circle. Each stays within rounding of the exact vertex
+    (``T(start) R(φ) P_1 · 0`` at 50 digits); nearer ones are left as they are."""
+    import mpmath
+
+    rng = np.random.default_rng(0)
+    for _ in range(500):
+        far = rng.uniform(36.0, 45.0)
+        pa = np.array([1.0, math.cosh(0.5 * far) * np.exp(1j * rng.uniform(0, 2 * math.pi)), 1.0], dtype=np.complex128)
+        pb = np.array([0.0, math.sinh(0.5 * far) * np.exp(1j * rng.uniform(0, 2 * math.pi)), 0.0], dtype=np.complex128)
+        start, phi = complex(rng.uniform(-0.9, 0.9), rng.uniform(-0.4, 0.4)), rng.uniform(0, 2 * math.pi)
+        z, finite = polygon.place(pa, pb, start, phi)
+        assert finite and np.all(np.abs(z) < 1.0) and all(abs(complex(v)) < 1.0 for v in z)
+        with mpmath.workdps(50):
+            w = mpmath.mpc(pb[1]) / mpmath.conj(mpmath.mpc(pa[1]))
+            a, rot = mpmath.mpc(start), mpmath.expj(phi)
+            exact = complex((rot * w + a) / (mpmath.conj(a) * rot * w + 1))
+        assert abs(z[1] - exact) < 5e-15 and abs(z[0] - start) < 1e-15  # a few ulps of products ~1e9
+    pa, pb = np.array([1.0, math.cosh(5.0), 1.0], dtype=np.complex128), np.array([0.0, math.sinh(5.0), 0.0], dtype=np.complex128)
+    z, _ = polygon.place(pa, pb, 0j, 0.0)
+    assert z[1] == pytest.approx(math.tanh(5.0), rel=1e-15)
