@@ -345,13 +345,21 @@ def _extended_multipliers(ev: extended.Evaluation, w, hi, lo):
       basis from it is wrong by O(1) there and the descent's model with it: at the minimum of
       heart → circle at radius 5 (t = 0.7, ``max |P|² = 6.5e16``) its λ read a stationarity of
       9e−4 (2e−8 at 60 digits), and its steps went up where the model said down."""
+    lam, lam_lo, q = _multipliers(ev, w, hi, lo)
+    z = np.linalg.qr(q, mode="complete")[0][:, 3:]
+    return lam, lam_lo, extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo), z
+
+
+def _multipliers(ev: extended.Evaluation, w, hi, lo):
+    """``(lam, lam_lo, q)``: the multipliers of :func:`_extended_multipliers` and the orthonormal
+    basis ``q`` (n, 3) of J's row space they come from (without the tangent basis and the
+    Lagrangian's gradient, which :func:`_lagrangian_hessian` does not need)."""
     q, rr, sc = extended.row_space(ev)
     lam, lam_lo = sc * _solve_upper(rr, -(q.T @ (w * (hi + lo)))), np.zeros(3)
     for _ in range(2):
         r = extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo)
         lam, lam_lo = extended.add_into(lam, lam_lo, sc * _solve_upper(rr, -(q.T @ r)))
-    z = np.linalg.qr(q, mode="complete")[0][:, 3:]
-    return lam, lam_lo, extended.lagrangian_gradient(ev, lam, lam_lo, w, hi, lo), z
+    return lam, lam_lo, q
 
 
 def _lagrangian_hessian(walk: extended.Walk, shifted: dict, d, delta, w, hi, lo, lam, lam_lo) -> NDArray[np.float64]:
@@ -381,7 +389,7 @@ def _lagrangian_hessian(walk: extended.Walk, shifted: dict, d, delta, w, hi, lo,
     walk_m = shifted[m]
     h, lo_m, w_m = np.roll(hi, -m), np.roll(lo, -m), np.roll(w, -m)
     ev = walk_m.evaluate(h, lo_m)
-    lam_m, lam_m_lo, _, _ = _extended_multipliers(ev, w_m, h, lo_m)
+    lam_m, lam_m_lo, _ = _multipliers(ev, w_m, h, lo_m)  # (no tangent basis: a complete QR, 1 ms at n = 256)
     return np.roll(walk_m.hessian(w_m, lam_m, lam_m_lo), m, axis=(0, 1))
 
 
